@@ -1,0 +1,48 @@
+//! The one mapping from Rust errors to Python exceptions.
+//!
+//! Every parameter error is a `dany.DanyError`, a subclass of `ValueError`, so that
+//! `except ValueError` works as users expect.
+
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+create_exception!(
+    _dany,
+    DanyError,
+    PyValueError,
+    "A parameter is out of range, not finite, mismatched or malformed. A ValueError."
+);
+
+/// Converts a dany-core error into a Python exception.
+pub fn core_err(e: dany_core::Error) -> PyErr {
+    DanyError::new_err(e.to_string())
+}
+
+/// Converts a dany-sim error into a Python exception.
+pub fn sim_err(e: dany_sim::Error) -> PyErr {
+    DanyError::new_err(e.to_string())
+}
+
+/// Extension trait: `.py()?` on a core or sim result.
+pub trait IntoPy<T> {
+    /// Maps the error to a Python exception.
+    fn py(self) -> PyResult<T>;
+}
+
+impl<T> IntoPy<T> for Result<T, dany_core::Error> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(core_err)
+    }
+}
+
+impl<T> IntoPy<T> for Result<T, dany_sim::Error> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(sim_err)
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("DanyError", m.py().get_type::<DanyError>())?;
+    Ok(())
+}

@@ -1,0 +1,31 @@
+//! Python bindings of Dany: the extension module `dany._dany`.
+//!
+//! Conversion only: numpy arrays and floats in, numpy arrays and floats out, errors
+//! mapped to Python exceptions once ([`errors`]). All the numbers are computed in
+//! `dany-core` and `dany-sim`. One file per domain, each with a `register` function.
+#![warn(missing_docs)]
+
+use pyo3::prelude::*;
+
+mod arrays;
+mod control;
+mod errors;
+mod fuzzy;
+mod kinematics;
+mod sim;
+mod trajectory;
+mod zmp;
+
+/// The extension module. The public API is re-exported by the `dany` package.
+#[pymodule]
+fn _dany(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    fuzzy::register(m)?;
+    control::register(m)?;
+    zmp::register(m)?;
+    trajectory::register(m)?;
+    kinematics::register(m)?;
+    sim::register(m)?;
+    Ok(())
+}

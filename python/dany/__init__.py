@@ -1,0 +1,19 @@
+"""Dany: balance and walking of small biped robots.
+
+The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
+
+- :mod:`dany.fuzzy` -- the incremental fuzzy PD balance controller [4.36]-[4.44]
+  and a general fuzzy inference engine;
+- :mod:`dany.control` -- P/PI/PD/PID and state-feedback baselines [4.31]-[4.35],
+  discrete state-space plants [4.24]-[4.27];
+- :mod:`dany.zmp` -- the zero moment point and the support polygon [4.1]-[4.10];
+- :mod:`dany.trajectory` -- polynomial interpolation and the cubic gait [4.45]-[4.61];
+- :mod:`dany.kinematics` -- the leg of the Dany walker;
+- :mod:`dany.sim` -- the rapier simulator.
+
+Units are SI: [m], [s], [rad], [N], [N m].
+"""
+
+from dany._dany import DanyError, __version__
+
+__all__ = ["DanyError", "__version__"]
