@@ -27,3 +27,6 @@ pub mod trajectory;
 pub mod zmp;
 
 pub use error::{Error, Interval, Result};
+
+/// The linear algebra crate used in the public API (state-space matrices).
+pub use nalgebra;

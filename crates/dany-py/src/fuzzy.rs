@@ -1,7 +1,447 @@
-//! Bindings (to be filled in).
+//! Bindings of `dany_core::fuzzy`: the closed form, the engine, the stateful
+//! controller and the look-up table.
 
+use dany_core::fuzzy::{
+    self as core_fuzzy, ControlSurface, Defuzzifier, Engine, FuzzyPd, FuzzyPdActuator, FuzzyPdParams,
+    Implication, MembershipFunction, RampMode, SNorm, TNorm, Term, Variable,
+};
+use numpy::PyUntypedArrayMethods;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::arrays::{self, map2};
+use crate::errors::IntoPy;
+
+fn check_l(l: f64) -> PyResult<()> {
+    dany_core::error::positive("l", l).map(|_| ()).py()
+}
+
+/// u*(E, R): the closed form [4.44] of the 4-rule fuzzy PD on scaled inputs.
+#[pyfunction]
+fn fuzzy_pd<'py>(py: Python<'py>, e: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>, l: f64) -> PyResult<Bound<'py, PyAny>> {
+    check_l(l)?;
+    map2(py, ("E", "R"), e, r, move |x, y| core_fuzzy::fuzzy_pd(x, y, l))
+}
+
+/// The region IC1..IC20 of [4.44] holding (E, R), as an int (or int array).
+#[pyfunction]
+fn fuzzy_pd_region<'py>(py: Python<'py>, e: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>, l: f64) -> PyResult<Bound<'py, PyAny>> {
+    check_l(l)?;
+    map2(py, ("E", "R"), e, r, move |x, y| {
+        // Inputs are checked finite and l > 0 before this runs: the region exists.
+        core_fuzzy::fuzzy_pd_region(x, y, l).map(|g| g.number() as i64).unwrap_or(0)
+    })
+}
+
+/// u*(E, R) from the four rules through the general engine.
+#[pyfunction]
+fn fuzzy_pd_rules<'py>(py: Python<'py>, e: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>, l: f64) -> PyResult<Bound<'py, PyAny>> {
+    let engine = Engine::fuzzy_pd(l).py()?;
+    let engine = std::sync::Mutex::new(engine);
+    map2(py, ("E", "R"), e, r, move |x, y| {
+        let mut out = [0.0];
+        let mut eng = engine.lock().unwrap_or_else(|p| p.into_inner());
+        // Inputs are checked finite before this runs, the engine has 2 inputs, 1 output.
+        eng.evaluate(&[x, y], &mut out).map(|_| out[0]).unwrap_or(0.0)
+    })
+}
+
+fn ramp_mode(restart: bool) -> RampMode {
+    if restart { RampMode::Restart } else { RampMode::Hold }
+}
+
+fn params_dict<'py>(py: Python<'py>, p: &FuzzyPdParams) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("ge", p.ge)?;
+    d.set_item("gr", p.gr)?;
+    d.set_item("gu", p.gu)?;
+    d.set_item("l", p.l)?;
+    d.set_item("dt", p.dt)?;
+    d.set_item("theta", p.theta)?;
+    d.set_item("inc", p.inc)?;
+    d.set_item("restart", p.ramp == RampMode::Restart)?;
+    Ok(d)
+}
+
+const D: FuzzyPdParams = FuzzyPdParams::DANY_WALKER;
+
+/// The incremental fuzzy PD controller [4.36]-[4.44].
+#[pyclass(name = "FuzzyPD", module = "dany._dany")]
+pub struct PyFuzzyPd {
+    inner: FuzzyPd,
+}
+
+#[pymethods]
+impl PyFuzzyPd {
+    #[new]
+    #[pyo3(signature = (*, ge=D.ge, gr=D.gr, gu=D.gu, l=D.l, dt=D.dt, theta=D.theta, inc=D.inc, restart=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(ge: f64, gr: f64, gu: f64, l: f64, dt: f64, theta: f64, inc: f64, restart: bool) -> PyResult<Self> {
+        let params = FuzzyPdParams { ge, gr, gu, l, dt, theta, inc, ramp: ramp_mode(restart) };
+        Ok(Self { inner: FuzzyPd::new(params).py()? })
+    }
+
+    /// One tick: the output increment for this set point and measurement.
+    fn step(&mut self, setpoint: f64, measured: f64) -> PyResult<f64> {
+        self.inner.step(setpoint, measured).py()
+    }
+
+    /// Runs `step` over arrays of set points and measurements (equal length or one a
+    /// number); returns the increments.
+    fn run<'py>(&mut self, py: Python<'py>, setpoints: &Bound<'py, PyAny>, measured: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let inner = std::sync::Mutex::new(&mut self.inner);
+        let out = map2(py, ("setpoints", "measured"), setpoints, measured, |s, m| {
+            let mut c = inner.lock().unwrap_or_else(|p| p.into_inner());
+            c.step_error(s - m)
+        })?;
+        Ok(out)
+    }
+
+    /// Back to the reset state (no previous error, G_inc = 0).
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// The current incremental gain G_inc.
+    #[getter]
+    fn incremental_gain(&self) -> f64 {
+        self.inner.incremental_gain()
+    }
+
+    /// The parameters as a dict.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        params_dict(py, self.inner.params())
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.params();
+        format!(
+            "FuzzyPD(ge={}, gr={}, gu={}, l={}, dt={}, theta={}, inc={}, restart={})",
+            p.ge, p.gr, p.gu, p.l, p.dt, p.theta, p.inc, if p.ramp == RampMode::Restart { "True" } else { "False" }
+        )
+    }
+}
+
+/// The incremental fuzzy PD accumulating its increments into a command in [min, max].
+#[pyclass(name = "FuzzyPDActuator", module = "dany._dany")]
+pub struct PyFuzzyPdActuator {
+    inner: FuzzyPdActuator,
+}
+
+#[pymethods]
+impl PyFuzzyPdActuator {
+    #[new]
+    #[pyo3(signature = (*, ge=D.ge, gr=D.gr, gu=D.gu, l=D.l, dt=D.dt, theta=D.theta, inc=D.inc, restart=false, initial=0.0, min=f64::NEG_INFINITY, max=f64::INFINITY))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(ge: f64, gr: f64, gu: f64, l: f64, dt: f64, theta: f64, inc: f64, restart: bool, initial: f64, min: f64, max: f64) -> PyResult<Self> {
+        let params = FuzzyPdParams { ge, gr, gu, l, dt, theta, inc, ramp: ramp_mode(restart) };
+        let (lo, hi) = (if min.is_infinite() { f64::MIN } else { min }, if max.is_infinite() { f64::MAX } else { max });
+        Ok(Self { inner: FuzzyPdActuator::new(params, initial, lo, hi).py()? })
+    }
+
+    /// One tick: adds the increment and returns the command.
+    fn step(&mut self, setpoint: f64, measured: f64) -> PyResult<f64> {
+        self.inner.step(setpoint, measured).py()
+    }
+
+    /// Back to the reset state and the initial command.
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// The current command.
+    #[getter]
+    fn command(&self) -> f64 {
+        self.inner.command()
+    }
+
+    /// The parameters as a dict.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        params_dict(py, self.inner.controller().params())
+    }
+}
+
+fn membership(spec: &Bound<'_, PyAny>, term: &str) -> PyResult<MembershipFunction> {
+    let tuple = spec.cast::<PyTuple>().map_err(|_| {
+        PyValueError::new_err(format!("term `{term}`: expected a tuple like (\"triangle\", a, b, c), got {spec}"))
+    })?;
+    let kind: String = tuple.get_item(0)?.extract()?;
+    let nums: Vec<f64> = tuple.iter().skip(1).map(|v| v.extract::<f64>()).collect::<PyResult<_>>()?;
+    let want = |n: usize| -> PyResult<()> {
+        if nums.len() == n {
+            Ok(())
+        } else {
+            Err(PyValueError::new_err(format!("term `{term}`: {kind} takes {n} numbers, got {}", nums.len())))
+        }
+    };
+    let mf = match kind.as_str() {
+        "ramp_up" => { want(2)?; MembershipFunction::RampUp { start: nums[0], end: nums[1] } }
+        "ramp_down" => { want(2)?; MembershipFunction::RampDown { start: nums[0], end: nums[1] } }
+        "triangle" => { want(3)?; MembershipFunction::Triangle { a: nums[0], b: nums[1], c: nums[2] } }
+        "trapezoid" => { want(4)?; MembershipFunction::Trapezoid { a: nums[0], b: nums[1], c: nums[2], d: nums[3] } }
+        "gaussian" => { want(2)?; MembershipFunction::Gaussian { mean: nums[0], sigma: nums[1] } }
+        "singleton" => { want(1)?; MembershipFunction::Singleton { x: nums[0] } }
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "term `{term}`: unknown membership `{other}`; known: ramp_up, ramp_down, triangle, trapezoid, gaussian, singleton"
+            )));
+        }
+    };
+    Ok(mf)
+}
+
+fn variables(spec: &Bound<'_, PyDict>) -> PyResult<Vec<Variable>> {
+    let mut out = Vec::new();
+    for (name, v) in spec.iter() {
+        let name: String = name.extract()?;
+        let v = v.cast::<PyDict>().map_err(|_| PyValueError::new_err(format!("variable `{name}`: expected a dict with `range` and `terms`")))?;
+        let range: (f64, f64) = v
+            .get_item("range")?
+            .ok_or_else(|| PyValueError::new_err(format!("variable `{name}`: missing `range`")))?
+            .extract()?;
+        let terms_obj = v.get_item("terms")?.ok_or_else(|| PyValueError::new_err(format!("variable `{name}`: missing `terms`")))?;
+        let terms_dict = terms_obj.cast::<PyDict>().map_err(|_| PyValueError::new_err(format!("variable `{name}`: `terms` must be a dict")))?;
+        let mut terms = Vec::new();
+        for (tname, tspec) in terms_dict.iter() {
+            let tname: String = tname.extract()?;
+            terms.push(Term::new(&tname, membership(&tspec, &tname)?));
+        }
+        let mut var = Variable::new(&name, range, terms);
+        if let Some(d) = v.get_item("default")? {
+            var.default = d.extract()?;
+        }
+        out.push(var);
+    }
+    Ok(out)
+}
+
+fn choose<T: Copy>(parameter: &str, value: &str, options: &[(&str, T)]) -> PyResult<T> {
+    options.iter().find(|(n, _)| *n == value).map(|(_, v)| *v).ok_or_else(|| {
+        let known: Vec<&str> = options.iter().map(|(n, _)| *n).collect();
+        PyValueError::new_err(format!("{parameter} = `{value}` is unknown; known: {}", known.join(", ")))
+    })
+}
+
+/// A general fuzzy inference engine.
+#[pyclass(name = "Engine", module = "dany._dany")]
+pub struct PyEngine {
+    inner: Engine,
+}
+
+#[pymethods]
+impl PyEngine {
+    #[new]
+    #[pyo3(signature = (inputs, outputs, rules, *, conjunction="min", disjunction="max", implication="min", aggregation="max", defuzzifier="weighted_average"))]
+    fn new(
+        inputs: &Bound<'_, PyDict>,
+        outputs: &Bound<'_, PyDict>,
+        rules: Vec<String>,
+        conjunction: &str,
+        disjunction: &str,
+        implication: &str,
+        aggregation: &str,
+        defuzzifier: &str,
+    ) -> PyResult<Self> {
+        let mut e = Engine::new(variables(inputs)?, variables(outputs)?).py()?;
+        let tnorms = [("min", TNorm::Minimum), ("product", TNorm::Product), ("lukasiewicz", TNorm::Lukasiewicz)];
+        let snorms = [("max", SNorm::Maximum), ("probabilistic_sum", SNorm::ProbabilisticSum), ("bounded_sum", SNorm::BoundedSum)];
+        e.conjunction = choose("conjunction", conjunction, &tnorms)?;
+        e.disjunction = choose("disjunction", disjunction, &snorms)?;
+        e.implication = choose("implication", implication, &[("min", Implication::Minimum), ("product", Implication::Product)])?;
+        e.aggregation = choose("aggregation", aggregation, &snorms)?;
+        e.defuzzifier = choose("defuzzifier", defuzzifier, &[("weighted_average", Defuzzifier::WeightedAverage), ("centroid", Defuzzifier::Centroid)])?;
+        for r in &rules {
+            e.add_rule(r).py()?;
+        }
+        Ok(Self { inner: e })
+    }
+
+    /// The chapter's 4-rule controller on scaled inputs `error` and `rate`.
+    #[staticmethod]
+    fn fuzzy_pd(l: f64) -> PyResult<Self> {
+        Ok(Self { inner: Engine::fuzzy_pd(l).py()? })
+    }
+
+    /// Adds a rule written as text.
+    fn add_rule(&mut self, rule: &str) -> PyResult<()> {
+        self.inner.add_rule(rule).py()
+    }
+
+    /// Input variable names, in order.
+    #[getter]
+    fn input_names(&self) -> Vec<String> {
+        self.inner.inputs().iter().map(|v| v.name.clone()).collect()
+    }
+
+    /// Output variable names, in order.
+    #[getter]
+    fn output_names(&self) -> Vec<String> {
+        self.inner.outputs().iter().map(|v| v.name.clone()).collect()
+    }
+
+    /// The rules' texts.
+    #[getter]
+    fn rules(&self) -> Vec<String> {
+        self.inner.rules().iter().map(|r| r.text().to_string()).collect()
+    }
+
+    /// Evaluates for inputs given by name; returns {output name: value}.
+    fn evaluate<'py>(&mut self, py: Python<'py>, inputs: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+        let x = self.ordered_inputs(inputs)?;
+        let mut out = vec![0.0; self.inner.outputs().len()];
+        self.inner.evaluate(&x, &mut out).py()?;
+        let d = PyDict::new(py);
+        for (v, y) in self.inner.outputs().iter().zip(out) {
+            d.set_item(&v.name, y)?;
+        }
+        Ok(d)
+    }
+
+    /// Evaluates many points: `inputs` of shape (n, n_inputs) in the order of
+    /// `input_names`; returns (n, n_outputs).
+    fn evaluate_array<'py>(&mut self, py: Python<'py>, inputs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let arr = arrays::as_f64_array(inputs)?;
+        let (ni, no) = (self.inner.inputs().len(), self.inner.outputs().len());
+        let shape = arr.shape().to_vec();
+        if shape.len() != 2 || shape[1] != ni {
+            return Err(PyValueError::new_err(format!("inputs must have shape (n, {ni}), got {shape:?}")));
+        }
+        let x: Vec<f64> = arr.as_array().iter().copied().collect();
+        arrays::check_finite("inputs", &x)?;
+        let engine = &mut self.inner;
+        let out = py.detach(|| -> Result<Vec<f64>, dany_core::Error> {
+            let mut out = vec![0.0; shape[0] * no];
+            for (xi, yi) in x.chunks_exact(ni).zip(out.chunks_exact_mut(no)) {
+                engine.evaluate(xi, yi)?;
+            }
+            Ok(out)
+        });
+        arrays::to_numpy(py, out.py()?, &[shape[0], no])
+    }
+
+    /// Evaluates and reports: input term degrees, firing strengths, outputs and each
+    /// output's aggregated set as an (n, 2) array of (x, mu).
+    fn explain<'py>(&mut self, py: Python<'py>, inputs: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+        let x = self.ordered_inputs(inputs)?;
+        let ex = self.inner.explain(&x).py()?;
+        let d = PyDict::new(py);
+        let degrees = PyDict::new(py);
+        for (v, deg) in self.inner.inputs().iter().zip(&ex.input_degrees) {
+            let t = PyDict::new(py);
+            for (term, mu) in v.terms.iter().zip(deg) {
+                t.set_item(&term.name, *mu)?;
+            }
+            degrees.set_item(&v.name, t)?;
+        }
+        d.set_item("input_degrees", degrees)?;
+        d.set_item("firing_strengths", arrays::to_numpy(py, ex.firing_strengths.clone(), &[ex.firing_strengths.len()])?)?;
+        let outs = PyDict::new(py);
+        let agg = PyDict::new(py);
+        for ((v, y), set) in self.inner.outputs().iter().zip(&ex.outputs).zip(&ex.aggregated) {
+            outs.set_item(&v.name, *y)?;
+            let flat: Vec<f64> = set.iter().flat_map(|&(a, b)| [a, b]).collect();
+            agg.set_item(&v.name, arrays::to_numpy(py, flat, &[set.len(), 2])?)?;
+        }
+        d.set_item("outputs", outs)?;
+        d.set_item("aggregated", agg)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Engine(inputs={:?}, outputs={:?}, rules={})", self.input_names(), self.output_names(), self.inner.rules().len())
+    }
+}
+
+impl PyEngine {
+    fn ordered_inputs(&self, inputs: &Bound<'_, PyDict>) -> PyResult<Vec<f64>> {
+        let names = self.input_names();
+        for key in inputs.keys() {
+            let k: String = key.extract()?;
+            if !names.contains(&k) {
+                return Err(PyValueError::new_err(format!("unknown input variable `{k}`; known: {}", names.join(", "))));
+            }
+        }
+        names
+            .iter()
+            .map(|n| {
+                inputs
+                    .get_item(n)?
+                    .ok_or_else(|| PyValueError::new_err(format!("missing input `{n}`; needed: {}", names.join(", "))))?
+                    .extract::<f64>()
+            })
+            .collect()
+    }
+}
+
+/// The control surface u*(E, R) as a look-up table (section 5.5.1).
+#[pyclass(name = "ControlSurface", module = "dany._dany")]
+pub struct PyControlSurface {
+    inner: ControlSurface,
+}
+
+#[pymethods]
+impl PyControlSurface {
+    #[new]
+    #[pyo3(signature = (l, n_e=33, n_r=33, e_max=None, r_max=None))]
+    fn new(l: f64, n_e: usize, n_r: usize, e_max: Option<f64>, r_max: Option<f64>) -> PyResult<Self> {
+        let inner = ControlSurface::new(l, n_e, n_r, e_max.unwrap_or(l), r_max.unwrap_or(l)).py()?;
+        Ok(Self { inner })
+    }
+
+    /// Bilinear interpolation of the table at (E, R) (floats or arrays).
+    fn eval<'py>(&self, py: Python<'py>, e: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let s = &self.inner;
+        map2(py, ("E", "R"), e, r, |x, y| s.eval(x, y).unwrap_or(0.0))
+    }
+
+    /// Largest |table - closed form| on a grid `oversample` times finer.
+    #[pyo3(signature = (oversample=4))]
+    fn max_error(&self, py: Python<'_>, oversample: usize) -> PyResult<f64> {
+        let s = &self.inner;
+        py.detach(|| s.max_error(oversample)).py()
+    }
+
+    /// The table as a C header with a bilinear evaluator `<name>_eval`.
+    #[pyo3(signature = (name="dany_surface"))]
+    fn to_c_header(&self, name: &str) -> PyResult<String> {
+        self.inner.to_c_header(name).py()
+    }
+
+    /// The constant L.
+    #[getter]
+    fn l(&self) -> f64 {
+        self.inner.l()
+    }
+
+    /// Grid of scaled errors E, shape (n_e,).
+    #[getter]
+    fn e_axis<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        arrays::to_numpy(py, self.inner.e_axis().to_vec(), &[self.inner.e_axis().len()])
+    }
+
+    /// Grid of scaled rates R, shape (n_r,).
+    #[getter]
+    fn r_axis<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        arrays::to_numpy(py, self.inner.r_axis().to_vec(), &[self.inner.r_axis().len()])
+    }
+
+    /// The samples u*(E_i, R_j), shape (n_e, n_r).
+    #[getter]
+    fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        arrays::to_numpy(py, self.inner.table().to_vec(), &[self.inner.e_axis().len(), self.inner.r_axis().len()])
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(fuzzy_pd, m)?)?;
+    m.add_function(wrap_pyfunction!(fuzzy_pd_region, m)?)?;
+    m.add_function(wrap_pyfunction!(fuzzy_pd_rules, m)?)?;
+    m.add_class::<PyFuzzyPd>()?;
+    m.add_class::<PyFuzzyPdActuator>()?;
+    m.add_class::<PyEngine>()?;
+    m.add_class::<PyControlSurface>()?;
     Ok(())
 }
