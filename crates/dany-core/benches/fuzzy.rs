@@ -29,8 +29,12 @@ fn bench(c: &mut Criterion) {
     c.bench_function("ControlSurface::eval (33x33)", |b| {
         b.iter(|| surface.eval(black_box(0.3), black_box(-0.2)).unwrap())
     });
-    let e: Vec<f64> = (0..1_000_000).map(|i| ((i as f64) * 1e-3).sin() * 2.0).collect();
-    let r: Vec<f64> = (0..1_000_000).map(|i| ((i as f64) * 7e-4).cos() * 2.0).collect();
+    let e: Vec<f64> = (0..1_000_000)
+        .map(|i| ((i as f64) * 1e-3).sin() * 2.0)
+        .collect();
+    let r: Vec<f64> = (0..1_000_000)
+        .map(|i| ((i as f64) * 7e-4).cos() * 2.0)
+        .collect();
     let mut u = vec![0.0; e.len()];
     c.bench_function("fuzzy_pd over 1e6 points (slices)", |b| {
         b.iter(|| {

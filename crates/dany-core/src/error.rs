@@ -24,19 +24,39 @@ pub struct Interval {
 impl Interval {
     /// The open interval `(min, max)`.
     pub const fn open(min: f64, max: f64) -> Self {
-        Self { min, max, min_inclusive: false, max_inclusive: false }
+        Self {
+            min,
+            max,
+            min_inclusive: false,
+            max_inclusive: false,
+        }
     }
     /// The closed interval `[min, max]`.
     pub const fn closed(min: f64, max: f64) -> Self {
-        Self { min, max, min_inclusive: true, max_inclusive: true }
+        Self {
+            min,
+            max,
+            min_inclusive: true,
+            max_inclusive: true,
+        }
     }
     /// `(min, max]`.
     pub const fn open_closed(min: f64, max: f64) -> Self {
-        Self { min, max, min_inclusive: false, max_inclusive: true }
+        Self {
+            min,
+            max,
+            min_inclusive: false,
+            max_inclusive: true,
+        }
     }
     /// `[min, max)`.
     pub const fn closed_open(min: f64, max: f64) -> Self {
-        Self { min, max, min_inclusive: true, max_inclusive: false }
+        Self {
+            min,
+            max,
+            min_inclusive: true,
+            max_inclusive: false,
+        }
     }
     /// `(0, inf)`: strictly positive.
     pub const POSITIVE: Self = Self::open(0.0, f64::INFINITY);
@@ -45,8 +65,16 @@ impl Interval {
 
     /// Whether `value` lies in the interval (NaN never does).
     pub fn contains(&self, value: f64) -> bool {
-        let above = if self.min_inclusive { value >= self.min } else { value > self.min };
-        let below = if self.max_inclusive { value <= self.max } else { value < self.max };
+        let above = if self.min_inclusive {
+            value >= self.min
+        } else {
+            value > self.min
+        };
+        let below = if self.max_inclusive {
+            value <= self.max
+        } else {
+            value < self.max
+        };
         above && below
     }
 }
@@ -99,7 +127,9 @@ pub enum Error {
         parameter: &'static str,
     },
     /// Interpolation nodes must be distinct (a Vandermonde system is singular otherwise, \[4.48\]).
-    #[error("interpolation nodes x[{first}] and x[{second}] are both {value}: nodes must be distinct")]
+    #[error(
+        "interpolation nodes x[{first}] and x[{second}] are both {value}: nodes must be distinct"
+    )]
     RepeatedNode {
         /// Index of the first of the two equal nodes.
         first: usize,
@@ -109,7 +139,9 @@ pub enum Error {
         value: f64,
     },
     /// An inverse-kinematics target the leg cannot reach.
-    #[error("{what} is out of reach: {distance} m from the hip pitch joint, the leg reaches [{min_reach}, {max_reach}] m ({excess} m too far)")]
+    #[error(
+        "{what} is out of reach: {distance} m from the hip pitch joint, the leg reaches [{min_reach}, {max_reach}] m ({excess} m too far)"
+    )]
     Unreachable {
         /// What was asked for (for example "foot target").
         what: &'static str,
@@ -123,7 +155,9 @@ pub enum Error {
         excess: f64,
     },
     /// There is no ZMP: the vertical load is below the minimum force.
-    #[error("no zero moment point: total vertical force {vertical_force} N is below the minimum {min_force} N")]
+    #[error(
+        "no zero moment point: total vertical force {vertical_force} N is below the minimum {min_force} N"
+    )]
     NoVerticalLoad {
         /// The total vertical force found [N].
         vertical_force: f64,
@@ -169,7 +203,11 @@ pub enum Error {
 /// Checks a number is finite.
 #[inline]
 pub fn finite(parameter: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() { Ok(value) } else { Err(Error::NotFinite { parameter, value }) }
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NotFinite { parameter, value })
+    }
 }
 
 /// Checks a number is finite and lies in `accepted`.
@@ -179,7 +217,11 @@ pub fn in_range(parameter: &'static str, value: f64, accepted: Interval) -> Resu
     if accepted.contains(value) {
         Ok(value)
     } else {
-        Err(Error::OutOfRange { parameter, value, accepted })
+        Err(Error::OutOfRange {
+            parameter,
+            value,
+            accepted,
+        })
     }
 }
 
@@ -198,5 +240,13 @@ pub fn non_negative(parameter: &'static str, value: f64) -> Result<f64> {
 /// Checks two lengths match.
 #[inline]
 pub fn same_length(parameter: &'static str, expected: usize, found: usize) -> Result<()> {
-    if expected == found { Ok(()) } else { Err(Error::LengthMismatch { parameter, expected, found }) }
+    if expected == found {
+        Ok(())
+    } else {
+        Err(Error::LengthMismatch {
+            parameter,
+            expected,
+            found,
+        })
+    }
 }

@@ -2,8 +2,8 @@
 
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{Element, PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
 use pyo3::IntoPyObjectExt;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt};
 
@@ -51,12 +51,25 @@ pub fn check_finite(name: &str, values: &[f64]) -> PyResult<()> {
 }
 
 /// The numpy broadcast shape of two shapes, or a ValueError naming both parameters.
-pub fn broadcast_shape(a_name: &str, a: &[usize], b_name: &str, b: &[usize]) -> PyResult<Vec<usize>> {
+pub fn broadcast_shape(
+    a_name: &str,
+    a: &[usize],
+    b_name: &str,
+    b: &[usize],
+) -> PyResult<Vec<usize>> {
     let n = a.len().max(b.len());
     let mut out = vec![0; n];
     for k in 0..n {
-        let da = if k + a.len() >= n { a[k + a.len() - n] } else { 1 };
-        let db = if k + b.len() >= n { b[k + b.len() - n] } else { 1 };
+        let da = if k + a.len() >= n {
+            a[k + a.len() - n]
+        } else {
+            1
+        };
+        let db = if k + b.len() >= n {
+            b[k + b.len() - n]
+        } else {
+            1
+        };
         out[k] = match (da, db) {
             (x, y) if x == y => x,
             (1, y) => y,
@@ -72,7 +85,11 @@ pub fn broadcast_shape(a_name: &str, a: &[usize], b_name: &str, b: &[usize]) -> 
 }
 
 /// A Vec as a numpy array of the given shape, without a copy.
-pub fn to_numpy<'py, T: Element>(py: Python<'py>, data: Vec<T>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+pub fn to_numpy<'py, T: Element>(
+    py: Python<'py>,
+    data: Vec<T>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
     let arr = ArrayD::from_shape_vec(IxDyn(shape), data)
         .map_err(|e| PyValueError::new_err(format!("internal shape error: {e}")))?;
     Ok(PyArrayDyn::from_owned_array(py, arr).into_any())
@@ -121,13 +138,20 @@ where
         match (xa.len(), xb.len()) {
             (1, _) if n != 1 => out.iter_mut().zip(xb).for_each(|(o, &y)| *o = f(xa[0], y)),
             (_, 1) if n != 1 => out.iter_mut().zip(xa).for_each(|(o, &x)| *o = f(x, xb[0])),
-            _ => out.iter_mut().zip(xa.iter().zip(xb)).for_each(|(o, (&x, &y))| *o = f(x, y)),
+            _ => out
+                .iter_mut()
+                .zip(xa.iter().zip(xb))
+                .for_each(|(o, (&x, &y))| *o = f(x, y)),
         }
         out
     };
     check_finite(names.0, xa)?;
     check_finite(names.1, xb)?;
-    let out = if n > DETACH_ABOVE { py.detach(|| run(xa, xb)) } else { run(xa, xb) };
+    let out = if n > DETACH_ABOVE {
+        py.detach(|| run(xa, xb))
+    } else {
+        run(xa, xb)
+    };
     to_numpy(py, out, &shape)
 }
 
@@ -154,7 +178,9 @@ fn broadcast_copy(i: &Input<'_>, shape: &[usize]) -> Vec<f64> {
         Input::Scalar(x) => vec![*x],
         Input::Array(arr) => {
             let a = arr.as_array();
-            a.broadcast(IxDyn(shape)).map(|v| v.iter().copied().collect()).unwrap_or_default()
+            a.broadcast(IxDyn(shape))
+                .map(|v| v.iter().copied().collect())
+                .unwrap_or_default()
         }
     }
 }

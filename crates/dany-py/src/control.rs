@@ -21,7 +21,9 @@ impl PyPid {
     #[pyo3(signature = (kp, ki=0.0, kd=0.0, *, dt, output_min=f64::NEG_INFINITY, output_max=f64::INFINITY))]
     fn new(kp: f64, ki: f64, kd: f64, dt: f64, output_min: f64, output_max: f64) -> PyResult<Self> {
         let params = PidParams::new(kp, ki, kd, dt).with_limits(output_min, output_max);
-        Ok(Self { inner: Pid::new(params).py()? })
+        Ok(Self {
+            inner: Pid::new(params).py()?,
+        })
     }
 
     /// One tick: the output for this set point and measurement.
@@ -42,7 +44,10 @@ impl PyPid {
 
     fn __repr__(&self) -> String {
         let p = self.inner.params();
-        format!("PID(kp={}, ki={}, kd={}, dt={}, output_min={}, output_max={})", p.kp, p.ki, p.kd, p.dt, p.output_min, p.output_max)
+        format!(
+            "PID(kp={}, ki={}, kd={}, dt={}, output_min={}, output_max={})",
+            p.kp, p.ki, p.kd, p.dt, p.output_min, p.output_max
+        )
     }
 }
 
@@ -56,7 +61,9 @@ pub struct PyStateFeedback {
 impl PyStateFeedback {
     #[new]
     fn new(gains: Vec<f64>) -> PyResult<Self> {
-        Ok(Self { inner: StateFeedback::new(&gains).py()? })
+        Ok(Self {
+            inner: StateFeedback::new(&gains).py()?,
+        })
     }
 
     /// u = -k . x
@@ -78,14 +85,20 @@ fn matrix(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
         [r, c] => (*r, *c),
         [n] => (*n, 1),
         [] => (1, 1),
-        _ => return Err(PyValueError::new_err(format!("{name} must be a 2-D array, got shape {shape:?}"))),
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "{name} must be a 2-D array, got shape {shape:?}"
+            )));
+        }
     };
     let data: Vec<f64> = a.as_array().iter().copied().collect();
     Ok(DMatrix::from_row_slice(r, c, &data))
 }
 
 fn matrix_to_numpy<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyAny>> {
-    let data: Vec<f64> = (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect();
+    let data: Vec<f64> = (0..m.nrows())
+        .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+        .collect();
     arrays::to_numpy(py, data, &[m.nrows(), m.ncols()])
 }
 
@@ -98,22 +111,48 @@ pub struct PyDiscreteStateSpace {
 #[pymethods]
 impl PyDiscreteStateSpace {
     #[new]
-    fn new(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, c: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let inner = DiscreteStateSpace::new(matrix("A", a)?, matrix("B", b)?, matrix("C", c)?, matrix("D", d)?).py()?;
+    fn new(
+        a: &Bound<'_, PyAny>,
+        b: &Bound<'_, PyAny>,
+        c: &Bound<'_, PyAny>,
+        d: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let inner = DiscreteStateSpace::new(
+            matrix("A", a)?,
+            matrix("B", b)?,
+            matrix("C", c)?,
+            matrix("D", d)?,
+        )
+        .py()?;
         Ok(Self { inner })
     }
 
     /// Zero-order-hold discretisation of x' = A x + B u, y = C x + D u at `dt` [s].
     #[staticmethod]
-    fn from_continuous(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, c: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>, dt: f64) -> PyResult<Self> {
-        let inner = DiscreteStateSpace::from_continuous(matrix("A", a)?, matrix("B", b)?, matrix("C", c)?, matrix("D", d)?, dt).py()?;
+    fn from_continuous(
+        a: &Bound<'_, PyAny>,
+        b: &Bound<'_, PyAny>,
+        c: &Bound<'_, PyAny>,
+        d: &Bound<'_, PyAny>,
+        dt: f64,
+    ) -> PyResult<Self> {
+        let inner = DiscreteStateSpace::from_continuous(
+            matrix("A", a)?,
+            matrix("B", b)?,
+            matrix("C", c)?,
+            matrix("D", d)?,
+            dt,
+        )
+        .py()?;
         Ok(Self { inner })
     }
 
     /// y_{k+n} = a_0 y_k + ... + a_{n-1} y_{k+n-1} + b u_k [4.26].
     #[staticmethod]
     fn from_difference_equation(a: Vec<f64>, b: f64) -> PyResult<Self> {
-        Ok(Self { inner: DiscreteStateSpace::from_difference_equation(&a, b).py()? })
+        Ok(Self {
+            inner: DiscreteStateSpace::from_difference_equation(&a, b).py()?,
+        })
     }
 
     /// One sample: returns y_k and advances the state.
@@ -124,14 +163,22 @@ impl PyDiscreteStateSpace {
     }
 
     /// Simulates an input sequence of shape (T, p); returns outputs (T, m).
-    fn simulate<'py>(&mut self, py: Python<'py>, u: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn simulate<'py>(
+        &mut self,
+        py: Python<'py>,
+        u: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let arr = arrays::as_f64_array(u)?;
         let p = self.inner.inputs();
         let shape = arr.shape().to_vec();
         let steps = match shape.as_slice() {
             [t] if p == 1 => *t,
             [t, q] if *q == p => *t,
-            _ => return Err(PyValueError::new_err(format!("u must have shape (T, {p}), got {shape:?}"))),
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "u must have shape (T, {p}), got {shape:?}"
+                )));
+            }
         };
         let data: Vec<f64> = arr.as_array().iter().copied().collect();
         let y = self.inner.simulate(&data).py()?;
@@ -151,9 +198,22 @@ impl PyDiscreteStateSpace {
 
     /// The matrices (A, B, C, D) as numpy arrays.
     #[getter]
-    fn matrices<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    fn matrices<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+    )> {
         let (a, b, c, d) = self.inner.matrices();
-        Ok((matrix_to_numpy(py, a)?, matrix_to_numpy(py, b)?, matrix_to_numpy(py, c)?, matrix_to_numpy(py, d)?))
+        Ok((
+            matrix_to_numpy(py, a)?,
+            matrix_to_numpy(py, b)?,
+            matrix_to_numpy(py, c)?,
+            matrix_to_numpy(py, d)?,
+        ))
     }
 }
 

@@ -2,8 +2,8 @@
 //! controller and the look-up table.
 
 use dany_core::fuzzy::{
-    self as core_fuzzy, ControlSurface, Defuzzifier, Engine, FuzzyPd, FuzzyPdActuator, FuzzyPdParams,
-    Implication, MembershipFunction, RampMode, SNorm, TNorm, Term, Variable,
+    self as core_fuzzy, ControlSurface, Defuzzifier, Engine, FuzzyPd, FuzzyPdActuator,
+    FuzzyPdParams, Implication, MembershipFunction, RampMode, SNorm, TNorm, Term, Variable,
 };
 use numpy::PyUntypedArrayMethods;
 use pyo3::exceptions::PyValueError;
@@ -19,36 +19,61 @@ fn check_l(l: f64) -> PyResult<()> {
 
 /// u*(E, R): the closed form [4.44] of the 4-rule fuzzy PD on scaled inputs.
 #[pyfunction]
-fn fuzzy_pd<'py>(py: Python<'py>, e: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>, l: f64) -> PyResult<Bound<'py, PyAny>> {
+fn fuzzy_pd<'py>(
+    py: Python<'py>,
+    e: &Bound<'py, PyAny>,
+    r: &Bound<'py, PyAny>,
+    l: f64,
+) -> PyResult<Bound<'py, PyAny>> {
     check_l(l)?;
-    map2(py, ("E", "R"), e, r, move |x, y| core_fuzzy::fuzzy_pd(x, y, l))
+    map2(py, ("E", "R"), e, r, move |x, y| {
+        core_fuzzy::fuzzy_pd(x, y, l)
+    })
 }
 
 /// The region IC1..IC20 of [4.44] holding (E, R), as an int (or int array).
 #[pyfunction]
-fn fuzzy_pd_region<'py>(py: Python<'py>, e: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>, l: f64) -> PyResult<Bound<'py, PyAny>> {
+fn fuzzy_pd_region<'py>(
+    py: Python<'py>,
+    e: &Bound<'py, PyAny>,
+    r: &Bound<'py, PyAny>,
+    l: f64,
+) -> PyResult<Bound<'py, PyAny>> {
     check_l(l)?;
     map2(py, ("E", "R"), e, r, move |x, y| {
         // Inputs are checked finite and l > 0 before this runs: the region exists.
-        core_fuzzy::fuzzy_pd_region(x, y, l).map(|g| g.number() as i64).unwrap_or(0)
+        core_fuzzy::fuzzy_pd_region(x, y, l)
+            .map(|g| g.number() as i64)
+            .unwrap_or(0)
     })
 }
 
 /// u*(E, R) from the four rules through the general engine.
 #[pyfunction]
-fn fuzzy_pd_rules<'py>(py: Python<'py>, e: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>, l: f64) -> PyResult<Bound<'py, PyAny>> {
+fn fuzzy_pd_rules<'py>(
+    py: Python<'py>,
+    e: &Bound<'py, PyAny>,
+    r: &Bound<'py, PyAny>,
+    l: f64,
+) -> PyResult<Bound<'py, PyAny>> {
     let engine = Engine::fuzzy_pd(l).py()?;
     let engine = std::sync::Mutex::new(engine);
     map2(py, ("E", "R"), e, r, move |x, y| {
         let mut out = [0.0];
         let mut eng = engine.lock().unwrap_or_else(|p| p.into_inner());
         // Inputs are checked finite before this runs, the engine has 2 inputs, 1 output.
-        eng.evaluate(&[x, y], &mut out).map(|_| out[0]).unwrap_or(0.0)
+        eng.evaluate(&[x, y], &mut out)
+            .map(|_| out[0])
+            .unwrap_or(0.0)
     })
 }
 
 fn ramp_mode(restart: bool) -> RampMode {
-    if restart { RampMode::Restart } else { RampMode::Hold }
+    if restart {
+        RampMode::Restart
+    } else {
+        RampMode::Hold
+    }
 }
 
 fn params_dict<'py>(py: Python<'py>, p: &FuzzyPdParams) -> PyResult<Bound<'py, PyDict>> {
@@ -77,9 +102,29 @@ impl PyFuzzyPd {
     #[new]
     #[pyo3(signature = (*, ge=D.ge, gr=D.gr, gu=D.gu, l=D.l, dt=D.dt, theta=D.theta, inc=D.inc, restart=false))]
     #[allow(clippy::too_many_arguments)]
-    fn new(ge: f64, gr: f64, gu: f64, l: f64, dt: f64, theta: f64, inc: f64, restart: bool) -> PyResult<Self> {
-        let params = FuzzyPdParams { ge, gr, gu, l, dt, theta, inc, ramp: ramp_mode(restart) };
-        Ok(Self { inner: FuzzyPd::new(params).py()? })
+    fn new(
+        ge: f64,
+        gr: f64,
+        gu: f64,
+        l: f64,
+        dt: f64,
+        theta: f64,
+        inc: f64,
+        restart: bool,
+    ) -> PyResult<Self> {
+        let params = FuzzyPdParams {
+            ge,
+            gr,
+            gu,
+            l,
+            dt,
+            theta,
+            inc,
+            ramp: ramp_mode(restart),
+        };
+        Ok(Self {
+            inner: FuzzyPd::new(params).py()?,
+        })
     }
 
     /// One tick: the output increment for this set point and measurement.
@@ -89,12 +134,23 @@ impl PyFuzzyPd {
 
     /// Runs `step` over arrays of set points and measurements (equal length or one a
     /// number); returns the increments.
-    fn run<'py>(&mut self, py: Python<'py>, setpoints: &Bound<'py, PyAny>, measured: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        setpoints: &Bound<'py, PyAny>,
+        measured: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let inner = std::sync::Mutex::new(&mut self.inner);
-        let out = map2(py, ("setpoints", "measured"), setpoints, measured, |s, m| {
-            let mut c = inner.lock().unwrap_or_else(|p| p.into_inner());
-            c.step_error(s - m)
-        })?;
+        let out = map2(
+            py,
+            ("setpoints", "measured"),
+            setpoints,
+            measured,
+            |s, m| {
+                let mut c = inner.lock().unwrap_or_else(|p| p.into_inner());
+                c.step_error(s - m)
+            },
+        )?;
         Ok(out)
     }
 
@@ -119,7 +175,18 @@ impl PyFuzzyPd {
         let p = self.inner.params();
         format!(
             "FuzzyPD(ge={}, gr={}, gu={}, l={}, dt={}, theta={}, inc={}, restart={})",
-            p.ge, p.gr, p.gu, p.l, p.dt, p.theta, p.inc, if p.ramp == RampMode::Restart { "True" } else { "False" }
+            p.ge,
+            p.gr,
+            p.gu,
+            p.l,
+            p.dt,
+            p.theta,
+            p.inc,
+            if p.ramp == RampMode::Restart {
+                "True"
+            } else {
+                "False"
+            }
         )
     }
 }
@@ -135,10 +202,36 @@ impl PyFuzzyPdActuator {
     #[new]
     #[pyo3(signature = (*, ge=D.ge, gr=D.gr, gu=D.gu, l=D.l, dt=D.dt, theta=D.theta, inc=D.inc, restart=false, initial=0.0, min=f64::NEG_INFINITY, max=f64::INFINITY))]
     #[allow(clippy::too_many_arguments)]
-    fn new(ge: f64, gr: f64, gu: f64, l: f64, dt: f64, theta: f64, inc: f64, restart: bool, initial: f64, min: f64, max: f64) -> PyResult<Self> {
-        let params = FuzzyPdParams { ge, gr, gu, l, dt, theta, inc, ramp: ramp_mode(restart) };
-        let (lo, hi) = (if min.is_infinite() { f64::MIN } else { min }, if max.is_infinite() { f64::MAX } else { max });
-        Ok(Self { inner: FuzzyPdActuator::new(params, initial, lo, hi).py()? })
+    fn new(
+        ge: f64,
+        gr: f64,
+        gu: f64,
+        l: f64,
+        dt: f64,
+        theta: f64,
+        inc: f64,
+        restart: bool,
+        initial: f64,
+        min: f64,
+        max: f64,
+    ) -> PyResult<Self> {
+        let params = FuzzyPdParams {
+            ge,
+            gr,
+            gu,
+            l,
+            dt,
+            theta,
+            inc,
+            ramp: ramp_mode(restart),
+        };
+        let (lo, hi) = (
+            if min.is_infinite() { f64::MIN } else { min },
+            if max.is_infinite() { f64::MAX } else { max },
+        );
+        Ok(Self {
+            inner: FuzzyPdActuator::new(params, initial, lo, hi).py()?,
+        })
     }
 
     /// One tick: adds the increment and returns the command.
@@ -166,24 +259,69 @@ impl PyFuzzyPdActuator {
 
 fn membership(spec: &Bound<'_, PyAny>, term: &str) -> PyResult<MembershipFunction> {
     let tuple = spec.cast::<PyTuple>().map_err(|_| {
-        PyValueError::new_err(format!("term `{term}`: expected a tuple like (\"triangle\", a, b, c), got {spec}"))
+        PyValueError::new_err(format!(
+            "term `{term}`: expected a tuple like (\"triangle\", a, b, c), got {spec}"
+        ))
     })?;
     let kind: String = tuple.get_item(0)?.extract()?;
-    let nums: Vec<f64> = tuple.iter().skip(1).map(|v| v.extract::<f64>()).collect::<PyResult<_>>()?;
+    let nums: Vec<f64> = tuple
+        .iter()
+        .skip(1)
+        .map(|v| v.extract::<f64>())
+        .collect::<PyResult<_>>()?;
     let want = |n: usize| -> PyResult<()> {
         if nums.len() == n {
             Ok(())
         } else {
-            Err(PyValueError::new_err(format!("term `{term}`: {kind} takes {n} numbers, got {}", nums.len())))
+            Err(PyValueError::new_err(format!(
+                "term `{term}`: {kind} takes {n} numbers, got {}",
+                nums.len()
+            )))
         }
     };
     let mf = match kind.as_str() {
-        "ramp_up" => { want(2)?; MembershipFunction::RampUp { start: nums[0], end: nums[1] } }
-        "ramp_down" => { want(2)?; MembershipFunction::RampDown { start: nums[0], end: nums[1] } }
-        "triangle" => { want(3)?; MembershipFunction::Triangle { a: nums[0], b: nums[1], c: nums[2] } }
-        "trapezoid" => { want(4)?; MembershipFunction::Trapezoid { a: nums[0], b: nums[1], c: nums[2], d: nums[3] } }
-        "gaussian" => { want(2)?; MembershipFunction::Gaussian { mean: nums[0], sigma: nums[1] } }
-        "singleton" => { want(1)?; MembershipFunction::Singleton { x: nums[0] } }
+        "ramp_up" => {
+            want(2)?;
+            MembershipFunction::RampUp {
+                start: nums[0],
+                end: nums[1],
+            }
+        }
+        "ramp_down" => {
+            want(2)?;
+            MembershipFunction::RampDown {
+                start: nums[0],
+                end: nums[1],
+            }
+        }
+        "triangle" => {
+            want(3)?;
+            MembershipFunction::Triangle {
+                a: nums[0],
+                b: nums[1],
+                c: nums[2],
+            }
+        }
+        "trapezoid" => {
+            want(4)?;
+            MembershipFunction::Trapezoid {
+                a: nums[0],
+                b: nums[1],
+                c: nums[2],
+                d: nums[3],
+            }
+        }
+        "gaussian" => {
+            want(2)?;
+            MembershipFunction::Gaussian {
+                mean: nums[0],
+                sigma: nums[1],
+            }
+        }
+        "singleton" => {
+            want(1)?;
+            MembershipFunction::Singleton { x: nums[0] }
+        }
         other => {
             return Err(PyValueError::new_err(format!(
                 "term `{term}`: unknown membership `{other}`; known: ramp_up, ramp_down, triangle, trapezoid, gaussian, singleton"
@@ -197,13 +335,21 @@ fn variables(spec: &Bound<'_, PyDict>) -> PyResult<Vec<Variable>> {
     let mut out = Vec::new();
     for (name, v) in spec.iter() {
         let name: String = name.extract()?;
-        let v = v.cast::<PyDict>().map_err(|_| PyValueError::new_err(format!("variable `{name}`: expected a dict with `range` and `terms`")))?;
+        let v = v.cast::<PyDict>().map_err(|_| {
+            PyValueError::new_err(format!(
+                "variable `{name}`: expected a dict with `range` and `terms`"
+            ))
+        })?;
         let range: (f64, f64) = v
             .get_item("range")?
             .ok_or_else(|| PyValueError::new_err(format!("variable `{name}`: missing `range`")))?
             .extract()?;
-        let terms_obj = v.get_item("terms")?.ok_or_else(|| PyValueError::new_err(format!("variable `{name}`: missing `terms`")))?;
-        let terms_dict = terms_obj.cast::<PyDict>().map_err(|_| PyValueError::new_err(format!("variable `{name}`: `terms` must be a dict")))?;
+        let terms_obj = v
+            .get_item("terms")?
+            .ok_or_else(|| PyValueError::new_err(format!("variable `{name}`: missing `terms`")))?;
+        let terms_dict = terms_obj.cast::<PyDict>().map_err(|_| {
+            PyValueError::new_err(format!("variable `{name}`: `terms` must be a dict"))
+        })?;
         let mut terms = Vec::new();
         for (tname, tspec) in terms_dict.iter() {
             let tname: String = tname.extract()?;
@@ -219,10 +365,17 @@ fn variables(spec: &Bound<'_, PyDict>) -> PyResult<Vec<Variable>> {
 }
 
 fn choose<T: Copy>(parameter: &str, value: &str, options: &[(&str, T)]) -> PyResult<T> {
-    options.iter().find(|(n, _)| *n == value).map(|(_, v)| *v).ok_or_else(|| {
-        let known: Vec<&str> = options.iter().map(|(n, _)| *n).collect();
-        PyValueError::new_err(format!("{parameter} = `{value}` is unknown; known: {}", known.join(", ")))
-    })
+    options
+        .iter()
+        .find(|(n, _)| *n == value)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| {
+            let known: Vec<&str> = options.iter().map(|(n, _)| *n).collect();
+            PyValueError::new_err(format!(
+                "{parameter} = `{value}` is unknown; known: {}",
+                known.join(", ")
+            ))
+        })
 }
 
 /// A general fuzzy inference engine.
@@ -246,13 +399,35 @@ impl PyEngine {
         defuzzifier: &str,
     ) -> PyResult<Self> {
         let mut e = Engine::new(variables(inputs)?, variables(outputs)?).py()?;
-        let tnorms = [("min", TNorm::Minimum), ("product", TNorm::Product), ("lukasiewicz", TNorm::Lukasiewicz)];
-        let snorms = [("max", SNorm::Maximum), ("probabilistic_sum", SNorm::ProbabilisticSum), ("bounded_sum", SNorm::BoundedSum)];
+        let tnorms = [
+            ("min", TNorm::Minimum),
+            ("product", TNorm::Product),
+            ("lukasiewicz", TNorm::Lukasiewicz),
+        ];
+        let snorms = [
+            ("max", SNorm::Maximum),
+            ("probabilistic_sum", SNorm::ProbabilisticSum),
+            ("bounded_sum", SNorm::BoundedSum),
+        ];
         e.conjunction = choose("conjunction", conjunction, &tnorms)?;
         e.disjunction = choose("disjunction", disjunction, &snorms)?;
-        e.implication = choose("implication", implication, &[("min", Implication::Minimum), ("product", Implication::Product)])?;
+        e.implication = choose(
+            "implication",
+            implication,
+            &[
+                ("min", Implication::Minimum),
+                ("product", Implication::Product),
+            ],
+        )?;
         e.aggregation = choose("aggregation", aggregation, &snorms)?;
-        e.defuzzifier = choose("defuzzifier", defuzzifier, &[("weighted_average", Defuzzifier::WeightedAverage), ("centroid", Defuzzifier::Centroid)])?;
+        e.defuzzifier = choose(
+            "defuzzifier",
+            defuzzifier,
+            &[
+                ("weighted_average", Defuzzifier::WeightedAverage),
+                ("centroid", Defuzzifier::Centroid),
+            ],
+        )?;
         for r in &rules {
             e.add_rule(r).py()?;
         }
@@ -262,7 +437,9 @@ impl PyEngine {
     /// The chapter's 4-rule controller on scaled inputs `error` and `rate`.
     #[staticmethod]
     fn fuzzy_pd(l: f64) -> PyResult<Self> {
-        Ok(Self { inner: Engine::fuzzy_pd(l).py()? })
+        Ok(Self {
+            inner: Engine::fuzzy_pd(l).py()?,
+        })
     }
 
     /// Adds a rule written as text.
@@ -279,17 +456,29 @@ impl PyEngine {
     /// Output variable names, in order.
     #[getter]
     fn output_names(&self) -> Vec<String> {
-        self.inner.outputs().iter().map(|v| v.name.clone()).collect()
+        self.inner
+            .outputs()
+            .iter()
+            .map(|v| v.name.clone())
+            .collect()
     }
 
     /// The rules' texts.
     #[getter]
     fn rules(&self) -> Vec<String> {
-        self.inner.rules().iter().map(|r| r.text().to_string()).collect()
+        self.inner
+            .rules()
+            .iter()
+            .map(|r| r.text().to_string())
+            .collect()
     }
 
     /// Evaluates for inputs given by name; returns {output name: value}.
-    fn evaluate<'py>(&mut self, py: Python<'py>, inputs: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+    fn evaluate<'py>(
+        &mut self,
+        py: Python<'py>,
+        inputs: &Bound<'py, PyDict>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let x = self.ordered_inputs(inputs)?;
         let mut out = vec![0.0; self.inner.outputs().len()];
         self.inner.evaluate(&x, &mut out).py()?;
@@ -302,12 +491,18 @@ impl PyEngine {
 
     /// Evaluates many points: `inputs` of shape (n, n_inputs) in the order of
     /// `input_names`; returns (n, n_outputs).
-    fn evaluate_array<'py>(&mut self, py: Python<'py>, inputs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn evaluate_array<'py>(
+        &mut self,
+        py: Python<'py>,
+        inputs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let arr = arrays::as_f64_array(inputs)?;
         let (ni, no) = (self.inner.inputs().len(), self.inner.outputs().len());
         let shape = arr.shape().to_vec();
         if shape.len() != 2 || shape[1] != ni {
-            return Err(PyValueError::new_err(format!("inputs must have shape (n, {ni}), got {shape:?}")));
+            return Err(PyValueError::new_err(format!(
+                "inputs must have shape (n, {ni}), got {shape:?}"
+            )));
         }
         let x: Vec<f64> = arr.as_array().iter().copied().collect();
         arrays::check_finite("inputs", &x)?;
@@ -324,7 +519,11 @@ impl PyEngine {
 
     /// Evaluates and reports: input term degrees, firing strengths, outputs and each
     /// output's aggregated set as an (n, 2) array of (x, mu).
-    fn explain<'py>(&mut self, py: Python<'py>, inputs: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+    fn explain<'py>(
+        &mut self,
+        py: Python<'py>,
+        inputs: &Bound<'py, PyDict>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let x = self.ordered_inputs(inputs)?;
         let ex = self.inner.explain(&x).py()?;
         let d = PyDict::new(py);
@@ -337,10 +536,23 @@ impl PyEngine {
             degrees.set_item(&v.name, t)?;
         }
         d.set_item("input_degrees", degrees)?;
-        d.set_item("firing_strengths", arrays::to_numpy(py, ex.firing_strengths.clone(), &[ex.firing_strengths.len()])?)?;
+        d.set_item(
+            "firing_strengths",
+            arrays::to_numpy(
+                py,
+                ex.firing_strengths.clone(),
+                &[ex.firing_strengths.len()],
+            )?,
+        )?;
         let outs = PyDict::new(py);
         let agg = PyDict::new(py);
-        for ((v, y), set) in self.inner.outputs().iter().zip(&ex.outputs).zip(&ex.aggregated) {
+        for ((v, y), set) in self
+            .inner
+            .outputs()
+            .iter()
+            .zip(&ex.outputs)
+            .zip(&ex.aggregated)
+        {
             outs.set_item(&v.name, *y)?;
             let flat: Vec<f64> = set.iter().flat_map(|&(a, b)| [a, b]).collect();
             agg.set_item(&v.name, arrays::to_numpy(py, flat, &[set.len(), 2])?)?;
@@ -351,7 +563,12 @@ impl PyEngine {
     }
 
     fn __repr__(&self) -> String {
-        format!("Engine(inputs={:?}, outputs={:?}, rules={})", self.input_names(), self.output_names(), self.inner.rules().len())
+        format!(
+            "Engine(inputs={:?}, outputs={:?}, rules={})",
+            self.input_names(),
+            self.output_names(),
+            self.inner.rules().len()
+        )
     }
 }
 
@@ -361,7 +578,10 @@ impl PyEngine {
         for key in inputs.keys() {
             let k: String = key.extract()?;
             if !names.contains(&k) {
-                return Err(PyValueError::new_err(format!("unknown input variable `{k}`; known: {}", names.join(", "))));
+                return Err(PyValueError::new_err(format!(
+                    "unknown input variable `{k}`; known: {}",
+                    names.join(", ")
+                )));
             }
         }
         names
@@ -369,7 +589,12 @@ impl PyEngine {
             .map(|n| {
                 inputs
                     .get_item(n)?
-                    .ok_or_else(|| PyValueError::new_err(format!("missing input `{n}`; needed: {}", names.join(", "))))?
+                    .ok_or_else(|| {
+                        PyValueError::new_err(format!(
+                            "missing input `{n}`; needed: {}",
+                            names.join(", ")
+                        ))
+                    })?
                     .extract::<f64>()
             })
             .collect()
@@ -386,13 +611,25 @@ pub struct PyControlSurface {
 impl PyControlSurface {
     #[new]
     #[pyo3(signature = (l, n_e=33, n_r=33, e_max=None, r_max=None))]
-    fn new(l: f64, n_e: usize, n_r: usize, e_max: Option<f64>, r_max: Option<f64>) -> PyResult<Self> {
-        let inner = ControlSurface::new(l, n_e, n_r, e_max.unwrap_or(l), r_max.unwrap_or(l)).py()?;
+    fn new(
+        l: f64,
+        n_e: usize,
+        n_r: usize,
+        e_max: Option<f64>,
+        r_max: Option<f64>,
+    ) -> PyResult<Self> {
+        let inner =
+            ControlSurface::new(l, n_e, n_r, e_max.unwrap_or(l), r_max.unwrap_or(l)).py()?;
         Ok(Self { inner })
     }
 
     /// Bilinear interpolation of the table at (E, R) (floats or arrays).
-    fn eval<'py>(&self, py: Python<'py>, e: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        e: &Bound<'py, PyAny>,
+        r: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let s = &self.inner;
         map2(py, ("E", "R"), e, r, |x, y| s.eval(x, y).unwrap_or(0.0))
     }
@@ -419,19 +656,31 @@ impl PyControlSurface {
     /// Grid of scaled errors E, shape (n_e,).
     #[getter]
     fn e_axis<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arrays::to_numpy(py, self.inner.e_axis().to_vec(), &[self.inner.e_axis().len()])
+        arrays::to_numpy(
+            py,
+            self.inner.e_axis().to_vec(),
+            &[self.inner.e_axis().len()],
+        )
     }
 
     /// Grid of scaled rates R, shape (n_r,).
     #[getter]
     fn r_axis<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arrays::to_numpy(py, self.inner.r_axis().to_vec(), &[self.inner.r_axis().len()])
+        arrays::to_numpy(
+            py,
+            self.inner.r_axis().to_vec(),
+            &[self.inner.r_axis().len()],
+        )
     }
 
     /// The samples u*(E_i, R_j), shape (n_e, n_r).
     #[getter]
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arrays::to_numpy(py, self.inner.table().to_vec(), &[self.inner.e_axis().len(), self.inner.r_axis().len()])
+        arrays::to_numpy(
+            py,
+            self.inner.table().to_vec(),
+            &[self.inner.e_axis().len(), self.inner.r_axis().len()],
+        )
     }
 }
 

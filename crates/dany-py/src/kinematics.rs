@@ -1,7 +1,281 @@
-//! Bindings (to be filled in).
+//! Bindings of `dany_core::kinematics`: the leg's FK/IK, the mass model and joint
+//! trajectories of a gait. Conversion only.
 
+use dany_core::kinematics::{self as kin, BipedMassModel, LegAngles, LegGeometry, Side};
+use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::arrays::{DETACH_ABOVE, as_f64_array, check_finite, to_numpy};
+use crate::errors::{DanyError, IntoPy};
+
+fn side(s: &str) -> PyResult<Side> {
+    match s {
+        "left" | "l" => Ok(Side::Left),
+        "right" | "r" => Ok(Side::Right),
+        _ => Err(DanyError::new_err(format!(
+            "side must be 'left' or 'right', got {s:?}"
+        ))),
+    }
+}
+
+/// Rows of width `w` from an array of shape (w,) or (n, w); also returns whether the
+/// input was a single row.
+fn rows(name: &str, obj: &Bound<'_, PyAny>, w: usize) -> PyResult<(Vec<f64>, usize, bool)> {
+    let a = as_f64_array(obj)?;
+    let shape = a.shape().to_vec();
+    let (n, single) = match shape.as_slice() {
+        [k] if *k == w => (1, true),
+        [n, k] if *k == w => (*n, false),
+        _ => {
+            return Err(DanyError::new_err(format!(
+                "{name} must have shape ({w},) or (n, {w}), got {shape:?}"
+            )));
+        }
+    };
+    let data: Vec<f64> = a.as_array().iter().copied().collect();
+    check_finite(name, &data)?;
+    Ok((data, n, single))
+}
+
+const W: LegGeometry = LegGeometry::DANY_WALKER;
+
+/// The leg's lengths [m].
+#[pyclass(name = "LegGeometry", module = "dany._dany", frozen)]
+pub struct PyLegGeometry {
+    pub(crate) inner: LegGeometry,
+}
+
+#[pymethods]
+impl PyLegGeometry {
+    #[new]
+    #[pyo3(signature = (*, hip_y=W.hip_y, thigh=W.thigh, shank=W.shank, ankle_height=W.ankle_height))]
+    fn new(hip_y: f64, thigh: f64, shank: f64, ankle_height: f64) -> PyResult<Self> {
+        Ok(Self {
+            inner: LegGeometry::new(hip_y, thigh, shank, ankle_height).py()?,
+        })
+    }
+    /// Lateral hip offset [m].
+    #[getter]
+    fn hip_y(&self) -> f64 {
+        self.inner.hip_y
+    }
+    /// Thigh length [m].
+    #[getter]
+    fn thigh(&self) -> f64 {
+        self.inner.thigh
+    }
+    /// Shank length [m].
+    #[getter]
+    fn shank(&self) -> f64 {
+        self.inner.shank
+    }
+    /// Ankle point height above the sole [m].
+    #[getter]
+    fn ankle_height(&self) -> f64 {
+        self.inner.ankle_height
+    }
+
+    /// Inverse kinematics: sole point(s) `foot` (3,) or (n, 3) [m] relative to the
+    /// pelvis (or world, with `pelvis`), sole flat -> angles (5,) or (n, 5) [rad].
+    #[pyo3(signature = (foot, side="left", pelvis=None))]
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        foot: &Bound<'py, PyAny>,
+        side: &str,
+        pelvis: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let s = self::side(side)?;
+        let (f, n, single) = rows("foot", foot, 3)?;
+        let p = match pelvis {
+            None => vec![0.0; 3],
+            Some(p) => {
+                let (p, m, _) = rows("pelvis", p, 3)?;
+                if m != 1 && m != n {
+                    return Err(DanyError::new_err(format!(
+                        "pelvis has {m} rows, foot has {n}"
+                    )));
+                }
+                p
+            }
+        };
+        let g = self.inner;
+        let run = || -> Result<Vec<f64>, dany_core::Error> {
+            let mut out = Vec::with_capacity(5 * n);
+            for i in 0..n {
+                let j = if p.len() == 3 { 0 } else { 3 * i };
+                let target = [
+                    f[3 * i] - p[j],
+                    f[3 * i + 1] - p[j + 1],
+                    f[3 * i + 2] - p[j + 2],
+                ];
+                out.extend_from_slice(&g.ik(s, &target.into())?);
+            }
+            Ok(out)
+        };
+        let out = if n > DETACH_ABOVE {
+            py.detach(run)
+        } else {
+            run()
+        }
+        .py()?;
+        if single {
+            to_numpy(py, out, &[5])
+        } else {
+            to_numpy(py, out, &[n, 5])
+        }
+    }
+
+    /// Forward kinematics: angles (5,) or (n, 5) [rad] -> (sole position (3,) or
+    /// (n, 3) [m] in the pelvis frame, rotation (3, 3) or (n, 3, 3)).
+    #[pyo3(signature = (q, side="left"))]
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        side: &str,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let s = self::side(side)?;
+        let (q, n, single) = rows("q", q, 5)?;
+        let (mut pos, mut rot) = (Vec::with_capacity(3 * n), Vec::with_capacity(9 * n));
+        for i in 0..n {
+            let qi: LegAngles = [
+                q[5 * i],
+                q[5 * i + 1],
+                q[5 * i + 2],
+                q[5 * i + 3],
+                q[5 * i + 4],
+            ];
+            let f = self.inner.fk(s, &qi);
+            pos.extend_from_slice(f.position.as_slice());
+            // Row-major for numpy.
+            rot.extend_from_slice(f.rotation.transpose().as_slice());
+        }
+        if single {
+            Ok((to_numpy(py, pos, &[3])?, to_numpy(py, rot, &[3, 3])?))
+        } else {
+            Ok((to_numpy(py, pos, &[n, 3])?, to_numpy(py, rot, &[n, 3, 3])?))
+        }
+    }
+
+    /// Shortest and longest hip-to-ankle distance [m].
+    fn reach(&self) -> (f64, f64) {
+        self.inner.reach()
+    }
+
+    fn __repr__(&self) -> String {
+        let g = self.inner;
+        format!(
+            "LegGeometry(hip_y={}, thigh={}, shank={}, ankle_height={})",
+            g.hip_y, g.thigh, g.shank, g.ankle_height
+        )
+    }
+}
+
+const M: BipedMassModel = BipedMassModel::DANY_WALKER;
+
+/// Point-mass model of the biped [kg], [m].
+#[pyclass(name = "BipedMassModel", module = "dany._dany", frozen)]
+pub struct PyBipedMassModel {
+    pub(crate) inner: BipedMassModel,
+}
+
+#[pymethods]
+impl PyBipedMassModel {
+    #[new]
+    #[pyo3(signature = (*, torso_mass=M.torso_mass, torso_com=(M.torso_com.x, M.torso_com.y, M.torso_com.z),
+        thigh_mass=M.thigh_mass, thigh_com=M.thigh_com, shank_mass=M.shank_mass, shank_com=M.shank_com,
+        foot_mass=M.foot_mass, foot_com=(M.foot_com.x, M.foot_com.y, M.foot_com.z)))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        torso_mass: f64,
+        torso_com: (f64, f64, f64),
+        thigh_mass: f64,
+        thigh_com: f64,
+        shank_mass: f64,
+        shank_com: f64,
+        foot_mass: f64,
+        foot_com: (f64, f64, f64),
+    ) -> PyResult<Self> {
+        let m = BipedMassModel {
+            torso_mass,
+            torso_com: [torso_com.0, torso_com.1, torso_com.2].into(),
+            thigh_mass,
+            thigh_com,
+            shank_mass,
+            shank_com,
+            foot_mass,
+            foot_com: [foot_com.0, foot_com.1, foot_com.2].into(),
+        };
+        m.validate().py()?;
+        Ok(Self { inner: m })
+    }
+
+    /// Total mass [kg].
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.inner.total_mass()
+    }
+
+    /// Link masses [kg] (torso, left thigh/shank/foot, right thigh/shank/foot).
+    #[getter]
+    fn masses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_numpy(py, self.inner.masses().to_vec(), &[kin::LINKS])
+    }
+
+    /// World link COMs (7, 3) [m] for a pelvis position and both legs' angles.
+    #[pyo3(signature = (pelvis, left, right, geometry=None))]
+    fn link_coms<'py>(
+        &self,
+        py: Python<'py>,
+        pelvis: [f64; 3],
+        left: [f64; 5],
+        right: [f64; 5],
+        geometry: Option<PyRef<'py, PyLegGeometry>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        check_finite("pelvis", &pelvis)?;
+        check_finite("left", &left)?;
+        check_finite("right", &right)?;
+        let g = geometry.map_or(LegGeometry::DANY_WALKER, |g| g.inner);
+        let r = self.inner.link_coms(&g, &pelvis.into(), &left, &right);
+        to_numpy(
+            py,
+            r.iter().flat_map(|v| [v.x, v.y, v.z]).collect(),
+            &[kin::LINKS, 3],
+        )
+    }
+}
+
+/// Joint angles of both legs along a gait every `dt` [s].
+#[pyfunction]
+#[pyo3(signature = (gait, dt=0.01, geometry=None))]
+fn gait_joint_angles<'py>(
+    py: Python<'py>,
+    gait: PyRef<'py, crate::trajectory::PyGait>,
+    dt: f64,
+    geometry: Option<PyRef<'py, PyLegGeometry>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let g = geometry.map_or(LegGeometry::DANY_WALKER, |g| g.inner);
+    let gait = gait.inner;
+    let j = py.detach(|| kin::gait_joint_angles(&gait, &g, dt)).py()?;
+    let n = j.t.len();
+    let out = PyDict::new(py);
+    out.set_item("t", to_numpy(py, j.t, &[n])?)?;
+    out.set_item(
+        "left",
+        to_numpy(py, j.left.into_iter().flatten().collect(), &[n, 5])?,
+    )?;
+    out.set_item(
+        "right",
+        to_numpy(py, j.right.into_iter().flatten().collect(), &[n, 5])?,
+    )?;
+    Ok(out)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyLegGeometry>()?;
+    m.add_class::<PyBipedMassModel>()?;
+    m.add_function(wrap_pyfunction!(gait_joint_angles, m)?)?;
     Ok(())
 }

@@ -1,7 +1,533 @@
-//! Bindings (to be filled in).
+//! Bindings of the simulator: `dany._dany.Simulation` (conversion only; the physics is
+//! dany-sim's).
 
+use numpy::PyArray1;
+use pyo3::exceptions::{PyNotImplementedError, PyTypeError};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use dany_sim::model::Robot;
+use dany_sim::{
+    ControlInput, Controller, Floor, Push, SensorModel, SimConfig, Simulation, TiltAxis,
+};
+
+use crate::errors::{DanyError, IntoPy};
+
+fn axis_of(name: &str) -> PyResult<TiltAxis> {
+    match name {
+        "x" | "X" => Ok(TiltAxis::X),
+        "y" | "Y" => Ok(TiltAxis::Y),
+        other => Err(DanyError::new_err(format!(
+            "floor_axis = {other:?}: accepted \"x\" (frontal plane) or \"y\" (sagittal plane)"
+        ))),
+    }
+}
+
+fn arr<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v)
+}
+
+/// A Python callable as a controller: called with a dict of the tick's inputs, returns
+/// the new targets (array-like of length n_joints, a dict name -> target, or None to keep).
+struct PyController {
+    callable: Py<PyAny>,
+    names: Vec<String>,
+}
+
+impl Controller for PyController {
+    fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> dany_sim::Result<()> {
+        Python::attach(|py| -> PyResult<()> {
+            let d = PyDict::new(py);
+            d.set_item("time", input.time)?;
+            d.set_item("period", input.period)?;
+            d.set_item("q", arr(py, input.joint_positions))?;
+            d.set_item("qd", arr(py, input.joint_velocities))?;
+            d.set_item("targets", arr(py, input.joint_targets))?;
+            d.set_item("forces", arr(py, input.sensor_forces))?;
+            let cops = PyList::empty(py);
+            for c in input.foot_cop {
+                match c {
+                    Some(c) => cops.append((c[0], c[1]))?,
+                    None => cops.append(py.None())?,
+                }
+            }
+            d.set_item("foot_cop", cops)?;
+            d.set_item("lateral_total", input.lateral_total)?;
+            d.set_item("zmp", input.zmp.map(|z| (z[0], z[1])))?;
+            d.set_item("imu_orientation", input.imu.orientation.to_vec())?;
+            d.set_item("imu_rpy", (input.imu.roll, input.imu.pitch, input.imu.yaw))?;
+            d.set_item("imu_angular_velocity", input.imu.angular_velocity.to_vec())?;
+            let out = self.callable.bind(py).call1((d,))?;
+            if out.is_none() {
+                return Ok(());
+            }
+            if let Ok(map) = out.cast::<PyDict>() {
+                for (k, v) in map.iter() {
+                    let name: String = k.extract()?;
+                    let i = self.names.iter().position(|n| *n == name).ok_or_else(|| {
+                        DanyError::new_err(format!(
+                            "unknown joint `{name}`; known: {}",
+                            self.names.join(", ")
+                        ))
+                    })?;
+                    targets[i] = v.extract()?;
+                }
+                return Ok(());
+            }
+            let v: Vec<f64> = out.extract()?;
+            if v.len() != targets.len() {
+                return Err(DanyError::new_err(format!(
+                    "controller returned {} targets, expected {}",
+                    v.len(),
+                    targets.len()
+                )));
+            }
+            targets.copy_from_slice(&v);
+            Ok(())
+        })
+        .map_err(|e| dany_sim::Error::Controller {
+            time: input.time,
+            message: e.to_string(),
+        })
+    }
+}
+
+/// The Dany walker simulator (rapier3d), see `dany.sim.Simulation` for the documentation.
+#[pyclass(name = "Simulation", module = "dany._dany", subclass)]
+pub struct PySimulation {
+    sim: Simulation,
+}
+
+#[pymethods]
+impl PySimulation {
+    #[new]
+    #[pyo3(signature = (model=None, *, dim="3d", dt=1e-3, control_period=0.01, log_period=None, seed=0,
+        noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=f64::INFINITY, dead_sensors=Vec::new(),
+        floor="flat", floor_axis="x", floor_angle=0.0, floor_times=None, floor_angles=None,
+        friction=1.0, solver_iterations=4, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
+        torque_limits=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        model: Option<std::path::PathBuf>,
+        dim: &str,
+        dt: f64,
+        control_period: f64,
+        log_period: Option<f64>,
+        seed: u64,
+        noise_std: f64,
+        bias: f64,
+        cutoff_hz: Option<f64>,
+        adc_step: f64,
+        full_scale: f64,
+        dead_sensors: Vec<String>,
+        floor: &str,
+        floor_axis: &str,
+        floor_angle: f64,
+        floor_times: Option<Vec<f64>>,
+        floor_angles: Option<Vec<f64>>,
+        friction: f64,
+        solver_iterations: usize,
+        fall_tilt: f64,
+        stop_on_fall: bool,
+        realtime: bool,
+        loads: Vec<(String, f64, [f64; 3])>,
+        torque_limits: Option<Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        match dim {
+            "3d" | "3D" => {}
+            "sagittal" | "frontal" => {
+                return Err(PyNotImplementedError::new_err(format!(
+                    "dim = {dim:?}: the planar rapier2d models are not implemented yet; use dim=\"3d\""
+                )));
+            }
+            other => {
+                return Err(DanyError::new_err(format!(
+                    "dim = {other:?}: accepted \"3d\", \"sagittal\", \"frontal\""
+                )));
+            }
+        }
+        let mut robot = match model {
+            None => Robot::dany_walker().py()?,
+            Some(p) => Robot::from_file(&p).py()?,
+        };
+        for (link, mass, point) in loads {
+            let i = robot.link_index(&link).py()?;
+            robot.add_point_mass(i, mass, point).py()?;
+        }
+        if let Some(tl) = torque_limits {
+            for (k, v) in tl.iter() {
+                let name: String = k.extract()?;
+                let limit: f64 = v.extract()?;
+                let i = robot.joint_index(&name).py()?;
+                if !(limit > 0.0 && limit.is_finite()) {
+                    return Err(DanyError::new_err(format!(
+                        "torque_limits[{name:?}] = {limit} N m: accepted (0, inf)"
+                    )));
+                }
+                robot.joints[i].servo.torque_limit = limit;
+            }
+        }
+        let mut dead = Vec::with_capacity(dead_sensors.len());
+        for name in dead_sensors {
+            let i = robot
+                .sensors
+                .iter()
+                .position(|s| s.name == name)
+                .ok_or_else(|| {
+                    DanyError::new_err(format!(
+                        "unknown sensor `{name}`; known: {}",
+                        robot
+                            .sensors
+                            .iter()
+                            .map(|s| s.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ))
+                })?;
+            dead.push(i);
+        }
+        let floor = match floor {
+            "flat" => Floor::Flat,
+            "slope" => Floor::Slope {
+                axis: axis_of(floor_axis)?,
+                angle: floor_angle,
+            },
+            "tilt" => Floor::Tilt {
+                axis: axis_of(floor_axis)?,
+                times: floor_times
+                    .ok_or_else(|| DanyError::new_err("floor=\"tilt\" needs floor_times [s]"))?,
+                angles: floor_angles
+                    .ok_or_else(|| DanyError::new_err("floor=\"tilt\" needs floor_angles [rad]"))?,
+            },
+            other => {
+                return Err(DanyError::new_err(format!(
+                    "floor = {other:?}: accepted \"flat\", \"slope\", \"tilt\""
+                )));
+            }
+        };
+        let config = SimConfig {
+            dt,
+            control_period,
+            log_period,
+            seed,
+            sensor: SensorModel {
+                noise_std,
+                bias,
+                cutoff_hz,
+                adc_step,
+                full_scale,
+                dead,
+            },
+            floor,
+            friction,
+            solver_iterations,
+            fall_tilt,
+            stop_on_fall,
+            realtime,
+        };
+        Ok(Self {
+            sim: Simulation::new(robot, config).py()?,
+        })
+    }
+
+    /// Simulated time [s].
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.time()
+    }
+
+    /// Physics time step [s].
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.sim.config().dt
+    }
+
+    /// Controller period [s].
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.sim.config().control_period
+    }
+
+    /// Names of the actuated joints.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.sim
+            .joint_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    }
+
+    /// Names of the force sensors.
+    #[getter]
+    fn sensor_names(&self) -> Vec<String> {
+        self.sim
+            .sensor_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    }
+
+    /// Names of the feet (links with sensors).
+    #[getter]
+    fn foot_names(&self) -> Vec<String> {
+        let r = self.sim.robot();
+        r.feet
+            .iter()
+            .map(|f| r.links[f.link].name.clone())
+            .collect()
+    }
+
+    /// Names of the links.
+    #[getter]
+    fn link_names(&self) -> Vec<String> {
+        self.sim
+            .robot()
+            .links
+            .iter()
+            .map(|l| l.name.clone())
+            .collect()
+    }
+
+    /// Total mass [kg].
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.sim.robot().total_mass()
+    }
+
+    /// Leg geometry read from the model: dict hip_y, thigh, shank, ankle_height [m].
+    fn leg_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let g = self.sim.robot().leg_geometry().py()?;
+        let d = PyDict::new(py);
+        d.set_item("hip_y", g.hip_y)?;
+        d.set_item("thigh", g.thigh)?;
+        d.set_item("shank", g.shank)?;
+        d.set_item("ankle_height", g.ankle_height)?;
+        Ok(d)
+    }
+
+    /// Sensor contact points in their foot frames, shape (n_sensors, 3) [m].
+    fn sensor_points_local<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = self
+            .sim
+            .robot()
+            .sensors
+            .iter()
+            .flat_map(|s| [s.point.x, s.point.y, s.point.z])
+            .collect();
+        crate::arrays::to_numpy(py, v, &[self.sim.robot().sensors.len(), 3])
+    }
+
+    /// Joint positions [rad].
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr(py, self.sim.joint_positions())
+    }
+
+    /// Joint velocities [rad/s].
+    #[getter]
+    fn qd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr(py, self.sim.joint_velocities())
+    }
+
+    /// Commanded joint targets [rad].
+    #[getter]
+    fn targets<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr(py, self.sim.targets())
+    }
+
+    /// Servo torques from the servo law [N m].
+    #[getter]
+    fn torques<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr(py, self.sim.joint_torques())
+    }
+
+    /// Sensor readings after the sensor model [N].
+    #[getter]
+    fn sensor_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr(py, self.sim.sensor_forces())
+    }
+
+    /// True normal contact forces at the sensors [N].
+    #[getter]
+    fn true_sensor_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr(py, self.sim.true_sensor_forces())
+    }
+
+    /// True centre of mass (x, y, z) [m].
+    #[getter]
+    fn com(&self) -> [f64; 3] {
+        self.sim.com()
+    }
+
+    /// Combined ZMP (x, y) from the readings [m], or None without load.
+    #[getter]
+    fn zmp(&self) -> Option<[f64; 2]> {
+        self.sim.zmp()
+    }
+
+    /// Lateral total [4.10] [m], or None.
+    #[getter]
+    fn lateral_total(&self) -> Option<f64> {
+        self.sim.lateral_total()
+    }
+
+    /// Support polygon margin of the ZMP [m] (positive inside), or None.
+    #[getter]
+    fn support_margin(&self) -> Option<f64> {
+        self.sim.support_margin()
+    }
+
+    /// Whether the robot has fallen.
+    #[getter]
+    fn fallen(&self) -> bool {
+        self.sim.fallen()
+    }
+
+    /// Base position [m] and orientation quaternion (w, x, y, z).
+    #[getter]
+    fn base_pose(&self) -> ([f64; 3], [f64; 4]) {
+        self.sim.base_pose()
+    }
+
+    /// Torso IMU: dict orientation (w, x, y, z), roll, pitch, yaw [rad], angular_velocity [rad/s].
+    fn imu<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let i = self.sim.imu();
+        let d = PyDict::new(py);
+        d.set_item("orientation", i.orientation.to_vec())?;
+        d.set_item("roll", i.roll)?;
+        d.set_item("pitch", i.pitch)?;
+        d.set_item("yaw", i.yaw)?;
+        d.set_item("angular_velocity", i.angular_velocity.to_vec())?;
+        Ok(d)
+    }
+
+    /// Sets joint targets [rad] from an array of all of them or a dict name -> target.
+    fn set_targets(&mut self, targets: &Bound<'_, PyAny>) -> PyResult<()> {
+        if let Ok(map) = targets.cast::<PyDict>() {
+            for (k, v) in map.iter() {
+                let name: String = k.extract()?;
+                let value: f64 = v.extract()?;
+                self.sim.set_target(&name, value).py()?;
+            }
+            return Ok(());
+        }
+        let v: Vec<f64> = crate::arrays::as_f64_array(targets)?.as_slice()?.to_vec();
+        self.sim.set_targets(&v).py()
+    }
+
+    /// Schedules a push: `force` (world) [N] at `point` (link frame) [m] of `link`, from
+    /// `start` [s] (default now) for `duration` [s].
+    #[pyo3(signature = (link, force, duration, start=None, point=[0.0, 0.0, 0.0]))]
+    fn push(
+        &mut self,
+        link: &str,
+        force: [f64; 3],
+        duration: f64,
+        start: Option<f64>,
+        point: [f64; 3],
+    ) -> PyResult<()> {
+        let l = self.sim.robot().link_index(link).py()?;
+        let start = start.unwrap_or(self.sim.time());
+        self.sim
+            .add_push(Push {
+                link: l,
+                point,
+                force,
+                start,
+                duration,
+            })
+            .py()
+    }
+
+    /// Advances `n` physics steps without a controller (targets stay as set).
+    #[pyo3(signature = (n=1))]
+    fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
+        let sim = &mut self.sim;
+        py.detach(|| -> dany_sim::Result<()> {
+            for _ in 0..n {
+                sim.step()?;
+            }
+            Ok(())
+        })
+        .py()
+    }
+
+    /// Runs for `duration` [s]. `controller`: None or "hold" (hold the current targets), or
+    /// a callable taking a dict of the tick's inputs and returning targets (array or dict)
+    /// or None. `progress`: a callable taking the fraction done (0..1), called about 100
+    /// times; returning False stops the run. Returns the run statistics as a dict.
+    #[pyo3(signature = (duration, controller=None, progress=None))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        duration: f64,
+        controller: Option<Bound<'py, PyAny>>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let names = self.joint_names();
+        let mut boxed: Box<dyn Controller + Send> = match &controller {
+            None => Box::new(dany_sim::HoldPose::new(self.sim.targets().to_vec())),
+            Some(c) if c.extract::<String>().is_ok_and(|s| s == "hold") => {
+                Box::new(dany_sim::HoldPose::new(self.sim.targets().to_vec()))
+            }
+            Some(c) if c.is_callable() => Box::new(PyController {
+                callable: c.clone().unbind(),
+                names,
+            }),
+            Some(_) => {
+                return Err(PyTypeError::new_err(
+                    "controller must be None, \"hold\" or a callable",
+                ));
+            }
+        };
+        let progress = progress.map(|p| p.unbind());
+        let sim = &mut self.sim;
+        let stats = py
+            .detach(|| {
+                let mut next = 0.0;
+                let mut cb = |f: f64| -> bool {
+                    if f + 1e-12 < next {
+                        return true;
+                    }
+                    next = f + 0.01;
+                    match &progress {
+                        None => true,
+                        Some(p) => Python::attach(|py| match p.bind(py).call1((f,)) {
+                            Ok(r) => !(r.extract::<bool>().is_ok_and(|b| !b)),
+                            Err(e) => {
+                                e.print(py);
+                                false
+                            }
+                        }),
+                    }
+                };
+                sim.run(duration, boxed.as_mut(), Some(&mut cb))
+            })
+            .py()?;
+        let d = PyDict::new(py);
+        d.set_item("ticks", stats.ticks)?;
+        d.set_item("steps", stats.steps)?;
+        d.set_item("tick_median", stats.tick_median)?;
+        d.set_item("tick_p99", stats.tick_p99)?;
+        d.set_item("tick_max", stats.tick_max)?;
+        d.set_item("deadline_misses", stats.deadline_misses)?;
+        d.set_item("fell", stats.fell)?;
+        Ok(d)
+    }
+
+    /// The log as a dict of 1-D numpy arrays (column name -> values).
+    fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let log = self.sim.log();
+        for (name, col) in log.names().iter().zip(log.columns()) {
+            d.set_item(name, arr(py, col))?;
+        }
+        Ok(d)
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySimulation>()?;
     Ok(())
 }

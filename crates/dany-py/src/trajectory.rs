@@ -1,7 +1,516 @@
-//! Bindings (to be filled in).
+//! Bindings of `dany_core::trajectory`: interpolation [4.45]-[4.51], the single-support
+//! cubics [4.55]-[4.61], the gait, and choosing the gait. Conversion only.
 
+use dany_core::kinematics::{BipedMassModel, LegGeometry, Side};
+use dany_core::trajectory::{
+    self as tr, ChooseOptions, Derivative, FootForward, FootForwardParams, FootHeight,
+    FootHeightParams, Gait, GaitCandidate, GaitParams, HipForward, HipForwardParams, HipHeight,
+    HipHeightParams,
+};
+use numpy::PyUntypedArrayMethods;
+use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::arrays::{DETACH_ABOVE, Input, check_finite, input, to_numpy};
+use crate::errors::{DanyError, IntoPy};
+
+/// Applies `f` to a float (returns a float) or to every element of an array-like
+/// (returns an array of the same shape). Times must be finite.
+fn map_t<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    f: impl Fn(f64) -> f64 + Send + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    match input(t)? {
+        Input::Scalar(x) => {
+            check_finite("t", &[x])?;
+            f(x).into_bound_py_any(py)
+        }
+        Input::Array(arr) => {
+            let shape = arr.shape().to_vec();
+            let data: Vec<f64> = arr.as_array().iter().copied().collect();
+            check_finite("t", &data)?;
+            let run = || data.iter().map(|&x| f(x)).collect::<Vec<f64>>();
+            let out = if data.len() > DETACH_ABOVE {
+                py.detach(run)
+            } else {
+                run()
+            };
+            to_numpy(py, out, &shape)
+        }
+    }
+}
+
+fn derivative(order: u32) -> PyResult<Derivative> {
+    Derivative::from_order(order).py()
+}
+
+fn side(name: &str, s: &str) -> PyResult<Side> {
+    match s {
+        "left" | "l" => Ok(Side::Left),
+        "right" | "r" => Ok(Side::Right),
+        _ => Err(DanyError::new_err(format!(
+            "{name} must be 'left' or 'right', got {s:?}"
+        ))),
+    }
+}
+
+fn side_name(s: Side) -> &'static str {
+    match s {
+        Side::Left => "left",
+        Side::Right => "right",
+    }
+}
+
+/// Coefficients a_0..a_n of the polynomial through (x[i], y[i]) [4.45]-[4.51].
+#[pyfunction]
+fn interpolate<'py>(py: Python<'py>, x: Vec<f64>, y: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
+    let a = tr::interpolate_vec(&x, &y).py()?;
+    let n = a.len();
+    to_numpy(py, a, &[n])
+}
+
+/// Evaluates the polynomial with coefficients a_0..a_n at x (Horner).
+#[pyfunction]
+fn polyval<'py>(
+    py: Python<'py>,
+    coefficients: Vec<f64>,
+    x: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    check_finite("coefficients", &coefficients)?;
+    map_t(py, x, move |v| tr::evaluate(&coefficients, v))
+}
+
+/// Hip height z_h(t) [4.55].
+#[pyfunction]
+#[pyo3(signature = (t, *, z_hs, z_he, v_zhs, v_zhe, t_s, derivative=0))]
+#[allow(clippy::too_many_arguments)]
+fn hip_z<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    z_hs: f64,
+    z_he: f64,
+    v_zhs: f64,
+    v_zhe: f64,
+    t_s: f64,
+    derivative: u32,
+) -> PyResult<Bound<'py, PyAny>> {
+    let c = HipHeight::new(HipHeightParams {
+        z_hs,
+        z_he,
+        v_zhs,
+        v_zhe,
+        t_s,
+    })
+    .py()?;
+    let d = self::derivative(derivative)?;
+    map_t(py, t, move |x| c.eval(x, d))
+}
+
+/// Hip forward position x_h(t) [4.56]-[4.57] (E8).
+#[pyfunction]
+#[pyo3(signature = (t, *, x_hs, x_hl, x_he, v_xhs, v_xhe, a0, t1, t_p, derivative=0))]
+#[allow(clippy::too_many_arguments)]
+fn hip_x<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    x_hs: f64,
+    x_hl: f64,
+    x_he: f64,
+    v_xhs: f64,
+    v_xhe: f64,
+    a0: f64,
+    t1: f64,
+    t_p: f64,
+    derivative: u32,
+) -> PyResult<Bound<'py, PyAny>> {
+    let c = HipForward::new(HipForwardParams {
+        x_hs,
+        x_hl,
+        x_he,
+        v_xhs,
+        v_xhe,
+        a0,
+        t1,
+        t_p,
+    })
+    .py()?;
+    let d = self::derivative(derivative)?;
+    map_t(py, t, move |x| c.eval(x, d))
+}
+
+/// Swing-foot forward position x_f(t) [4.60].
+#[pyfunction]
+#[pyo3(signature = (t, *, x_fs, x_fe, t_s, derivative=0))]
+fn foot_x<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    x_fs: f64,
+    x_fe: f64,
+    t_s: f64,
+    derivative: u32,
+) -> PyResult<Bound<'py, PyAny>> {
+    let c = FootForward::new(FootForwardParams { x_fs, x_fe, t_s }).py()?;
+    let d = self::derivative(derivative)?;
+    map_t(py, t, move |x| c.eval(x, d))
+}
+
+/// Swing-foot height z_f(t) [4.61].
+#[pyfunction]
+#[pyo3(signature = (t, *, z_fs, z_fm, z_fe, t_m, t_s, derivative=0))]
+#[allow(clippy::too_many_arguments)]
+fn foot_z<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    z_fs: f64,
+    z_fm: f64,
+    z_fe: f64,
+    t_m: f64,
+    t_s: f64,
+    derivative: u32,
+) -> PyResult<Bound<'py, PyAny>> {
+    let c = FootHeight::new(FootHeightParams {
+        z_fs,
+        z_fm,
+        z_fe,
+        t_m,
+        t_s,
+    })
+    .py()?;
+    let d = self::derivative(derivative)?;
+    map_t(py, t, move |x| c.eval(x, d))
+}
+
+const G: GaitParams = GaitParams::DANY_WALKER;
+
+/// A planned walk (see dany_core::trajectory::Gait).
+#[pyclass(name = "Gait", module = "dany._dany", frozen)]
+pub struct PyGait {
+    pub(crate) inner: Gait,
+}
+
+fn params_dict<'py>(py: Python<'py>, p: &GaitParams) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("step_length", p.step_length)?;
+    d.set_item("period", p.period)?;
+    d.set_item("t_s", p.t_s)?;
+    d.set_item("t_p", p.t_p)?;
+    d.set_item("t1", p.t1)?;
+    d.set_item("t_m", p.t_m)?;
+    d.set_item("z_fm", p.z_fm)?;
+    d.set_item("v_xhs", p.v_xhs)?;
+    d.set_item("v_xhe", p.v_xhe)?;
+    d.set_item("a0", p.a0)?;
+    d.set_item("hip_x_start", p.hip_x_start)?;
+    d.set_item("hip_x_mid", p.hip_x_mid)?;
+    d.set_item("hip_x_end", p.hip_x_end)?;
+    d.set_item("hip_height", p.hip_height)?;
+    d.set_item("lateral_shift", p.lateral_shift)?;
+    d.set_item("foot_spacing", p.foot_spacing)?;
+    d.set_item("steps", p.steps)?;
+    d.set_item("first_stance", side_name(p.first_stance))?;
+    d.set_item("t_start", p.t_start)?;
+    d.set_item("t_end", p.t_end)?;
+    d.set_item("t_hold", p.t_hold)?;
+    Ok(d)
+}
+
+fn samples_dict<'py>(
+    py: Python<'py>,
+    gait: &Gait,
+    ts: Vec<f64>,
+    d: Derivative,
+) -> PyResult<Bound<'py, PyDict>> {
+    check_finite("t", &ts)?;
+    let n = ts.len();
+    let g = *gait;
+    let run = || {
+        let (mut hip, mut lf, mut rf) = (
+            Vec::with_capacity(3 * n),
+            Vec::with_capacity(3 * n),
+            Vec::with_capacity(3 * n),
+        );
+        let (mut phase, mut zmp, mut step) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(2 * n),
+            Vec::with_capacity(n),
+        );
+        for &t in &ts {
+            let s = g.eval(t, d);
+            hip.extend_from_slice(s.hip.as_slice());
+            lf.extend_from_slice(s.left_foot.as_slice());
+            rf.extend_from_slice(s.right_foot.as_slice());
+            phase.push(s.phase.code());
+            zmp.extend_from_slice(s.zmp_ref.as_slice());
+            step.push(s.step.map_or(-1i64, |k| k as i64));
+        }
+        (hip, lf, rf, phase, zmp, step)
+    };
+    let (hip, lf, rf, phase, zmp, step) = if n > DETACH_ABOVE {
+        py.detach(run)
+    } else {
+        run()
+    };
+    let out = PyDict::new(py);
+    out.set_item("t", to_numpy(py, ts, &[n])?)?;
+    out.set_item("hip", to_numpy(py, hip, &[n, 3])?)?;
+    out.set_item("left_foot", to_numpy(py, lf, &[n, 3])?)?;
+    out.set_item("right_foot", to_numpy(py, rf, &[n, 3])?)?;
+    out.set_item("phase", to_numpy(py, phase, &[n])?)?;
+    out.set_item("zmp_ref", to_numpy(py, zmp, &[n, 2])?)?;
+    out.set_item("step", to_numpy(py, step, &[n])?)?;
+    Ok(out)
+}
+
+fn time_vec(t: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    Ok(match input(t)? {
+        Input::Scalar(x) => vec![x],
+        Input::Array(a) => a.as_array().iter().copied().collect(),
+    })
+}
+
+#[pymethods]
+impl PyGait {
+    #[new]
+    #[pyo3(signature = (*, step_length=G.step_length, period=G.period, t_s=G.t_s, t_p=G.t_p, t1=G.t1, t_m=G.t_m,
+        z_fm=G.z_fm, v_xhs=G.v_xhs, v_xhe=G.v_xhe, a0=G.a0, hip_x_start=G.hip_x_start, hip_x_mid=G.hip_x_mid,
+        hip_x_end=G.hip_x_end, hip_height=G.hip_height, lateral_shift=G.lateral_shift, foot_spacing=G.foot_spacing,
+        steps=G.steps, first_stance="left", t_start=G.t_start, t_end=G.t_end, t_hold=G.t_hold))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        step_length: f64,
+        period: f64,
+        t_s: f64,
+        t_p: f64,
+        t1: f64,
+        t_m: f64,
+        z_fm: f64,
+        v_xhs: f64,
+        v_xhe: f64,
+        a0: f64,
+        hip_x_start: f64,
+        hip_x_mid: f64,
+        hip_x_end: f64,
+        hip_height: f64,
+        lateral_shift: f64,
+        foot_spacing: f64,
+        steps: usize,
+        first_stance: &str,
+        t_start: f64,
+        t_end: f64,
+        t_hold: f64,
+    ) -> PyResult<Self> {
+        let p = GaitParams {
+            step_length,
+            period,
+            t_s,
+            t_p,
+            t1,
+            t_m,
+            z_fm,
+            v_xhs,
+            v_xhe,
+            a0,
+            hip_x_start,
+            hip_x_mid,
+            hip_x_end,
+            hip_height,
+            lateral_shift,
+            foot_spacing,
+            steps,
+            first_stance: side("first_stance", first_stance)?,
+            t_start,
+            t_end,
+            t_hold,
+        };
+        Ok(Self {
+            inner: Gait::new(p).py()?,
+        })
+    }
+
+    /// Total duration [s].
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+
+    /// The parameters as a dict.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        params_dict(py, self.inner.params())
+    }
+
+    /// Samples at the times `t` [s] (a float or a 1-D array).
+    #[pyo3(signature = (t, derivative=0))]
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        derivative: u32,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let d = self::derivative(derivative)?;
+        samples_dict(py, &self.inner, time_vec(t)?, d)
+    }
+
+    /// Samples every `dt` [s] from 0 to the duration.
+    #[pyo3(signature = (dt, derivative=0))]
+    fn grid<'py>(&self, py: Python<'py>, dt: f64, derivative: u32) -> PyResult<Bound<'py, PyDict>> {
+        let d = self::derivative(derivative)?;
+        let ts = self.inner.times(dt).py()?;
+        samples_dict(py, &self.inner, ts, d)
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.params();
+        format!(
+            "Gait(step_length={}, period={}, t_s={}, steps={}, duration={})",
+            p.step_length,
+            p.period,
+            p.t_s,
+            p.steps,
+            self.inner.duration()
+        )
+    }
+}
+
+fn candidate(d: &Bound<'_, PyDict>) -> PyResult<GaitCandidate> {
+    let mut c = GaitCandidate::default();
+    for (k, v) in d.iter() {
+        let key: String = k.extract()?;
+        let v: f64 = v.extract()?;
+        let slot = match key.as_str() {
+            "period" => &mut c.period,
+            "t_s" => &mut c.t_s,
+            "t_p" => &mut c.t_p,
+            "t1" => &mut c.t1,
+            "t_m" => &mut c.t_m,
+            "z_fm" => &mut c.z_fm,
+            "v_xhs" => &mut c.v_xhs,
+            "v_xhe" => &mut c.v_xhe,
+            "step_length" => &mut c.step_length,
+            _ => {
+                return Err(DanyError::new_err(format!(
+                    "unknown candidate parameter {key:?}; known: period, t_s, t_p, t1, t_m, z_fm, v_xhs, v_xhe, step_length"
+                )));
+            }
+        };
+        *slot = Some(v);
+    }
+    Ok(c)
+}
+
+fn geometry_of(g: Option<PyRef<'_, crate::kinematics::PyLegGeometry>>) -> LegGeometry {
+    g.map_or(LegGeometry::DANY_WALKER, |g| g.inner)
+}
+
+fn model_of(m: Option<PyRef<'_, crate::kinematics::PyBipedMassModel>>) -> BipedMassModel {
+    m.map_or(BipedMassModel::DANY_WALKER, |m| m.inner)
+}
+
+/// Chooses among candidate gaits by the ZMP criterion (section 5.6 step 3).
+#[pyfunction]
+#[pyo3(signature = (candidates, base=None, *, geometry=None, model=None, dt=0.01, foot_length=0.10, foot_width=0.06, min_margin=0.0))]
+#[allow(clippy::too_many_arguments)]
+fn choose_gait<'py>(
+    py: Python<'py>,
+    candidates: Vec<Bound<'py, PyDict>>,
+    base: Option<PyRef<'py, PyGait>>,
+    geometry: Option<PyRef<'py, crate::kinematics::PyLegGeometry>>,
+    model: Option<PyRef<'py, crate::kinematics::PyBipedMassModel>>,
+    dt: f64,
+    foot_length: f64,
+    foot_width: f64,
+    min_margin: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cands = candidates
+        .iter()
+        .map(candidate)
+        .collect::<PyResult<Vec<_>>>()?;
+    let base = base.map_or(G, |b| *b.inner.params());
+    let (geo, m) = (geometry_of(geometry), model_of(model));
+    let opts = ChooseOptions {
+        dt,
+        foot_length,
+        foot_width,
+        min_margin,
+        ..ChooseOptions::default()
+    };
+    let choice = py
+        .detach(|| tr::choose_gait(&geo, &m, &opts, &base, &cands))
+        .py()?;
+    let out = PyDict::new(py);
+    let acc = PyList::empty(py);
+    for o in &choice.accepted {
+        let d = PyDict::new(py);
+        d.set_item("index", o.index)?;
+        d.set_item("params", params_dict(py, &o.params)?)?;
+        d.set_item("worst_margin", o.worst_margin)?;
+        d.set_item("worst_time", o.worst_time)?;
+        acc.append(d)?;
+    }
+    let rej = PyList::empty(py);
+    for o in &choice.rejected {
+        let d = PyDict::new(py);
+        d.set_item("index", o.index)?;
+        d.set_item("params", params_dict(py, &o.params)?)?;
+        d.set_item("worst_margin", o.worst_margin)?;
+        d.set_item("worst_time", o.worst_time)?;
+        d.set_item(
+            "reason",
+            o.rejection
+                .as_ref()
+                .map(|r| r.to_string())
+                .unwrap_or_default(),
+        )?;
+        rej.append(d)?;
+    }
+    out.set_item("accepted", acc)?;
+    out.set_item("rejected", rej)?;
+    Ok(out)
+}
+
+/// The multibody ZMP of a gait over its walk, with the support-polygon margin.
+#[pyfunction]
+#[pyo3(signature = (gait, *, geometry=None, model=None, dt=0.01, foot_length=0.10, foot_width=0.06))]
+fn gait_zmp<'py>(
+    py: Python<'py>,
+    gait: PyRef<'py, PyGait>,
+    geometry: Option<PyRef<'py, crate::kinematics::PyLegGeometry>>,
+    model: Option<PyRef<'py, crate::kinematics::PyBipedMassModel>>,
+    dt: f64,
+    foot_length: f64,
+    foot_width: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (geo, m) = (geometry_of(geometry), model_of(model));
+    let opts = ChooseOptions {
+        dt,
+        foot_length,
+        foot_width,
+        ..ChooseOptions::default()
+    };
+    let g = gait.inner;
+    let tr = py.detach(|| tr::gait_zmp(&g, &geo, &m, &opts)).py()?;
+    let n = tr.t.len();
+    let out = PyDict::new(py);
+    out.set_item("t", to_numpy(py, tr.t, &[n])?)?;
+    out.set_item(
+        "zmp",
+        to_numpy(py, tr.zmp.into_iter().flatten().collect(), &[n, 2])?,
+    )?;
+    out.set_item("margin", to_numpy(py, tr.margin, &[n])?)?;
+    Ok(out)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(interpolate, m)?)?;
+    m.add_function(wrap_pyfunction!(polyval, m)?)?;
+    m.add_function(wrap_pyfunction!(hip_z, m)?)?;
+    m.add_function(wrap_pyfunction!(hip_x, m)?)?;
+    m.add_function(wrap_pyfunction!(foot_x, m)?)?;
+    m.add_function(wrap_pyfunction!(foot_z, m)?)?;
+    m.add_function(wrap_pyfunction!(choose_gait, m)?)?;
+    m.add_function(wrap_pyfunction!(gait_zmp, m)?)?;
+    m.add_class::<PyGait>()?;
     Ok(())
 }

@@ -1,13 +1,24 @@
 //! # dany-sim
 //!
-//! The Dany walker simulator (placeholder until the simulator work lands).
+//! The Dany walker simulator: the robot model from a URDF file with a small Dany extension
+//! ([`model`]), a rapier3d world with the robot as a multibody on a floating base, hobby
+//! servos, foot force sensors, a tilting floor and pushes ([`world`]), the fixed-step loop
+//! with controllers at their own period ([`controller`]) and the log as columns ([`log`]).
+//!
+//! Units are SI: [m], [s], [rad], [N], [N·m]. World frame: x forward, y left, z up,
+//! gravity (0, 0, −9.81) m/s². Equation numbers such as \[4.9\] are the thesis chapter's.
 #![warn(missing_docs)]
 
-/// Errors of the simulator.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum Error {
-    /// An error from the core math.
-    #[error(transparent)]
-    Core(#[from] dany_core::Error),
-}
+pub mod controller;
+pub mod error;
+pub mod log;
+pub mod model;
+pub mod sensing;
+pub mod world;
+
+pub use controller::{ControlInput, Controller, HoldPose, Imu, NoController};
+pub use error::{Error, Result};
+pub use log::Log;
+pub use model::{JOINT_NAMES, Robot};
+pub use sensing::SensorModel;
+pub use world::{Floor, Push, RunStats, SimConfig, Simulation, TiltAxis};

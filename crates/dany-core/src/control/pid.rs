@@ -27,12 +27,23 @@ pub struct PidParams {
 impl PidParams {
     /// A PID with no output limits.
     pub const fn new(kp: f64, ki: f64, kd: f64, dt: f64) -> Self {
-        Self { kp, ki, kd, dt, output_min: f64::NEG_INFINITY, output_max: f64::INFINITY }
+        Self {
+            kp,
+            ki,
+            kd,
+            dt,
+            output_min: f64::NEG_INFINITY,
+            output_max: f64::INFINITY,
+        }
     }
 
     /// The same gains with output limits `[min, max]`.
     pub const fn with_limits(self, min: f64, max: f64) -> Self {
-        Self { output_min: min, output_max: max, ..self }
+        Self {
+            output_min: min,
+            output_max: max,
+            ..self
+        }
     }
 
     /// Checks every parameter.
@@ -41,7 +52,8 @@ impl PidParams {
         non_negative("ki", self.ki)?;
         non_negative("kd", self.kd)?;
         positive("dt", self.dt)?;
-        if self.output_min.is_nan() || self.output_max.is_nan() || self.output_min > self.output_max {
+        if self.output_min.is_nan() || self.output_max.is_nan() || self.output_min > self.output_max
+        {
             return Err(Error::Invalid {
                 parameter: "output_min, output_max",
                 message: "limits must be numbers with output_min <= output_max",
@@ -69,7 +81,11 @@ impl Pid {
     /// A PID in its reset state.
     pub fn new(params: PidParams) -> Result<Self> {
         params.validate()?;
-        Ok(Self { params, integral: 0.0, previous_error: None })
+        Ok(Self {
+            params,
+            integral: 0.0,
+            previous_error: None,
+        })
     }
 
     /// A P controller u = Kp·e \[4.31\].
@@ -111,7 +127,8 @@ impl Pid {
         let unsaturated = p.kp * error + p.ki * candidate + p.kd * derivative;
         let u = unsaturated.clamp(p.output_min, p.output_max);
         // Integrate unless saturated with the error pushing further out.
-        let winding_up = (unsaturated > p.output_max && error > 0.0) || (unsaturated < p.output_min && error < 0.0);
+        let winding_up = (unsaturated > p.output_max && error > 0.0)
+            || (unsaturated < p.output_min && error < 0.0);
         if !winding_up {
             self.integral = candidate;
         }

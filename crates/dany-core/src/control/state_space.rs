@@ -8,7 +8,10 @@ use crate::error::{Result, finite, positive, same_length};
 
 fn check_matrix(parameter: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Result<()> {
     if m.nrows() != rows || m.ncols() != cols {
-        return Err(Error::Invalid { parameter, message: "matrix has the wrong shape for the system (A: n×n, B: n×p, C: m×n, D: m×p)" });
+        return Err(Error::Invalid {
+            parameter,
+            message: "matrix has the wrong shape for the system (A: n×n, B: n×p, C: m×n, D: m×p)",
+        });
     }
     for &v in m.iter() {
         finite(parameter, v)?;
@@ -45,13 +48,26 @@ impl DiscreteStateSpace {
         check_matrix("B", &b, n, p)?;
         check_matrix("C", &c, m, n)?;
         check_matrix("D", &d, m, p)?;
-        Ok(Self { a, b, c, d, x: DVector::zeros(n), next: DVector::zeros(n) })
+        Ok(Self {
+            a,
+            b,
+            c,
+            d,
+            x: DVector::zeros(n),
+            next: DVector::zeros(n),
+        })
     }
 
     /// The zero-order-hold discretisation of ẋ = A x + B u, y = C x + D u \[4.24\] at the
     /// sampling period `dt` [s]: A_d = e^{A dt}, B_d = ∫₀^dt e^{A s} ds B, from the
     /// exponential of the augmented matrix \[\[A, B\], \[0, 0\]\]·dt.
-    pub fn from_continuous(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, d: DMatrix<f64>, dt: f64) -> Result<Self> {
+    pub fn from_continuous(
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        c: DMatrix<f64>,
+        d: DMatrix<f64>,
+        dt: f64,
+    ) -> Result<Self> {
         positive("dt", dt)?;
         let n = a.nrows();
         let p = b.ncols();
@@ -149,7 +165,10 @@ impl DiscreteStateSpace {
         }
         core::mem::swap(&mut self.x, &mut self.next);
         if self.x.iter().any(|v| !v.is_finite()) {
-            return Err(Error::Invalid { parameter: "state", message: "the state diverged to a non-finite value" });
+            return Err(Error::Invalid {
+                parameter: "state",
+                message: "the state diverged to a non-finite value",
+            });
         }
         Ok(())
     }
@@ -159,7 +178,10 @@ impl DiscreteStateSpace {
     pub fn simulate(&mut self, u: &[f64]) -> Result<Vec<f64>> {
         let p = self.inputs();
         if u.len() % p != 0 {
-            return Err(Error::Invalid { parameter: "u", message: "length must be a multiple of the number of inputs" });
+            return Err(Error::Invalid {
+                parameter: "u",
+                message: "length must be a multiple of the number of inputs",
+            });
         }
         let steps = u.len() / p;
         let mut y = alloc::vec![0.0; steps * self.outputs()];
@@ -186,7 +208,9 @@ impl StateFeedback {
         for &k in gains {
             finite("gains", k)?;
         }
-        Ok(Self { gains: gains.to_vec() })
+        Ok(Self {
+            gains: gains.to_vec(),
+        })
     }
 
     /// The gains k_1..k_n.
@@ -298,7 +322,12 @@ mod tests {
         assert!(s.step(&[1.0, 2.0], &mut [0.0]).is_err());
         assert!(s.step(&[f64::NAN], &mut [0.0]).is_err());
         assert!(StateFeedback::new(&[]).is_err());
-        assert!(StateFeedback::new(&[1.0]).unwrap().control(&[1.0, 2.0]).is_err());
+        assert!(
+            StateFeedback::new(&[1.0])
+                .unwrap()
+                .control(&[1.0, 2.0])
+                .is_err()
+        );
         assert!(DiscreteStateSpace::from_difference_equation(&[], 1.0).is_err());
     }
 }

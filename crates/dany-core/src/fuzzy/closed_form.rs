@@ -224,7 +224,10 @@ mod tests {
             seen[got.number() as usize] = true;
             let printed = fuzzy_pd_by_region(e, r, l, got);
             let direct = fuzzy_pd_rules_direct(e, r, l).unwrap();
-            assert!((printed - direct).abs() < 1e-15, "{got:?}: {printed} vs {direct}");
+            assert!(
+                (printed - direct).abs() < 1e-15,
+                "{got:?}: {printed} vs {direct}"
+            );
             assert!((fuzzy_pd(e, r, l) - direct).abs() < 1e-15);
         }
         assert!(seen[1..].iter().all(|&s| s), "every region reached");
@@ -241,9 +244,21 @@ mod tests {
 
     #[test]
     fn bad_input_is_an_error_naming_the_parameter() {
-        assert!(fuzzy_pd_checked(f64::NAN, 0.0, 1.0).unwrap_err().to_string().contains('E'));
-        assert!(fuzzy_pd_region(0.0, f64::INFINITY, 1.0).unwrap_err().to_string().contains('R'));
-        let msg = fuzzy_pd_rules_direct(0.0, 0.0, 0.0).unwrap_err().to_string();
+        assert!(
+            fuzzy_pd_checked(f64::NAN, 0.0, 1.0)
+                .unwrap_err()
+                .to_string()
+                .contains('E')
+        );
+        assert!(
+            fuzzy_pd_region(0.0, f64::INFINITY, 1.0)
+                .unwrap_err()
+                .to_string()
+                .contains('R')
+        );
+        let msg = fuzzy_pd_rules_direct(0.0, 0.0, 0.0)
+            .unwrap_err()
+            .to_string();
         assert!(msg.contains("l = 0") && msg.contains("(0, inf)"), "{msg}");
         assert!(fuzzy_pd_checked(0.0, 0.0, -1.0).is_err());
     }
@@ -287,12 +302,12 @@ mod tests {
         for i in 0..=n {
             let s = -3.0 * l + 6.0 * l * i as f64 / n as f64;
             let lines: [(f64, f64, f64, f64); 6] = [
-                (s, s, 1.0, -1.0),    // diagonal E = R, crossed along (1, -1)
-                (s, -s, 1.0, 1.0),    // diagonal E = −R
-                (0.0, s, 1.0, 0.0),   // E = 0
-                (s, 0.0, 0.0, 1.0),   // R = 0
-                (l, s, 1.0, 0.0),     // E = L
-                (s, -l, 0.0, 1.0),    // R = −L
+                (s, s, 1.0, -1.0),  // diagonal E = R, crossed along (1, -1)
+                (s, -s, 1.0, 1.0),  // diagonal E = −R
+                (0.0, s, 1.0, 0.0), // E = 0
+                (s, 0.0, 0.0, 1.0), // R = 0
+                (l, s, 1.0, 0.0),   // E = L
+                (s, -l, 0.0, 1.0),  // R = −L
             ];
             for (e, r, de, dr) in lines {
                 let a = fuzzy_pd(e - eps * de, r - eps * dr, l);
@@ -302,7 +317,10 @@ mod tests {
                 let rb = fuzzy_pd_region(e + eps * de, r + eps * dr, l).unwrap();
                 let pa = fuzzy_pd_by_region(e - eps * de, r - eps * dr, l, ra);
                 let pb = fuzzy_pd_by_region(e + eps * de, r + eps * dr, l, rb);
-                assert!((pa - pb).abs() < 1e-8, "printed formulas jump at ({e}, {r}) {ra:?}/{rb:?}");
+                assert!(
+                    (pa - pb).abs() < 1e-8,
+                    "printed formulas jump at ({e}, {r}) {ra:?}/{rb:?}"
+                );
             }
         }
     }

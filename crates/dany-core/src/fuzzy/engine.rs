@@ -25,7 +25,10 @@ pub struct Term {
 impl Term {
     /// A term.
     pub fn new(name: &str, mf: MembershipFunction) -> Self {
-        Self { name: name.to_string(), mf }
+        Self {
+            name: name.to_string(),
+            mf,
+        }
     }
 }
 
@@ -46,7 +49,12 @@ pub struct Variable {
 impl Variable {
     /// A variable with its terms and a default of 0.
     pub fn new(name: &str, range: (f64, f64), terms: Vec<Term>) -> Self {
-        Self { name: name.to_string(), range, terms, default: 0.0 }
+        Self {
+            name: name.to_string(),
+            range,
+            terms,
+            default: 0.0,
+        }
     }
 
     fn validate(&self) -> Result<()> {
@@ -54,10 +62,15 @@ impl Variable {
         finite("variable range", self.range.1)?;
         finite("variable default", self.default)?;
         if self.range.0 >= self.range.1 {
-            return Err(Error::Invalid { parameter: "variable range", message: "min must be below max" });
+            return Err(Error::Invalid {
+                parameter: "variable range",
+                message: "min must be below max",
+            });
         }
         if self.terms.is_empty() {
-            return Err(Error::Empty { parameter: "variable terms" });
+            return Err(Error::Empty {
+                parameter: "variable terms",
+            });
         }
         for t in &self.terms {
             t.mf.validate()?;
@@ -70,7 +83,11 @@ impl Variable {
     }
 
     fn term_names(&self) -> String {
-        self.terms.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")
+        self.terms
+            .iter()
+            .map(|t| t.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }
 
@@ -91,7 +108,11 @@ pub enum Defuzzifier {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Op {
-    Is { variable: usize, term: usize, negated: bool },
+    Is {
+        variable: usize,
+        term: usize,
+        negated: bool,
+    },
     And,
     Or,
 }
@@ -174,10 +195,14 @@ impl Engine {
     /// An engine with these variables and no rules yet.
     pub fn new(inputs: Vec<Variable>, outputs: Vec<Variable>) -> Result<Self> {
         if inputs.is_empty() {
-            return Err(Error::Empty { parameter: "inputs" });
+            return Err(Error::Empty {
+                parameter: "inputs",
+            });
         }
         if outputs.is_empty() {
-            return Err(Error::Empty { parameter: "outputs" });
+            return Err(Error::Empty {
+                parameter: "outputs",
+            });
         }
         for v in inputs.iter().chain(&outputs) {
             v.validate()?;
@@ -286,12 +311,20 @@ impl Engine {
     fn size_scratch(&mut self) {
         self.strengths.resize(self.rules.len(), 0.0);
         let consequents: usize = self.rules.iter().map(|r| r.consequents.len()).sum();
-        let knots_per_output = self.outputs.iter().map(|v| v.terms.len() * 4 + 2 + 65).max().unwrap_or(0);
-        self.knots.reserve(knots_per_output.saturating_sub(self.knots.capacity()));
+        let knots_per_output = self
+            .outputs
+            .iter()
+            .map(|v| v.terms.len() * 4 + 2 + 65)
+            .max()
+            .unwrap_or(0);
+        self.knots
+            .reserve(knots_per_output.saturating_sub(self.knots.capacity()));
         let pieces = 2 + consequents;
-        self.pieces.reserve(pieces.saturating_sub(self.pieces.capacity()));
+        self.pieces
+            .reserve(pieces.saturating_sub(self.pieces.capacity()));
         let splits = 2 + consequents * consequents + consequents;
-        self.splits.reserve(splits.saturating_sub(self.splits.capacity()));
+        self.splits
+            .reserve(splits.saturating_sub(self.splits.capacity()));
     }
 
     /// Evaluates the rule base: `inputs` in the order of the input variables,
@@ -302,7 +335,10 @@ impl Engine {
         crate::error::same_length("outputs", self.outputs.len(), outputs.len())?;
         if self.defuzzifier == Defuzzifier::WeightedAverage {
             for v in &self.outputs {
-                if v.terms.iter().any(|t| !matches!(t.mf, MembershipFunction::Singleton { .. })) {
+                if v.terms
+                    .iter()
+                    .any(|t| !matches!(t.mf, MembershipFunction::Singleton { .. }))
+                {
                     return Err(Error::Invalid {
                         parameter: "defuzzifier",
                         message: "WeightedAverage needs singleton output terms; use Centroid",
@@ -334,7 +370,9 @@ impl Engine {
                     .iter()
                     .enumerate()
                     .map(|(k, t)| {
-                        let MembershipFunction::Singleton { x } = t.mf else { unreachable!() };
+                        let MembershipFunction::Singleton { x } = t.mf else {
+                            unreachable!()
+                        };
                         (x, self.activations[self.activation_offsets[o] + k])
                     })
                     .collect(),
@@ -349,7 +387,12 @@ impl Engine {
                 }
             })
             .collect();
-        Ok(Explanation { input_degrees, firing_strengths: self.strengths.clone(), outputs, aggregated })
+        Ok(Explanation {
+            input_degrees,
+            firing_strengths: self.strengths.clone(),
+            outputs,
+            aggregated,
+        })
     }
 
     fn fire(&mut self, inputs: &[f64]) {
@@ -367,7 +410,11 @@ impl Engine {
             let mut top = 0;
             for op in &rule.ops {
                 match *op {
-                    Op::Is { variable, term, negated } => {
+                    Op::Is {
+                        variable,
+                        term,
+                        negated,
+                    } => {
                         let d = self.degrees[self.degree_offsets[variable] + term];
                         stack[top] = if negated { 1.0 - d } else { d };
                         top += 1;
@@ -398,7 +445,9 @@ impl Engine {
             for &(oo, t) in &rule.consequents {
                 if oo == o {
                     let mu = self.outputs[o].terms[t].mf.eval(x);
-                    acc = self.aggregation.apply(acc, self.implication.apply(self.strengths[r], mu));
+                    acc = self
+                        .aggregation
+                        .apply(acc, self.implication.apply(self.strengths[r], mu));
                 }
             }
         }
@@ -411,7 +460,9 @@ impl Engine {
             Defuzzifier::WeightedAverage => {
                 let (mut num, mut den) = (0.0, 0.0);
                 for (k, t) in var.terms.iter().enumerate() {
-                    let MembershipFunction::Singleton { x } = t.mf else { continue };
+                    let MembershipFunction::Singleton { x } = t.mf else {
+                        continue;
+                    };
                     let a = self.activations[self.activation_offsets[o] + k];
                     num += a * x;
                     den += a;
@@ -455,7 +506,13 @@ impl Engine {
                     for &(oo, t) in &rule.consequents {
                         if oo == o {
                             let mf = &self.outputs[o].terms[t].mf;
-                            push_crossing(&mut pieces, a, b, mf.eval(a) - self.strengths[r], mf.eval(b) - self.strengths[r]);
+                            push_crossing(
+                                &mut pieces,
+                                a,
+                                b,
+                                mf.eval(a) - self.strengths[r],
+                                mf.eval(b) - self.strengths[r],
+                            );
                         }
                     }
                 }
@@ -513,11 +570,16 @@ impl Engine {
         self.knots = knots;
         self.pieces = pieces;
         self.splits = splits;
-        if area > 0.0 { moment / area } else { self.outputs[o].default }
+        if area > 0.0 {
+            moment / area
+        } else {
+            self.outputs[o].default
+        }
     }
 
     fn implied(&self, o: usize, t: usize, r: usize, x: f64) -> f64 {
-        self.implication.apply(self.strengths[r], self.outputs[o].terms[t].mf.eval(x))
+        self.implication
+            .apply(self.strengths[r], self.outputs[o].terms[t].mf.eval(x))
     }
 }
 
@@ -581,7 +643,17 @@ impl<'a> Parser<'a> {
         if let Some(s) = start {
             words.push(&text[s..]);
         }
-        Self { rule, text, words, pos: 0, inputs, outputs, ops: Vec::new(), depth: 0, max_depth: 0 }
+        Self {
+            rule,
+            text,
+            words,
+            pos: 0,
+            inputs,
+            outputs,
+            ops: Vec::new(),
+            depth: 0,
+            max_depth: 0,
+        }
     }
 
     fn error(&self, message: String) -> Error {
@@ -613,7 +685,10 @@ impl<'a> Parser<'a> {
 
     fn name(&mut self, what: &str) -> Result<&'a str> {
         match self.peek() {
-            Some(w) if !["(", ")"].contains(&w) && !KEYWORDS.iter().any(|k| w.eq_ignore_ascii_case(k)) => {
+            Some(w)
+                if !["(", ")"].contains(&w)
+                    && !KEYWORDS.iter().any(|k| w.eq_ignore_ascii_case(k)) =>
+            {
                 self.pos += 1;
                 Ok(w)
             }
@@ -648,7 +723,12 @@ impl<'a> Parser<'a> {
             let var = self.name("an output variable")?;
             let Some(o) = self.outputs.iter().position(|v| v.name == var) else {
                 self.pos = var_pos;
-                let known = self.outputs.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(", ");
+                let known = self
+                    .outputs
+                    .iter()
+                    .map(|v| v.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ");
                 return Err(self.error(format!("unknown output variable (known: {known})")));
             };
             self.expect("is")?;
@@ -656,7 +736,10 @@ impl<'a> Parser<'a> {
             let term = self.name("a term")?;
             let Some(t) = self.outputs[o].term_index(term) else {
                 self.pos = term_pos;
-                return Err(self.error(format!("unknown term of `{var}` (known: {})", self.outputs[o].term_names())));
+                return Err(self.error(format!(
+                    "unknown term of `{var}` (known: {})",
+                    self.outputs[o].term_names()
+                )));
             };
             consequents.push((o, t));
             if self.is_keyword("and") {
@@ -680,7 +763,12 @@ impl<'a> Parser<'a> {
         if self.pos < self.words.len() {
             return Err(self.error("unexpected word after the end of the rule".to_string()));
         }
-        Ok(Rule { text: self.text.to_string(), ops: self.ops, consequents, weight })
+        Ok(Rule {
+            text: self.text.to_string(),
+            ops: self.ops,
+            consequents,
+            weight,
+        })
     }
 
     fn or_expr(&mut self) -> Result<()> {
@@ -718,7 +806,12 @@ impl<'a> Parser<'a> {
         let var = self.name("an input variable or `(`")?;
         let Some(v) = self.inputs.iter().position(|x| x.name == var) else {
             self.pos = var_pos;
-            let known = self.inputs.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(", ");
+            let known = self
+                .inputs
+                .iter()
+                .map(|v| v.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ");
             return Err(self.error(format!("unknown input variable (known: {known})")));
         };
         self.expect("is")?;
@@ -732,9 +825,16 @@ impl<'a> Parser<'a> {
         let term = self.name("a term")?;
         let Some(t) = self.inputs[v].term_index(term) else {
             self.pos = term_pos;
-            return Err(self.error(format!("unknown term of `{var}` (known: {})", self.inputs[v].term_names())));
+            return Err(self.error(format!(
+                "unknown term of `{var}` (known: {})",
+                self.inputs[v].term_names()
+            )));
         };
-        self.push(Op::Is { variable: v, term: t, negated });
+        self.push(Op::Is {
+            variable: v,
+            term: t,
+            negated,
+        });
         Ok(())
     }
 }
@@ -780,8 +880,16 @@ mod tests {
     }
 
     fn mamdani() -> Engine {
-        let input = Variable::new("x", (0.0, 10.0), alloc::vec![tri("low", -10.0, 0.0, 10.0), tri("high", 0.0, 10.0, 20.0)]);
-        let output = Variable::new("y", (0.0, 10.0), alloc::vec![tri("small", 0.0, 2.0, 4.0), tri("big", 4.0, 7.0, 10.0)]);
+        let input = Variable::new(
+            "x",
+            (0.0, 10.0),
+            alloc::vec![tri("low", -10.0, 0.0, 10.0), tri("high", 0.0, 10.0, 20.0)],
+        );
+        let output = Variable::new(
+            "y",
+            (0.0, 10.0),
+            alloc::vec![tri("small", 0.0, 2.0, 4.0), tri("big", 4.0, 7.0, 10.0)],
+        );
         let mut e = Engine::new(alloc::vec![input], alloc::vec![output]).unwrap();
         e.defuzzifier = Defuzzifier::Centroid;
         e.add_rule("if x is low then y is small").unwrap();
@@ -814,7 +922,11 @@ mod tests {
                     let mut out = [0.0];
                     e.evaluate(&[x], &mut out).unwrap();
                     let want = brute_centroid(&e, 0);
-                    assert!((out[0] - want).abs() < 1e-6, "{imp:?} {agg:?} x={x}: {} vs {want}", out[0]);
+                    assert!(
+                        (out[0] - want).abs() < 1e-6,
+                        "{imp:?} {agg:?} x={x}: {} vs {want}",
+                        out[0]
+                    );
                 }
             }
         }
@@ -833,7 +945,8 @@ mod tests {
     #[test]
     fn rule_syntax_with_or_not_parentheses_and_weight() {
         let mut e = Engine::fuzzy_pd(1.0).unwrap();
-        e.add_rule("if (error is ep or rate is not rn) and error is ep then output is op with 0.5").unwrap();
+        e.add_rule("if (error is ep or rate is not rn) and error is ep then output is op with 0.5")
+            .unwrap();
         let ex = e.explain(&[1.0, 1.0]).unwrap();
         assert_eq!(ex.firing_strengths[4], 0.5);
     }
@@ -843,23 +956,53 @@ mod tests {
         let mut e = Engine::fuzzy_pd(1.0).unwrap();
         let err = e.add_rule("if eror is ep then output is op").unwrap_err();
         match &err {
-            Error::Rule { word, found, message, .. } => {
+            Error::Rule {
+                word,
+                found,
+                message,
+                ..
+            } => {
                 assert_eq!((*word, found.as_str()), (1, "eror"));
                 assert!(message.contains("error, rate"), "{message}");
             }
             other => panic!("{other:?}"),
         }
-        let err = e.add_rule("if error is big then output is op").unwrap_err().to_string();
+        let err = e
+            .add_rule("if error is big then output is op")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("`big`") && err.contains("en, ep"), "{err}");
-        let err = e.add_rule("if error ep then output is op").unwrap_err().to_string();
+        let err = e
+            .add_rule("if error ep then output is op")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("expected `is`"), "{err}");
-        let err = e.add_rule("if error is ep output is op").unwrap_err().to_string();
+        let err = e
+            .add_rule("if error is ep output is op")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("expected `then`"), "{err}");
-        assert!(e.add_rule("if error is ep then speed is op").unwrap_err().to_string().contains("output variable"));
-        assert!(e.add_rule("if error is ep then output is op with 2").is_err());
-        assert!(e.add_rule("if (error is ep then output is op").unwrap_err().to_string().contains("`)`"));
+        assert!(
+            e.add_rule("if error is ep then speed is op")
+                .unwrap_err()
+                .to_string()
+                .contains("output variable")
+        );
+        assert!(
+            e.add_rule("if error is ep then output is op with 2")
+                .is_err()
+        );
+        assert!(
+            e.add_rule("if (error is ep then output is op")
+                .unwrap_err()
+                .to_string()
+                .contains("`)`")
+        );
         assert!(e.add_rule("").is_err());
-        assert!(e.add_rule("if error is ep then output is op extra").is_err());
+        assert!(
+            e.add_rule("if error is ep then output is op extra")
+                .is_err()
+        );
     }
 
     #[test]
@@ -867,7 +1010,12 @@ mod tests {
         let mut e = Engine::fuzzy_pd(1.0).unwrap();
         let mut out = [0.0];
         assert!(e.evaluate(&[f64::NAN, 0.0], &mut out).is_err());
-        assert!(e.evaluate(&[0.0], &mut out).unwrap_err().to_string().contains("inputs"));
+        assert!(
+            e.evaluate(&[0.0], &mut out)
+                .unwrap_err()
+                .to_string()
+                .contains("inputs")
+        );
         e.defuzzifier = Defuzzifier::Centroid;
         // singletons have no area: the default is returned, never NaN
         e.evaluate(&[0.5, 0.5], &mut out).unwrap();

@@ -96,7 +96,11 @@ impl FuzzyPd {
     /// A controller in its reset state.
     pub fn new(params: FuzzyPdParams) -> Result<Self> {
         params.validate()?;
-        Ok(Self { params, previous_error: None, g_inc: 0.0 })
+        Ok(Self {
+            params,
+            previous_error: None,
+            g_inc: 0.0,
+        })
     }
 
     /// The parameters.
@@ -178,10 +182,19 @@ impl FuzzyPdActuator {
         finite("min", min)?;
         finite("max", max)?;
         if min > max {
-            return Err(crate::Error::Invalid { parameter: "min, max", message: "min must not exceed max" });
+            return Err(crate::Error::Invalid {
+                parameter: "min, max",
+                message: "min must not exceed max",
+            });
         }
         crate::error::in_range("initial", initial, crate::Interval::closed(min, max))?;
-        Ok(Self { controller, command: initial, initial, min, max })
+        Ok(Self {
+            controller,
+            command: initial,
+            initial,
+            min,
+            max,
+        })
     }
 
     /// One tick: adds the increment and returns the new command.
@@ -223,7 +236,16 @@ mod tests {
     use super::*;
 
     fn params() -> FuzzyPdParams {
-        FuzzyPdParams { ge: 2.0, gr: 0.1, gu: 0.5, l: 1.0, dt: 0.01, theta: 0.3, inc: 0.2, ramp: RampMode::Hold }
+        FuzzyPdParams {
+            ge: 2.0,
+            gr: 0.1,
+            gu: 0.5,
+            l: 1.0,
+            dt: 0.01,
+            theta: 0.3,
+            inc: 0.2,
+            ramp: RampMode::Hold,
+        }
     }
 
     #[test]
@@ -257,7 +279,11 @@ mod tests {
 
     #[test]
     fn restart_mode_resets_the_ramp_inside_theta() {
-        let mut c = FuzzyPd::new(FuzzyPdParams { ramp: RampMode::Restart, ..params() }).unwrap();
+        let mut c = FuzzyPd::new(FuzzyPdParams {
+            ramp: RampMode::Restart,
+            ..params()
+        })
+        .unwrap();
         c.step(1.0, 0.0).unwrap();
         c.step(1.0, 0.0).unwrap();
         assert!(c.incremental_gain() > 0.0);
@@ -281,19 +307,59 @@ mod tests {
     fn bad_parameters_are_named() {
         let cases: [(FuzzyPdParams, &str); 6] = [
             (FuzzyPdParams { l: 0.0, ..params() }, "l = 0"),
-            (FuzzyPdParams { dt: -0.01, ..params() }, "dt"),
-            (FuzzyPdParams { theta: -1.0, ..params() }, "theta"),
-            (FuzzyPdParams { inc: 0.0, ..params() }, "inc"),
-            (FuzzyPdParams { ge: f64::NAN, ..params() }, "ge"),
-            (FuzzyPdParams { gu: 0.0, ..params() }, "gu"),
+            (
+                FuzzyPdParams {
+                    dt: -0.01,
+                    ..params()
+                },
+                "dt",
+            ),
+            (
+                FuzzyPdParams {
+                    theta: -1.0,
+                    ..params()
+                },
+                "theta",
+            ),
+            (
+                FuzzyPdParams {
+                    inc: 0.0,
+                    ..params()
+                },
+                "inc",
+            ),
+            (
+                FuzzyPdParams {
+                    ge: f64::NAN,
+                    ..params()
+                },
+                "ge",
+            ),
+            (
+                FuzzyPdParams {
+                    gu: 0.0,
+                    ..params()
+                },
+                "gu",
+            ),
         ];
         for (p, name) in cases {
             let msg = FuzzyPd::new(p).unwrap_err().to_string();
             assert!(msg.contains(name), "{msg}");
         }
         let mut c = FuzzyPd::new(params()).unwrap();
-        assert!(c.step(f64::NAN, 0.0).unwrap_err().to_string().contains("setpoint"));
-        assert!(c.step(0.0, f64::INFINITY).unwrap_err().to_string().contains("measured"));
+        assert!(
+            c.step(f64::NAN, 0.0)
+                .unwrap_err()
+                .to_string()
+                .contains("setpoint")
+        );
+        assert!(
+            c.step(0.0, f64::INFINITY)
+                .unwrap_err()
+                .to_string()
+                .contains("measured")
+        );
         assert!(FuzzyPdActuator::new(params(), 1.0, -0.1, 0.1).is_err());
         assert!(FuzzyPdActuator::new(params(), 0.0, 0.1, -0.1).is_err());
     }

@@ -72,14 +72,20 @@ impl MembershipFunction {
             if v.windows(2).all(|w| w[0] <= w[1]) {
                 Ok(())
             } else {
-                Err(Error::Invalid { parameter: names, message: "points must be in non-decreasing order" })
+                Err(Error::Invalid {
+                    parameter: names,
+                    message: "points must be in non-decreasing order",
+                })
             }
         };
         match *self {
             Self::RampUp { start, end } | Self::RampDown { start, end } => {
                 ordered("ramp (start, end)", &[start, end])?;
                 if start == end {
-                    return Err(Error::Invalid { parameter: "ramp (start, end)", message: "start and end must differ" });
+                    return Err(Error::Invalid {
+                        parameter: "ramp (start, end)",
+                        message: "start and end must differ",
+                    });
                 }
                 Ok(())
             }
@@ -188,27 +194,61 @@ mod tests {
 
     #[test]
     fn triangle_trapezoid_gaussian_values() {
-        let t = MembershipFunction::Triangle { a: 0.0, b: 1.0, c: 3.0 };
+        let t = MembershipFunction::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 3.0,
+        };
         assert_eq!(t.eval(0.5), 0.5);
         assert_eq!(t.eval(2.0), 0.5);
         assert_eq!(t.eval(1.0), 1.0);
         assert_eq!(t.eval(-1.0), 0.0);
-        let z = MembershipFunction::Trapezoid { a: 0.0, b: 1.0, c: 2.0, d: 4.0 };
+        let z = MembershipFunction::Trapezoid {
+            a: 0.0,
+            b: 1.0,
+            c: 2.0,
+            d: 4.0,
+        };
         assert_eq!(z.eval(1.5), 1.0);
         assert_eq!(z.eval(3.0), 0.5);
-        let g = MembershipFunction::Gaussian { mean: 1.0, sigma: 2.0 };
+        let g = MembershipFunction::Gaussian {
+            mean: 1.0,
+            sigma: 2.0,
+        };
         assert!((g.eval(3.0) - (-0.5f64).exp()).abs() < 1e-15);
         // degenerate (crisp) triangle edge: apex equal to a foot
-        let r = MembershipFunction::Triangle { a: 0.0, b: 0.0, c: 1.0 };
+        let r = MembershipFunction::Triangle {
+            a: 0.0,
+            b: 0.0,
+            c: 1.0,
+        };
         assert_eq!(r.eval(0.0), 1.0);
     }
 
     #[test]
     fn validation_names_the_parameter() {
-        let bad = MembershipFunction::Triangle { a: 1.0, b: 0.0, c: 2.0 };
+        let bad = MembershipFunction::Triangle {
+            a: 1.0,
+            b: 0.0,
+            c: 2.0,
+        };
         let msg = bad.validate().unwrap_err().to_string();
         assert!(msg.contains("triangle"), "{msg}");
-        assert!(MembershipFunction::Gaussian { mean: 0.0, sigma: 0.0 }.validate().is_err());
-        assert!(MembershipFunction::RampUp { start: f64::NAN, end: 1.0 }.validate().is_err());
+        assert!(
+            MembershipFunction::Gaussian {
+                mean: 0.0,
+                sigma: 0.0
+            }
+            .validate()
+            .is_err()
+        );
+        assert!(
+            MembershipFunction::RampUp {
+                start: f64::NAN,
+                end: 1.0
+            }
+            .validate()
+            .is_err()
+        );
     }
 }

@@ -21,7 +21,9 @@ pub mod operators;
 #[cfg(feature = "alloc")]
 pub mod surface;
 
-pub use closed_form::{Region, fuzzy_pd, fuzzy_pd_by_region, fuzzy_pd_checked, fuzzy_pd_region, fuzzy_pd_rules_direct};
+pub use closed_form::{
+    Region, fuzzy_pd, fuzzy_pd_by_region, fuzzy_pd_checked, fuzzy_pd_region, fuzzy_pd_rules_direct,
+};
 #[cfg(feature = "alloc")]
 pub use engine::{Defuzzifier, Engine, Explanation, Rule, Term, Variable, fuzzy_pd_rules};
 pub use incremental::{FuzzyPd, FuzzyPdActuator, FuzzyPdParams, RampMode};

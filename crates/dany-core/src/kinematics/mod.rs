@@ -1,1 +1,47 @@
-//! placeholder
+//! Kinematics of the Dany walker's legs and a point-mass model of the robot.
+//!
+//! - [`leg`]: [`LegGeometry`] (hip roll, hip pitch, knee, ankle pitch, ankle roll),
+//!   forward and inverse kinematics of the sole;
+//! - [`mass`]: [`BipedMassModel`], the link centres of mass for a pose;
+//! - `gait_angles` (feature `alloc`): joint-angle trajectories of a
+//!   [`Gait`](crate::trajectory::Gait), and link COMs of a gait at any instant.
+
+#[cfg(feature = "alloc")]
+pub mod gait_angles;
+pub mod leg;
+pub mod mass;
+
+#[cfg(feature = "alloc")]
+pub use gait_angles::{JointTrajectory, gait_joint_angles};
+pub use leg::{
+    ANKLE_PITCH, ANKLE_ROLL, FootPose, HIP_PITCH, HIP_ROLL, KNEE, LegAngles, LegGeometry,
+    LegPoints, Side, rot_x, rot_y,
+};
+pub use mass::{BipedMassModel, LINKS};
+
+use crate::error::Result;
+use crate::trajectory::Gait;
+use nalgebra::Vector3;
+
+/// Joint angles of both legs [rad] (left, right) at time `t` [s] of a gait, by
+/// [`LegGeometry::ik_world`] on the gait's hip and feet. Allocation-free.
+pub fn gait_pose(gait: &Gait, geometry: &LegGeometry, t: f64) -> Result<(LegAngles, LegAngles)> {
+    let s = gait.sample(t);
+    let l = geometry.ik_world(Side::Left, &s.hip, &s.left_foot)?;
+    let r = geometry.ik_world(Side::Right, &s.hip, &s.right_foot)?;
+    Ok((l, r))
+}
+
+/// World link COMs [m] of the robot walking `gait` at time `t` [s] (order of
+/// [`BipedMassModel::link_coms`]). Allocation-free.
+pub fn gait_link_coms(
+    gait: &Gait,
+    geometry: &LegGeometry,
+    model: &BipedMassModel,
+    t: f64,
+) -> Result<[Vector3<f64>; LINKS]> {
+    let s = gait.sample(t);
+    let l = geometry.ik_world(Side::Left, &s.hip, &s.left_foot)?;
+    let r = geometry.ik_world(Side::Right, &s.hip, &s.right_foot)?;
+    Ok(model.link_coms(geometry, &s.hip, &l, &r))
+}

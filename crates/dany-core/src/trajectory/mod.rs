@@ -1,1 +1,35 @@
-//! placeholder
+//! Walking trajectories (chapter section 5.6, \[4.45\]–\[4.61\]).
+//!
+//! - [`interpolate`](mod@interpolate): polynomial interpolation through n + 1 points
+//!   \[4.45\]–\[4.51\] (Newton / Björck–Pereyra, not a Vandermonde inverse), Horner evaluation;
+//! - [`cubic`]: one cubic piece, [`Derivative`];
+//! - [`single_support`]: hip height \[4.55\], hip forward position \[4.56\]–\[4.57\]
+//!   (erratum E8), swing-foot forward \[4.60\] and height \[4.61\];
+//! - [`gait`]: a whole walk of N alternating steps with double-support joins, lateral
+//!   weight shift and the planned ZMP set point;
+//! - `choose` (feature `alloc`): choosing among candidate gaits by the ZMP criterion
+//!   (section 5.6, implementation step 3).
+//!
+//! Times of the single-support pieces are relative to the step start (`t − kT`).
+
+#[cfg(feature = "alloc")]
+pub mod choose;
+pub mod cubic;
+pub mod gait;
+pub mod interpolate;
+pub mod single_support;
+
+#[cfg(feature = "alloc")]
+pub use choose::{
+    CandidateOutcome, ChooseOptions, GaitCandidate, GaitChoice, Rejection, ZmpTrace, choose_gait,
+    gait_zmp,
+};
+pub use cubic::{Cubic, Derivative};
+pub use gait::{Gait, GaitParams, GaitSample, Phase};
+#[cfg(feature = "alloc")]
+pub use interpolate::interpolate_vec;
+pub use interpolate::{evaluate, interpolate};
+pub use single_support::{
+    FootForward, FootForwardParams, FootHeight, FootHeightParams, HipForward, HipForwardParams,
+    HipHeight, HipHeightParams,
+};

@@ -1,0 +1,1114 @@
+//! The 3D simulation of a robot model with rapier3d: the multibody, the servos, the foot
+//! force sensors, the floor, pushes, the IMU, and the fixed-step loop with its log.
+
+use std::time::{Duration, Instant};
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+
+use crate::controller::{ControlInput, Controller, Imu};
+use crate::error::{Error, Result};
+use crate::log::Log;
+use crate::model::{JointKind, Robot};
+use crate::sensing::{self, MAX_SUPPORT_POINTS, MIN_FORCE, SensorBank, SensorModel};
+
+/// Axis of a tilting or sloped floor (through the world origin, on the floor surface).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TiltAxis {
+    /// About the world x axis: a frontal-plane tilt (positive lowers the right, −y, side).
+    X,
+    /// About the world y axis: a sagittal-plane tilt (positive lowers the front, +x, side).
+    Y,
+}
+
+/// The floor: a plane through the origin with normal +z, possibly tilted.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Floor {
+    /// Flat and still.
+    Flat,
+    /// A fixed slope of `angle` [rad] about `axis` (right-hand rule).
+    Slope {
+        /// Tilt axis.
+        axis: TiltAxis,
+        /// Slope angle [rad], |angle| < π/3.
+        angle: f64,
+    },
+    /// A platform tilting about `axis` by a scripted angle profile: piecewise linear through
+    /// (`times[i]` [s], `angles[i]` [rad]), held at the ends.
+    Tilt {
+        /// Tilt axis.
+        axis: TiltAxis,
+        /// Strictly increasing times [s].
+        times: Vec<f64>,
+        /// Angles at those times [rad], |angle| < π/3.
+        angles: Vec<f64>,
+    },
+}
+
+impl Floor {
+    /// The floor's tilt angle at time `t` [rad] (0 for a flat floor).
+    pub fn angle_at(&self, t: f64) -> f64 {
+        match self {
+            Floor::Flat => 0.0,
+            Floor::Slope { angle, .. } => *angle,
+            Floor::Tilt { times, angles, .. } => {
+                if t <= times[0] {
+                    return angles[0];
+                }
+                for i in 1..times.len() {
+                    if t <= times[i] {
+                        let s = (t - times[i - 1]) / (times[i] - times[i - 1]);
+                        return angles[i - 1] + s * (angles[i] - angles[i - 1]);
+                    }
+                }
+                angles[angles.len() - 1]
+            }
+        }
+    }
+
+    fn axis(&self) -> TiltAxis {
+        match self {
+            Floor::Flat => TiltAxis::X,
+            Floor::Slope { axis, .. } | Floor::Tilt { axis, .. } => *axis,
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        let limit =
+            dany_core::Interval::open(-core::f64::consts::FRAC_PI_3, core::f64::consts::FRAC_PI_3);
+        match self {
+            Floor::Flat => Ok(()),
+            Floor::Slope { angle, .. } => {
+                dany_core::error::in_range("floor angle", *angle, limit)?;
+                Ok(())
+            }
+            Floor::Tilt { times, angles, .. } => {
+                if times.is_empty() {
+                    return Err(dany_core::Error::Empty {
+                        parameter: "floor times",
+                    }
+                    .into());
+                }
+                dany_core::error::same_length("floor angles", times.len(), angles.len())?;
+                for (i, (&t, &a)) in times.iter().zip(angles).enumerate() {
+                    dany_core::error::finite("floor times", t)?;
+                    dany_core::error::in_range("floor angle", a, limit)?;
+                    if i > 0 && !(t > times[i - 1]) {
+                        return Err(dany_core::Error::Invalid {
+                            parameter: "floor times",
+                            message: "must be strictly increasing",
+                        }
+                        .into());
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn rotation(&self, t: f64) -> Rotation {
+        let a = self.angle_at(t) as f32;
+        match self.axis() {
+            TiltAxis::X => Rotation::from_rotation_x(a),
+            TiltAxis::Y => Rotation::from_rotation_y(a),
+        }
+    }
+}
+
+/// A push: a force applied for a while at a point of a link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Push {
+    /// Index of the link in [`Robot::links`] (see [`Robot::link_index`]).
+    pub link: usize,
+    /// Point of application in the link frame [m].
+    pub point: [f64; 3],
+    /// Force in the world frame [N].
+    pub force: [f64; 3],
+    /// Start time [s].
+    pub start: f64,
+    /// Duration [s] (> 0); the impulse is `force · duration` [N·s].
+    pub duration: f64,
+}
+
+/// Settings of a simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimConfig {
+    /// Physics time step [s] (default 1e-3), in (0, 0.01].
+    pub dt: f64,
+    /// Controller period [s] (default 0.01): a whole multiple of `dt`.
+    pub control_period: f64,
+    /// Log period [s] (default: the controller period): a whole multiple of `dt`.
+    pub log_period: Option<f64>,
+    /// Seed of the sensor noise (same seed, same run).
+    pub seed: u64,
+    /// The force sensor model.
+    pub sensor: SensorModel,
+    /// The floor.
+    pub floor: Floor,
+    /// Friction coefficient between the sensor balls and the floor (default 1.0).
+    pub friction: f64,
+    /// Solver iterations (rapier substeps) per step (default 4).
+    pub solver_iterations: usize,
+    /// Torso tilt beyond which the robot counts as fallen [rad] (default 1.0).
+    pub fall_tilt: f64,
+    /// Stop a run when the robot falls (default true).
+    pub stop_on_fall: bool,
+    /// Pace runs to the wall clock (one controller period of simulated time per period of
+    /// real time) and count deadline misses (default false).
+    pub realtime: bool,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            dt: 1e-3,
+            control_period: 0.01,
+            log_period: None,
+            seed: 0,
+            sensor: SensorModel::default(),
+            floor: Floor::Flat,
+            friction: 1.0,
+            solver_iterations: 1,
+            fall_tilt: 1.0,
+            stop_on_fall: true,
+            realtime: false,
+        }
+    }
+}
+
+/// The number of `dt` steps in `period`, or an error if it is not a whole multiple.
+pub fn steps_per(parameter: &'static str, period: f64, dt: f64) -> Result<usize> {
+    dany_core::error::positive(parameter, period)?;
+    let n = (period / dt).round();
+    if n < 1.0 || ((n * dt) - period).abs() > 1e-9 * period.max(dt) {
+        return Err(dany_core::Error::Invalid {
+            parameter,
+            message: "must be a whole multiple of the physics step dt",
+        }
+        .into());
+    }
+    Ok(n as usize)
+}
+
+/// Statistics of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunStats {
+    /// Controller ticks run.
+    pub ticks: usize,
+    /// Physics steps run.
+    pub steps: u64,
+    /// Median compute time of one controller tick (its physics steps included) [s].
+    pub tick_median: f64,
+    /// 99th percentile of the tick compute time [s].
+    pub tick_p99: f64,
+    /// Longest tick compute time [s].
+    pub tick_max: f64,
+    /// Ticks whose compute time exceeded the controller period.
+    pub deadline_misses: usize,
+    /// Whether the robot fell (and, with `stop_on_fall`, the run stopped).
+    pub fell: bool,
+}
+
+struct JointSlot {
+    handle: MultibodyJointHandle,
+    link_id: usize,
+    assembly_id: usize,
+}
+
+/// The 3D simulation of a robot standing on a floor.
+pub struct Simulation {
+    robot: Robot,
+    config: SimConfig,
+    world: PhysicsWorld,
+    bodies: Vec<RigidBodyHandle>,
+    slots: Vec<JointSlot>,
+    actuated: Vec<usize>,
+    sensor_colliders: Vec<ColliderHandle>,
+    floor_body: RigidBodyHandle,
+    floor_collider: ColliderHandle,
+    steps_per_tick: usize,
+    steps_per_log: usize,
+    // State, per actuated joint.
+    targets: Vec<f64>,
+    motor_targets: Vec<f64>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    torque: Vec<f64>,
+    // Per sensor.
+    true_forces: Vec<f64>,
+    readings: Vec<f64>,
+    sensor_local: Vec<[f64; 2]>,
+    sensor_world: Vec<[f64; 3]>,
+    foot_of_sensor: Vec<usize>,
+    bank: SensorBank,
+    // Per foot.
+    foot_cop: Vec<Option<[f64; 2]>>,
+    pushes: Vec<Push>,
+    time: f64,
+    step: u64,
+    home_height: f64,
+    log: Log,
+}
+
+fn v3(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+fn quat(r: &UnitQuaternion<f64>) -> Rotation {
+    Rotation::from_xyzw(r.i as f32, r.j as f32, r.k as f32, r.w as f32).normalize()
+}
+
+fn pose(iso: &Isometry3<f64>) -> Pose {
+    Pose::from_parts(v3(&iso.translation.vector), quat(&iso.rotation))
+}
+
+const GROUP_SENSOR: Group = Group::GROUP_1;
+const GROUP_FLOOR: Group = Group::GROUP_2;
+
+impl Simulation {
+    /// The default robot (the Dany walker) with `config`.
+    pub fn dany_walker(config: SimConfig) -> Result<Self> {
+        Self::new(Robot::dany_walker()?, config)
+    }
+
+    /// Builds the rapier world for `robot`: a multibody with a floating base at the home
+    /// pose, its lowest sensor touching the floor.
+    ///
+    /// Errors: `dt` outside (0, 0.01] [s], a controller or log period that is not a whole
+    /// multiple of `dt`, a bad sensor model or floor profile, friction < 0, zero solver
+    /// iterations, a fall tilt outside (0, π].
+    pub fn new(robot: Robot, config: SimConfig) -> Result<Self> {
+        dany_core::error::in_range("dt", config.dt, dany_core::Interval::open_closed(0.0, 0.01))?;
+        let steps_per_tick = steps_per("control_period", config.control_period, config.dt)?;
+        let steps_per_log = steps_per(
+            "log_period",
+            config.log_period.unwrap_or(config.control_period),
+            config.dt,
+        )?;
+        config.floor.validate()?;
+        dany_core::error::non_negative("friction", config.friction)?;
+        if config.solver_iterations == 0 {
+            return Err(dany_core::Error::OutOfRange {
+                parameter: "solver_iterations",
+                value: 0.0,
+                accepted: dany_core::Interval::closed(1.0, 64.0),
+            }
+            .into());
+        }
+        dany_core::error::in_range(
+            "fall_tilt",
+            config.fall_tilt,
+            dany_core::Interval::open_closed(0.0, core::f64::consts::PI),
+        )?;
+        let bank = SensorBank::new(
+            config.sensor.clone(),
+            robot.sensors.len(),
+            config.dt,
+            config.seed,
+        )?;
+
+        // Forward kinematics at the home pose, pelvis at the origin.
+        let n_links = robot.links.len();
+        let mut link_pose = vec![Isometry3::<f64>::identity(); n_links];
+        for j in &robot.joints {
+            let rot = if j.kind == JointKind::Fixed {
+                UnitQuaternion::identity()
+            } else {
+                UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(j.axis), j.home)
+            };
+            let local = Isometry3::from_parts(
+                Translation3::from(j.origin_xyz),
+                UnitQuaternion::from_rotation_matrix(&j.origin_rot) * rot,
+            );
+            link_pose[j.child] = link_pose[j.parent] * local;
+        }
+        let lowest = robot
+            .sensors
+            .iter()
+            .map(|s| (link_pose[s.link] * nalgebra::Point3::from(s.point)).z)
+            .fold(f64::INFINITY, f64::min);
+        // A tenth of a millimetre of clearance: the robot settles onto the floor.
+        let lift = Vector3::new(0.0, 0.0, -lowest + 1e-4);
+        for p in &mut link_pose {
+            p.translation.vector += lift;
+        }
+
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        world.integration_parameters.dt = config.dt as f32;
+        world.integration_parameters.num_solver_iterations = config.solver_iterations;
+
+        // Floor: a kinematic slab whose top face passes through the body origin.
+        let floor_body = world.insert_body(
+            RigidBodyBuilder::kinematic_position_based()
+                .rotation(Vector::ZERO)
+                .can_sleep(false),
+        );
+        let floor_collider = world.insert_collider(
+            ColliderBuilder::cuboid(2.0, 2.0, 0.05)
+                .translation(Vector::new(0.0, 0.0, -0.05))
+                .friction(config.friction as f32)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .restitution(0.0)
+                .collision_groups(InteractionGroups::new(
+                    GROUP_FLOOR,
+                    GROUP_SENSOR,
+                    InteractionTestMode::And,
+                )),
+            Some(floor_body),
+        );
+        {
+            let rot = config.floor.rotation(0.0);
+            let fb = &mut world.bodies[floor_body];
+            fb.set_position(Pose::from_rotation(rot), true);
+        }
+
+        // Links as dynamic bodies with their URDF mass properties.
+        let mut bodies = Vec::with_capacity(n_links);
+        for (i, link) in robot.links.iter().enumerate() {
+            let inr = &link.inertial;
+            let m = inr.inertia;
+            let mat = Matrix::from_cols_array(&[
+                m[(0, 0)] as f32,
+                m[(1, 0)] as f32,
+                m[(2, 0)] as f32,
+                m[(0, 1)] as f32,
+                m[(1, 1)] as f32,
+                m[(2, 1)] as f32,
+                m[(0, 2)] as f32,
+                m[(1, 2)] as f32,
+                m[(2, 2)] as f32,
+            ]);
+            let mprops = MassProperties::with_inertia_matrix(v3(&inr.com), inr.mass as f32, mat);
+            let rb = RigidBodyBuilder::dynamic()
+                .pose(pose(&link_pose[i]))
+                .additional_mass_properties(mprops)
+                .can_sleep(false);
+            bodies.push(world.insert_body(rb));
+        }
+        // Sensor balls: the only ground contacts.
+        let mut sensor_colliders = Vec::with_capacity(robot.sensors.len());
+        for s in &robot.sensors {
+            let centre = s.point + Vector3::new(0.0, 0.0, s.radius);
+            let c = ColliderBuilder::ball(s.radius as f32)
+                .translation(v3(&centre))
+                .density(0.0)
+                .friction(config.friction as f32)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .restitution(0.0)
+                .collision_groups(InteractionGroups::new(
+                    GROUP_SENSOR,
+                    GROUP_FLOOR,
+                    InteractionTestMode::And,
+                ));
+            sensor_colliders.push(world.insert_collider(c, Some(bodies[s.link])));
+        }
+
+        // Joints, parent before child (the model's joint order is topological).
+        let mut handles = Vec::with_capacity(robot.joints.len());
+        for j in &robot.joints {
+            let data: GenericJoint = if j.kind == JointKind::Fixed {
+                GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
+                    .local_frame1(Pose::from_parts(
+                        v3(&j.origin_xyz),
+                        quat(&UnitQuaternion::from_rotation_matrix(&j.origin_rot)),
+                    ))
+                    .build()
+            } else {
+                // Rapier's revolute joint turns about the joint frame's x axis: align x with the axis.
+                let align = GenericJoint::complete_ang_frame(v3(&j.axis));
+                let frame1 = Pose::from_parts(
+                    v3(&j.origin_xyz),
+                    quat(&UnitQuaternion::from_rotation_matrix(&j.origin_rot)) * align,
+                );
+                let mut b = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                    .local_frame1(frame1)
+                    .local_frame2(Pose::from_rotation(align))
+                    .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                    .motor_position(
+                        JointAxis::AngX,
+                        j.home as f32,
+                        j.servo.stiffness as f32,
+                        j.servo.damping as f32,
+                    )
+                    .motor_max_force(JointAxis::AngX, j.servo.torque_limit as f32);
+                if j.kind == JointKind::Revolute {
+                    b = b.limits(JointAxis::AngX, [j.lower as f32, j.upper as f32]);
+                }
+                b.build()
+            };
+            let h = world
+                .multibody_joints
+                .insert(bodies[j.parent], bodies[j.child], data, true)
+                .ok_or_else(|| Error::Model {
+                    file: robot.source.clone(),
+                    element: format!("joint \"{}\"", j.name),
+                    message: "rapier rejected the joint (not a tree?)".into(),
+                })?;
+            handles.push(h);
+        }
+        let actuated: Vec<usize> = (0..robot.joints.len())
+            .filter(|&i| robot.joints[i].kind != JointKind::Fixed)
+            .collect();
+
+        // Home pose in the multibody's coordinates, armature, no artificial damping.
+        let mut slots = Vec::with_capacity(actuated.len());
+        {
+            let (mb, _) = world
+                .multibody_joints
+                .get_mut(handles[0])
+                .expect("the multibody exists");
+            mb.forward_kinematics(&world.bodies, true);
+            let ndofs = mb.ndofs();
+            let mut disp = vec![0.0f32; ndofs];
+            for &ji in &actuated {
+                let h = handles[ji];
+                let link_id = world.multibody_joints.get(h).expect("joint exists").1;
+                let (mb, _) = world.multibody_joints.get_mut(h).expect("joint exists");
+                let link = mb.link(link_id).expect("link exists");
+                let assembly_id = link.assembly_id();
+                disp[assembly_id] = robot.joints[ji].home as f32;
+                slots.push(JointSlot {
+                    handle: h,
+                    link_id,
+                    assembly_id,
+                });
+            }
+            let (mb, _) = world
+                .multibody_joints
+                .get_mut(handles[0])
+                .expect("the multibody exists");
+            mb.apply_displacements(&disp);
+            mb.forward_kinematics(&world.bodies, true);
+            mb.update_rigid_bodies(&mut world.bodies, true);
+            for d in mb.damping_mut().iter_mut() {
+                *d = 0.0;
+            }
+            for (s, &ji) in slots.iter().zip(&actuated) {
+                mb.armature_mut()[s.assembly_id] = robot.joints[ji].servo.armature as f32;
+            }
+        }
+
+        let n_act = actuated.len();
+        let n_s = robot.sensors.len();
+        let home: Vec<f64> = actuated.iter().map(|&i| robot.joints[i].home).collect();
+        let foot_of_sensor: Vec<usize> = (0..n_s)
+            .map(|s| {
+                robot
+                    .feet
+                    .iter()
+                    .position(|f| f.sensors.contains(&s))
+                    .unwrap_or(0)
+            })
+            .collect();
+        let sensor_local = robot
+            .sensors
+            .iter()
+            .map(|s| [s.point.x, s.point.y])
+            .collect();
+        let log = Log::for_robot(&robot);
+        let home_height = link_pose[robot.root].translation.vector.z;
+        let n_feet = robot.feet.len();
+        let mut sim = Self {
+            robot,
+            config,
+            world,
+            bodies,
+            slots,
+            actuated,
+            sensor_colliders,
+            floor_body,
+            floor_collider,
+            steps_per_tick,
+            steps_per_log,
+            targets: home.clone(),
+            motor_targets: home,
+            q: vec![0.0; n_act],
+            qd: vec![0.0; n_act],
+            torque: vec![0.0; n_act],
+            true_forces: vec![0.0; n_s],
+            readings: vec![0.0; n_s],
+            sensor_local,
+            sensor_world: vec![[0.0; 3]; n_s],
+            foot_of_sensor,
+            bank,
+            foot_cop: vec![None; n_feet],
+            pushes: Vec::new(),
+            time: 0.0,
+            step: 0,
+            home_height,
+            log,
+        };
+        sim.read_state()?;
+        Ok(sim)
+    }
+
+    /// The robot model.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Physics steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// Names of the actuated joints, in the order of every joint array.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.actuated
+            .iter()
+            .map(|&i| self.robot.joints[i].name.as_str())
+            .collect()
+    }
+
+    /// Names of the sensors, in the order of every sensor array.
+    pub fn sensor_names(&self) -> Vec<&str> {
+        self.robot.sensors.iter().map(|s| s.name.as_str()).collect()
+    }
+
+    /// Joint positions [rad].
+    pub fn joint_positions(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// Joint velocities [rad/s].
+    pub fn joint_velocities(&self) -> &[f64] {
+        &self.qd
+    }
+
+    /// Commanded joint targets [rad].
+    pub fn targets(&self) -> &[f64] {
+        &self.targets
+    }
+
+    /// The servos' rate-limited targets (what the position loops track now) [rad].
+    pub fn motor_targets(&self) -> &[f64] {
+        &self.motor_targets
+    }
+
+    /// Torque each servo applies, from the servo law
+    /// τ = clamp(k·(q* − q) − d·q̇, ±τ_max) at the end of the last step [N·m].
+    pub fn joint_torques(&self) -> &[f64] {
+        &self.torque
+    }
+
+    /// Force-sensor readings after the sensor model [N].
+    pub fn sensor_forces(&self) -> &[f64] {
+        &self.readings
+    }
+
+    /// True normal contact force at each sensor: Σ normal impulses / dt [N].
+    pub fn true_sensor_forces(&self) -> &[f64] {
+        &self.true_forces
+    }
+
+    /// Each sensor's contact point in the world frame [m].
+    pub fn sensor_positions(&self) -> &[[f64; 3]] {
+        &self.sensor_world
+    }
+
+    /// Each foot's centre of pressure in its own frame from the readings [4.9] [m].
+    pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
+        &self.foot_cop
+    }
+
+    /// The floor's current tilt angle [rad].
+    pub fn floor_angle(&self) -> f64 {
+        self.config.floor.angle_at(self.time)
+    }
+
+    /// The log recorded so far.
+    pub fn log(&self) -> &Log {
+        &self.log
+    }
+
+    /// Takes the log out, leaving an empty one with the same columns.
+    pub fn take_log(&mut self) -> Log {
+        let empty = Log::for_robot(&self.robot);
+        std::mem::replace(&mut self.log, empty)
+    }
+
+    /// Sets all joint targets [rad] (length = number of actuated joints, finite values;
+    /// clamped to the joint limits).
+    pub fn set_targets(&mut self, targets: &[f64]) -> Result<()> {
+        dany_core::error::same_length("targets", self.targets.len(), targets.len())?;
+        for &t in targets {
+            dany_core::error::finite("targets", t)?;
+        }
+        for (k, &t) in targets.iter().enumerate() {
+            let j = &self.robot.joints[self.actuated[k]];
+            self.targets[k] = t.clamp(j.lower, j.upper);
+        }
+        Ok(())
+    }
+
+    /// Sets the target of the joint called `name` [rad].
+    pub fn set_target(&mut self, name: &str, target: f64) -> Result<()> {
+        dany_core::error::finite("target", target)?;
+        let ji = self.robot.joint_index(name)?;
+        let k = self
+            .actuated
+            .iter()
+            .position(|&a| a == ji)
+            .ok_or_else(|| Error::Unknown {
+                kind: "actuated joint",
+                name: name.to_string(),
+                known: self.joint_names().join(", "),
+            })?;
+        let j = &self.robot.joints[ji];
+        self.targets[k] = target.clamp(j.lower, j.upper);
+        Ok(())
+    }
+
+    /// Schedules a push. Errors: unknown link, non-finite values, duration <= 0.
+    pub fn add_push(&mut self, push: Push) -> Result<()> {
+        if push.link >= self.robot.links.len() {
+            return Err(dany_core::Error::OutOfRange {
+                parameter: "push link",
+                value: push.link as f64,
+                accepted: dany_core::Interval::closed(0.0, self.robot.links.len() as f64 - 1.0),
+            }
+            .into());
+        }
+        for v in push.point.iter().chain(&push.force) {
+            dany_core::error::finite("push", *v)?;
+        }
+        dany_core::error::finite("push start", push.start)?;
+        dany_core::error::positive("push duration", push.duration)?;
+        self.pushes.push(push);
+        Ok(())
+    }
+
+    /// The torso IMU: orientation and body-frame angular velocity of the root link.
+    pub fn imu(&self) -> Imu {
+        let rb = &self.world.bodies[self.bodies[self.robot.root]];
+        let r = *rb.rotation();
+        let (w, x, y, z) = (r.w as f64, r.x as f64, r.y as f64, r.z as f64);
+        let uq = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
+        let (roll, pitch, yaw) = uq.euler_angles();
+        let wv = rb.angvel();
+        let body = uq.inverse() * Vector3::new(wv.x as f64, wv.y as f64, wv.z as f64);
+        Imu {
+            orientation: [w, x, y, z],
+            roll,
+            pitch,
+            yaw,
+            angular_velocity: [body.x, body.y, body.z],
+        }
+    }
+
+    /// The base (root link) position [m] and orientation quaternion (w, x, y, z).
+    pub fn base_pose(&self) -> ([f64; 3], [f64; 4]) {
+        let rb = &self.world.bodies[self.bodies[self.robot.root]];
+        let t = rb.translation();
+        let r = *rb.rotation();
+        (
+            [t.x as f64, t.y as f64, t.z as f64],
+            [r.w as f64, r.x as f64, r.y as f64, r.z as f64],
+        )
+    }
+
+    /// The true centre of mass of the robot in the world frame [m].
+    pub fn com(&self) -> [f64; 3] {
+        let mut c = [0.0; 3];
+        let mut m = 0.0;
+        for &h in &self.bodies {
+            let rb = &self.world.bodies[h];
+            let p = rb.center_of_mass();
+            let mi = rb.mass() as f64;
+            c[0] += mi * p.x as f64;
+            c[1] += mi * p.y as f64;
+            c[2] += mi * p.z as f64;
+            m += mi;
+        }
+        [c[0] / m, c[1] / m, c[2] / m]
+    }
+
+    /// The combined ZMP in the world frame from the readings: force-weighted over every
+    /// sensor of both feet (E5's physical combined ZMP) [m]; `None` without load.
+    pub fn zmp(&self) -> Option<[f64; 2]> {
+        Self::weighted(&self.sensor_world, &self.readings)
+    }
+
+    /// The combined centre of pressure from the true contact forces [m].
+    pub fn true_zmp(&self) -> Option<[f64; 2]> {
+        Self::weighted(&self.sensor_world, &self.true_forces)
+    }
+
+    fn weighted(points: &[[f64; 3]], forces: &[f64]) -> Option<[f64; 2]> {
+        let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
+        let n = points.len().min(MAX_SUPPORT_POINTS);
+        for i in 0..n {
+            pts[i] = [points[i][0], points[i][1]];
+        }
+        sensing::centre_of_pressure(&pts[..n], &forces[..n], MIN_FORCE)
+    }
+
+    /// The lateral total [4.10] from the readings (E5 convention) [m].
+    pub fn lateral_total(&self) -> Option<f64> {
+        if self.foot_cop.len() < 2 {
+            return None;
+        }
+        sensing::lateral_total(
+            self.foot_cop[0].map(|c| c[1]),
+            self.foot_cop[1].map(|c| c[1]),
+        )
+    }
+
+    /// Signed distance of the combined ZMP from the edge of the support polygon (the
+    /// convex hull of the loaded sensors' contact points), positive inside [m].
+    pub fn support_margin(&self) -> Option<f64> {
+        let zmp = self.zmp()?;
+        let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
+        let mut n = 0;
+        for (p, &f) in self.sensor_world.iter().zip(&self.readings) {
+            if f > MIN_FORCE && n < MAX_SUPPORT_POINTS {
+                pts[n] = [p[0], p[1]];
+                n += 1;
+            }
+        }
+        sensing::support_margin(&pts[..n], zmp)
+    }
+
+    /// Whether the robot has fallen: torso tilt beyond `fall_tilt`, or the pelvis below
+    /// half its home height.
+    pub fn fallen(&self) -> bool {
+        let (p, r) = self.base_pose();
+        // Tilt of the body z axis from the world z axis.
+        let cz = 1.0 - 2.0 * (r[1] * r[1] + r[2] * r[2]);
+        let tilt = cz.clamp(-1.0, 1.0).acos();
+        tilt > self.config.fall_tilt || p[2] < 0.5 * self.home_height
+    }
+
+    /// One physics step of `dt`: floor motion, pushes, servo targets, rapier, then the state,
+    /// the sensors and the servo torques are read back. A NaN or a runaway value stops with
+    /// [`Error::Unstable`].
+    pub fn step(&mut self) -> Result<()> {
+        let dt = self.config.dt;
+        let t_next = self.time + dt;
+        // Floor.
+        if matches!(self.config.floor, Floor::Tilt { .. }) {
+            let rot = self.config.floor.rotation(t_next);
+            self.world.bodies[self.floor_body].set_next_kinematic_rotation(rot);
+        }
+        // Pushes.
+        for (i, &h) in self.bodies.iter().enumerate() {
+            let rb = &mut self.world.bodies[h];
+            let mut any = false;
+            for p in &self.pushes {
+                if p.link == i && self.time >= p.start && self.time < p.start + p.duration {
+                    if !any {
+                        rb.reset_forces(false);
+                        any = true;
+                    }
+                    let world_point = rb.position().transform_point(Vector::new(
+                        p.point[0] as f32,
+                        p.point[1] as f32,
+                        p.point[2] as f32,
+                    ));
+                    rb.add_force_at_point(
+                        Vector::new(p.force[0] as f32, p.force[1] as f32, p.force[2] as f32),
+                        world_point,
+                        true,
+                    );
+                }
+            }
+            if !any && rb.user_force() != Vector::ZERO {
+                rb.reset_forces(false);
+            }
+        }
+        // Servo targets, rate-limited to the speed limit.
+        for (k, s) in self.slots.iter().enumerate() {
+            let servo = self.robot.joints[self.actuated[k]].servo;
+            let max_step = servo.speed_limit * dt;
+            let delta = (self.targets[k] - self.motor_targets[k]).clamp(-max_step, max_step);
+            self.motor_targets[k] += delta;
+            if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle)
+                && let Some(link) = mb.link_mut(s.link_id)
+            {
+                link.joint.data.set_motor_position(
+                    JointAxis::AngX,
+                    self.motor_targets[k] as f32,
+                    servo.stiffness as f32,
+                    servo.damping as f32,
+                );
+            }
+        }
+        self.world.step();
+        self.time = t_next;
+        self.step += 1;
+        self.read_state()
+    }
+
+    fn unstable(&self, location: &str, message: &str) -> Error {
+        Error::Unstable {
+            time: self.time,
+            step: self.step,
+            location: location.to_string(),
+            message: message.to_string(),
+        }
+    }
+
+    fn read_state(&mut self) -> Result<()> {
+        let dt = self.config.dt;
+        // Joints.
+        for (k, s) in self.slots.iter().enumerate() {
+            let (mb, _) = self
+                .world
+                .multibody_joints
+                .get(s.handle)
+                .ok_or_else(|| self.unstable("multibody", "joint lost"))?;
+            let link = mb
+                .link(s.link_id)
+                .ok_or_else(|| self.unstable("multibody", "link lost"))?;
+            let q = link.joint.coords()[3] as f64;
+            let qd = mb.generalized_velocity()[s.assembly_id] as f64;
+            if !q.is_finite() || !qd.is_finite() || qd.abs() > 1e3 {
+                let name = self.robot.joints[self.actuated[k]].name.clone();
+                return Err(self.unstable(
+                    &format!("joint \"{name}\""),
+                    &format!("q = {q} rad, qd = {qd} rad/s"),
+                ));
+            }
+            self.q[k] = q;
+            self.qd[k] = qd;
+            let servo = self.robot.joints[self.actuated[k]].servo;
+            self.torque[k] = (servo.stiffness * (self.motor_targets[k] - q) - servo.damping * qd)
+                .clamp(-servo.torque_limit, servo.torque_limit);
+        }
+        // Base.
+        let (p, _) = self.base_pose();
+        if !p.iter().all(|v| v.is_finite() && v.abs() < 1e3) {
+            let name = self.robot.links[self.robot.root].name.clone();
+            return Err(self.unstable(&format!("link \"{name}\""), &format!("position {p:?} m")));
+        }
+        // Sensors.
+        for (i, &c) in self.sensor_colliders.iter().enumerate() {
+            let f = match self.world.narrow_phase.contact_pair(c, self.floor_collider) {
+                Some(pair) => pair.total_impulse_magnitude() as f64 / dt,
+                None => 0.0,
+            };
+            if !f.is_finite() || f > 1e5 {
+                let name = self.robot.sensors[i].name.clone();
+                return Err(self.unstable(&format!("sensor \"{name}\""), &format!("force {f} N")));
+            }
+            self.true_forces[i] = f;
+            let spec = &self.robot.sensors[i];
+            let rb = &self.world.bodies[self.bodies[spec.link]];
+            let w = rb.position().transform_point(Vector::new(
+                spec.point.x as f32,
+                spec.point.y as f32,
+                spec.point.z as f32,
+            ));
+            self.sensor_world[i] = [w.x as f64, w.y as f64, w.z as f64];
+        }
+        self.process_sensors();
+        Ok(())
+    }
+
+    /// The sensor processing of one step: the sensor model on the true forces, then each
+    /// foot's centre of pressure [4.9] in its own frame. Allocates nothing.
+    pub fn process_sensors(&mut self) {
+        self.bank.process(&self.true_forces, &mut self.readings);
+        for (fi, foot) in self.robot.feet.iter().enumerate() {
+            let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
+            let mut fs = [0.0; MAX_SUPPORT_POINTS];
+            let mut n = 0;
+            for (s, &fo) in self.foot_of_sensor.iter().enumerate() {
+                if fo == fi && n < MAX_SUPPORT_POINTS {
+                    pts[n] = self.sensor_local[s];
+                    fs[n] = self.readings[s];
+                    n += 1;
+                }
+            }
+            let _ = foot;
+            self.foot_cop[fi] = sensing::centre_of_pressure(&pts[..n], &fs[..n], MIN_FORCE);
+        }
+    }
+
+    /// One controller tick: builds the [`ControlInput`] from the current state and lets
+    /// `controller` write the targets (validated: finite, clamped to the joint limits).
+    /// Allocates nothing itself.
+    pub fn control_tick(
+        &mut self,
+        controller: &mut dyn Controller,
+        scratch: &mut [f64],
+    ) -> Result<()> {
+        let n = self.targets.len();
+        let scratch = &mut scratch[..n];
+        scratch.copy_from_slice(&self.targets);
+        let imu = self.imu();
+        let input = ControlInput {
+            time: self.time,
+            period: self.config.control_period,
+            joint_positions: &self.q,
+            joint_velocities: &self.qd,
+            joint_targets: &self.targets,
+            sensor_forces: &self.readings,
+            sensor_points: &self.sensor_local,
+            foot_cop: &self.foot_cop,
+            lateral_total: self.lateral_total(),
+            zmp: self.zmp(),
+            imu,
+        };
+        controller.tick(&input, scratch)?;
+        for (k, &t) in scratch.iter().enumerate() {
+            if !t.is_finite() {
+                return Err(dany_core::Error::NotFinite {
+                    parameter: "controller target",
+                    value: t,
+                }
+                .into());
+            }
+            let j = &self.robot.joints[self.actuated[k]];
+            self.targets[k] = t.clamp(j.lower, j.upper);
+        }
+        Ok(())
+    }
+
+    /// Appends the current state as one row of the log.
+    pub fn record(&mut self) {
+        let zmp = self.zmp();
+        let true_zmp = self.true_zmp();
+        let margin = self.support_margin();
+        let lateral = self.lateral_total();
+        let (p, r) = self.base_pose();
+        let com = self.com();
+        let imu = self.imu();
+        let floor = self.floor_angle();
+        let log = &mut self.log;
+        log.begin_row();
+        log.push(self.time);
+        for v in p.iter().chain(&r) {
+            log.push(*v);
+        }
+        for v in [imu.roll, imu.pitch, imu.yaw] {
+            log.push(v);
+        }
+        for v in imu.angular_velocity {
+            log.push(v);
+        }
+        for s in [&self.q, &self.qd, &self.targets, &self.torque] {
+            for v in s.iter() {
+                log.push(*v);
+            }
+        }
+        for v in &self.readings {
+            log.push(*v);
+        }
+        for v in &self.true_forces {
+            log.push(*v);
+        }
+        for p in &self.sensor_world {
+            log.push(p[0]);
+            log.push(p[1]);
+        }
+        for c in &self.foot_cop {
+            let c = c.unwrap_or([f64::NAN, f64::NAN]);
+            log.push(c[0]);
+            log.push(c[1]);
+        }
+        for (fi, foot) in self.robot.feet.iter().enumerate() {
+            let total: f64 = foot.sensors.iter().map(|&s| self.readings[s]).sum();
+            let _ = fi;
+            log.push(if total > MIN_FORCE { 1.0 } else { 0.0 });
+        }
+        log.push(lateral.unwrap_or(f64::NAN));
+        let z = zmp.unwrap_or([f64::NAN, f64::NAN]);
+        log.push(z[0]);
+        log.push(z[1]);
+        let z = true_zmp.unwrap_or([f64::NAN, f64::NAN]);
+        log.push(z[0]);
+        log.push(z[1]);
+        for v in com {
+            log.push(v);
+        }
+        log.push(margin.unwrap_or(f64::NAN));
+        log.push(floor);
+        log.end_row();
+    }
+
+    /// Runs for `duration` [s] with `controller` ticking every controller period (the
+    /// first tick at the current time), recording the log every log period. `progress` is
+    /// called after every tick with the fraction done; returning `false` stops the run.
+    ///
+    /// Errors: duration < 0 or not finite; a controller error; numerical blow-up.
+    pub fn run(
+        &mut self,
+        duration: f64,
+        controller: &mut dyn Controller,
+        mut progress: Option<&mut dyn FnMut(f64) -> bool>,
+    ) -> Result<RunStats> {
+        dany_core::error::non_negative("duration", duration)?;
+        let total_steps = (duration / self.config.dt).round() as u64;
+        let ticks = total_steps.div_ceil(self.steps_per_tick as u64) as usize;
+        let rows = total_steps.div_ceil(self.steps_per_log as u64) as usize + 1;
+        self.log.reserve(rows);
+        let mut times: Vec<f64> = Vec::with_capacity(ticks);
+        let mut scratch = vec![0.0; self.targets.len()];
+        let mut stats = RunStats::default();
+        let period = Duration::from_secs_f64(self.config.control_period);
+        let t0 = Instant::now();
+        let mut done = 0u64;
+        if self.step == 0 && self.log.rows() == 0 {
+            self.record();
+        }
+        while done < total_steps {
+            let tick_start = Instant::now();
+            if self.step % self.steps_per_tick as u64 == 0 {
+                self.control_tick(controller, &mut scratch)?;
+            }
+            let mut n = 0;
+            while done < total_steps && (n == 0 || self.step % self.steps_per_tick as u64 != 0) {
+                self.step()?;
+                done += 1;
+                n += 1;
+                if self.step % self.steps_per_log as u64 == 0 {
+                    self.record();
+                }
+            }
+            let elapsed = tick_start.elapsed();
+            times.push(elapsed.as_secs_f64());
+            stats.ticks += 1;
+            if elapsed > period {
+                stats.deadline_misses += 1;
+            }
+            if self.config.realtime {
+                let deadline = t0 + period * stats.ticks as u32;
+                let now = Instant::now();
+                if deadline > now {
+                    std::thread::sleep(deadline - now);
+                }
+            }
+            if self.fallen() {
+                stats.fell = true;
+                if self.config.stop_on_fall {
+                    break;
+                }
+            }
+            if let Some(cb) = progress.as_deref_mut()
+                && !cb(done as f64 / total_steps.max(1) as f64)
+            {
+                break;
+            }
+        }
+        stats.steps = done;
+        times.sort_by(|a, b| a.total_cmp(b));
+        if !times.is_empty() {
+            stats.tick_median = times[times.len() / 2];
+            stats.tick_p99 = times[((times.len() as f64 * 0.99) as usize).min(times.len() - 1)];
+            stats.tick_max = times[times.len() - 1];
+        }
+        Ok(stats)
+    }
+}

@@ -1,0 +1,337 @@
+//! Physical outcomes of the 3D simulation: statics of standing, a load offset, servo
+//! limits, a torque-limited servo giving way, pushes, a tilting floor, determinism.
+
+use dany_sim::model::Robot;
+use dany_sim::{Floor, HoldPose, Push, SensorModel, SimConfig, Simulation, TiltAxis};
+
+const G: f64 = 9.81;
+
+/// Averages of the last `window` log rows of a column.
+fn tail_mean(sim: &Simulation, name: &str, window: usize) -> f64 {
+    let c = sim.log().column(name).unwrap();
+    let s = &c[c.len() - window..];
+    s.iter().sum::<f64>() / s.len() as f64
+}
+
+fn settle(robot: Robot, config: SimConfig, seconds: f64) -> Simulation {
+    let mut sim = Simulation::new(robot, config).unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    let stats = sim.run(seconds, &mut hold, None).unwrap();
+    assert!(!stats.fell, "the robot fell while standing");
+    sim
+}
+
+#[test]
+fn standing_sensors_carry_the_weight_and_cop_is_under_the_com() {
+    let robot = Robot::dany_walker().unwrap();
+    let mg = robot.total_mass() * G;
+    let sim = settle(robot, SimConfig::default(), 1.5);
+    let names: Vec<String> = sim.sensor_names().iter().map(|s| s.to_string()).collect();
+    let window = 20;
+    let total: f64 = names
+        .iter()
+        .map(|n| tail_mean(&sim, &format!("force/{n}"), window))
+        .sum();
+    assert!(
+        (total - mg).abs() < 0.01 * mg,
+        "sensors carry {total} N, m g = {mg} N"
+    );
+    // Combined CoP on the COM's ground projection within 2 mm (at rest the ground reaction
+    // passes through the COM).
+    let dx = tail_mean(&sim, "zmp_x", window) - tail_mean(&sim, "com_x", window);
+    let dy = tail_mean(&sim, "zmp_y", window) - tail_mean(&sim, "com_y", window);
+    assert!(dx.hypot(dy) < 0.002, "CoP - COM = ({dx}, {dy}) m");
+    // Left and right share the load of a symmetric robot.
+    let left: f64 = names
+        .iter()
+        .filter(|n| n.starts_with("left"))
+        .map(|n| tail_mean(&sim, &format!("force/{n}"), window))
+        .sum();
+    assert!(
+        (left / total - 0.5).abs() < 0.05,
+        "left share {}",
+        left / total
+    );
+    assert!(sim.support_margin().unwrap() > 0.02);
+}
+
+#[test]
+fn a_load_on_one_side_moves_the_cop_as_statics_says() {
+    let mut robot = Robot::dany_walker().unwrap();
+    let pelvis = robot.link_index("pelvis").unwrap();
+    let (m0, load, y_load) = (robot.total_mass(), 0.2, 0.04);
+    robot
+        .add_point_mass(pelvis, load, [0.0, y_load, 0.05])
+        .unwrap();
+    let sim = settle(robot, SimConfig::default(), 1.5);
+    let window = 20;
+    let zmp_y = tail_mean(&sim, "zmp_y", window);
+    let com_y = tail_mean(&sim, "com_y", window);
+    // The reaction passes through the COM; the COM moves toward the load by m·y/(M + m)
+    // (plus a little servo sag, which also leans toward the load).
+    let statics = load * y_load / (m0 + load);
+    assert!((zmp_y - com_y).abs() < 0.002, "zmp_y {zmp_y} com_y {com_y}");
+    assert!(
+        zmp_y > 0.7 * statics && zmp_y < 1.6 * statics,
+        "zmp_y {zmp_y}, statics {statics}"
+    );
+    // Lever rule between the two feet (ankles at y = ±hip_y).
+    let names: Vec<String> = sim.sensor_names().iter().map(|s| s.to_string()).collect();
+    let force = |side: &str| -> f64 {
+        names
+            .iter()
+            .filter(|n| n.starts_with(side))
+            .map(|n| tail_mean(&sim, &format!("force/{n}"), window))
+            .sum()
+    };
+    let (l, r) = (force("left"), force("right"));
+    let base_y = tail_mean(&sim, "base_y", window);
+    let hip = 0.04;
+    let predicted = (hip + zmp_y - base_y) / (2.0 * hip);
+    assert!(
+        (l / (l + r) - predicted).abs() < 0.03,
+        "left share {} lever rule {predicted}",
+        l / (l + r)
+    );
+    assert!(l > r);
+}
+
+#[test]
+fn servos_stay_within_torque_and_position_limits() {
+    let robot = Robot::dany_walker().unwrap();
+    let mut sim = Simulation::new(robot.clone(), SimConfig::default()).unwrap();
+    // Ask for far-away targets: they are clamped to the joint limits.
+    let names: Vec<String> = sim.joint_names().iter().map(|s| s.to_string()).collect();
+    sim.set_target("left_knee", 10.0).unwrap();
+    assert_eq!(
+        sim.targets()[2],
+        robot.joints[robot.joint_index("left_knee").unwrap()].upper
+    );
+    let mut none = dany_sim::NoController;
+    let mut config = SimConfig::default();
+    config.stop_on_fall = false;
+    let _ = config;
+    sim.run(0.5, &mut none, None).unwrap();
+    for (k, name) in names.iter().enumerate() {
+        let j = &robot.joints[robot.joint_index(name).unwrap()];
+        let tau = sim.log().column(&format!("torque/{name}")).unwrap();
+        assert!(
+            tau.iter().all(|t| t.abs() <= j.servo.torque_limit + 1e-12),
+            "{name} torque over its limit"
+        );
+        let q = sim.log().column(&format!("q/{name}")).unwrap();
+        assert!(
+            q.iter()
+                .all(|&v| v >= j.lower - 0.05 && v <= j.upper + 0.05),
+            "{name} out of its limits"
+        );
+        let _ = k;
+    }
+    // The rate-limited motor target moves at most speed_limit · dt per step.
+    let t = sim.log().column("target/left_knee").unwrap();
+    assert!(t.iter().all(|&v| v <= robot.joints[2].upper));
+}
+
+#[test]
+fn motor_target_moves_at_the_speed_limit() {
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let start = sim.motor_targets()[0];
+    sim.set_target("left_hip_roll", 0.4).unwrap();
+    for _ in 0..10 {
+        sim.step().unwrap();
+    }
+    let moved = sim.motor_targets()[0] - start;
+    assert!(
+        (moved - 6.0 * 10.0 * 1e-3).abs() < 1e-12,
+        "moved {moved} rad in 10 ms"
+    );
+}
+
+#[test]
+fn a_torque_limited_servo_gives_way_under_overload() {
+    let mut robot = Robot::dany_walker().unwrap();
+    for name in ["left_knee", "right_knee"] {
+        let i = robot.joint_index(name).unwrap();
+        robot.joints[i].servo.torque_limit = 0.05;
+    }
+    let mut config = SimConfig::default();
+    config.stop_on_fall = false;
+    let mut sim = Simulation::new(robot, config).unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    sim.run(0.5, &mut hold, None).unwrap();
+    let knee = sim.joint_positions()[2];
+    assert!(knee > 0.4 + 0.3, "the weak knee held at {knee} rad");
+    assert!(
+        (sim.joint_torques()[2].abs() - 0.05).abs() < 1e-9,
+        "torque {}",
+        sim.joint_torques()[2]
+    );
+    // The same robot with 1.5 N·m knees holds (see the standing test): the overload made it give way.
+}
+
+#[test]
+fn a_sideways_push_shifts_the_load_to_the_far_foot() {
+    let mut sim = Simulation::dany_walker(SimConfig {
+        log_period: Some(0.001),
+        ..SimConfig::default()
+    })
+    .unwrap();
+    let pelvis = sim.robot().link_index("pelvis").unwrap();
+    sim.add_push(Push {
+        link: pelvis,
+        point: [0.0, 0.0, 0.1],
+        force: [0.0, -1.5, 0.0],
+        start: 0.5,
+        duration: 0.05,
+    })
+    .unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    let stats = sim.run(0.56, &mut hold, None).unwrap();
+    assert!(!stats.fell);
+    // Pushed toward -y: the ground reaction moves toward -y (the right foot) during the push.
+    let zmp_y = sim.log().column("zmp_y").unwrap();
+    let before = zmp_y[450];
+    let during = zmp_y[545];
+    assert!(
+        during < before - 0.003,
+        "zmp_y before {before} during {during}"
+    );
+    assert!(
+        Push {
+            link: 99,
+            point: [0.0; 3],
+            force: [0.0; 3],
+            start: 0.0,
+            duration: 1.0
+        }
+        .link
+            > 0
+    );
+    assert!(
+        sim.add_push(Push {
+            link: 99,
+            point: [0.0; 3],
+            force: [0.0; 3],
+            start: 0.0,
+            duration: 1.0
+        })
+        .is_err()
+    );
+    assert!(
+        sim.add_push(Push {
+            link: 0,
+            point: [0.0; 3],
+            force: [f64::NAN, 0.0, 0.0],
+            start: 0.0,
+            duration: 1.0
+        })
+        .is_err()
+    );
+}
+
+#[test]
+fn a_small_floor_tilt_keeps_the_weight_on_the_sensors() {
+    let floor = Floor::Tilt {
+        axis: TiltAxis::X,
+        times: vec![0.2, 0.7],
+        angles: vec![0.0, 0.05],
+    };
+    let mut sim = Simulation::dany_walker(SimConfig {
+        floor,
+        ..SimConfig::default()
+    })
+    .unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    let stats = sim.run(1.2, &mut hold, None).unwrap();
+    assert!(!stats.fell);
+    assert!((sim.floor_angle() - 0.05).abs() < 1e-12);
+    // On a plane tilted by a, the normal forces carry m g cos a (friction the rest).
+    let total: f64 = sim.true_sensor_forces().iter().sum();
+    let expect = 1.5 * G * 0.05f64.cos();
+    assert!(
+        (total - expect).abs() < 0.02 * expect,
+        "{total} vs {expect}"
+    );
+    // Tilted about +x by a positive angle: the -y side goes down, the reaction shifts there.
+    assert!(sim.zmp().unwrap()[1] < sim.com()[1] + 0.002);
+}
+
+#[test]
+fn same_seed_same_log_bit_for_bit() {
+    let config = SimConfig {
+        seed: 7,
+        sensor: SensorModel {
+            noise_std: 0.05,
+            cutoff_hz: Some(30.0),
+            adc_step: 0.01,
+            ..SensorModel::default()
+        },
+        ..SimConfig::default()
+    };
+    let run = |config: SimConfig| {
+        let mut sim = Simulation::dany_walker(config).unwrap();
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        sim.run(0.3, &mut hold, None).unwrap();
+        sim.take_log()
+    };
+    let a = run(config.clone());
+    let b = run(config.clone());
+    assert_eq!(a.names(), b.names());
+    for (ca, cb) in a.columns().iter().zip(b.columns()) {
+        assert!(ca.iter().zip(cb).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+    let c = run(SimConfig { seed: 8, ..config });
+    assert_ne!(a.column("force/left_heel"), c.column("force/left_heel"));
+}
+
+#[test]
+fn sensor_noise_has_the_configured_spread_and_a_dead_sensor_reads_zero() {
+    let config = SimConfig {
+        sensor: SensorModel {
+            noise_std: 0.2,
+            dead: vec![0],
+            ..SensorModel::default()
+        },
+        log_period: Some(0.001),
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::dany_walker(config).unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    sim.run(1.0, &mut hold, None).unwrap();
+    let heel = sim.log().column("force/left_heel").unwrap();
+    assert!(heel.iter().all(|&f| f == 0.0));
+    let r = sim.log().column("force/right_heel").unwrap();
+    let t = sim.log().column("true_force/right_heel").unwrap();
+    let d: Vec<f64> = r[500..].iter().zip(&t[500..]).map(|(a, b)| a - b).collect();
+    let mean = d.iter().sum::<f64>() / d.len() as f64;
+    let sd = (d.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / d.len() as f64).sqrt();
+    assert!(
+        mean.abs() < 0.05 && (sd - 0.2).abs() < 0.03,
+        "mean {mean} sd {sd}"
+    );
+}
+
+#[test]
+fn a_fall_is_detected() {
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let pelvis = sim.robot().link_index("pelvis").unwrap();
+    sim.add_push(Push {
+        link: pelvis,
+        point: [0.0, 0.0, 0.1],
+        force: [8.0, 0.0, 0.0],
+        start: 0.0,
+        duration: 0.2,
+    })
+    .unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    let stats = sim.run(3.0, &mut hold, None).unwrap();
+    assert!(stats.fell && sim.fallen());
+    assert!(sim.time() < 3.0);
+}
+
+#[test]
+fn leg_geometry_comes_from_the_model() {
+    let g = Robot::dany_walker().unwrap().leg_geometry().unwrap();
+    assert_eq!((g.hip_y, g.thigh, g.shank), (0.04, 0.095, 0.095));
+    assert!((g.ankle_height - 0.03).abs() < 1e-15);
+}

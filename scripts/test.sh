@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs Dany with its test extras into ./.venv and runs every test: Rust (cargo
+# test on the workspace) and Python (pytest). Run from anywhere: bash scripts/test.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+python3 -m venv .venv
+.venv/bin/python -m pip install -q --upgrade pip
+.venv/bin/python -m pip install -q ".[test]"
+
+cargo test --workspace --exclude dany-py
+cargo test -p dany-core --no-default-features --lib
+.venv/bin/python -m pytest -q

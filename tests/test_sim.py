@@ -1,0 +1,188 @@
+"""The simulator from Python: physical outcomes, the log, controllers, bad input."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dany
+from dany.sim import Simulation, load_log, save_log
+
+G = 9.81
+
+
+@pytest.fixture(scope="module")
+def standing() -> Simulation:
+    sim = Simulation()
+    stats = sim.run(1.0)
+    assert not stats["fell"]
+    return sim
+
+
+def test_standing_sensors_carry_m_g_and_cop_is_under_com(standing: Simulation) -> None:
+    log = standing.log()
+    mg = standing.total_mass * G
+    total = sum(log[f"force/{s}"][-10:].mean() for s in standing.sensor_names)
+    assert abs(total - mg) < 0.01 * mg
+    dx = log["zmp_x"][-10:].mean() - log["com_x"][-10:].mean()
+    dy = log["zmp_y"][-10:].mean() - log["com_y"][-10:].mean()
+    assert math.hypot(dx, dy) < 0.002
+    left = sum(log[f"force/{s}"][-10:].mean() for s in standing.sensor_names if s.startswith("left"))
+    assert abs(left / total - 0.5) < 0.05
+    assert standing.support_margin is not None and standing.support_margin > 0.02
+
+
+def test_model_figures_and_leg_geometry(standing: Simulation) -> None:
+    assert standing.joint_names[:5] == [
+        "left_hip_roll",
+        "left_hip_pitch",
+        "left_knee",
+        "left_ankle_pitch",
+        "left_ankle_roll",
+    ]
+    assert standing.total_mass == pytest.approx(1.5)
+    g = standing.leg_geometry()
+    assert g == pytest.approx({"hip_y": 0.04, "thigh": 0.095, "shank": 0.095, "ankle_height": 0.03})
+    assert standing.sensor_points_local().shape == (6, 3)
+
+
+def test_load_offset_moves_the_cop_toward_the_load() -> None:
+    sim = Simulation(loads=[("pelvis", 0.2, (0.0, 0.04, 0.05))])
+    sim.run(1.0)
+    log = sim.log()
+    zmp_y = log["zmp_y"][-10:].mean()
+    statics = 0.2 * 0.04 / 1.7
+    assert 0.7 * statics < zmp_y < 1.6 * statics
+    assert abs(zmp_y - log["com_y"][-10:].mean()) < 0.002
+
+
+def test_weak_knees_give_way() -> None:
+    sim = Simulation(torque_limits={"left_knee": 0.05, "right_knee": 0.05}, stop_on_fall=False)
+    sim.run(0.5)
+    assert sim.q[2] > 0.7
+    assert abs(abs(sim.torques[2]) - 0.05) < 1e-9
+    assert np.all(np.abs(sim.log()["torque/left_hip_pitch"]) <= 1.5)
+
+
+def test_determinism_same_seed_same_log() -> None:
+    def run(seed: int) -> dict[str, np.ndarray]:
+        sim = Simulation(seed=seed, noise_std=0.05, cutoff_hz=30.0)
+        sim.run(0.2)
+        return sim.log()
+
+    a, b, c = run(3), run(3), run(4)
+    assert a.keys() == b.keys()
+    for k in a:
+        assert np.array_equal(a[k], b[k], equal_nan=True), k
+    assert not np.array_equal(a["force/left_heel"], c["force/left_heel"])
+
+
+def test_python_controller_and_targets_by_name() -> None:
+    sim = Simulation()
+    seen: list[float] = []
+
+    def crouch(inp: dict) -> dict[str, float]:
+        seen.append(inp["time"])
+        assert inp["forces"].shape == (6,)
+        return {"left_knee": 0.5, "right_knee": 0.5}
+
+    sim.run(0.3, crouch)
+    assert seen[:3] == pytest.approx([0.0, 0.01, 0.02])
+    assert sim.q[2] == pytest.approx(0.5, abs=0.03)
+    sim.set_targets({"left_hip_roll": 0.1})
+    assert sim.targets[0] == pytest.approx(0.1)
+    sim.set_targets(np.zeros(10))
+    assert np.all(sim.targets == 0.0)
+
+
+def test_progress_and_stop() -> None:
+    sim = Simulation()
+    fractions: list[float] = []
+
+    def progress(f: float) -> bool:
+        fractions.append(f)
+        return f < 0.5
+
+    stats = sim.run(1.0, progress=progress)
+    assert fractions and fractions[-1] >= 0.5
+    assert stats["steps"] < 1000
+
+
+def test_log_saves_as_npz(tmp_path: Path, standing: Simulation) -> None:
+    path = tmp_path / "run.npz"
+    standing.save(str(path))
+    back = load_log(str(path))
+    log = standing.log()
+    assert back.keys() == log.keys()
+    assert np.array_equal(back["time"], log["time"])
+    save_log(log, str(tmp_path / "again.npz"))
+
+
+def test_plot_and_animation(tmp_path: Path, standing: Simulation) -> None:
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from dany.plot import animate_run, plot_run, support_polygon
+
+    fig = plot_run(standing.log())
+    assert len(fig.axes) == 4
+    poly = support_polygon(standing.log(), -1)
+    # Heels and outer toe corners (the inner toe corners lie on the front edge).
+    assert 4 <= poly.shape[0] <= 6
+    assert poly[:, 0].min() == pytest.approx(-0.035, abs=2e-3)
+    assert poly[:, 1].max() == pytest.approx(0.065, abs=2e-3)
+    log = {k: v[:20] for k, v in standing.log().items()}
+    anim = animate_run(log, path=str(tmp_path / "run.gif"), every=4)
+    assert (tmp_path / "run.gif").stat().st_size > 0
+    assert anim is not None
+
+
+def test_tilting_floor_and_push() -> None:
+    sim = Simulation(floor="tilt", floor_axis="x", floor_times=[0.1, 0.5], floor_angles=[0.0, 0.05])
+    sim.push("pelvis", (0.0, 0.5, 0.0), 0.05, start=0.6, point=(0.0, 0.0, 0.1))
+    stats = sim.run(0.8)
+    assert not stats["fell"]
+    assert sim.log()["floor_angle"][-1] == pytest.approx(0.05)
+
+
+def test_bad_inputs() -> None:
+    with pytest.raises(ValueError, match="dt"):
+        Simulation(dt=0.0)
+    with pytest.raises(dany.DanyError, match="control_period"):
+        Simulation(control_period=0.0105)
+    with pytest.raises(ValueError, match="unknown joint"):
+        Simulation().set_targets({"left_elbow": 0.1})
+    with pytest.raises(ValueError, match="finite"):
+        Simulation().set_targets(np.full(10, np.nan))
+    with pytest.raises(ValueError, match="unknown sensor"):
+        Simulation(dead_sensors=["nose"])
+    with pytest.raises(NotImplementedError):
+        Simulation(dim="sagittal")
+    with pytest.raises(ValueError, match="floor"):
+        Simulation(floor="bumpy")
+
+
+def test_bad_model_file_names_file_and_element(tmp_path: Path) -> None:
+    src = (Path(__file__).parents[1] / "crates/dany-sim/models/dany_walker.urdf").read_text()
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(src.replace('<mass value="0.15"/>', '<mass value="0"/>', 1))
+    with pytest.raises(ValueError, match=r"bad\.urdf.*left_thigh.*mass"):
+        Simulation(str(bad))
+    bad.write_text("<robot><link></robot>")
+    with pytest.raises(ValueError, match="malformed XML"):
+        Simulation(str(bad))
+    good = tmp_path / "good.urdf"
+    good.write_text(src)
+    assert Simulation(str(good)).total_mass == pytest.approx(1.5)
+
+
+def test_controller_exception_becomes_an_error() -> None:
+    def broken(inp: dict) -> None:
+        raise RuntimeError("boom")
+
+    with pytest.raises(ValueError, match="boom"):
+        Simulation().run(0.05, broken)
