@@ -5,10 +5,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import dany
 import numpy as np
 import pytest
-
-import dany
 from dany.sim import Simulation, load_log, save_log
 
 G = 9.81
@@ -30,7 +29,9 @@ def test_standing_sensors_carry_m_g_and_cop_is_under_com(standing: Simulation) -
     dx = log["zmp_x"][-10:].mean() - log["com_x"][-10:].mean()
     dy = log["zmp_y"][-10:].mean() - log["com_y"][-10:].mean()
     assert math.hypot(dx, dy) < 0.002
-    left = sum(log[f"force/{s}"][-10:].mean() for s in standing.sensor_names if s.startswith("left"))
+    left = sum(
+        log[f"force/{s}"][-10:].mean() for s in standing.sensor_names if s.startswith("left")
+    )
     assert abs(left / total - 0.5) < 0.05
     assert standing.support_margin is not None and standing.support_margin > 0.02
 
@@ -186,3 +187,63 @@ def test_controller_exception_becomes_an_error() -> None:
 
     with pytest.raises(ValueError, match="boom"):
         Simulation().run(0.05, broken)
+
+
+def _mujoco_standing(sim: Simulation, seconds: float) -> tuple[np.ndarray, np.ndarray]:
+    """The same model file standing in MuJoCo: per-sensor normal forces [N] and positions."""
+    mujoco = pytest.importorskip(
+        "mujoco", reason="the MuJoCo cross-check needs `pip install dany[mujoco]`"
+    )
+    src = (Path(__file__).parents[1] / "crates/dany-sim/models/dany_walker.urdf").read_text()
+    spec = mujoco.MjSpec.from_string(src)
+    spec.body("pelvis").add_freejoint()
+    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1, 1, 0.1])
+    spec.option.timestep = sim.dt
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    for j in sim.joint_names:
+        # The servo of the model's dany:servo element and <limit effort>.
+        spec.joint(j).armature = 0.001
+        a = spec.add_actuator(name=j, target=j, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        a.gainprm[0] = 30.0
+        a.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+        a.biasprm[:3] = [0.0, -30.0, -0.5]
+        a.forcelimited = True
+        a.forcerange = [-1.5, 1.5]
+    m = spec.compile()
+    d = mujoco.MjData(m)
+    home = sim.targets
+    for k, j in enumerate(sim.joint_names):
+        d.qpos[m.joint(j).qposadr[0]] = home[k]
+    d.ctrl[:] = home
+    d.qpos[:3] = sim.base_pose[0]
+    d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+    for _ in range(round(seconds / sim.dt)):
+        mujoco.mj_step(m, d)
+    forces = np.zeros(len(sim.sensor_names))
+    points = np.zeros((len(sim.sensor_names), 2))
+    out = np.zeros(6)
+    for i in range(d.ncon):
+        c = d.contact[i]
+        g = c.geom2 if m.geom(c.geom1).type == mujoco.mjtGeom.mjGEOM_PLANE else c.geom1
+        name = m.geom(g).name.removesuffix("_sensor")
+        k = sim.sensor_names.index(name)
+        mujoco.mj_contactForce(m, d, i, out)
+        forces[k] += out[0]
+        points[k] = c.pos[:2]
+    return forces, points
+
+
+def test_mujoco_cross_check_standing() -> None:
+    sim = Simulation()
+    mj_forces, mj_points = _mujoco_standing(sim, 1.5)
+    sim.run(1.5)
+    log = sim.log()
+    ours = np.array([log[f"force/{s}"][-1] for s in sim.sensor_names])
+    mg = sim.total_mass * G
+    assert abs(mj_forces.sum() - mg) < 0.01 * mg
+    assert abs(ours.sum() - mj_forces.sum()) < 0.01 * mg
+    mj_cop = (mj_forces[:, None] * mj_points).sum(axis=0) / mj_forces.sum()
+    our_cop = np.array([log["zmp_x"][-1], log["zmp_y"][-1]])
+    assert np.hypot(*(mj_cop - our_cop)) < 1e-3, (mj_cop, our_cop)
+    left = [s.startswith("left") for s in sim.sensor_names]
+    assert abs(ours[left].sum() / ours.sum() - mj_forces[left].sum() / mj_forces.sum()) < 0.02

@@ -485,7 +485,7 @@ class Simulation:
         floor_times: Sequence[float] | None = None,
         floor_angles: Sequence[float] | None = None,
         friction: float = 1.0,
-        solver_iterations: int = 4,
+        solver_iterations: int = 1,
         fall_tilt: float = 1.0,
         stop_on_fall: bool = True,
         realtime: bool = False,
@@ -737,3 +737,101 @@ class BipedMassModel:
 def gait_joint_angles(gait: Gait, dt: float = 0.01, geometry: LegGeometry | None = None) -> dict[str, NDArray[np.float64]]:
     """t (T,), left (T,5), right (T,5) [rad] along a gait."""
 # --- end kinematics ---
+
+# --- zmp ---
+ZMP_DEFAULT_MIN_FORCE: float
+
+def zmp_from_wrenches(
+    points: ArrayLike, forces: ArrayLike, torques: ArrayLike | None = None, min_force: float = ...
+) -> Any:
+    """ZMP of forces at points plus free torques [4.1]-[4.4] (see dany.zmp.from_wrenches)."""
+
+def zmp_from_multibody(
+    masses: ArrayLike,
+    positions: ArrayLike,
+    accelerations: ArrayLike,
+    inertias: ArrayLike | None = None,
+    angular_accelerations: ArrayLike | None = None,
+    g: float = ...,
+    min_force: float = ...,
+) -> Any:
+    """ZMP of a multibody [4.5]-[4.6] (see dany.zmp.from_multibody)."""
+
+def zmp_from_com(
+    com: ArrayLike, com_acceleration: ArrayLike, mass: float, g: float = ..., min_force: float = ...
+) -> Any:
+    """Cart-table ZMP from the centre of mass (see dany.zmp.from_com)."""
+
+def zmp_from_ankle_torque(
+    ankle_torque: ArrayLike,
+    vertical_force: ArrayLike,
+    horizontal_force: ArrayLike | None = None,
+    ankle_height: ArrayLike | None = None,
+    min_force: float = ...,
+) -> Any:
+    """Sagittal ZMP from the ankle pitch torque [4.7] (see dany.zmp.from_ankle_torque)."""
+
+def zmp_lateral_total(p1: Any, p2: Any) -> Any:
+    """The chapter's lateral total P1 - P2 [4.10] (see dany.zmp.lateral_total)."""
+
+def zmp_from_sensors(forces: ArrayLike, positions: ArrayLike, min_force: float = ...) -> Any:
+    """Centre of pressure of force sensors [4.9] (see dany.zmp.from_sensors)."""
+
+def zmp_combined(
+    cop1: ArrayLike | None,
+    force1: ArrayLike,
+    cop2: ArrayLike | None,
+    force2: ArrayLike,
+    min_force: float = ...,
+) -> Any:
+    """Force-weighted ZMP of both feet, world frame (see dany.zmp.combined)."""
+
+def zmp_foot_corners(
+    centre: tuple[float, float], yaw: float, length: float, width: float
+) -> NDArray[np.float64]:
+    """The four corners (4, 2) [m] of a rectangular sole (see dany.zmp.foot_corners)."""
+
+class SupportPolygon:
+    """The support polygon [4.8]: the convex hull of ground contact points (x, y) [m].
+
+    Built from points of shape (n, 2) or (n, 3) (z dropped), any number; the hull keeps
+    at most 64 vertices. Degenerate hulls (one point, a segment) have no inside: their
+    margin is minus the distance to them.
+    """
+
+    def __init__(self, points: ArrayLike) -> None: ...
+    def contains(self, p: ArrayLike) -> Any:
+        """Whether p, shape (2,)/(3,) or (T, 2)/(T, 3), is inside (boundary included)."""
+
+    def margin(self, p: ArrayLike) -> Any:
+        """Signed distance [m] from p to the boundary: positive inside, negative outside."""
+
+    @property
+    def vertices(self) -> NDArray[np.float64]:
+        """The hull's vertices (k, 2) [m], counter-clockwise."""
+
+    @property
+    def is_degenerate(self) -> bool:
+        """True for a point or a segment."""
+
+    def __len__(self) -> int: ...
+
+class SupportInterval:
+    """The sagittal ZMP criterion [4.8]: x in (min, max) = (-x_a, x_b) [m]."""
+
+    def __init__(self, min: float, max: float) -> None: ...
+    def contains(self, x: ArrayLike) -> Any:
+        """Whether x is inside, ends included."""
+
+    def margin(self, x: ArrayLike) -> Any:
+        """Signed distance [m] to the nearer end: positive inside."""
+
+    @property
+    def min(self) -> float:
+        """Rear end [m]."""
+
+    @property
+    def max(self) -> float:
+        """Front end [m]."""
+
+# --- end zmp ---

@@ -102,7 +102,9 @@ def plot_run(
         poly = support_polygon(log, row)
         if len(poly):
             closed = np.vstack([poly, poly[:1]])
-            ax.plot(closed[:, 0], closed[:, 1], "k" + style, lw=1, label=f"support t={t[row]:.2f} s")
+            ax.plot(
+                closed[:, 0], closed[:, 1], "k" + style, lw=1, label=f"support t={t[row]:.2f} s"
+            )
     ax.plot(log["zmp_x"], log["zmp_y"], label="ZMP")
     ax.plot(log["com_x"], log["com_y"], label="COM (ground)")
     ax.set_aspect("equal", adjustable="datalim")
@@ -129,11 +131,11 @@ def plot_run(
 def _stick_points(log: Mapping[str, np.ndarray], row: int) -> dict[str, np.ndarray]:
     """Base, sensors (per foot) and COM at one row, for drawing."""
     base = np.array([log["base_x"][row], log["base_y"][row], log["base_z"][row]])
-    feet: dict[str, np.ndarray] = {}
+    feet: dict[str, list[np.ndarray]] = {}
     for s in _names(log, "force/"):
         side = s.split("_")[0]
         p = np.array([log[f"sensor_x/{s}"][row], log[f"sensor_y/{s}"][row]])
-        feet.setdefault(side, []).append(p)  # type: ignore[arg-type]
+        feet.setdefault(side, []).append(p)
     com = np.array([log["com_x"][row], log["com_y"][row], log["com_z"][row]])
     return {"base": base, "com": com, **{k: np.array(v) for k, v in feet.items()}}
 
@@ -168,8 +170,8 @@ def animate_run(
 
     rows = list(range(0, len(log["time"]), max(1, every)))
     fig, (front, side) = plt.subplots(1, 2, figsize=(8, 4))
-    arts = {}
-    for ax, (i, label) in ((front, (1, "y [m]")), (side, (0, "x [m]"))):
+    arts: dict[tuple[Any, str], Any] = {}
+    for ax, label in ((front, "y [m]"), (side, "x [m]")):
         ax.set_xlim(-0.15, 0.15)
         ax.set_ylim(-0.02, 0.4)
         ax.set_aspect("equal")

@@ -129,7 +129,8 @@ class Simulation(_Simulation):
     friction : float
         Friction coefficient of the sensor balls on the floor.
     solver_iterations : int
-        rapier solver iterations (substeps) per step.
+        rapier solver iterations (substeps) per step; default 1 (2 and 4 give the same
+        statics and cost 1.7x and 3x).
     fall_tilt : float
         Torso tilt in [rad] beyond which the robot counts as fallen.
     stop_on_fall : bool

@@ -104,7 +104,7 @@ impl PySimulation {
     #[pyo3(signature = (model=None, *, dim="3d", dt=1e-3, control_period=0.01, log_period=None, seed=0,
         noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=f64::INFINITY, dead_sensors=Vec::new(),
         floor="flat", floor_axis="x", floor_angle=0.0, floor_times=None, floor_angles=None,
-        friction=1.0, solver_iterations=4, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
+        friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
         torque_limits=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(

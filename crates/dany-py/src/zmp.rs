@@ -46,10 +46,13 @@ impl Rows<'_> {
     }
 }
 
+/// The array's numbers in C (row-major) order: borrowed when the array is C-contiguous
+/// (numpy's `as_slice` would also take a Fortran-ordered array, in memory order).
 fn flat<'a>(arr: &'a PyReadonlyArrayDyn<'_, f64>) -> Cow<'a, [f64]> {
-    match arr.as_slice() {
-        Ok(s) => Cow::Borrowed(s),
-        Err(_) => Cow::Owned(arr.as_array().iter().copied().collect()),
+    let view = arr.as_array();
+    match view.to_slice() {
+        Some(s) => Cow::Borrowed(s),
+        None => Cow::Owned(view.iter().copied().collect()),
     }
 }
 

@@ -8,7 +8,10 @@
 //! Units are SI: [m], [s], [rad], [N], [N·m]. World frame: x forward, y left, z up,
 //! gravity (0, 0, −9.81) m/s². Equation numbers such as \[4.9\] are the thesis chapter's.
 #![warn(missing_docs)]
+// `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod balance;
 pub mod controller;
 pub mod error;
 pub mod log;

@@ -16,19 +16,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use crate::error::{Error, Result};
 
-/// The leg dimensions of a Dany-style biped (mirror of `dany_core::kinematics::LegGeometry`,
-/// which is read from the model with [`Robot::leg_geometry`]) [m].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LegGeometry {
-    /// Lateral offset of each hip point from the pelvis origin [m].
-    pub hip_y: f64,
-    /// Hip pitch axis to knee axis [m].
-    pub thigh: f64,
-    /// Knee axis to ankle pitch axis [m].
-    pub shank: f64,
-    /// Ankle point to sole [m].
-    pub ankle_height: f64,
-}
+pub use dany_core::kinematics::LegGeometry;
 
 /// The default model file's text (the Dany walker).
 pub const DANY_WALKER_URDF: &str = include_str!("../models/dany_walker.urdf");

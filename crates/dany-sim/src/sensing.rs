@@ -200,119 +200,32 @@ impl SensorBank {
 }
 
 /// Centre of pressure of a set of sensors [4.9]: p = Σ F_i p_i / Σ F_i over the sensor
-/// points p_i (any frame, x and y) with readings F_i >= 0 [N]; `None` when Σ F_i <
-/// `min_force` (no vertical load, so no centre of pressure).
+/// points p_i (any frame, x and y) with readings F_i [N]; `None` when Σ F_i <
+/// `min_force` (no vertical load, so no centre of pressure) or an input is not finite.
+/// Delegates to [`dany_core::zmp::centre_of_pressure`].
 pub fn centre_of_pressure(points: &[[f64; 2]], forces: &[f64], min_force: f64) -> Option<[f64; 2]> {
-    let mut total = 0.0;
-    let mut sx = 0.0;
-    let mut sy = 0.0;
-    for (p, &f) in points.iter().zip(forces) {
-        total += f;
-        sx += f * p[0];
-        sy += f * p[1];
-    }
-    if total < min_force || total <= 0.0 {
-        None
-    } else {
-        Some([sx / total, sy / total])
-    }
+    dany_core::zmp::centre_of_pressure(forces, points, min_force).ok()
 }
 
 /// The chapter's lateral total [4.10]: P_ZMP1 − P_ZMP2, where P_ZMP1 is the left foot's
 /// lateral centre of pressure in its own frame (y positive outward, to the left) and
 /// P_ZMP2 the right foot's measured outward too (its frame's −y), following erratum E5 so
 /// that a lean toward the left foot gives a positive total [m]. `None` when a foot has no
-/// centre of pressure.
+/// centre of pressure. Delegates to [`dany_core::zmp::lateral_total`].
 pub fn lateral_total(left_cop_y: Option<f64>, right_cop_y: Option<f64>) -> Option<f64> {
     match (left_cop_y, right_cop_y) {
-        (Some(l), Some(r)) => Some(l - (-r)),
+        (Some(l), Some(r)) => dany_core::zmp::lateral_total(l, -r).ok(),
         _ => None,
     }
 }
 
 /// Signed distance of `p` from the boundary of the convex hull of `points` [m]: positive
-/// inside, negative outside. With one point it is minus the distance to it; with two the
-/// hull is the segment (never strictly inside); `None` without points. At most
-/// [`MAX_SUPPORT_POINTS`] points are used; allocates nothing.
+/// inside, negative outside; for one point or a segment minus the distance to it; `None`
+/// without points or with more than [`MAX_SUPPORT_POINTS`]. Delegates to
+/// [`dany_core::zmp::SupportPolygon`]; allocates nothing.
 pub fn support_margin(points: &[[f64; 2]], p: [f64; 2]) -> Option<f64> {
-    let mut hull = [[0.0; 2]; MAX_SUPPORT_POINTS + 1];
-    let n = convex_hull(points, &mut hull);
-    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
-    match n {
-        0 => None,
-        1 => Some(-dist(hull[0], p)),
-        _ => {
-            let mut inside = n >= 3;
-            let mut best = f64::INFINITY;
-            for i in 0..n {
-                let a = hull[i];
-                let b = hull[(i + 1) % n];
-                let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-                let len2 = ex * ex + ey * ey;
-                let t = if len2 > 0.0 {
-                    (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let d = dist([a[0] + t * ex, a[1] + t * ey], p);
-                best = best.min(d);
-                // Counter-clockwise hull: inside means left of every edge.
-                if ex * (p[1] - a[1]) - ey * (p[0] - a[0]) < 0.0 {
-                    inside = false;
-                }
-            }
-            Some(if inside { best } else { -best })
-        }
-    }
-}
-
-/// Convex hull (Andrew's monotone chain) of up to [`MAX_SUPPORT_POINTS`] points into `out`,
-/// counter-clockwise, without repeated points; returns the number of hull vertices.
-pub fn convex_hull(points: &[[f64; 2]], out: &mut [[f64; 2]; MAX_SUPPORT_POINTS + 1]) -> usize {
-    let n = points.len().min(MAX_SUPPORT_POINTS);
-    let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
-    pts[..n].copy_from_slice(&points[..n]);
-    let pts = &mut pts[..n];
-    // Insertion sort by (x, y): n is tiny.
-    for i in 1..n {
-        let mut j = i;
-        while j > 0
-            && (pts[j][0] < pts[j - 1][0]
-                || (pts[j][0] == pts[j - 1][0] && pts[j][1] < pts[j - 1][1]))
-        {
-            pts.swap(j, j - 1);
-            j -= 1;
-        }
-    }
-    if n == 0 {
-        return 0;
-    }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
-        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    };
-    let mut k = 0;
-    for i in 0..n {
-        while k >= 2 && cross(out[k - 2], out[k - 1], pts[i]) <= 0.0 {
-            k -= 1;
-        }
-        out[k] = pts[i];
-        k += 1;
-    }
-    let lower = k + 1;
-    for i in (0..n.saturating_sub(1)).rev() {
-        while k >= lower && cross(out[k - 2], out[k - 1], pts[i]) <= 0.0 {
-            k -= 1;
-        }
-        out[k] = pts[i];
-        k += 1;
-    }
-    // The last point equals the first.
-    let mut m = if n > 1 { k - 1 } else { 1 };
-    // Drop duplicates of a degenerate hull (all points equal).
-    if m == 2 && out[0] == out[1] {
-        m = 1;
-    }
-    m
+    let poly = dany_core::zmp::SupportPolygon::<MAX_SUPPORT_POINTS>::new(points).ok()?;
+    Some(poly.margin(p))
 }
 
 #[cfg(test)]

@@ -147,7 +147,8 @@ pub struct SimConfig {
     pub floor: Floor,
     /// Friction coefficient between the sensor balls and the floor (default 1.0).
     pub friction: f64,
-    /// Solver iterations (rapier substeps) per step (default 4).
+    /// Solver iterations (rapier substeps) per step (default 1: standing statics, slopes and
+    /// tilts agree with 2 and 4 substeps to well under 1 %, at 1.7x and 3x the speed).
     pub solver_iterations: usize,
     /// Torso tilt beyond which the robot counts as fallen [rad] (default 1.0).
     pub fall_tilt: f64,
@@ -337,6 +338,10 @@ impl Simulation {
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         world.integration_parameters.dt = config.dt as f32;
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
+        // Contact recycling keeps a pair's contact normal and points frozen while the pair
+        // moves less than 5 cm: far too coarse for a 0.3 m robot on a tilting floor (the
+        // normals stayed vertical while the floor tilted). Always recompute contacts.
+        world.integration_parameters.contact_recycling = false;
 
         // Floor: a kinematic slab whose top face passes through the body origin.
         let floor_body = world.insert_body(
@@ -920,7 +925,7 @@ impl Simulation {
     /// foot's centre of pressure [4.9] in its own frame. Allocates nothing.
     pub fn process_sensors(&mut self) {
         self.bank.process(&self.true_forces, &mut self.readings);
-        for (fi, foot) in self.robot.feet.iter().enumerate() {
+        for fi in 0..self.robot.feet.len() {
             let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
             let mut fs = [0.0; MAX_SUPPORT_POINTS];
             let mut n = 0;
@@ -931,7 +936,6 @@ impl Simulation {
                     n += 1;
                 }
             }
-            let _ = foot;
             self.foot_cop[fi] = sensing::centre_of_pressure(&pts[..n], &fs[..n], MIN_FORCE);
         }
     }
@@ -1018,9 +1022,8 @@ impl Simulation {
             log.push(c[0]);
             log.push(c[1]);
         }
-        for (fi, foot) in self.robot.feet.iter().enumerate() {
+        for foot in &self.robot.feet {
             let total: f64 = foot.sensors.iter().map(|&s| self.readings[s]).sum();
-            let _ = fi;
             log.push(if total > MIN_FORCE { 1.0 } else { 0.0 });
         }
         log.push(lateral.unwrap_or(f64::NAN));
@@ -1065,15 +1068,17 @@ impl Simulation {
         }
         while done < total_steps {
             let tick_start = Instant::now();
-            if self.step % self.steps_per_tick as u64 == 0 {
+            if self.step.is_multiple_of(self.steps_per_tick as u64) {
                 self.control_tick(controller, &mut scratch)?;
             }
             let mut n = 0;
-            while done < total_steps && (n == 0 || self.step % self.steps_per_tick as u64 != 0) {
+            while done < total_steps
+                && (n == 0 || !self.step.is_multiple_of(self.steps_per_tick as u64))
+            {
                 self.step()?;
                 done += 1;
                 n += 1;
-                if self.step % self.steps_per_log as u64 == 0 {
+                if self.step.is_multiple_of(self.steps_per_log as u64) {
                     self.record();
                 }
             }

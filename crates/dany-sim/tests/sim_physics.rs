@@ -108,11 +108,8 @@ fn servos_stay_within_torque_and_position_limits() {
         robot.joints[robot.joint_index("left_knee").unwrap()].upper
     );
     let mut none = dany_sim::NoController;
-    let mut config = SimConfig::default();
-    config.stop_on_fall = false;
-    let _ = config;
     sim.run(0.5, &mut none, None).unwrap();
-    for (k, name) in names.iter().enumerate() {
+    for name in names.iter() {
         let j = &robot.joints[robot.joint_index(name).unwrap()];
         let tau = sim.log().column(&format!("torque/{name}")).unwrap();
         assert!(
@@ -125,7 +122,6 @@ fn servos_stay_within_torque_and_position_limits() {
                 .all(|&v| v >= j.lower - 0.05 && v <= j.upper + 0.05),
             "{name} out of its limits"
         );
-        let _ = k;
     }
     // The rate-limited motor target moves at most speed_limit · dt per step.
     let t = sim.log().column("target/left_knee").unwrap();
@@ -154,8 +150,10 @@ fn a_torque_limited_servo_gives_way_under_overload() {
         let i = robot.joint_index(name).unwrap();
         robot.joints[i].servo.torque_limit = 0.05;
     }
-    let mut config = SimConfig::default();
-    config.stop_on_fall = false;
+    let config = SimConfig {
+        stop_on_fall: false,
+        ..SimConfig::default()
+    };
     let mut sim = Simulation::new(robot, config).unwrap();
     let mut hold = HoldPose::new(sim.targets().to_vec());
     sim.run(0.5, &mut hold, None).unwrap();
@@ -334,4 +332,31 @@ fn leg_geometry_comes_from_the_model() {
     let g = Robot::dany_walker().unwrap().leg_geometry().unwrap();
     assert_eq!((g.hip_y, g.thigh, g.shank), (0.04, 0.095, 0.095));
     assert!((g.ankle_height - 0.03).abs() < 1e-15);
+    // One description of the robot: the model file and dany-core's default agree.
+    let core = dany_core::kinematics::LegGeometry::DANY_WALKER;
+    assert_eq!(
+        (g.hip_y, g.thigh, g.shank),
+        (core.hip_y, core.thigh, core.shank)
+    );
+    assert!((g.ankle_height - core.ankle_height).abs() < 1e-15);
+}
+
+#[test]
+fn realtime_mode_paces_to_the_wall_clock_and_reports_tick_times() {
+    let mut sim = Simulation::dany_walker(SimConfig {
+        realtime: true,
+        ..SimConfig::default()
+    })
+    .unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    let start = std::time::Instant::now();
+    let stats = sim.run(0.1, &mut hold, None).unwrap();
+    let wall = start.elapsed().as_secs_f64();
+    assert!(wall >= 0.095, "a 0.1 s run took {wall} s of wall time");
+    assert_eq!((stats.ticks, stats.steps), (10, 100));
+    assert!(
+        stats.tick_median > 0.0
+            && stats.tick_median <= stats.tick_p99
+            && stats.tick_p99 <= stats.tick_max
+    );
 }

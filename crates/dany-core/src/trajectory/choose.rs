@@ -312,14 +312,14 @@ pub fn choose_gait(
             Ok(tr) => {
                 let (mut worst, mut when) = (f64::INFINITY, 0.0);
                 for (&m, &t) in tr.margin.iter().zip(&tr.t) {
-                    if !(m >= worst) {
+                    if m < worst || m.is_nan() {
                         worst = m;
                         when = t;
                     }
                 }
                 outcome.worst_margin = worst;
                 outcome.worst_time = when;
-                if !(worst >= options.min_margin) {
+                if worst < options.min_margin || worst.is_nan() {
                     outcome.rejection = Some(Rejection::ZmpOutside {
                         t: when,
                         margin: worst,

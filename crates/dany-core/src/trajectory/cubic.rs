@@ -50,7 +50,7 @@ impl Cubic {
         finite("v0", v0)?;
         finite("p1", p1)?;
         finite("v1", v1)?;
-        if !(t1 > t0) {
+        if t1 <= t0 {
             return Err(Error::OutOfRange {
                 parameter: "t1",
                 value: t1,

@@ -295,7 +295,7 @@ impl Gait {
     }
 
     fn stance_side(&self, k: usize) -> Side {
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             self.p.first_stance
         } else {
             self.p.first_stance.other()
