@@ -739,6 +739,8 @@ def gait_joint_angles(gait: Gait, dt: float = 0.01, geometry: LegGeometry | None
 # --- end kinematics ---
 
 # --- zmp ---
+from typing import final as _final
+
 ZMP_DEFAULT_MIN_FORCE: float
 
 def zmp_from_wrenches(
@@ -791,6 +793,7 @@ def zmp_foot_corners(
 ) -> NDArray[np.float64]:
     """The four corners (4, 2) [m] of a rectangular sole (see dany.zmp.foot_corners)."""
 
+@_final
 class SupportPolygon:
     """The support polygon [4.8]: the convex hull of ground contact points (x, y) [m].
 
@@ -799,7 +802,7 @@ class SupportPolygon:
     margin is minus the distance to them.
     """
 
-    def __init__(self, points: ArrayLike) -> None: ...
+    def __new__(cls, points: ArrayLike) -> SupportPolygon: ...
     def contains(self, p: ArrayLike) -> Any:
         """Whether p, shape (2,)/(3,) or (T, 2)/(T, 3), is inside (boundary included)."""
 
@@ -816,10 +819,11 @@ class SupportPolygon:
 
     def __len__(self) -> int: ...
 
+@_final
 class SupportInterval:
     """The sagittal ZMP criterion [4.8]: x in (min, max) = (-x_a, x_b) [m]."""
 
-    def __init__(self, min: float, max: float) -> None: ...
+    def __new__(cls, min: float, max: float) -> SupportInterval: ...
     def contains(self, x: ArrayLike) -> Any:
         """Whether x is inside, ends included."""
 
@@ -835,3 +839,45 @@ class SupportInterval:
         """Front end [m]."""
 
 # --- end zmp ---
+
+# --- balance ---
+def balance_tilt(
+    law: str,
+    *,
+    angle: float,
+    ramp: float = 1.0,
+    hold: float = 1.0,
+    settle: float = 0.5,
+    axis: str = "x",
+    gu: float = 0.003,
+    ge: float = 50.0,
+    gr: float = 0.5,
+    ki: float = 2.0,
+    phi_limit: float = 0.5,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """The tilting-floor scenario (Figure 5.15) with one balance law.
+
+    Parameters
+    ----------
+    law : str
+        "off", "fuzzy_pd" or "pid".
+    angle : float
+        Largest floor tilt in [rad], |angle| < 1.
+    ramp : float
+        Time between tilt angles in [s].
+    hold : float
+        Time held at each angle in [s].
+    settle : float
+        Standing time before the floor moves in [s].
+    axis : str
+        "x" (frontal plane) or "y" (sagittal).
+    gu, ge, gr : float
+        Fuzzy PD gains.
+    ki : float
+        PID integral gain.
+    phi_limit : float
+        Limit of the roll correction in [rad].
+    seed : int
+        Sensor-noise seed.
+    """

@@ -50,9 +50,34 @@ def _fuzzy(args: argparse.Namespace) -> dict[str, Any]:
     return summary
 
 
+def _balance(args: argparse.Namespace) -> dict[str, Any]:
+    import math
+
+    from dany._dany import balance_tilt
+
+    laws = ["off", "fuzzy_pd", "pid"] if args.law == "all" else [args.law]
+    rows = {}
+    for law in laws:
+        if not args.json:
+            print(f"running {law} on a +-{args.tilt_deg:g} deg tilting floor ...", file=sys.stderr, flush=True)
+        rows[law] = balance_tilt(
+            law, angle=math.radians(args.tilt_deg), ramp=args.ramp, hold=args.hold, settle=args.settle,
+            axis=args.axis, gu=args.gu, ge=args.ge, gr=args.gr, ki=args.ki, seed=args.seed,
+        )
+    if len(rows) == 1:
+        return next(iter(rows.values()))
+    return rows
+
+
 def _print(summary: dict[str, Any], as_json: bool) -> None:
     if as_json:
         print(json.dumps(summary))
+        return
+    if all(isinstance(v, dict) for v in summary.values()):
+        keys = list(next(iter(summary.values())).keys())
+        print("  ".join(f"{k:>18}" for k in keys))
+        for row in summary.values():
+            print("  ".join(f"{v:>18.4g}" if isinstance(v, float) else f"{v!s:>18}" for v in row.values()))
         return
     width = max(len(k) for k in summary)
     for k, v in summary.items():
@@ -89,6 +114,29 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--out", default="dany-out", help="folder for plots and the C header [default dany-out]")
     f.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     f.set_defaults(run=_fuzzy)
+
+    b = sub.add_parser(
+        "balance",
+        help="the tilting-floor scenario (Figure 5.15): the robot balances with each controller",
+        description="The floor tilts in the frontal plane to +angle, holds, goes to -angle, holds, "
+        "and returns to 0, while the balance loop (fuzzy PD, PID or none) drives the hip-roll and "
+        "ankle-roll servos from the foot force sensors. Prints, per controller: fell or not, time "
+        "reached [s], torso tilt [deg], ZMP error RMS [mm], worst support margin [mm], share of time "
+        "with the ZMP inside the support polygon, largest roll correction [rad], real-time factor.",
+    )
+    b.add_argument("--tilt-deg", type=float, default=10.0, help="largest floor tilt in [deg] [default 10]")
+    b.add_argument("--ramp", type=float, default=1.0, help="time to move between tilt angles in [s] [default 1]")
+    b.add_argument("--hold", type=float, default=1.0, help="time held at each angle in [s] [default 1]")
+    b.add_argument("--settle", type=float, default=0.5, help="standing time before the floor moves in [s] [default 0.5]")
+    b.add_argument("--axis", choices=["x", "y"], default="x", help="tilt axis: x frontal plane, y sagittal [default x]")
+    b.add_argument("--law", choices=["all", "off", "fuzzy_pd", "pid"], default="all", help="controller(s) to run [default all]")
+    b.add_argument("--gu", type=float, default=0.003, help="fuzzy PD output gain Gu in [rad] per tick [default 0.003]")
+    b.add_argument("--ge", type=float, default=50.0, help="fuzzy PD error gain Ge in [1/m] [default 50]")
+    b.add_argument("--gr", type=float, default=0.5, help="fuzzy PD rate gain Gr in [s/m] [default 0.5]")
+    b.add_argument("--ki", type=float, default=2.0, help="PID baseline integral gain in [rad/(m s)] [default 2]")
+    b.add_argument("--seed", type=int, default=0, help="seed of the sensor noise [default 0]")
+    b.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    b.set_defaults(run=_balance)
     return p
 
 

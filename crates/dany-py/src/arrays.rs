@@ -33,7 +33,7 @@ pub fn as_f64_array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArrayDyn
     }
     let np = obj.py().import("numpy")?;
     let converted = np.getattr("asarray")?.call1((obj, "float64"))?;
-    Ok(converted.extract::<PyReadonlyArrayDyn<'py, f64>>()?)
+    converted.extract::<PyReadonlyArrayDyn<'py, f64>>()
 }
 
 /// A ValueError naming `name` and the index of its first non-finite element.

@@ -4,10 +4,13 @@
 //! mapped to Python exceptions once ([`errors`]). All the numbers are computed in
 //! `dany-core` and `dany-sim`. One file per domain, each with a `register` function.
 #![warn(missing_docs)]
+// Python signatures with many keyword arguments and tuple returns are the interface.
+#![allow(clippy::too_many_arguments, clippy::type_complexity)]
 
 use pyo3::prelude::*;
 
 mod arrays;
+mod balance;
 mod control;
 mod errors;
 mod fuzzy;
@@ -27,5 +30,6 @@ fn _dany(m: &Bound<'_, PyModule>) -> PyResult<()> {
     trajectory::register(m)?;
     kinematics::register(m)?;
     sim::register(m)?;
+    balance::register(m)?;
     Ok(())
 }

@@ -574,10 +574,7 @@ impl PySupportPolygon {
     fn new(points: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (pts, lead) = ground_points("points", points)?;
         if lead.len() != 1 {
-            return Err(bad(format!(
-                "points must have shape (n, 2) or (n, 3), got {:?} rows",
-                lead
-            )));
+            return Err(bad("points must have shape (n, 2) or (n, 3)".to_string()));
         }
         Ok(Self {
             inner: Polygon::from_many(&pts).py()?,

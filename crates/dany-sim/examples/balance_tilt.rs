@@ -3,7 +3,9 @@
 
 use dany_core::control::PidParams;
 use dany_core::fuzzy::FuzzyPdParams;
-use dany_sim::balance::{BalanceController, BalanceLaw, LateralSignal, RollJoints, TiltScenario, run_balance};
+use dany_sim::balance::{
+    BalanceController, BalanceLaw, LateralSignal, RollJoints, TiltScenario, run_balance,
+};
 use dany_sim::{Floor, SimConfig, Simulation, TiltAxis};
 
 fn main() -> dany_sim::Result<()> {
@@ -11,7 +13,12 @@ fn main() -> dany_sim::Result<()> {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(10.0);
-    let arg = |i: usize, d: f64| std::env::args().nth(i).and_then(|a| a.parse().ok()).unwrap_or(d);
+    let arg = |i: usize, d: f64| {
+        std::env::args()
+            .nth(i)
+            .and_then(|a| a.parse().ok())
+            .unwrap_or(d)
+    };
     let gu: f64 = arg(2, FuzzyPdParams::DANY_WALKER.gu);
     let ge: f64 = arg(3, FuzzyPdParams::DANY_WALKER.ge);
     let scenario = TiltScenario {
@@ -23,7 +30,12 @@ fn main() -> dany_sim::Result<()> {
     let (times, angles) = scenario.profile();
     for law in [
         BalanceLaw::Off,
-        BalanceLaw::FuzzyPd(FuzzyPdParams { gu, ge, inc: gu / 12.0, ..FuzzyPdParams::DANY_WALKER }),
+        BalanceLaw::FuzzyPd(FuzzyPdParams {
+            gu,
+            ge,
+            inc: gu / 12.0,
+            ..FuzzyPdParams::DANY_WALKER
+        }),
         BalanceLaw::Pid(PidParams::new(0.0, 2.0, 0.0, 0.01)),
     ] {
         let config = SimConfig {
@@ -38,7 +50,11 @@ fn main() -> dany_sim::Result<()> {
         let names = sim.joint_names();
         let joints = RollJoints::find(&names)?;
         let home = sim.targets().to_vec();
-        let signal = if std::env::var("DANY_TOTAL").is_ok() { LateralSignal::LateralTotal } else { LateralSignal::combined_for(&sim) };
+        let signal = if std::env::var("DANY_TOTAL").is_ok() {
+            LateralSignal::LateralTotal
+        } else {
+            LateralSignal::combined_for(&sim)
+        };
         let mut c = BalanceController::new(law, joints, signal, &home, 0.5)?;
         let r = run_balance(&mut sim, &mut c, scenario.duration())?;
         println!(

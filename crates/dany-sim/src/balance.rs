@@ -101,16 +101,21 @@ impl LateralSignal {
     pub fn combined_for(sim: &crate::Simulation) -> Self {
         let p = sim.sensor_positions();
         let mid = p.iter().map(|s| s[1]).sum::<f64>() / p.len().max(1) as f64;
-        Self::CombinedCop { sensor_y: p.iter().map(|s| s[1] - mid).collect() }
+        Self::CombinedCop {
+            sensor_y: p.iter().map(|s| s[1] - mid).collect(),
+        }
     }
 
     /// The measurement from one controller input (None: no load).
     pub fn measure(&self, input: &ControlInput<'_>) -> Option<f64> {
         match self {
             Self::LateralTotal => input.lateral_total,
-            Self::CombinedCop { sensor_y } => {
-                dany_core::zmp::centre_of_pressure(input.sensor_forces, sensor_y, crate::sensing::MIN_FORCE).ok()
-            }
+            Self::CombinedCop { sensor_y } => dany_core::zmp::centre_of_pressure(
+                input.sensor_forces,
+                sensor_y,
+                crate::sensing::MIN_FORCE,
+            )
+            .ok(),
         }
     }
 }
@@ -131,7 +136,13 @@ pub struct BalanceController {
 impl BalanceController {
     /// A balance controller around the `home` targets [rad] (all actuated joints), with φ
     /// kept in ±`phi_limit` [rad] (> 0).
-    pub fn new(law: BalanceLaw, joints: RollJoints, signal: LateralSignal, home: &[f64], phi_limit: f64) -> Result<Self> {
+    pub fn new(
+        law: BalanceLaw,
+        joints: RollJoints,
+        signal: LateralSignal,
+        home: &[f64],
+        phi_limit: f64,
+    ) -> Result<Self> {
         dany_core::error::positive("phi_limit", phi_limit)?;
         let state = match law {
             BalanceLaw::Off => LawState::Off,

@@ -1,17 +1,36 @@
 //! The balance loop on a tilting floor (Figure 5.15): physical outcomes.
 
 use dany_core::fuzzy::FuzzyPdParams;
-use dany_sim::balance::{BalanceController, BalanceLaw, BalanceReport, LateralSignal, RollJoints, TiltScenario, run_balance};
+use dany_sim::balance::{
+    BalanceController, BalanceLaw, BalanceReport, LateralSignal, RollJoints, TiltScenario,
+    run_balance,
+};
 use dany_sim::{Floor, SimConfig, Simulation, TiltAxis};
 
 /// Fuzzy PD gains for the default robot's stiff servos (Gu lower than the soft-servo
 /// prototype's 0.006 of DESIGN.md section 8).
-const GAINS: FuzzyPdParams = FuzzyPdParams { gu: 0.003, inc: 0.00025, ..FuzzyPdParams::DANY_WALKER };
+const GAINS: FuzzyPdParams = FuzzyPdParams {
+    gu: 0.003,
+    inc: 0.00025,
+    ..FuzzyPdParams::DANY_WALKER
+};
 
 fn tilt(law: BalanceLaw, deg: f64) -> BalanceReport {
-    let scenario = TiltScenario { angle: deg.to_radians(), ramp: 1.0, hold: 1.0, settle: 0.3 };
+    let scenario = TiltScenario {
+        angle: deg.to_radians(),
+        ramp: 1.0,
+        hold: 1.0,
+        settle: 0.3,
+    };
     let (times, angles) = scenario.profile();
-    let config = SimConfig { floor: Floor::Tilt { axis: TiltAxis::X, times, angles }, ..SimConfig::default() };
+    let config = SimConfig {
+        floor: Floor::Tilt {
+            axis: TiltAxis::X,
+            times,
+            angles,
+        },
+        ..SimConfig::default()
+    };
     let mut sim = Simulation::dany_walker(config).unwrap();
     let joints = RollJoints::find(&sim.joint_names()).unwrap();
     let home = sim.targets().to_vec();
@@ -26,8 +45,14 @@ fn fuzzy_pd_keeps_the_zmp_closer_to_the_middle_than_held_joints_on_a_10_degree_t
     let fuzzy = tilt(BalanceLaw::FuzzyPd(GAINS), 10.0);
     assert!(!fuzzy.fell, "{fuzzy:?}");
     assert!(fuzzy.inside_share > 0.99, "{fuzzy:?}");
-    assert!(fuzzy.zmp_error_rms < 0.85 * off.zmp_error_rms, "fuzzy {fuzzy:?}\noff {off:?}");
-    assert!(fuzzy.min_margin > off.min_margin, "fuzzy {fuzzy:?}\noff {off:?}");
+    assert!(
+        fuzzy.zmp_error_rms < 0.85 * off.zmp_error_rms,
+        "fuzzy {fuzzy:?}\noff {off:?}"
+    );
+    assert!(
+        fuzzy.min_margin > off.min_margin,
+        "fuzzy {fuzzy:?}\noff {off:?}"
+    );
     assert!(fuzzy.max_phi > 0.05 && fuzzy.max_phi <= 0.5);
 }
 
@@ -56,10 +81,15 @@ fn a_positive_correction_moves_the_centre_of_pressure_right() {
         sim.set_targets(&t).unwrap();
         let mut hold = dany_sim::controller::HoldPose::new(t);
         sim.run(1.5, &mut hold, None).unwrap();
-        let LateralSignal::CombinedCop { sensor_y } = signal else { unreachable!() };
+        let LateralSignal::CombinedCop { sensor_y } = signal else {
+            unreachable!()
+        };
         dany_core::zmp::centre_of_pressure(sim.sensor_forces(), &sensor_y, 0.1).unwrap()
     };
     let (minus, zero, plus) = (measure(-0.1), measure(0.0), measure(0.1));
     assert!(zero.abs() < 2e-3, "{zero}");
-    assert!(plus < zero - 3e-3 && minus > zero + 3e-3, "{minus} {zero} {plus}");
+    assert!(
+        plus < zero - 3e-3 && minus > zero + 3e-3,
+        "{minus} {zero} {plus}"
+    );
 }

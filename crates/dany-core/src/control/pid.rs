@@ -172,8 +172,8 @@ mod tests {
     #[test]
     fn integral_controller_removes_steady_state_error_on_a_first_order_plant() {
         // Plant x' = -x + u, discretised exactly at dt: x+ = a x + (1 - a) u.
-        let dt = 0.01;
-        let a = (-dt as f64).exp();
+        let dt: f64 = 0.01;
+        let a = (-dt).exp();
         let mut pid = Pid::new(PidParams::new(1.0, 2.0, 0.0, dt)).unwrap();
         let mut x = 0.0;
         for _ in 0..3000 {

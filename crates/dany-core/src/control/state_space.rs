@@ -177,7 +177,7 @@ impl DiscreteStateSpace {
     /// the row-major outputs.
     pub fn simulate(&mut self, u: &[f64]) -> Result<Vec<f64>> {
         let p = self.inputs();
-        if u.len() % p != 0 {
+        if !u.len().is_multiple_of(p) {
             return Err(Error::Invalid {
                 parameter: "u",
                 message: "length must be a multiple of the number of inputs",

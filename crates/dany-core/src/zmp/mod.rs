@@ -4,7 +4,7 @@
 //! The ZMP is the point of the ground plane `z = 0` about which the horizontal
 //! components of the moment of the ground reaction vanish. It exists only while the
 //! ground pushes up on the robot: every function here returns
-//! [`Error::NoVerticalLoad`](crate::Error::NoVerticalLoad) when the total vertical
+//! [`crate::Error::NoVerticalLoad`] when the total vertical
 //! force is below a minimum force (`min_force` \[N\], strictly positive;
 //! [`DEFAULT_MIN_FORCE`] is a sensible default), never a division by zero.
 //!
