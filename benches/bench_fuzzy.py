@@ -14,7 +14,6 @@ import platform
 import timeit
 
 import numpy as np
-
 from dany.fuzzy import FuzzyPD, fuzzy_pd
 
 
@@ -63,29 +62,50 @@ def pyfuzzylite_engine(l: float):
     engine = fl.Engine(
         name="fuzzy_pd",
         input_variables=[
-            fl.InputVariable(name="error", minimum=-l, maximum=l, lock_range=False,
-                             terms=[fl.Ramp("en", l, -l), fl.Ramp("ep", -l, l)]),
-            fl.InputVariable(name="rate", minimum=-l, maximum=l, lock_range=False,
-                             terms=[fl.Ramp("rn", l, -l), fl.Ramp("rp", -l, l)]),
+            fl.InputVariable(
+                name="error",
+                minimum=-l,
+                maximum=l,
+                lock_range=False,
+                terms=[fl.Ramp("en", l, -l), fl.Ramp("ep", -l, l)],
+            ),
+            fl.InputVariable(
+                name="rate", minimum=-l, maximum=l, lock_range=False, terms=[fl.Ramp("rn", l, -l), fl.Ramp("rp", -l, l)]
+            ),
         ],
         output_variables=[
-            fl.OutputVariable(name="output", minimum=-l, maximum=l, lock_range=False,
-                              aggregation=fl.BoundedSum(), defuzzifier=fl.WeightedAverage(),
-                              terms=[fl.Constant("on", -l), fl.Constant("oz", 0.0), fl.Constant("op", l)]),
+            fl.OutputVariable(
+                name="output",
+                minimum=-l,
+                maximum=l,
+                lock_range=False,
+                aggregation=fl.BoundedSum(),
+                defuzzifier=fl.WeightedAverage(),
+                terms=[fl.Constant("on", -l), fl.Constant("oz", 0.0), fl.Constant("op", l)],
+            ),
         ],
-        rule_blocks=[fl.RuleBlock(conjunction=fl.Minimum(), implication=fl.Minimum(), activation=fl.General(), rules=[
-            fl.Rule.create("if error is ep and rate is rp then output is op"),
-            fl.Rule.create("if error is ep and rate is rn then output is oz"),
-            fl.Rule.create("if error is en and rate is rp then output is oz"),
-            fl.Rule.create("if error is en and rate is rn then output is on"),
-        ])],
+        rule_blocks=[
+            fl.RuleBlock(
+                conjunction=fl.Minimum(),
+                implication=fl.Minimum(),
+                activation=fl.General(),
+                rules=[
+                    fl.Rule.create("if error is ep and rate is rp then output is op"),
+                    fl.Rule.create("if error is ep and rate is rn then output is oz"),
+                    fl.Rule.create("if error is en and rate is rp then output is oz"),
+                    fl.Rule.create("if error is en and rate is rn then output is on"),
+                ],
+            )
+        ],
     )
     return engine
 
 
 def main() -> None:
-    print(f"machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}, "
-          f"numpy {np.__version__}")
+    print(
+        f"machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}, "
+        f"numpy {np.__version__}"
+    )
     c = FuzzyPD()
     p = PythonFuzzyPD()
     n = 200_000
@@ -98,11 +118,13 @@ def main() -> None:
     print(f"  pure-Python closed form      {t_pycf * 1e6:8.3f} us   ratio {t_pycf / t_dany:6.1f}x")
     engine = pyfuzzylite_engine(1.0)
     if engine is not None:
+
         def fl_eval() -> float:
             engine.input_variable("error").value = 0.3
             engine.input_variable("rate").value = -0.2
             engine.process()
             return engine.output_variable("output").value
+
         t_fl = best(fl_eval, 2000, 3)
         print(f"  pyfuzzylite evaluation       {t_fl * 1e6:8.3f} us   ratio {t_fl / t_dany:6.0f}x")
     else:
@@ -121,12 +143,16 @@ def main() -> None:
         try:
             m = 100_000
             x = np.column_stack([e[:m], r[:m]])
+
             def fl_batch() -> None:
                 engine.input_values = x
                 engine.process()
+
             t_fb = best(fl_batch, 1, 3) / m
-            print(f"  pyfuzzylite batch            {1 / t_fb / 1e6:8.1f} M evaluations/s   dany is "
-                  f"{t_fb * 1e6 / t_d:5.0f}x faster")
+            print(
+                f"  pyfuzzylite batch            {1 / t_fb / 1e6:8.1f} M evaluations/s   dany is "
+                f"{t_fb * 1e6 / t_d:5.0f}x faster"
+            )
         except Exception as exc:  # noqa: BLE001 - a peer's API may differ between versions
             print(f"  pyfuzzylite batch: not measured ({exc})")
 

@@ -4,7 +4,6 @@ import json
 import math
 
 import pytest
-
 from dany import cli
 from dany._dany import balance_tilt
 

@@ -2,8 +2,7 @@
 
 import numpy as np
 import pytest
-
-from dany.control import PD, PI, PID, P, DiscreteStateSpace, StateFeedback
+from dany.control import PD, PI, PID, DiscreteStateSpace, P, StateFeedback
 
 
 def test_p_pi_pd_pid_formulas():

@@ -5,12 +5,9 @@ import pathlib
 import shutil
 import subprocess
 
+import dany
 import numpy as np
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
-
-import dany
 from dany.fuzzy import (
     ControlSurface,
     Engine,
@@ -20,6 +17,8 @@ from dany.fuzzy import (
     fuzzy_pd_region,
     fuzzy_pd_rules,
 )
+from hypothesis import given
+from hypothesis import strategies as st
 
 GOLDEN = pathlib.Path(__file__).parent / "data" / "fuzzy_pd_pyfuzzylite.json"
 
@@ -183,7 +182,9 @@ def test_mamdani_centroid_engine():
     # centroid of the aggregated set sampled finely, computed here independently
     ex = eng.explain({"x": 3.0})
     xs = np.linspace(0, 10, 200001)
-    mu = np.maximum(np.minimum(0.7, np.interp(xs, [0, 2, 4], [0, 1, 0])), np.minimum(0.3, np.interp(xs, [4, 7, 10], [0, 1, 0])))
+    mu = np.maximum(
+        np.minimum(0.7, np.interp(xs, [0, 2, 4], [0, 1, 0])), np.minimum(0.3, np.interp(xs, [4, 7, 10], [0, 1, 0]))
+    )
     assert ex["outputs"]["y"] == pytest.approx((xs * mu).sum() / mu.sum(), abs=1e-4)
 
 

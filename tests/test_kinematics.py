@@ -3,11 +3,10 @@ targets, arrays of targets, gait joint angles."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
 from dany import kinematics as kin
 from dany import trajectory as tr
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 
 def test_straight_leg():
@@ -18,7 +17,12 @@ def test_straight_leg():
 
 
 @settings(max_examples=100, deadline=None)
-@given(x=st.floats(-0.08, 0.08), y=st.floats(-0.05, 0.05), z=st.floats(-0.2, -0.08), side=st.sampled_from(["left", "right"]))
+@given(
+    x=st.floats(-0.08, 0.08),
+    y=st.floats(-0.05, 0.05),
+    z=st.floats(-0.2, -0.08),
+    side=st.sampled_from(["left", "right"]),
+)
 def test_fk_of_ik(x, y, z, side):
     g = kin.DANY_WALKER
     target = np.array([x, y + (0.04 if side == "left" else -0.04), z])

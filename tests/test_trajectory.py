@@ -1,13 +1,12 @@
 """Tests of dany.trajectory: end conditions at random parameters (hypothesis), the
 chapter's example [4.50], held constant outside the phase, the gait, errors."""
 
+import dany
 import numpy as np
 import pytest
+from dany import trajectory as tr
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import dany
-from dany import trajectory as tr
 
 
 def test_chapter_example_4_50():

@@ -15,8 +15,7 @@ class DanyError(ValueError):
 @overload
 def fuzzy_pd(e: float, r: float, l: float) -> float: ...
 @overload
-def fuzzy_pd(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.float64]: ...
-def fuzzy_pd(e: Any, r: Any, l: float) -> Any:
+def fuzzy_pd(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.float64]:
     """Crisp output u* of the 4-rule fuzzy PD in closed form [4.44].
 
     Parameters
@@ -37,8 +36,7 @@ def fuzzy_pd(e: Any, r: Any, l: float) -> Any:
 @overload
 def fuzzy_pd_region(e: float, r: float, l: float) -> int: ...
 @overload
-def fuzzy_pd_region(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.int64]: ...
-def fuzzy_pd_region(e: Any, r: Any, l: float) -> Any:
+def fuzzy_pd_region(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.int64]:
     """The region IC1..IC20 of [4.44] holding (E, R), as 1..20.
 
     Parameters
@@ -54,8 +52,7 @@ def fuzzy_pd_region(e: Any, r: Any, l: float) -> Any:
 @overload
 def fuzzy_pd_rules(e: float, r: float, l: float) -> float: ...
 @overload
-def fuzzy_pd_rules(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.float64]: ...
-def fuzzy_pd_rules(e: Any, r: Any, l: float) -> Any:
+def fuzzy_pd_rules(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.float64]:
     """u* from the four rules through the general engine ([4.39]-[4.43]).
 
     Parameters
@@ -291,8 +288,7 @@ class ControlSurface:
     @overload
     def eval(self, e: float, r: float) -> float: ...
     @overload
-    def eval(self, e: ArrayLike, r: ArrayLike) -> NDArray[np.float64]: ...
-    def eval(self, e: Any, r: Any) -> Any:
+    def eval(self, e: ArrayLike, r: ArrayLike) -> NDArray[np.float64]:
         """Bilinear interpolation of the table.
 
         Parameters
@@ -590,36 +586,31 @@ def interpolate(x: Sequence[float] | ArrayLike, y: Sequence[float] | ArrayLike) 
 @overload
 def polyval(coefficients: Sequence[float], x: float) -> float: ...
 @overload
-def polyval(coefficients: Sequence[float], x: ArrayLike) -> NDArray[np.float64]: ...
-def polyval(coefficients: Any, x: Any) -> Any:
+def polyval(coefficients: Sequence[float], x: ArrayLike) -> NDArray[np.float64]:
     """Horner evaluation of a_0 + a_1 x + ... + a_n x^n."""
 
 @overload
 def hip_z(t: float, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0) -> float: ...
 @overload
-def hip_z(t: ArrayLike, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]: ...
-def hip_z(t: Any, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0) -> Any:
+def hip_z(t: ArrayLike, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]:
     """Hip height [m] (or [m/s], [m/s^2]) at t [s] from the step start [4.55]."""
 
 @overload
 def hip_x(t: float, *, x_hs: float, x_hl: float, x_he: float, v_xhs: float, v_xhe: float, a0: float, t1: float, t_p: float, derivative: int = 0) -> float: ...
 @overload
-def hip_x(t: ArrayLike, *, x_hs: float, x_hl: float, x_he: float, v_xhs: float, v_xhe: float, a0: float, t1: float, t_p: float, derivative: int = 0) -> NDArray[np.float64]: ...
-def hip_x(t: Any, *, x_hs: float, x_hl: float, x_he: float, v_xhs: float, v_xhe: float, a0: float, t1: float, t_p: float, derivative: int = 0) -> Any:
+def hip_x(t: ArrayLike, *, x_hs: float, x_hl: float, x_he: float, v_xhs: float, v_xhe: float, a0: float, t1: float, t_p: float, derivative: int = 0) -> NDArray[np.float64]:
     """Hip forward position [m] at t [s] [4.56]-[4.57] (E8)."""
 
 @overload
 def foot_x(t: float, *, x_fs: float, x_fe: float, t_s: float, derivative: int = 0) -> float: ...
 @overload
-def foot_x(t: ArrayLike, *, x_fs: float, x_fe: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]: ...
-def foot_x(t: Any, *, x_fs: float, x_fe: float, t_s: float, derivative: int = 0) -> Any:
+def foot_x(t: ArrayLike, *, x_fs: float, x_fe: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]:
     """Swing-foot forward position [m] at t [s] [4.60]."""
 
 @overload
 def foot_z(t: float, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0) -> float: ...
 @overload
-def foot_z(t: ArrayLike, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]: ...
-def foot_z(t: Any, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0) -> Any:
+def foot_z(t: ArrayLike, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]:
     """Swing-foot height [m] at t [s], apex z_fm at t_m [4.61]."""
 
 class Gait:

@@ -27,8 +27,16 @@ def _fuzzy(args: argparse.Namespace) -> dict[str, Any]:
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     summary = fp.surface_summary(args.l, args.table_points)
-    resp = fp.step_response(duration=args.duration, dt=args.dt, disturbance=args.disturbance_mm * 1e-3,
-                            ge=args.ge, gr=args.gr, gu=args.gu, theta=args.theta, inc=args.inc)
+    resp = fp.step_response(
+        duration=args.duration,
+        dt=args.dt,
+        disturbance=args.disturbance_mm * 1e-3,
+        ge=args.ge,
+        gr=args.gr,
+        gu=args.gu,
+        theta=args.theta,
+        inc=args.inc,
+    )
     ax = fp.plot_surface(args.l)
     ax.figure.savefig(out / "fuzzy_surface.png", dpi=120)
     plt.close(ax.figure)
@@ -61,8 +69,17 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
         if not args.json:
             print(f"running {law} on a +-{args.tilt_deg:g} deg tilting floor ...", file=sys.stderr, flush=True)
         rows[law] = balance_tilt(
-            law, angle=math.radians(args.tilt_deg), ramp=args.ramp, hold=args.hold, settle=args.settle,
-            axis=args.axis, gu=args.gu, ge=args.ge, gr=args.gr, ki=args.ki, seed=args.seed,
+            law,
+            angle=math.radians(args.tilt_deg),
+            ramp=args.ramp,
+            hold=args.hold,
+            settle=args.settle,
+            axis=args.axis,
+            gu=args.gu,
+            ge=args.ge,
+            gr=args.gr,
+            ki=args.ki,
+            seed=args.seed,
         )
     if len(rows) == 1:
         return next(iter(rows.values()))
@@ -107,7 +124,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--gr", type=float, default=0.5, help="rate gain Gr in [s/m] [default 0.5]")
     f.add_argument("--gu", type=float, default=0.006, help="output gain Gu in [rad] per tick [default 0.006]")
     f.add_argument("--theta", type=float, default=0.3, help="error boundary theta on |Ge*error| [default 0.3]")
-    f.add_argument("--inc", type=float, default=0.0005, help="increment of the incremental gain per tick [default 0.0005]")
+    f.add_argument(
+        "--inc", type=float, default=0.0005, help="increment of the incremental gain per tick [default 0.0005]"
+    )
     f.add_argument("--dt", type=float, default=0.01, help="controller period in [s] [default 0.01]")
     f.add_argument("--duration", type=float, default=4.0, help="length of the step response in [s] [default 4]")
     f.add_argument("--disturbance-mm", type=float, default=10.0, help="ZMP step disturbance in [mm] [default 10]")
@@ -127,9 +146,13 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--tilt-deg", type=float, default=10.0, help="largest floor tilt in [deg] [default 10]")
     b.add_argument("--ramp", type=float, default=1.0, help="time to move between tilt angles in [s] [default 1]")
     b.add_argument("--hold", type=float, default=1.0, help="time held at each angle in [s] [default 1]")
-    b.add_argument("--settle", type=float, default=0.5, help="standing time before the floor moves in [s] [default 0.5]")
+    b.add_argument(
+        "--settle", type=float, default=0.5, help="standing time before the floor moves in [s] [default 0.5]"
+    )
     b.add_argument("--axis", choices=["x", "y"], default="x", help="tilt axis: x frontal plane, y sagittal [default x]")
-    b.add_argument("--law", choices=["all", "off", "fuzzy_pd", "pid"], default="all", help="controller(s) to run [default all]")
+    b.add_argument(
+        "--law", choices=["all", "off", "fuzzy_pd", "pid"], default="all", help="controller(s) to run [default all]"
+    )
     b.add_argument("--gu", type=float, default=0.003, help="fuzzy PD output gain Gu in [rad] per tick [default 0.003]")
     b.add_argument("--ge", type=float, default=50.0, help="fuzzy PD error gain Ge in [1/m] [default 50]")
     b.add_argument("--gr", type=float, default=0.5, help="fuzzy PD rate gain Gr in [s/m] [default 0.5]")

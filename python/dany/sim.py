@@ -149,6 +149,36 @@ class Simulation(_Simulation):
         A bad model file (naming the file and the element) or a parameter out of range.
     """
 
+    def run(self, duration: float, controller: Any = None, progress: Any = None) -> dict[str, Any]:
+        """Runs for `duration` with a controller; the GIL is released between Python calls.
+
+        Parameters
+        ----------
+        duration : float
+            Simulated time to run, in [s].
+        controller : None, "hold" or callable
+            None or "hold" holds the current targets (a Rust controller: no Python per
+            tick). A callable gets a dict (``time`` [s], ``q`` [rad], ``qd`` [rad/s],
+            ``targets`` [rad], ``forces`` [N], ``foot_cop`` [m], ``lateral_total`` [m],
+            ``zmp`` [m], ``imu_orientation``, ``imu_rpy`` [rad],
+            ``imu_angular_velocity`` [rad/s]) every controller period and returns the
+            new targets (an array, a dict joint name -> target, or None to keep them).
+        progress : bool or callable, optional
+            True draws a text bar on stderr; a callable gets the fraction done (0..1)
+            about 100 times and may return False to stop.
+
+        Returns
+        -------
+        dict
+            ``ticks``, ``steps``, ``tick_median``, ``tick_p99``, ``tick_max`` (compute
+            time per controller tick in [s]), ``deadline_misses``, ``fell``.
+        """
+        if progress is True:
+            progress = text_progress()
+        elif progress is False:
+            progress = None
+        return super().run(duration, controller, progress)
+
     def save(self, path: str) -> None:
         """Saves the log as ``.npz``.
 

@@ -167,7 +167,8 @@ fn a_shape(i: &Input<'_>) -> Vec<usize> {
 fn flat<'a>(i: &'a Input<'_>, shape: &[usize]) -> Option<&'a [f64]> {
     match i {
         Input::Scalar(x) => Some(std::slice::from_ref(x)),
-        Input::Array(arr) if arr.shape() == shape || arr.len() == 1 => arr.as_slice().ok(),
+        // ndarray's as_slice is C order only (numpy's would also accept Fortran order).
+        Input::Array(arr) if arr.shape() == shape || arr.len() == 1 => arr.as_array().to_slice(),
         Input::Array(_) => None,
     }
 }

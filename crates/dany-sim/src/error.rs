@@ -30,7 +30,7 @@ pub enum Error {
     /// The simulation became numerically unstable (a NaN or a runaway value).
     #[error("numerical blow-up at t = {time} s (step {step}) in {location}: {message}")]
     Unstable {
-        /// Simulated time of the step that failed [s].
+        /// Simulated time of the step that failed \[s\].
         time: f64,
         /// Index of the physics step that failed.
         step: u64,
@@ -42,7 +42,7 @@ pub enum Error {
     /// A user-supplied controller failed (for example a Python callable raised).
     #[error("controller failed at t = {time} s: {message}")]
     Controller {
-        /// Simulated time of the controller tick [s].
+        /// Simulated time of the controller tick \[s\].
         time: f64,
         /// The controller's message.
         message: String,

@@ -5,7 +5,7 @@
 //! servos, foot force sensors, a tilting floor and pushes ([`world`]), the fixed-step loop
 //! with controllers at their own period ([`controller`]) and the log as columns ([`log`]).
 //!
-//! Units are SI: [m], [s], [rad], [N], [N·m]. World frame: x forward, y left, z up,
+//! Units are SI: \[m\], \[s\], \[rad\], \[N\], \[N·m\]. World frame: x forward, y left, z up,
 //! gravity (0, 0, −9.81) m/s². Equation numbers such as \[4.9\] are the thesis chapter's.
 #![warn(missing_docs)]
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.

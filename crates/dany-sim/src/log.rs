@@ -1,17 +1,17 @@
 //! The log of a run, as named columns of `f64` (one row per log period).
 //!
 //! Column names (joint, sensor and foot names from the model):
-//! `time` [s]; `base_x`, `base_y`, `base_z` [m] and `base_qw`, `base_qx`, `base_qy`,
-//! `base_qz` (root link pose); `imu_roll`, `imu_pitch`, `imu_yaw` [rad];
-//! `imu_wx`, `imu_wy`, `imu_wz` (body-frame angular velocity) [rad/s];
-//! `q/<joint>` [rad], `qd/<joint>` [rad/s], `target/<joint>` [rad], `torque/<joint>` [N·m];
-//! `force/<sensor>` (reading) and `true_force/<sensor>` [N]; `sensor_x/<sensor>`,
-//! `sensor_y/<sensor>` (contact point, world) [m]; `cop_x/<foot>`, `cop_y/<foot>` (the
-//! foot's centre of pressure [4.9] in its own frame, NaN without load) [m];
-//! `contact/<foot>` (1 when loaded); `lateral_total` [4.10] [m]; `zmp_x`, `zmp_y`
-//! (combined ZMP from the readings, world) and `true_zmp_x`, `true_zmp_y` [m];
-//! `com_x`, `com_y`, `com_z` (true COM) [m]; `margin` (signed distance of the ZMP from the
-//! support polygon's edge, positive inside) [m]; `floor_angle` [rad].
+//! `time` \[s\]; `base_x`, `base_y`, `base_z` \[m\] and `base_qw`, `base_qx`, `base_qy`,
+//! `base_qz` (root link pose); `imu_roll`, `imu_pitch`, `imu_yaw` \[rad\];
+//! `imu_wx`, `imu_wy`, `imu_wz` (body-frame angular velocity) \[rad/s\];
+//! `q/<joint>` \[rad\], `qd/<joint>` \[rad/s\], `target/<joint>` \[rad\], `torque/<joint>` \[N·m\];
+//! `force/<sensor>` (reading) and `true_force/<sensor>` \[N\]; `sensor_x/<sensor>`,
+//! `sensor_y/<sensor>` (contact point, world) \[m\]; `cop_x/<foot>`, `cop_y/<foot>` (the
+//! foot's centre of pressure \[4.9\] in its own frame, NaN without load) \[m\];
+//! `contact/<foot>` (1 when loaded); `lateral_total` \[4.10\] \[m\]; `zmp_x`, `zmp_y`
+//! (combined ZMP from the readings, world) and `true_zmp_x`, `true_zmp_y` \[m\];
+//! `com_x`, `com_y`, `com_z` (true COM) \[m\]; `margin` (signed distance of the ZMP from the
+//! support polygon's edge, positive inside) \[m\]; `floor_angle` \[rad\].
 
 use crate::model::Robot;
 

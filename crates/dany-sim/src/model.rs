@@ -8,7 +8,7 @@
 //! URDF conventions used here: a joint's `<origin xyz rpy>` places the child link frame in
 //! the parent link frame at q = 0, with `rpy` fixed-axis roll-pitch-yaw,
 //! R = Rz(yaw)·Ry(pitch)·Rx(roll); the joint rotates the child frame about `<axis>`
-//! (a unit vector in the joint/child frame) by q [rad], right-hand rule.
+//! (a unit vector in the joint/child frame) by q \[rad\], right-hand rule.
 
 use std::collections::HashMap;
 
@@ -41,11 +41,11 @@ pub const JOINT_NAMES: [&str; 10] = [
 /// Mass properties of a link, in the link frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Inertial {
-    /// Mass [kg] (> 0).
+    /// Mass \[kg\] (> 0).
     pub mass: f64,
-    /// Centre of mass in the link frame [m].
+    /// Centre of mass in the link frame \[m\].
     pub com: Vector3<f64>,
-    /// Inertia tensor about the centre of mass, in the link frame's axes [kg·m²].
+    /// Inertia tensor about the centre of mass, in the link frame's axes \[kg·m²\].
     pub inertia: Matrix3<f64>,
 }
 
@@ -71,19 +71,19 @@ pub enum JointKind {
 
 /// A hobby position servo: PD position loop with a torque limit and a speed limit.
 ///
-/// The torque it applies is τ = clamp(k·(q* − q) − d·q̇, −τ_max, τ_max) [N·m], where the
-/// motor target q* follows the commanded target at most `speed_limit` [rad/s].
+/// The torque it applies is τ = clamp(k·(q* − q) − d·q̇, −τ_max, τ_max) \[N·m\], where the
+/// motor target q* follows the commanded target at most `speed_limit` \[rad/s\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Servo {
-    /// Position stiffness k [N·m/rad].
+    /// Position stiffness k \[N·m/rad\].
     pub stiffness: f64,
-    /// Velocity damping d [N·m·s/rad].
+    /// Velocity damping d \[N·m·s/rad\].
     pub damping: f64,
-    /// Reflected rotor inertia added to the joint [kg·m²].
+    /// Reflected rotor inertia added to the joint \[kg·m²\].
     pub armature: f64,
-    /// Torque limit τ_max [N·m] (the URDF `<limit effort>`).
+    /// Torque limit τ_max \[N·m\] (the URDF `<limit effort>`).
     pub torque_limit: f64,
-    /// Speed limit of the target [rad/s] (the URDF `<limit velocity>`).
+    /// Speed limit of the target \[rad/s\] (the URDF `<limit velocity>`).
     pub speed_limit: f64,
 }
 
@@ -98,19 +98,19 @@ pub struct Joint {
     pub parent: usize,
     /// Index of the child link in [`Robot::links`].
     pub child: usize,
-    /// Position of the child frame's origin in the parent frame at q = 0 [m].
+    /// Position of the child frame's origin in the parent frame at q = 0 \[m\].
     pub origin_xyz: Vector3<f64>,
     /// Orientation of the child frame in the parent frame at q = 0 (from URDF `rpy`).
     pub origin_rot: Rotation3<f64>,
     /// Unit rotation axis in the child frame.
     pub axis: Vector3<f64>,
-    /// Lower position limit [rad] (`-inf` for continuous and fixed joints).
+    /// Lower position limit \[rad\] (`-inf` for continuous and fixed joints).
     pub lower: f64,
-    /// Upper position limit [rad] (`inf` for continuous and fixed joints).
+    /// Upper position limit \[rad\] (`inf` for continuous and fixed joints).
     pub upper: f64,
     /// The servo driving the joint.
     pub servo: Servo,
-    /// Home position [rad] (`dany:home`, 0 when absent).
+    /// Home position \[rad\] (`dany:home`, 0 when absent).
     pub home: f64,
 }
 
@@ -121,9 +121,9 @@ pub struct SensorSpec {
     pub name: String,
     /// Index of the foot link in [`Robot::links`].
     pub link: usize,
-    /// Contact point on the sole, in the foot link frame [m].
+    /// Contact point on the sole, in the foot link frame \[m\].
     pub point: Vector3<f64>,
-    /// Radius of the ball that simulates the sensor [m]; its centre is `radius` above `point`.
+    /// Radius of the ball that simulates the sensor \[m\]; its centre is `radius` above `point`.
     pub radius: f64,
 }
 
@@ -771,7 +771,7 @@ impl Robot {
         Ok(Inertial { mass, com, inertia })
     }
 
-    /// Adds a point mass `mass` [kg] at `point` [m] (link frame) to link `link` (a load, a
+    /// Adds a point mass `mass` \[kg\] at `point` \[m\] (link frame) to link `link` (a load, a
     /// battery, a weight on one side): the link's mass, centre of mass and inertia about the
     /// new centre of mass change as the parallel-axis theorem says.
     pub fn add_point_mass(&mut self, link: usize, mass: f64, point: [f64; 3]) -> Result<()> {
@@ -800,7 +800,7 @@ impl Robot {
         Ok(())
     }
 
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub fn total_mass(&self) -> f64 {
         self.links.iter().map(|l| l.inertial.mass).sum()
     }
@@ -848,7 +848,7 @@ impl Robot {
     /// The leg geometry used by dany-core's kinematics, read from this model: `hip_y` the
     /// left hip's lateral offset in the pelvis frame, `thigh` the hip-pitch-to-knee
     /// distance, `shank` the knee-to-ankle-pitch distance, `ankle_height` the distance from
-    /// the ankle point down to the sole (the left foot's sensor contact points) [m].
+    /// the ankle point down to the sole (the left foot's sensor contact points) \[m\].
     ///
     /// Needs the Dany walker's joint names (`left_hip_roll`, `left_hip_pitch`, `left_knee`,
     /// `left_ankle_pitch`, `left_ankle_roll`) and sensors on the left foot.

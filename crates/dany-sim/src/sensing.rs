@@ -1,5 +1,5 @@
 //! Foot force sensors: the sensor model (noise, bias, low-pass, ADC, dead sensor), the
-//! centre of pressure of a foot [4.9], the lateral total [4.10], the combined ZMP and the
+//! centre of pressure of a foot \[4.9\], the lateral total \[4.10\], the combined ZMP and the
 //! support polygon margin. Everything here works on slices and fixed arrays and allocates
 //! nothing per sample.
 
@@ -9,25 +9,25 @@ use dany_core::error::{non_negative, positive};
 /// Most sensor points the support polygon helper takes (all feet together).
 pub const MAX_SUPPORT_POINTS: usize = 16;
 
-/// Default minimum vertical force for a centre of pressure to exist [N].
+/// Default minimum vertical force for a centre of pressure to exist \[N\].
 pub const MIN_FORCE: f64 = 0.05;
 
 /// How the force sensors distort the true contact force.
 ///
 /// Applied in this order at every physics step, per sensor: first-order low-pass of the
-/// true normal force, plus bias, plus Gaussian noise, clamp to `[0, full_scale]`,
+/// true normal force, plus bias, plus Gaussian noise, clamp to `\[0, full_scale\]`,
 /// quantisation to `adc_step`; a dead sensor reads 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SensorModel {
-    /// Standard deviation of the additive Gaussian noise [N] (0 = none).
+    /// Standard deviation of the additive Gaussian noise \[N\] (0 = none).
     pub noise_std: f64,
-    /// Constant offset added to every reading [N].
+    /// Constant offset added to every reading \[N\].
     pub bias: f64,
-    /// Cut-off frequency of the first-order low-pass filter [Hz] (`None` = no filter).
+    /// Cut-off frequency of the first-order low-pass filter \[Hz\] (`None` = no filter).
     pub cutoff_hz: Option<f64>,
-    /// ADC resolution [N] (0 = no quantisation).
+    /// ADC resolution \[N\] (0 = no quantisation).
     pub adc_step: f64,
-    /// Full scale: readings saturate at this value [N].
+    /// Full scale: readings saturate at this value \[N\].
     pub full_scale: f64,
     /// Indices of dead sensors (they read 0).
     pub dead: Vec<usize>,
@@ -138,7 +138,7 @@ pub struct SensorBank {
 }
 
 impl SensorBank {
-    /// A bank of `n` sensors sampled every `dt` [s] with the given model and noise seed.
+    /// A bank of `n` sensors sampled every `dt` \[s\] with the given model and noise seed.
     pub fn new(model: SensorModel, n: usize, dt: f64, seed: u64) -> Result<Self> {
         model.validate(n)?;
         let alpha = match model.cutoff_hz {
@@ -168,7 +168,7 @@ impl SensorBank {
         &self.model
     }
 
-    /// Turns true normal forces [N] into readings [N] (same length). Allocates nothing.
+    /// Turns true normal forces \[N\] into readings \[N\] (same length). Allocates nothing.
     pub fn process(&mut self, true_forces: &[f64], readings: &mut [f64]) {
         let m = &self.model;
         for i in 0..true_forces
@@ -199,18 +199,18 @@ impl SensorBank {
     }
 }
 
-/// Centre of pressure of a set of sensors [4.9]: p = Σ F_i p_i / Σ F_i over the sensor
-/// points p_i (any frame, x and y) with readings F_i [N]; `None` when Σ F_i <
+/// Centre of pressure of a set of sensors \[4.9\]: p = Σ F_i p_i / Σ F_i over the sensor
+/// points p_i (any frame, x and y) with readings F_i \[N\]; `None` when Σ F_i <
 /// `min_force` (no vertical load, so no centre of pressure) or an input is not finite.
 /// Delegates to [`dany_core::zmp::centre_of_pressure`].
 pub fn centre_of_pressure(points: &[[f64; 2]], forces: &[f64], min_force: f64) -> Option<[f64; 2]> {
     dany_core::zmp::centre_of_pressure(forces, points, min_force).ok()
 }
 
-/// The chapter's lateral total [4.10]: P_ZMP1 − P_ZMP2, where P_ZMP1 is the left foot's
+/// The chapter's lateral total \[4.10\]: P_ZMP1 − P_ZMP2, where P_ZMP1 is the left foot's
 /// lateral centre of pressure in its own frame (y positive outward, to the left) and
 /// P_ZMP2 the right foot's measured outward too (its frame's −y), following erratum E5 so
-/// that a lean toward the left foot gives a positive total [m]. `None` when a foot has no
+/// that a lean toward the left foot gives a positive total \[m\]. `None` when a foot has no
 /// centre of pressure. Delegates to [`dany_core::zmp::lateral_total`].
 pub fn lateral_total(left_cop_y: Option<f64>, right_cop_y: Option<f64>) -> Option<f64> {
     match (left_cop_y, right_cop_y) {
@@ -219,7 +219,7 @@ pub fn lateral_total(left_cop_y: Option<f64>, right_cop_y: Option<f64>) -> Optio
     }
 }
 
-/// Signed distance of `p` from the boundary of the convex hull of `points` [m]: positive
+/// Signed distance of `p` from the boundary of the convex hull of `points` \[m\]: positive
 /// inside, negative outside; for one point or a segment minus the distance to it; `None`
 /// without points or with more than [`MAX_SUPPORT_POINTS`]. Delegates to
 /// [`dany_core::zmp::SupportPolygon`]; allocates nothing.

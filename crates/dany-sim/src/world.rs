@@ -26,27 +26,27 @@ pub enum TiltAxis {
 pub enum Floor {
     /// Flat and still.
     Flat,
-    /// A fixed slope of `angle` [rad] about `axis` (right-hand rule).
+    /// A fixed slope of `angle` \[rad\] about `axis` (right-hand rule).
     Slope {
         /// Tilt axis.
         axis: TiltAxis,
-        /// Slope angle [rad], |angle| < π/3.
+        /// Slope angle \[rad\], |angle| < π/3.
         angle: f64,
     },
     /// A platform tilting about `axis` by a scripted angle profile: piecewise linear through
-    /// (`times[i]` [s], `angles[i]` [rad]), held at the ends.
+    /// (`times\[i\]` \[s\], `angles\[i\]` \[rad\]), held at the ends.
     Tilt {
         /// Tilt axis.
         axis: TiltAxis,
-        /// Strictly increasing times [s].
+        /// Strictly increasing times \[s\].
         times: Vec<f64>,
-        /// Angles at those times [rad], |angle| < π/3.
+        /// Angles at those times \[rad\], |angle| < π/3.
         angles: Vec<f64>,
     },
 }
 
 impl Floor {
-    /// The floor's tilt angle at time `t` [rad] (0 for a flat floor).
+    /// The floor's tilt angle at time `t` \[rad\] (0 for a flat floor).
     pub fn angle_at(&self, t: f64) -> f64 {
         match self {
             Floor::Flat => 0.0,
@@ -120,24 +120,24 @@ impl Floor {
 pub struct Push {
     /// Index of the link in [`Robot::links`] (see [`Robot::link_index`]).
     pub link: usize,
-    /// Point of application in the link frame [m].
+    /// Point of application in the link frame \[m\].
     pub point: [f64; 3],
-    /// Force in the world frame [N].
+    /// Force in the world frame \[N\].
     pub force: [f64; 3],
-    /// Start time [s].
+    /// Start time \[s\].
     pub start: f64,
-    /// Duration [s] (> 0); the impulse is `force · duration` [N·s].
+    /// Duration \[s\] (> 0); the impulse is `force · duration` \[N·s\].
     pub duration: f64,
 }
 
 /// Settings of a simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
-    /// Physics time step [s] (default 1e-3), in (0, 0.01].
+    /// Physics time step \[s\] (default 1e-3), in (0, 0.01].
     pub dt: f64,
-    /// Controller period [s] (default 0.01): a whole multiple of `dt`.
+    /// Controller period \[s\] (default 0.01): a whole multiple of `dt`.
     pub control_period: f64,
-    /// Log period [s] (default: the controller period): a whole multiple of `dt`.
+    /// Log period \[s\] (default: the controller period): a whole multiple of `dt`.
     pub log_period: Option<f64>,
     /// Seed of the sensor noise (same seed, same run).
     pub seed: u64,
@@ -150,7 +150,7 @@ pub struct SimConfig {
     /// Solver iterations (rapier substeps) per step (default 1: standing statics, slopes and
     /// tilts agree with 2 and 4 substeps to well under 1 %, at 1.7x and 3x the speed).
     pub solver_iterations: usize,
-    /// Torso tilt beyond which the robot counts as fallen [rad] (default 1.0).
+    /// Torso tilt beyond which the robot counts as fallen \[rad\] (default 1.0).
     pub fall_tilt: f64,
     /// Stop a run when the robot falls (default true).
     pub stop_on_fall: bool,
@@ -198,11 +198,11 @@ pub struct RunStats {
     pub ticks: usize,
     /// Physics steps run.
     pub steps: u64,
-    /// Median compute time of one controller tick (its physics steps included) [s].
+    /// Median compute time of one controller tick (its physics steps included) \[s\].
     pub tick_median: f64,
-    /// 99th percentile of the tick compute time [s].
+    /// 99th percentile of the tick compute time \[s\].
     pub tick_p99: f64,
-    /// Longest tick compute time [s].
+    /// Longest tick compute time \[s\].
     pub tick_max: f64,
     /// Ticks whose compute time exceeded the controller period.
     pub deadline_misses: usize,
@@ -275,7 +275,7 @@ impl Simulation {
     /// Builds the rapier world for `robot`: a multibody with a floating base at the home
     /// pose, its lowest sensor touching the floor.
     ///
-    /// Errors: `dt` outside (0, 0.01] [s], a controller or log period that is not a whole
+    /// Errors: `dt` outside (0, 0.01] \[s\], a controller or log period that is not a whole
     /// multiple of `dt`, a bad sensor model or floor profile, friction < 0, zero solver
     /// iterations, a fall tilt outside (0, π].
     pub fn new(robot: Robot, config: SimConfig) -> Result<Self> {
@@ -558,7 +558,7 @@ impl Simulation {
         &self.config
     }
 
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -581,53 +581,53 @@ impl Simulation {
         self.robot.sensors.iter().map(|s| s.name.as_str()).collect()
     }
 
-    /// Joint positions [rad].
+    /// Joint positions \[rad\].
     pub fn joint_positions(&self) -> &[f64] {
         &self.q
     }
 
-    /// Joint velocities [rad/s].
+    /// Joint velocities \[rad/s\].
     pub fn joint_velocities(&self) -> &[f64] {
         &self.qd
     }
 
-    /// Commanded joint targets [rad].
+    /// Commanded joint targets \[rad\].
     pub fn targets(&self) -> &[f64] {
         &self.targets
     }
 
-    /// The servos' rate-limited targets (what the position loops track now) [rad].
+    /// The servos' rate-limited targets (what the position loops track now) \[rad\].
     pub fn motor_targets(&self) -> &[f64] {
         &self.motor_targets
     }
 
     /// Torque each servo applies, from the servo law
-    /// τ = clamp(k·(q* − q) − d·q̇, ±τ_max) at the end of the last step [N·m].
+    /// τ = clamp(k·(q* − q) − d·q̇, ±τ_max) at the end of the last step \[N·m\].
     pub fn joint_torques(&self) -> &[f64] {
         &self.torque
     }
 
-    /// Force-sensor readings after the sensor model [N].
+    /// Force-sensor readings after the sensor model \[N\].
     pub fn sensor_forces(&self) -> &[f64] {
         &self.readings
     }
 
-    /// True normal contact force at each sensor: Σ normal impulses / dt [N].
+    /// True normal contact force at each sensor: Σ normal impulses / dt \[N\].
     pub fn true_sensor_forces(&self) -> &[f64] {
         &self.true_forces
     }
 
-    /// Each sensor's contact point in the world frame [m].
+    /// Each sensor's contact point in the world frame \[m\].
     pub fn sensor_positions(&self) -> &[[f64; 3]] {
         &self.sensor_world
     }
 
-    /// Each foot's centre of pressure in its own frame from the readings [4.9] [m].
+    /// Each foot's centre of pressure in its own frame from the readings \[4.9\] \[m\].
     pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
         &self.foot_cop
     }
 
-    /// The floor's current tilt angle [rad].
+    /// The floor's current tilt angle \[rad\].
     pub fn floor_angle(&self) -> f64 {
         self.config.floor.angle_at(self.time)
     }
@@ -643,7 +643,7 @@ impl Simulation {
         std::mem::replace(&mut self.log, empty)
     }
 
-    /// Sets all joint targets [rad] (length = number of actuated joints, finite values;
+    /// Sets all joint targets \[rad\] (length = number of actuated joints, finite values;
     /// clamped to the joint limits).
     pub fn set_targets(&mut self, targets: &[f64]) -> Result<()> {
         dany_core::error::same_length("targets", self.targets.len(), targets.len())?;
@@ -657,7 +657,7 @@ impl Simulation {
         Ok(())
     }
 
-    /// Sets the target of the joint called `name` [rad].
+    /// Sets the target of the joint called `name` \[rad\].
     pub fn set_target(&mut self, name: &str, target: f64) -> Result<()> {
         dany_core::error::finite("target", target)?;
         let ji = self.robot.joint_index(name)?;
@@ -712,7 +712,7 @@ impl Simulation {
         }
     }
 
-    /// The base (root link) position [m] and orientation quaternion (w, x, y, z).
+    /// The base (root link) position \[m\] and orientation quaternion (w, x, y, z).
     pub fn base_pose(&self) -> ([f64; 3], [f64; 4]) {
         let rb = &self.world.bodies[self.bodies[self.robot.root]];
         let t = rb.translation();
@@ -723,7 +723,7 @@ impl Simulation {
         )
     }
 
-    /// The true centre of mass of the robot in the world frame [m].
+    /// The true centre of mass of the robot in the world frame \[m\].
     pub fn com(&self) -> [f64; 3] {
         let mut c = [0.0; 3];
         let mut m = 0.0;
@@ -740,12 +740,12 @@ impl Simulation {
     }
 
     /// The combined ZMP in the world frame from the readings: force-weighted over every
-    /// sensor of both feet (E5's physical combined ZMP) [m]; `None` without load.
+    /// sensor of both feet (E5's physical combined ZMP) \[m\]; `None` without load.
     pub fn zmp(&self) -> Option<[f64; 2]> {
         Self::weighted(&self.sensor_world, &self.readings)
     }
 
-    /// The combined centre of pressure from the true contact forces [m].
+    /// The combined centre of pressure from the true contact forces \[m\].
     pub fn true_zmp(&self) -> Option<[f64; 2]> {
         Self::weighted(&self.sensor_world, &self.true_forces)
     }
@@ -759,7 +759,7 @@ impl Simulation {
         sensing::centre_of_pressure(&pts[..n], &forces[..n], MIN_FORCE)
     }
 
-    /// The lateral total [4.10] from the readings (E5 convention) [m].
+    /// The lateral total \[4.10\] from the readings (E5 convention) \[m\].
     pub fn lateral_total(&self) -> Option<f64> {
         if self.foot_cop.len() < 2 {
             return None;
@@ -771,7 +771,7 @@ impl Simulation {
     }
 
     /// Signed distance of the combined ZMP from the edge of the support polygon (the
-    /// convex hull of the loaded sensors' contact points), positive inside [m].
+    /// convex hull of the loaded sensors' contact points), positive inside \[m\].
     pub fn support_margin(&self) -> Option<f64> {
         let zmp = self.zmp()?;
         let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
@@ -922,7 +922,7 @@ impl Simulation {
     }
 
     /// The sensor processing of one step: the sensor model on the true forces, then each
-    /// foot's centre of pressure [4.9] in its own frame. Allocates nothing.
+    /// foot's centre of pressure \[4.9\] in its own frame. Allocates nothing.
     pub fn process_sensors(&mut self) {
         self.bank.process(&self.true_forces, &mut self.readings);
         for fi in 0..self.robot.feet.len() {
@@ -1041,7 +1041,7 @@ impl Simulation {
         log.end_row();
     }
 
-    /// Runs for `duration` [s] with `controller` ticking every controller period (the
+    /// Runs for `duration` \[s\] with `controller` ticking every controller period (the
     /// first tick at the current time), recording the log every log period. `progress` is
     /// called after every tick with the fraction done; returning `false` stops the run.
     ///
