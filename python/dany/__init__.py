@@ -9,11 +9,25 @@ The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 - :mod:`dany.zmp` -- the zero moment point and the support polygon [4.1]-[4.10];
 - :mod:`dany.trajectory` -- polynomial interpolation and the cubic gait [4.45]-[4.61];
 - :mod:`dany.kinematics` -- the leg of the Dany walker;
-- :mod:`dany.sim` -- the rapier simulator.
+- :mod:`dany.sim` -- the rapier simulator;
+- :mod:`dany.plot` -- plots of simulation logs (matplotlib, imported when used).
 
-Units are SI: [m], [s], [rad], [N], [N m].
+The submodules are attributes of the package: ``import dany; dany.fuzzy.FuzzyPD()``.
+Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, a
+``ValueError`` that names the parameter and the accepted range.
 """
 
+from dany import control, fuzzy, kinematics, plot, sim, trajectory, zmp
 from dany._dany import DanyError, __version__
 
-__all__ = ["DanyError", "__version__"]
+__all__ = [
+    "DanyError",
+    "__version__",
+    "control",
+    "fuzzy",
+    "kinematics",
+    "plot",
+    "sim",
+    "trajectory",
+    "zmp",
+]

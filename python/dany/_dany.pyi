@@ -1,10 +1,53 @@
 """Type stubs of the extension module ``dany._dany`` (hand-written, checked by stubtest)."""
 
 from collections.abc import Sequence
-from typing import Any, overload
+from typing import Any, final, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from typing_extensions import disjoint_base
+
+# Everything the extension exports (pyo3 builds the runtime __all__; stubtest checks that the
+# two lists agree: add a name here when you add a #[pyfunction] or #[pyclass]).
+__all__ = [
+    "__version__",
+    "DanyError",
+    "fuzzy_pd",
+    "fuzzy_pd_region",
+    "fuzzy_pd_rules",
+    "FuzzyPD",
+    "FuzzyPDActuator",
+    "Engine",
+    "ControlSurface",
+    "PID",
+    "StateFeedback",
+    "DiscreteStateSpace",
+    "ZMP_DEFAULT_MIN_FORCE",
+    "zmp_from_wrenches",
+    "zmp_from_multibody",
+    "zmp_from_com",
+    "zmp_from_ankle_torque",
+    "zmp_lateral_total",
+    "zmp_from_sensors",
+    "zmp_combined",
+    "zmp_foot_corners",
+    "SupportPolygon",
+    "SupportInterval",
+    "interpolate",
+    "polyval",
+    "hip_z",
+    "hip_x",
+    "foot_x",
+    "foot_z",
+    "choose_gait",
+    "gait_zmp",
+    "Gait",
+    "LegGeometry",
+    "BipedMassModel",
+    "gait_joint_angles",
+    "Simulation",
+    "balance_tilt",
+]
 
 __version__: str
 
@@ -21,11 +64,11 @@ def fuzzy_pd(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.float64]:
     Parameters
     ----------
     e : float or array_like
-        Scaled error E = Ge * error.
+        Scaled error E = Ge * error [-] (dimensionless).
     r : float or array_like
-        Scaled rate R = Gr * rate (broadcast against `e`).
+        Scaled rate R = Gr * rate [-] (broadcast against `e`).
     l : float
-        Membership constant L = H > 0 [4.39].
+        Membership constant L = H > 0 [-] [4.39].
 
     Returns
     -------
@@ -42,11 +85,11 @@ def fuzzy_pd_region(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.int64]:
     Parameters
     ----------
     e : float or array_like
-        Scaled error E.
+        Scaled error E = Ge * error [-] (dimensionless).
     r : float or array_like
-        Scaled rate R.
+        Scaled rate R = Gr * rate [-] (broadcast against `e`).
     l : float
-        Membership constant L > 0.
+        Membership constant L = H > 0 [-] [4.39].
     """
 
 @overload
@@ -58,48 +101,55 @@ def fuzzy_pd_rules(e: ArrayLike, r: ArrayLike, l: float) -> NDArray[np.float64]:
     Parameters
     ----------
     e : float or array_like
-        Scaled error E.
+        Scaled error E = Ge * error [-] (dimensionless).
     r : float or array_like
-        Scaled rate R.
+        Scaled rate R = Gr * rate [-] (broadcast against `e`).
     l : float
-        Membership constant L > 0.
+        Membership constant L = H > 0 [-] [4.39].
     """
 
+@final
 class FuzzyPD:
     """The incremental fuzzy PD controller [4.36]-[4.44].
 
     Parameters
     ----------
     ge : float
-        Error gain Ge [1/m] (per unit of the measurement), > 0.
+        Error gain Ge [1/m] (per unit of the measurement), > 0; default 50.
     gr : float
-        Rate gain Gr [s/m], >= 0.
+        Rate gain Gr [s/m], >= 0; default 0.5.
     gu : float
-        Output gain Gu (output unit, e.g. [rad] per tick), > 0.
+        Output gain Gu [rad] per tick (the output's unit), > 0; default 0.006.
     l : float
-        Membership constant L = H > 0.
+        Membership constant L = H > 0 [-] (dimensionless) [4.39]; default 1.
     dt : float
-        Sampling period in [s], > 0 (the rate [4.38] divides by it).
+        Sampling period in [s], > 0 (the rate [4.38] divides by it); default 0.01.
     theta : float
-        Error boundary on |E|, >= 0 [4.36].
+        Error boundary on |E| [-], >= 0 [4.36]; default 0.3.
     inc : float
-        Increment of the incremental gain per tick, > 0.
+        Increment of the incremental gain G_inc per tick [rad] (the unit of `gu`), > 0;
+        default 0.0005.
     restart : bool
-        Restart the gain ramp each time |E| returns inside theta (erratum E6).
+        Restart the gain ramp each time |E| returns inside theta (erratum E6); default False.
+
+    Examples
+    --------
+    >>> c = FuzzyPD(ge=50.0, gr=0.5, gu=0.006, dt=0.01)
+    >>> dphi = c.step(0.0, 0.004)  # set point and measured lateral ZMP [m] -> increment [rad]
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
-        ge: float = 50.0,
-        gr: float = 0.5,
-        gu: float = 0.006,
-        l: float = 1.0,
-        dt: float = 0.01,
-        theta: float = 0.3,
-        inc: float = 0.0005,
+        ge: float = ...,
+        gr: float = ...,
+        gu: float = ...,
+        l: float = ...,
+        dt: float = ...,
+        theta: float = ...,
+        inc: float = ...,
         restart: bool = False,
-    ) -> None: ...
+    ) -> FuzzyPD: ...
     def step(self, setpoint: float, measured: float) -> float:
         """One tick: the output increment.
 
@@ -108,7 +158,12 @@ class FuzzyPD:
         setpoint : float
             Wanted value of the measurement (e.g. the lateral ZMP in [m]).
         measured : float
-            Measured plant output y [4.37].
+            Measured plant output y [4.37], in the unit of `setpoint` (e.g. [m]).
+
+        Returns
+        -------
+        float
+            The output increment Gu * u* (e.g. [rad]) [4.36] (erratum E7).
         """
     def run(self, setpoints: ArrayLike, measured: ArrayLike) -> NDArray[np.float64]:
         """Runs `step` over arrays, in order; returns the increments.
@@ -116,9 +171,15 @@ class FuzzyPD:
         Parameters
         ----------
         setpoints : array_like
-            Set points, one per tick.
+            Set points, one per tick (e.g. the lateral ZMP in [m]).
         measured : array_like
-            Measurements, one per tick (broadcast against `setpoints`).
+            Measurements, one per tick, in the unit of `setpoints` (e.g. [m]); broadcast
+            against `setpoints`.
+
+        Returns
+        -------
+        ndarray
+            The output increments (e.g. [rad]), one per tick.
         """
     def reset(self) -> None:
         """Back to the reset state (no previous error, G_inc = 0)."""
@@ -129,45 +190,51 @@ class FuzzyPD:
     def params(self) -> dict[str, float]:
         """The parameters."""
 
+@final
 class FuzzyPDActuator:
     """The incremental fuzzy PD accumulated into a command kept in [min, max].
 
     Parameters
     ----------
     ge, gr, gu, l, dt, theta, inc, restart
-        As for :class:`FuzzyPD`.
+        As for :class:`FuzzyPD` (same defaults).
     initial : float
-        Initial command.
+        Initial command, in the output's unit (e.g. [rad]); default 0.
     min : float
-        Lowest command.
+        Lowest command (e.g. [rad]); default -inf.
     max : float
-        Highest command.
+        Highest command (e.g. [rad]); default +inf.
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
-        ge: float = 50.0,
-        gr: float = 0.5,
-        gu: float = 0.006,
-        l: float = 1.0,
-        dt: float = 0.01,
-        theta: float = 0.3,
-        inc: float = 0.0005,
+        ge: float = ...,
+        gr: float = ...,
+        gu: float = ...,
+        l: float = ...,
+        dt: float = ...,
+        theta: float = ...,
+        inc: float = ...,
         restart: bool = False,
         initial: float = 0.0,
         min: float = ...,
         max: float = ...,
-    ) -> None: ...
+    ) -> FuzzyPDActuator: ...
     def step(self, setpoint: float, measured: float) -> float:
         """One tick: adds the increment and returns the command.
 
         Parameters
         ----------
         setpoint : float
-            Wanted value of the measurement.
+            Wanted value of the measurement (e.g. the lateral ZMP in [m]).
         measured : float
-            Measured plant output.
+            Measured plant output, in the unit of `setpoint` (e.g. [m]).
+
+        Returns
+        -------
+        float
+            The new command (e.g. [rad]), within [min, max].
         """
     def reset(self) -> None:
         """Back to the reset state and the initial command."""
@@ -178,6 +245,7 @@ class FuzzyPDActuator:
     def params(self) -> dict[str, float]:
         """The parameters."""
 
+@final
 class Engine:
     """A general fuzzy inference engine; rules are text.
 
@@ -202,8 +270,8 @@ class Engine:
         "weighted_average" (centre of gravity over singletons [4.43]) or "centroid".
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         inputs: dict[str, Any],
         outputs: dict[str, Any],
         rules: Sequence[str],
@@ -213,7 +281,7 @@ class Engine:
         implication: str = "min",
         aggregation: str = "max",
         defuzzifier: str = "weighted_average",
-    ) -> None: ...
+    ) -> Engine: ...
     @staticmethod
     def fuzzy_pd(l: float) -> Engine:
         """The chapter's 4-rule controller on inputs ``error`` and ``rate``.
@@ -221,7 +289,7 @@ class Engine:
         Parameters
         ----------
         l : float
-            Membership constant L > 0.
+            Membership constant L = H > 0 [-] (dimensionless) [4.39].
         """
     def add_rule(self, rule: str) -> None:
         """Adds a rule written as text.
@@ -254,7 +322,8 @@ class Engine:
         Parameters
         ----------
         inputs : array_like
-            Shape (n, n_inputs), columns in the order of `input_names`.
+            Shape (n, n_inputs), columns in the order of `input_names`, each in the unit
+            of its variable's range [-].
         """
     def explain(self, inputs: dict[str, float]) -> dict[str, Any]:
         """Input degrees, rule firing strengths, outputs and aggregated sets.
@@ -265,26 +334,27 @@ class Engine:
             ``{input name: value}``.
         """
 
+@final
 class ControlSurface:
     """The control surface u*(E, R) as a look-up table (section 5.5.1).
 
     Parameters
     ----------
     l : float
-        Membership constant L > 0.
+        Membership constant L = H > 0 [-] (dimensionless) [4.39].
     n_e : int
         Points along E, >= 2.
     n_r : int
         Points along R, >= 2.
     e_max : float, optional
-        Half-span in E (default L; beyond L the surface is saturated).
+        Half-span in E [-] (default L; beyond L the surface is saturated).
     r_max : float, optional
-        Half-span in R (default L).
+        Half-span in R [-] (default L).
     """
 
-    def __init__(
-        self, l: float, n_e: int = 33, n_r: int = 33, e_max: float | None = None, r_max: float | None = None
-    ) -> None: ...
+    def __new__(
+        cls, l: float, n_e: int = 33, n_r: int = 33, e_max: float | None = None, r_max: float | None = None
+    ) -> ControlSurface: ...
     @overload
     def eval(self, e: float, r: float) -> float: ...
     @overload
@@ -294,9 +364,9 @@ class ControlSurface:
         Parameters
         ----------
         e : float or array_like
-            Scaled error E.
+            Scaled error E = Ge * error [-] (dimensionless).
         r : float or array_like
-            Scaled rate R.
+            Scaled rate R = Gr * rate [-] (broadcast against `e`).
         """
     def max_error(self, oversample: int = 4) -> float:
         """Largest |table - closed form| on a grid `oversample` times finer.
@@ -328,27 +398,29 @@ class ControlSurface:
         """Samples, shape (n_e, n_r)."""
 
 # --- control ---
+@final
 class PID:
     """Discrete PID [4.31]-[4.34] with output limits and anti-windup.
 
     Parameters
     ----------
     kp : float
-        Proportional gain, >= 0.
+        Proportional gain [output unit / error unit], >= 0.
     ki : float
-        Integral gain [1/s], >= 0.
+        Integral gain [output unit / (error unit s)], >= 0.
     kd : float
-        Derivative gain [s], >= 0.
+        Derivative gain [output unit s / error unit], >= 0.
     dt : float
         Sampling period in [s], > 0.
     output_min : float
-        Lowest output.
+        Lowest output [output unit] (e.g. [rad]); default -inf.
     output_max : float
-        Highest output.
+        Highest output [output unit]; default +inf. The integral stops growing while
+        the output is held at a limit (anti-windup).
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         kp: float,
         ki: float = 0.0,
         kd: float = 0.0,
@@ -356,16 +428,21 @@ class PID:
         dt: float,
         output_min: float = ...,
         output_max: float = ...,
-    ) -> None: ...
+    ) -> PID: ...
     def step(self, setpoint: float, measured: float) -> float:
         """One tick.
 
         Parameters
         ----------
         setpoint : float
-            Wanted value.
+            Wanted value [error unit] (e.g. the lateral ZMP in [m]).
         measured : float
-            Measured value.
+            Measured value [error unit]; the error is ``setpoint - measured``.
+
+        Returns
+        -------
+        float
+            The output [output unit], within [output_min, output_max].
         """
     def reset(self) -> None:
         """Back to the reset state."""
@@ -373,38 +450,46 @@ class PID:
     def integral(self) -> float:
         """The error integral."""
 
+@final
 class StateFeedback:
     """u = -(k1 x1 + ... + kn xn) [4.35].
 
     Parameters
     ----------
     gains : sequence of float
-        k1..kn.
+        k1..kn [output unit / state unit], one per state variable.
     """
 
-    def __init__(self, gains: Sequence[float]) -> None: ...
+    def __new__(cls, gains: Sequence[float]) -> StateFeedback: ...
     def control(self, x: Sequence[float]) -> float:
         """u = -k . x.
 
         Parameters
         ----------
         x : sequence of float
-            The state.
+            The state x1..xn [state units], as many as `gains`.
+
+        Returns
+        -------
+        float
+            u [output unit].
         """
     @property
     def gains(self) -> list[float]:
         """The gains."""
 
+@final
 class DiscreteStateSpace:
     """x+ = A x + B u, y = C x + D u [4.24]-[4.27].
 
     Parameters
     ----------
     a, b, c, d : array_like
-        System matrices: A (n, n), B (n, p), C (m, n), D (m, p).
+        System matrices [-] (in the plant's own units of state, input and output):
+        A (n, n), B (n, p), C (m, n), D (m, p).
     """
 
-    def __init__(self, a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike) -> None: ...
+    def __new__(cls, a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike) -> DiscreteStateSpace: ...
     @staticmethod
     def from_continuous(
         a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike, dt: float
@@ -414,7 +499,8 @@ class DiscreteStateSpace:
         Parameters
         ----------
         a, b, c, d : array_like
-            Continuous system matrices.
+            Continuous system matrices [-] (A in [1/s], B in [state unit / (input unit s)],
+            C and D in the output's units), shapes as for the constructor.
         dt : float
             Sampling period in [s], > 0.
         """
@@ -425,9 +511,9 @@ class DiscreteStateSpace:
         Parameters
         ----------
         a : sequence of float
-            a_0..a_{n-1}.
+            a_0..a_{n-1} [-] (dimensionless).
         b : float
-            Input gain.
+            Input gain [output unit / input unit].
         """
     def step(self, u: Sequence[float]) -> list[float]:
         """Returns y_k and advances the state.
@@ -435,7 +521,7 @@ class DiscreteStateSpace:
         Parameters
         ----------
         u : sequence of float
-            Input u_k (length p).
+            Input u_k (length p) [input units].
         """
     def simulate(self, u: ArrayLike) -> NDArray[np.float64]:
         """Simulates inputs (T, p); returns outputs (T, m).
@@ -443,7 +529,7 @@ class DiscreteStateSpace:
         Parameters
         ----------
         u : array_like
-            Inputs, shape (T, p) (or (T,) when p = 1).
+            Inputs, shape (T, p) (or (T,) when p = 1) [input units], one row per period.
         """
     @property
     def state(self) -> list[float]:
@@ -457,11 +543,12 @@ class DiscreteStateSpace:
         """(A, B, C, D)."""
 
 # --- sim ---
+@disjoint_base
 class Simulation:
     """The Dany walker simulator (rapier3d); documented in ``dany.sim.Simulation``."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         model: str | None = None,
         *,
         dim: str = "3d",
@@ -487,7 +574,7 @@ class Simulation:
         realtime: bool = False,
         loads: Sequence[tuple[str, float, tuple[float, float, float]]] = ...,
         torque_limits: dict[str, float] | None = None,
-    ) -> None: ...
+    ) -> Simulation: ...
     @property
     def time(self) -> float:
         """Simulated time [s]."""
@@ -555,7 +642,14 @@ class Simulation:
     def imu(self) -> dict[str, Any]:
         """Torso IMU reading."""
     def set_targets(self, targets: ArrayLike | dict[str, float]) -> None:
-        """Sets joint targets [rad]."""
+        """Sets the servos' position targets.
+
+        Parameters
+        ----------
+        targets : array_like or dict of str to float
+            All targets in the order of `joint_names`, or some of them by joint name, in
+            [rad]; finite.
+        """
     def push(
         self,
         link: str,
@@ -564,9 +658,30 @@ class Simulation:
         start: float | None = None,
         point: Sequence[float] = ...,
     ) -> None:
-        """Schedules a push [N] for `duration` [s]."""
+        """Schedules a push: a constant force on a link for a while.
+
+        Parameters
+        ----------
+        link : str
+            Name of the pushed link (see `link_names`).
+        force : sequence of float
+            The force (x, y, z) in [N], world frame.
+        duration : float
+            How long it acts, in [s], > 0.
+        start : float, optional
+            When it starts, simulated time in [s]; now when omitted.
+        point : sequence of float
+            Point of application (x, y, z) in the link frame in [m]; the link's origin by
+            default.
+        """
     def step(self, n: int = 1) -> None:
-        """Advances n physics steps."""
+        """Advances physics steps without a controller (the targets stay as set).
+
+        Parameters
+        ----------
+        n : int
+            Number of physics steps of `dt` [s] each, >= 1.
+        """
     def run(
         self,
         duration: float,
@@ -581,76 +696,297 @@ class Simulation:
 
 # --- trajectory ---
 def interpolate(x: Sequence[float] | ArrayLike, y: Sequence[float] | ArrayLike) -> NDArray[np.float64]:
-    """Coefficients a_0..a_n [4.45]-[4.51] of the polynomial through (x[i], y[i])."""
+    """Coefficients a_0..a_n of the polynomial through the points (x[i], y[i]) [4.45]-[4.51].
+
+    Solved by Newton divided differences (not by inverting the Vandermonde matrix [4.48]).
+    The chapter's example [4.50]: ``interpolate([0, 1, 2, 3], [2, 1, 0, 5])`` gives
+    ``[2, 1, -3, 1]``.
+
+    Parameters
+    ----------
+    x : sequence of float
+        The n+1 nodes, e.g. times in [s]; distinct and finite.
+    y : sequence of float
+        The values at the nodes, e.g. positions in [m]; as many as `x`.
+
+    Returns
+    -------
+    ndarray, shape (n+1,)
+        a_0..a_n, lowest degree first (units of y / x^k).
+    """
 
 @overload
 def polyval(coefficients: Sequence[float], x: float) -> float: ...
 @overload
 def polyval(coefficients: Sequence[float], x: ArrayLike) -> NDArray[np.float64]:
-    """Horner evaluation of a_0 + a_1 x + ... + a_n x^n."""
+    """Horner evaluation of a_0 + a_1 x + ... + a_n x^n.
+
+    Parameters
+    ----------
+    coefficients : sequence of float
+        a_0..a_n, lowest degree first (as from :func:`interpolate`) [units of y / x^k].
+    x : float or array_like
+        Where to evaluate, in the unit of the nodes (e.g. [s]).
+
+    Returns
+    -------
+    float or ndarray
+        The polynomial's values, shaped like `x`.
+    """
 
 @overload
 def hip_z(t: float, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0) -> float: ...
 @overload
 def hip_z(t: ArrayLike, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]:
-    """Hip height [m] (or [m/s], [m/s^2]) at t [s] from the step start [4.55]."""
+    """Hip height over the single-support phase, a cubic [4.52]-[4.55].
+
+    [4.53]'s printed "z_zhs, z_zhe" are the end velocities v_zhs, v_zhe. Held constant
+    outside [0, t_s].
+
+    Parameters
+    ----------
+    t : float or array_like
+        Time from the start of the step (the chapter's t - kT) in [s].
+    z_hs : float
+        Hip height at lift-off (t = 0) in [m].
+    z_he : float
+        Hip height at touch-down (t = t_s) in [m].
+    v_zhs : float
+        Vertical hip velocity at lift-off in [m/s].
+    v_zhe : float
+        Vertical hip velocity at touch-down in [m/s].
+    t_s : float
+        Single-support period T_s in [s], > 0.
+    derivative : int
+        0 position [m], 1 velocity [m/s], 2 acceleration [m/s^2].
+
+    Returns
+    -------
+    float or ndarray
+        z_h (or its derivative), shaped like `t`.
+    """
 
 @overload
 def hip_x(t: float, *, x_hs: float, x_hl: float, x_he: float, v_xhs: float, v_xhe: float, a0: float, t1: float, t_p: float, derivative: int = 0) -> float: ...
 @overload
 def hip_x(t: ArrayLike, *, x_hs: float, x_hl: float, x_he: float, v_xhs: float, v_xhe: float, a0: float, t1: float, t_p: float, derivative: int = 0) -> NDArray[np.float64]:
-    """Hip forward position [m] at t [s] [4.56]-[4.57] (E8)."""
+    """Hip forward position, two cubic pieces joined at T_1 [4.56]-[4.57].
+
+    The first piece starts at (x_hs, v_xhs, a0) and reaches x_hl at T_1; the second is
+    the cubic Hermite from (x_hl, v_xhl) at T_1 to (x_he, v_xhe) at T_p, v_xhl being the
+    first piece's velocity at T_1 (erratum E8: the printed [4.57] misses the end-velocity
+    term and fails its own end conditions). Held constant outside [0, t_p].
+
+    Parameters
+    ----------
+    t : float or array_like
+        Time from the start of the step in [s].
+    x_hs : float
+        Hip x at lift-off in [m].
+    x_hl : float
+        Hip x at T_1 in [m].
+    x_he : float
+        Hip x at T_p in [m].
+    v_xhs : float
+        Hip forward velocity at lift-off in [m/s].
+    v_xhe : float
+        Hip forward velocity at T_p in [m/s].
+    a0 : float
+        Hip forward acceleration at lift-off in [m/s^2].
+    t1 : float
+        End of the first piece T_1 in [s], in (0, t_p).
+    t_p : float
+        End of the second piece T_p in [s], > 0.
+    derivative : int
+        0 position [m], 1 velocity [m/s], 2 acceleration [m/s^2].
+
+    Returns
+    -------
+    float or ndarray
+        x_h (or its derivative), shaped like `t`.
+    """
 
 @overload
 def foot_x(t: float, *, x_fs: float, x_fe: float, t_s: float, derivative: int = 0) -> float: ...
 @overload
 def foot_x(t: ArrayLike, *, x_fs: float, x_fe: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]:
-    """Swing-foot forward position [m] at t [s] [4.60]."""
+    """Swing-foot forward position, a cubic at rest at both ends [4.58]-[4.60].
+
+    Parameters
+    ----------
+    t : float or array_like
+        Time from the start of the step in [s].
+    x_fs : float
+        Foot x at lift-off in [m].
+    x_fe : float
+        Foot x at touch-down in [m].
+    t_s : float
+        Single-support period T_s in [s], > 0.
+    derivative : int
+        0 position [m], 1 velocity [m/s], 2 acceleration [m/s^2].
+
+    Returns
+    -------
+    float or ndarray
+        x_f (or its derivative), shaped like `t`.
+    """
 
 @overload
 def foot_z(t: float, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0) -> float: ...
 @overload
 def foot_z(t: ArrayLike, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]:
-    """Swing-foot height [m] at t [s], apex z_fm at t_m [4.61]."""
+    """Swing-foot height, two cubic pieces with the apex z_fm at T_m [4.61].
 
+    Parameters
+    ----------
+    t : float or array_like
+        Time from the start of the step in [s].
+    z_fs : float
+        Foot height at lift-off in [m].
+    z_fm : float
+        Apex height in [m].
+    z_fe : float
+        Foot height at touch-down in [m].
+    t_m : float
+        Time of the apex T_m in [s], in (0, t_s).
+    t_s : float
+        Single-support period T_s in [s], > 0.
+    derivative : int
+        0 position [m], 1 velocity [m/s], 2 acceleration [m/s^2].
+
+    Returns
+    -------
+    float or ndarray
+        z_f (or its derivative), shaped like `t`.
+    """
+
+@final
 class Gait:
-    """A planned walk: N alternating steps, double-support joins, lateral weight shift."""
+    """A planned walk: N alternating steps with double-support joins (section 5.6).
 
-    def __init__(
-        self,
+    Each step is a single support of T_s with the chapter's cubics ([4.55]-[4.61]) and a
+    double support of T - T_s that shifts the weight sideways onto the next stance foot
+    and holds. The defaults are a slow walk of the Dany walker (4 steps of 3 cm).
+
+    Parameters
+    ----------
+    step_length : float
+        Step length L_s in [m], > 0 (distance between successive foot placements);
+        default 0.03.
+    period : float
+        Step period T in [s], > 0; default 1.8.
+    t_s : float
+        Single-support period T_s in [s], in (0, T); default 0.8.
+    t_p : float
+        End of the hip's second forward piece T_p in [s], in (0, T] [4.56]; default 0.8.
+    t1 : float
+        End of the hip's first forward piece T_1 in [s], in (0, T_p); default 0.4.
+    t_m : float
+        Time of the swing foot's apex T_m in [s], in (0, T_s) [4.61]; default 0.4.
+    z_fm : float
+        Apex height of the swing foot in [m], > 0; default 0.012.
+    v_xhs : float
+        Hip forward velocity at lift-off in [m/s]; default 0.01.
+    v_xhe : float
+        Hip forward velocity at T_p in [m/s]; default 0.01.
+    a0 : float
+        Hip forward acceleration at lift-off in [m/s^2]; default 0.
+    hip_x_start : float
+        Hip x ahead of the stance foot at lift-off (x_hs - x_stance) in [m]; default 0.005.
+    hip_x_mid : float
+        Hip x ahead of the stance foot at T_1 (x_hl - x_stance) in [m]; default 0.01.
+    hip_x_end : float
+        Hip x ahead of the stance foot at T_p (x_he - x_stance) in [m]; default 0.015.
+    hip_height : float
+        Hip (pelvis origin) height above the ground in [m], > 0, constant ([4.55] with
+        z_hs = z_he and zero end velocities); default 0.2.
+    lateral_shift : float
+        In single support the pelvis is at this multiple of the stance foot's y [-], in
+        [0, 3]; default 1.3.
+    foot_spacing : float
+        Distance between the feet's centre lines in y in [m], > 0; default 0.08.
+    steps : int
+        Number of steps N >= 1; default 4.
+    first_stance : {"left", "right"}
+        The foot that stands during the first step; default "left".
+    t_start : float
+        Initial double support (the first weight shift) in [s], > `t_hold`; default 1.
+    t_end : float
+        Final double support after the last step in [s], > 0; default 0.5.
+    t_hold : float
+        Hold at the end of each weight shift, before lift-off, in [s], in
+        [0, min(t_start, T - T_s)); default 0.2.
+
+    Raises
+    ------
+    dany.DanyError
+        A parameter out of its range (the message names it and the range).
+    """
+
+    def __new__(
+        cls,
         *,
-        step_length: float = 0.03,
-        period: float = 1.8,
-        t_s: float = 0.8,
-        t_p: float = 0.8,
-        t1: float = 0.4,
-        t_m: float = 0.4,
-        z_fm: float = 0.012,
-        v_xhs: float = 0.01,
-        v_xhe: float = 0.01,
-        a0: float = 0.0,
-        hip_x_start: float = 0.005,
-        hip_x_mid: float = 0.01,
-        hip_x_end: float = 0.015,
-        hip_height: float = 0.2,
-        lateral_shift: float = 1.3,
-        foot_spacing: float = 0.08,
-        steps: int = 4,
+        step_length: float = ...,
+        period: float = ...,
+        t_s: float = ...,
+        t_p: float = ...,
+        t1: float = ...,
+        t_m: float = ...,
+        z_fm: float = ...,
+        v_xhs: float = ...,
+        v_xhe: float = ...,
+        a0: float = ...,
+        hip_x_start: float = ...,
+        hip_x_mid: float = ...,
+        hip_x_end: float = ...,
+        hip_height: float = ...,
+        lateral_shift: float = ...,
+        foot_spacing: float = ...,
+        steps: int = ...,
         first_stance: str = "left",
-        t_start: float = 1.0,
-        t_end: float = 0.5,
-        t_hold: float = 0.2,
-    ) -> None: ...
+        t_start: float = ...,
+        t_end: float = ...,
+        t_hold: float = ...,
+    ) -> Gait: ...
     @property
     def duration(self) -> float:
-        """Total duration [s]."""
+        """Total duration of the walk in [s]."""
     @property
     def params(self) -> dict[str, Any]:
-        """The parameters as a dict."""
+        """The parameters as a dict (the constructor's keywords)."""
     def sample(self, t: ArrayLike, derivative: int = 0) -> dict[str, NDArray[Any]]:
-        """t, hip (T,3), left_foot, right_foot (T,3), phase (T,), zmp_ref (T,2), step (T,)."""
+        """Samples the walk at given times.
+
+        Parameters
+        ----------
+        t : float or array_like, shape (T,)
+            Times from the start of the walk in [s].
+        derivative : int
+            0 positions [m], 1 velocities [m/s], 2 accelerations [m/s^2].
+
+        Returns
+        -------
+        dict of str to ndarray
+            ``t`` (T,) [s]; ``hip``, ``left_foot``, ``right_foot`` (T, 3) [m] (world
+            frame); ``phase`` (T,) (0 double support, 1 left foot standing, 2 right foot
+            standing); ``zmp_ref`` (T, 2) [m], the planned ZMP set point; ``step`` (T,),
+            the step index (-1 before the first).
+        """
     def grid(self, dt: float, derivative: int = 0) -> dict[str, NDArray[Any]]:
-        """Like sample, every dt [s] from 0 to the duration."""
+        """Samples the walk every `dt` from 0 to its duration.
+
+        Parameters
+        ----------
+        dt : float
+            Sampling period in [s], > 0.
+        derivative : int
+            0 positions [m], 1 velocities [m/s], 2 accelerations [m/s^2].
+
+        Returns
+        -------
+        dict of str to ndarray
+            As for :meth:`sample`.
+        """
 
 def choose_gait(
     candidates: Sequence[dict[str, float]],
@@ -663,7 +999,39 @@ def choose_gait(
     foot_width: float = 0.06,
     min_margin: float = 0.0,
 ) -> dict[str, list[dict[str, Any]]]:
-    """Candidates keeping the multibody ZMP in the support polygon, best first; rejected with reasons."""
+    """Chooses the gaits that keep the ZMP criterion [4.8] (section 5.6, step 3).
+
+    Each candidate's multibody ZMP [4.5]-[4.6] (point-mass links through the leg's
+    inverse kinematics) is computed along the whole walk and compared with the support
+    polygon of the feet in contact.
+
+    Parameters
+    ----------
+    candidates : sequence of dict of str to float
+        Each a dict of some of ``period``, ``t_s``, ``t_p``, ``t1``, ``t_m`` [s],
+        ``z_fm``, ``step_length`` [m], ``v_xhs``, ``v_xhe`` [m/s]; the rest from `base`.
+    base : Gait, optional
+        The gait whose other parameters the candidates share; the default :class:`Gait`.
+    geometry : LegGeometry, optional
+        The leg; the Dany walker's by default.
+    model : BipedMassModel, optional
+        The link masses; the Dany walker's by default.
+    dt : float
+        Sampling period of the check in [s], > 0.
+    foot_length : float
+        Sole length in [m], > 0.
+    foot_width : float
+        Sole width in [m], > 0.
+    min_margin : float
+        Smallest accepted distance of the ZMP inside the polygon in [m].
+
+    Returns
+    -------
+    dict
+        ``accepted``: list of dicts ``index``, ``params``, ``worst_margin`` [m],
+        ``worst_time`` [s], best worst-case margin first; ``rejected``: the same plus
+        ``reason``.
+    """
 
 def gait_zmp(
     gait: Gait,
@@ -674,48 +1042,154 @@ def gait_zmp(
     foot_length: float = 0.10,
     foot_width: float = 0.06,
 ) -> dict[str, NDArray[np.float64]]:
-    """Multibody ZMP (T,2) [m] of a gait and its support-polygon margin (T,) [m]."""
+    """The multibody ZMP [4.5]-[4.6] of a gait and its support-polygon margin.
+
+    Parameters
+    ----------
+    gait : Gait
+        The walk.
+    geometry : LegGeometry, optional
+        The leg; the Dany walker's by default.
+    model : BipedMassModel, optional
+        The link masses; the Dany walker's by default.
+    dt : float
+        Sampling period in [s], > 0.
+    foot_length : float
+        Sole length in [m], > 0.
+    foot_width : float
+        Sole width in [m], > 0.
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``t`` (T,) [s], ``zmp`` (T, 2) [m], ``margin`` (T,) [m] (positive inside).
+    """
 # --- end trajectory ---
 
 # --- kinematics ---
+@final
 class LegGeometry:
-    """Leg lengths [m]: hip_y, thigh, shank, ankle_height (Dany walker by default)."""
+    """The leg of the Dany walker: lengths for the kinematics (hip roll, hip pitch, knee,
+    ankle pitch, ankle roll).
 
-    def __init__(self, *, hip_y: float = 0.04, thigh: float = 0.095, shank: float = 0.095, ankle_height: float = 0.03) -> None: ...
+    Pelvis frame x forward, y left, z up; hips at (0, +-hip_y, 0); all angles zero is the
+    straight leg with the sole flat.
+
+    Parameters
+    ----------
+    hip_y : float
+        Lateral offset of each hip from the pelvis origin in [m], >= 0; default 0.04.
+    thigh : float
+        Thigh length (hip to knee) in [m], > 0; default 0.095.
+    shank : float
+        Shank length (knee to ankle) in [m], > 0; default 0.095.
+    ankle_height : float
+        Height of the ankle point above the sole in [m], >= 0; default 0.03.
+    """
+
+    def __new__(cls, *, hip_y: float = ..., thigh: float = ..., shank: float = ..., ankle_height: float = ...) -> LegGeometry: ...
     @property
-    def hip_y(self) -> float: ...
+    def hip_y(self) -> float:
+        """Lateral hip offset in [m]."""
     @property
-    def thigh(self) -> float: ...
+    def thigh(self) -> float:
+        """Thigh length in [m]."""
     @property
-    def shank(self) -> float: ...
+    def shank(self) -> float:
+        """Shank length in [m]."""
     @property
-    def ankle_height(self) -> float: ...
+    def ankle_height(self) -> float:
+        """Height of the ankle point above the sole in [m]."""
     def ik(self, foot: ArrayLike, side: str = "left", pelvis: ArrayLike | None = None) -> NDArray[np.float64]:
-        """Sole point(s) (3,) or (n,3) [m] -> joint angles (5,) or (n,5) [rad]."""
+        """Inverse kinematics with the sole kept flat and the pelvis upright.
+
+        Parameters
+        ----------
+        foot : array_like, shape (3,) or (n, 3)
+            Sole point(s) in [m], in the pelvis frame (or in the world frame with `pelvis`).
+        side : {"left", "right"}
+            Which leg.
+        pelvis : array_like, shape (3,) or (n, 3), optional
+            Pelvis position(s) in [m], world frame; the pelvis frame's origin when omitted.
+
+        Returns
+        -------
+        ndarray, shape (5,) or (n, 5)
+            hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll in [rad] (knee >= 0).
+
+        Raises
+        ------
+        dany.DanyError
+            An unreachable target, saying how far out of reach it is [m].
+        """
     def fk(self, q: ArrayLike, side: str = "left") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Joint angles (5,) or (n,5) [rad] -> sole position [m] and rotation, pelvis frame."""
+        """Forward kinematics.
+
+        Parameters
+        ----------
+        q : array_like, shape (5,) or (n, 5)
+            hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll in [rad].
+        side : {"left", "right"}
+            Which leg.
+
+        Returns
+        -------
+        tuple of ndarray
+            The sole position (3,) or (n, 3) in [m], pelvis frame, and the sole's rotation
+            matrix (3, 3) or (n, 3, 3).
+        """
     def reach(self) -> tuple[float, float]:
-        """Shortest and longest hip-to-ankle distance [m]."""
+        """Shortest and longest hip-to-ankle distance in [m]."""
 
+@final
 class BipedMassModel:
-    """Point masses [kg] of the links and their COMs."""
+    """Point masses of the biped's links, for the multibody ZMP [4.5] (inertias left out).
 
-    def __init__(
-        self,
+    Links: torso, then thigh, shank, foot of the left leg, then of the right leg. The
+    defaults are the Dany walker's (1.5 kg in all).
+
+    Parameters
+    ----------
+    torso_mass : float
+        Torso and pelvis mass in [kg], >= 0; default 0.5.
+    torso_com : tuple of float
+        Torso/pelvis centre of mass (x, y, z) in the pelvis frame in [m]; default
+        (0, 0, 0.06).
+    thigh_mass : float
+        Mass of each thigh in [kg], >= 0; default 0.2.
+    thigh_com : float
+        Thigh centre of mass as a fraction of the thigh length from the hip, in [0, 1];
+        default 0.5.
+    shank_mass : float
+        Mass of each shank in [kg], >= 0; default 0.15.
+    shank_com : float
+        Shank centre of mass as a fraction of the shank length from the knee, in [0, 1];
+        default 0.5.
+    foot_mass : float
+        Mass of each foot (with its ankle servos) in [kg], >= 0; default 0.15.
+    foot_com : tuple of float
+        Foot centre of mass (x, y, z) in the foot frame, from the ankle point, in [m];
+        default (0, 0, -0.02).
+    """
+
+    def __new__(
+        cls,
         *,
-        torso_mass: float = 0.5,
-        torso_com: tuple[float, float, float] = (0.0, 0.0, 0.06),
-        thigh_mass: float = 0.2,
-        thigh_com: float = 0.5,
-        shank_mass: float = 0.15,
-        shank_com: float = 0.5,
-        foot_mass: float = 0.15,
-        foot_com: tuple[float, float, float] = (0.0, 0.0, -0.02),
-    ) -> None: ...
+        torso_mass: float = ...,
+        torso_com: tuple[float, float, float] = ...,
+        thigh_mass: float = ...,
+        thigh_com: float = ...,
+        shank_mass: float = ...,
+        shank_com: float = ...,
+        foot_mass: float = ...,
+        foot_com: tuple[float, float, float] = ...,
+    ) -> BipedMassModel: ...
     @property
-    def total_mass(self) -> float: ...
+    def total_mass(self) -> float:
+        """Total mass in [kg]."""
     @property
-    def masses(self) -> NDArray[np.float64]: ...
+    def masses(self) -> NDArray[np.float64]:
+        """Link masses (7,) in [kg]: torso, left thigh, shank, foot, right thigh, shank, foot."""
     def link_coms(
         self,
         pelvis: Sequence[float],
@@ -723,15 +1197,45 @@ class BipedMassModel:
         right: Sequence[float],
         geometry: LegGeometry | None = None,
     ) -> NDArray[np.float64]:
-        """World link COMs (7,3) [m]."""
+        """The links' centres of mass in the world frame.
+
+        Parameters
+        ----------
+        pelvis : sequence of float
+            Pelvis position (x, y, z) in [m], world frame (pelvis upright).
+        left : sequence of float
+            The left leg's 5 joint angles in [rad].
+        right : sequence of float
+            The right leg's 5 joint angles in [rad].
+        geometry : LegGeometry, optional
+            The leg; the Dany walker's by default.
+
+        Returns
+        -------
+        ndarray, shape (7, 3)
+            Centres of mass in [m], in the order of `masses`.
+        """
 
 def gait_joint_angles(gait: Gait, dt: float = 0.01, geometry: LegGeometry | None = None) -> dict[str, NDArray[np.float64]]:
-    """t (T,), left (T,5), right (T,5) [rad] along a gait."""
+    """Joint angles of both legs along a gait, by inverse kinematics.
+
+    Parameters
+    ----------
+    gait : Gait
+        The walk.
+    dt : float
+        Sampling period in [s], > 0.
+    geometry : LegGeometry, optional
+        The leg; the Dany walker's by default.
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``t`` (T,) [s], ``left`` (T, 5) and ``right`` (T, 5) [rad].
+    """
 # --- end kinematics ---
 
 # --- zmp ---
-from typing import final as _final
-
 ZMP_DEFAULT_MIN_FORCE: float
 
 def zmp_from_wrenches(
@@ -784,21 +1288,48 @@ def zmp_foot_corners(
 ) -> NDArray[np.float64]:
     """The four corners (4, 2) [m] of a rectangular sole (see dany.zmp.foot_corners)."""
 
-@_final
+@final
 class SupportPolygon:
     """The support polygon [4.8]: the convex hull of ground contact points (x, y) [m].
 
     Built from points of shape (n, 2) or (n, 3) (z dropped), any number; the hull keeps
     at most 64 vertices. Degenerate hulls (one point, a segment) have no inside: their
     margin is minus the distance to them.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2) or (n, 3)
+        Ground contact points (sensor points, sole corners of the feet in contact) in
+        [m], world frame; n >= 1, finite.
     """
 
     def __new__(cls, points: ArrayLike) -> SupportPolygon: ...
     def contains(self, p: ArrayLike) -> Any:
-        """Whether p, shape (2,)/(3,) or (T, 2)/(T, 3), is inside (boundary included)."""
+        """Whether a point is inside (boundary included): the ZMP criterion [4.8].
+
+        Parameters
+        ----------
+        p : array_like, shape (2,), (3,), (T, 2) or (T, 3)
+            Point(s) (x, y[, z]) in [m]; z is ignored.
+
+        Returns
+        -------
+        bool or ndarray of bool, shape (T,)
+        """
 
     def margin(self, p: ArrayLike) -> Any:
-        """Signed distance [m] from p to the boundary: positive inside, negative outside."""
+        """Signed distance from p to the boundary (the stability margin).
+
+        Parameters
+        ----------
+        p : array_like, shape (2,), (3,), (T, 2) or (T, 3)
+            Point(s) (x, y[, z]) in [m]; z is ignored.
+
+        Returns
+        -------
+        float or ndarray, shape (T,)
+            Distance in [m]: positive inside, negative outside.
+        """
 
     @property
     def vertices(self) -> NDArray[np.float64]:
@@ -810,16 +1341,45 @@ class SupportPolygon:
 
     def __len__(self) -> int: ...
 
-@_final
+@final
 class SupportInterval:
-    """The sagittal ZMP criterion [4.8]: x in (min, max) = (-x_a, x_b) [m]."""
+    """The sagittal ZMP criterion [4.8]: x in (min, max) = (-x_a, x_b) [m].
+
+    Parameters
+    ----------
+    min : float
+        Rear end -x_a in [m].
+    max : float
+        Front end x_b in [m], >= `min`.
+    """
 
     def __new__(cls, min: float, max: float) -> SupportInterval: ...
     def contains(self, x: ArrayLike) -> Any:
-        """Whether x is inside, ends included."""
+        """Whether x is inside, ends included.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Sagittal ZMP position(s) in [m].
+
+        Returns
+        -------
+        bool or ndarray of bool
+        """
 
     def margin(self, x: ArrayLike) -> Any:
-        """Signed distance [m] to the nearer end: positive inside."""
+        """Signed distance to the nearer end.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Sagittal ZMP position(s) in [m].
+
+        Returns
+        -------
+        float or ndarray
+            Distance in [m]: positive inside, negative outside.
+        """
 
     @property
     def min(self) -> float:

@@ -312,7 +312,7 @@ def valid(zmp: ArrayLike) -> NDArray[np.bool_]:
     Parameters
     ----------
     zmp : array_like, shape (T,) or (T, d)
-        A series returned by this module (NaN where there is no ZMP).
+        A series of positions in [m] returned by this module (NaN where there is no ZMP).
 
     Returns
     -------

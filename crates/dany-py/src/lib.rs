@@ -17,6 +17,7 @@ mod fuzzy;
 mod kinematics;
 mod sim;
 mod trajectory;
+mod walk;
 mod zmp;
 
 /// The extension module. The public API is re-exported by the `dany` package.
@@ -31,5 +32,6 @@ fn _dany(m: &Bound<'_, PyModule>) -> PyResult<()> {
     kinematics::register(m)?;
     sim::register(m)?;
     balance::register(m)?;
+    walk::register(m)?;
     Ok(())
 }

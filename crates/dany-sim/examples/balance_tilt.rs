@@ -1,65 +1,184 @@
 //! The tilting-floor scenario (Figure 5.15) for each balance law:
-//! `cargo run --release -p dany-sim --example balance_tilt -- [angle_deg]`.
+//! `cargo run --release -p dany-sim --example balance_tilt -- [angle_deg] [ramp_s]`.
+//!
+//! Tuning knobs as environment variables (defaults: the tuned constants of
+//! `dany_sim::balance`): `GU`, `GE`, `GR`, `INC`, `THETA` (fuzzy PD), `KP`, `KI`, `KD`
+//! (PID), `KR`, `KW` (IMU roll and rate gains), `TRACE=1` prints φ, the CoP and the torso
+//! roll every 0.1 s.
 
 use dany_core::control::PidParams;
 use dany_core::fuzzy::FuzzyPdParams;
 use dany_sim::balance::{
-    BalanceController, BalanceLaw, LateralSignal, RollJoints, TiltScenario, run_balance,
+    BalanceLaw, BalanceSpec, FUZZY_TUNED, IMU_TUNED, ImuFeedback, PID_TUNED, TiltScenario,
+    largest_push, largest_tilt, largest_tilt_rate, run_tilt,
 };
-use dany_sim::{Floor, SimConfig, Simulation, TiltAxis};
+use dany_sim::{SimConfig, TiltAxis};
+
+fn env(name: &str, default: f64) -> f64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+fn specs() -> Vec<(&'static str, BalanceSpec)> {
+    let imu = ImuFeedback {
+        roll_gain: env("KR", IMU_TUNED.roll_gain),
+        rate_gain: env("KW", IMU_TUNED.rate_gain),
+    };
+    let fuzzy = FuzzyPdParams {
+        gu: env("GU", FUZZY_TUNED.gu),
+        ge: env("GE", FUZZY_TUNED.ge),
+        gr: env("GR", FUZZY_TUNED.gr),
+        inc: env("INC", FUZZY_TUNED.inc),
+        theta: env("THETA", FUZZY_TUNED.theta),
+        ..FUZZY_TUNED
+    };
+    let pid = PidParams::new(
+        env("KP", PID_TUNED.kp),
+        env("KI", PID_TUNED.ki),
+        env("KD", PID_TUNED.kd),
+        0.01,
+    );
+    vec![
+        ("off", BalanceSpec::OFF),
+        (
+            "fuzzy_pd+imu",
+            BalanceSpec {
+                law: BalanceLaw::FuzzyPd(fuzzy),
+                imu,
+                phi_limit: 0.5,
+            },
+        ),
+        (
+            "pid+imu",
+            BalanceSpec {
+                law: BalanceLaw::Pid(pid),
+                imu,
+                phi_limit: 0.5,
+            },
+        ),
+        (
+            "fuzzy_pd",
+            BalanceSpec {
+                law: BalanceLaw::FuzzyPd(FuzzyPdParams::DANY_WALKER),
+                imu: ImuFeedback::OFF,
+                phi_limit: 0.5,
+            },
+        ),
+        (
+            "pid",
+            BalanceSpec {
+                law: BalanceLaw::Pid(PidParams::new(0.0, 8.0, 0.0, 0.01)),
+                imu: ImuFeedback::OFF,
+                phi_limit: 0.5,
+            },
+        ),
+    ]
+}
+
+fn limits(what: &str) -> dany_sim::Result<()> {
+    let base = SimConfig::default();
+    for (name, spec) in specs() {
+        let t0 = std::time::Instant::now();
+        let l = match what {
+            "angle" => largest_tilt(
+                &spec,
+                1.0,
+                1.0,
+                0.5,
+                (0.0, 40f64.to_radians(), 0.25f64.to_radians()),
+                &base,
+            )?,
+            "rate" => largest_tilt_rate(
+                &spec,
+                10f64.to_radians(),
+                1.0,
+                0.5,
+                (0.05, 5.0, 0.01),
+                &base,
+            )?,
+            "push+" => largest_push(&spec, 0.05, 1.0, (0.0, 1.5, 0.005), &base)?,
+            _ => largest_push(&spec, 0.05, -1.0, (0.0, 1.5, 0.005), &base)?,
+        };
+        let scale = if what == "angle" {
+            180.0 / core::f64::consts::PI
+        } else {
+            1.0
+        };
+        println!(
+            "{what:>6} {name:>13}: survived {:8.3} fell {:8.3} (low ok {}, high fell {}, {} runs, {:.1} s)",
+            l.survived * scale,
+            l.fell * scale,
+            l.survived_low,
+            l.fell_high,
+            l.runs,
+            t0.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
 
 fn main() -> dany_sim::Result<()> {
-    let angle_deg: f64 = std::env::args()
+    if let Some(what) = std::env::args()
         .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(10.0);
+        .filter(|a| a.parse::<f64>().is_err())
+    {
+        return limits(&what);
+    }
     let arg = |i: usize, d: f64| {
         std::env::args()
             .nth(i)
             .and_then(|a| a.parse().ok())
             .unwrap_or(d)
     };
-    let gu: f64 = arg(2, FuzzyPdParams::DANY_WALKER.gu);
-    let ge: f64 = arg(3, FuzzyPdParams::DANY_WALKER.ge);
+    let angle_deg = arg(1, 10.0);
+    let ramp = arg(2, 1.0);
+    let imu = ImuFeedback {
+        roll_gain: env("KR", IMU_TUNED.roll_gain),
+        rate_gain: env("KW", IMU_TUNED.rate_gain),
+    };
+    let fuzzy = FuzzyPdParams {
+        gu: env("GU", FUZZY_TUNED.gu),
+        ge: env("GE", FUZZY_TUNED.ge),
+        gr: env("GR", FUZZY_TUNED.gr),
+        inc: env("INC", FUZZY_TUNED.inc),
+        theta: env("THETA", FUZZY_TUNED.theta),
+        ..FUZZY_TUNED
+    };
+    let pid = PidParams::new(
+        env("KP", PID_TUNED.kp),
+        env("KI", PID_TUNED.ki),
+        env("KD", PID_TUNED.kd),
+        0.01,
+    );
     let scenario = TiltScenario {
         angle: angle_deg.to_radians(),
-        ramp: 1.0,
+        ramp,
         hold: 1.0,
         settle: 0.5,
     };
-    let (times, angles) = scenario.profile();
-    for law in [
-        BalanceLaw::Off,
-        BalanceLaw::FuzzyPd(FuzzyPdParams {
-            gu,
-            ge,
-            inc: gu / 12.0,
-            ..FuzzyPdParams::DANY_WALKER
-        }),
-        BalanceLaw::Pid(PidParams::new(0.0, 2.0, 0.0, 0.01)),
+    let only = std::env::var("LAW").ok();
+    for spec in [
+        BalanceSpec::OFF,
+        BalanceSpec {
+            law: BalanceLaw::FuzzyPd(fuzzy),
+            imu,
+            phi_limit: 0.5,
+        },
+        BalanceSpec {
+            law: BalanceLaw::Pid(pid),
+            imu,
+            phi_limit: 0.5,
+        },
     ] {
-        let config = SimConfig {
-            floor: Floor::Tilt {
-                axis: TiltAxis::X,
-                times: times.clone(),
-                angles: angles.clone(),
-            },
-            ..SimConfig::default()
-        };
-        let mut sim = Simulation::dany_walker(config)?;
-        let names = sim.joint_names();
-        let joints = RollJoints::find(&names)?;
-        let home = sim.targets().to_vec();
-        let signal = if std::env::var("DANY_TOTAL").is_ok() {
-            LateralSignal::LateralTotal
-        } else {
-            LateralSignal::combined_for(&sim)
-        };
-        let mut c = BalanceController::new(law, joints, signal, &home, 0.5)?;
-        let r = run_balance(&mut sim, &mut c, scenario.duration())?;
+        if only.as_deref().is_some_and(|l| l != spec.law.name()) {
+            continue;
+        }
+        let (r, sim) = run_tilt(&spec, &scenario, TiltAxis::X, &SimConfig::default())?;
         println!(
             "{:>9} {angle_deg:5.1} deg: fell {:5} t {:5.2} s, torso tilt {:5.1} deg, zmp rms {:6.2} mm, min margin {:6.1} mm, inside {:5.1} %, max phi {:5.3} rad, wall {:5.2} s",
-            law.name(),
+            spec.law.name(),
             r.fell,
             r.time,
             r.max_torso_tilt.to_degrees(),
@@ -69,6 +188,29 @@ fn main() -> dany_sim::Result<()> {
             r.max_phi,
             r.wall_time
         );
+        if std::env::var("TRACE").is_ok() {
+            let log = sim.log();
+            let col = |n: &str| log.column(n).unwrap_or(&[]);
+            let (t, fl, roll, zy, m, hip) = (
+                col("time"),
+                col("floor_angle"),
+                col("imu_roll"),
+                col("zmp_y"),
+                col("margin"),
+                col("q/left_hip_roll"),
+            );
+            for i in (0..t.len()).step_by(10) {
+                println!(
+                    "  t {:5.2} floor {:6.1} roll {:6.1} hip {:6.3} zmp_y {:6.1} mm margin {:6.1} mm",
+                    t[i],
+                    fl[i].to_degrees(),
+                    roll[i].to_degrees(),
+                    hip[i],
+                    zy[i] * 1e3,
+                    m[i] * 1e3
+                );
+            }
+        }
     }
     Ok(())
 }

@@ -120,6 +120,44 @@ impl LateralSignal {
     }
 }
 
+/// A torso (IMU) term added to the ZMP law's correction (not in the chapter; DESIGN.md
+/// section 8 and issue 5): φ = φ_zmp − (`roll_gain`·roll + `rate_gain`·ω_x), with roll the
+/// torso's roll from vertical \[rad\] and ω_x the gyroscope's roll rate \[rad/s\].
+///
+/// Why it helps: with both feet flat the parallelogram keeps the pelvis parallel to the
+/// floor, so the torso roll measures the floor tilt (plus any tipping of the whole robot).
+/// `roll_gain` = 1 puts the legs vertical in the world at once, which the ZMP loop alone
+/// reaches only through a rate-limited integrator (and the centre of pressure is a
+/// non-minimum-phase output of the centre-of-mass shift, so that integrator cannot be
+/// fast). The ZMP law then only trims the remainder.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ImuFeedback {
+    /// Gain on the torso roll \[rad/rad\], >= 0 (0: off).
+    pub roll_gain: f64,
+    /// Gain on the torso roll rate \[rad·s/rad\], >= 0 (0: off).
+    pub rate_gain: f64,
+}
+
+impl ImuFeedback {
+    /// No IMU term.
+    pub const OFF: Self = Self {
+        roll_gain: 0.0,
+        rate_gain: 0.0,
+    };
+
+    /// Checks the gains (finite, >= 0).
+    pub fn validate(&self) -> Result<()> {
+        dany_core::error::finite("imu roll_gain", self.roll_gain)?;
+        dany_core::error::finite("imu rate_gain", self.rate_gain)?;
+        Ok(())
+    }
+
+    /// The term −(roll_gain·roll + rate_gain·ω_x) \[rad\] for one IMU reading.
+    pub fn correction(&self, imu: &crate::controller::Imu) -> f64 {
+        -(self.roll_gain * imu.roll + self.rate_gain * imu.angular_velocity[0])
+    }
+}
+
 /// The balance controller: tracks a lateral ZMP set point with the roll joints.
 #[derive(Debug, Clone)]
 pub struct BalanceController {
@@ -130,7 +168,9 @@ pub struct BalanceController {
     /// Set point of the lateral total [m] (0 standing).
     pub setpoint: f64,
     phi: f64,
+    phi_law: f64,
     phi_limit: f64,
+    imu: ImuFeedback,
 }
 
 impl BalanceController {
@@ -158,8 +198,28 @@ impl BalanceController {
             home: home.to_vec(),
             setpoint: 0.0,
             phi: 0.0,
+            phi_law: 0.0,
             phi_limit,
+            imu: ImuFeedback::OFF,
         })
+    }
+
+    /// The same controller with a torso (IMU) term added to φ (see [`ImuFeedback`]).
+    /// Errors: a negative or non-finite gain.
+    pub fn with_imu(mut self, imu: ImuFeedback) -> Result<Self> {
+        imu.validate()?;
+        self.imu = imu;
+        Ok(self)
+    }
+
+    /// The IMU term in use.
+    pub fn imu_feedback(&self) -> ImuFeedback {
+        self.imu
+    }
+
+    /// The part of φ from the ZMP law alone [rad].
+    pub fn phi_law(&self) -> f64 {
+        self.phi_law
     }
 
     /// The current correction φ [rad].
@@ -172,19 +232,40 @@ impl BalanceController {
         self.phi_limit
     }
 
-    /// One update from a lateral ZMP measurement [m] (None: no load, hold φ).
-    /// Returns φ [rad]. Allocates nothing.
+    /// One update from a lateral ZMP measurement [m] (None: no load, hold φ), without
+    /// the IMU term. Returns φ [rad]. Allocates nothing.
     pub fn update(&mut self, measured: Option<f64>) -> Result<f64> {
+        self.update_law(measured)?;
+        self.phi = self.phi_law;
+        Ok(self.phi)
+    }
+
+    /// One update from a lateral ZMP measurement [m] (None: no load, hold the law's part)
+    /// and the torso IMU: φ = clamp(φ_law + IMU term, ±phi_limit) \[rad\]. Allocates
+    /// nothing.
+    pub fn update_with_imu(
+        &mut self,
+        measured: Option<f64>,
+        imu: &crate::controller::Imu,
+    ) -> Result<f64> {
+        self.update_law(measured)?;
+        let extra = self.imu.correction(imu);
+        let extra = if extra.is_finite() { extra } else { 0.0 };
+        self.phi = (self.phi_law + extra).clamp(-self.phi_limit, self.phi_limit);
+        Ok(self.phi)
+    }
+
+    fn update_law(&mut self, measured: Option<f64>) -> Result<()> {
         let Some(y) = measured else {
-            return Ok(self.phi);
+            return Ok(());
         };
         // error = set point − y; a positive φ lowers y, so φ follows −(controller output).
-        self.phi = match &mut self.state {
+        self.phi_law = match &mut self.state {
             LawState::Off => 0.0,
             LawState::Fuzzy(c) => -c.step(self.setpoint, y)?,
             LawState::Pid(c) => -c.step(self.setpoint, y)?,
         };
-        Ok(self.phi)
+        Ok(())
     }
 
     /// Writes the parallelogram correction into `targets`.
@@ -205,11 +286,12 @@ impl Controller for BalanceController {
             LawState::Pid(c) => c.reset(),
         }
         self.phi = 0.0;
+        self.phi_law = 0.0;
     }
 
     fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<()> {
         let measured = self.signal.measure(input);
-        self.update(measured)?;
+        self.update_with_imu(measured, &input.imu)?;
         self.apply(targets);
         Ok(())
     }
@@ -355,4 +437,319 @@ pub fn run_balance(
     };
     report.wall_time = start.elapsed().as_secs_f64();
     Ok(report)
+}
+
+/// Fuzzy PD gains tuned for the default robot's stiff servos (30 N·m/rad) with the IMU
+/// term [`IMU_TUNED`]: Ge = 50 /m, Gr = 0.5 s/m, L = 1, θ = 0.3 and Gu, inc below
+/// (section 5.5.4, \[4.36\]–\[4.44\]).
+pub const FUZZY_TUNED: FuzzyPdParams = FuzzyPdParams {
+    gu: 0.003,
+    inc: 0.00025,
+    ..FuzzyPdParams::DANY_WALKER
+};
+
+/// The IMU term used with the tuned controllers.
+pub const IMU_TUNED: ImuFeedback = ImuFeedback {
+    roll_gain: 1.0,
+    rate_gain: 0.03,
+};
+
+/// The PID baseline \[4.34\], integral-dominant with anti-windup (DESIGN.md section 8):
+/// Kp [rad/m], Ki [rad/(m·s)], Kd [rad·s/m] at 100 Hz.
+pub const PID_TUNED: PidParams = PidParams::new(0.0, 2.0, 0.0, 0.01);
+
+/// Everything needed to build a [`BalanceController`] for a simulation: the law, the
+/// IMU term and the limit on |φ| \[rad\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BalanceSpec {
+    /// The ZMP law.
+    pub law: BalanceLaw,
+    /// The torso (IMU) term (ignored for [`BalanceLaw::Off`]: held joints).
+    pub imu: ImuFeedback,
+    /// Limit on |φ| \[rad\] (> 0), the roll joints' range by default (0.5).
+    pub phi_limit: f64,
+}
+
+impl BalanceSpec {
+    /// Held joints.
+    pub const OFF: Self = Self {
+        law: BalanceLaw::Off,
+        imu: ImuFeedback::OFF,
+        phi_limit: 0.5,
+    };
+    /// The tuned fuzzy PD with the IMU term.
+    pub const FUZZY: Self = Self {
+        law: BalanceLaw::FuzzyPd(FUZZY_TUNED),
+        imu: IMU_TUNED,
+        phi_limit: 0.5,
+    };
+    /// The tuned PID baseline with the same IMU term.
+    pub const PID: Self = Self {
+        law: BalanceLaw::Pid(PID_TUNED),
+        imu: IMU_TUNED,
+        phi_limit: 0.5,
+    };
+
+    /// The tuned spec for a law name ("off", "fuzzy_pd", "pid").
+    pub fn named(name: &str) -> Result<Self> {
+        match name {
+            "off" => Ok(Self::OFF),
+            "fuzzy_pd" => Ok(Self::FUZZY),
+            "pid" => Ok(Self::PID),
+            other => Err(crate::Error::Unknown {
+                kind: "balance law",
+                name: other.to_string(),
+                known: "off, fuzzy_pd, pid".to_string(),
+            }),
+        }
+    }
+
+    /// Builds the controller for `sim` (its roll joints, its current targets as home,
+    /// the combined centre of pressure as the signal).
+    pub fn build(&self, sim: &crate::Simulation) -> Result<BalanceController> {
+        let joints = RollJoints::find(&sim.joint_names())?;
+        let home = sim.targets().to_vec();
+        let signal = LateralSignal::combined_for(sim);
+        let c = BalanceController::new(self.law, joints, signal, &home, self.phi_limit)?;
+        match self.law {
+            BalanceLaw::Off => Ok(c),
+            _ => c.with_imu(self.imu),
+        }
+    }
+}
+
+/// Runs the tilting-floor `scenario` about `axis` with `spec` on the default robot, with
+/// `base` for everything but the floor. Returns the report and the simulation (its log).
+pub fn run_tilt(
+    spec: &BalanceSpec,
+    scenario: &TiltScenario,
+    axis: crate::TiltAxis,
+    base: &crate::SimConfig,
+) -> Result<(BalanceReport, crate::Simulation)> {
+    scenario.validate()?;
+    let (times, angles) = scenario.profile();
+    let config = crate::SimConfig {
+        floor: crate::Floor::Tilt {
+            axis,
+            times,
+            angles,
+        },
+        ..base.clone()
+    };
+    let mut sim = crate::Simulation::dany_walker(config)?;
+    let mut c = spec.build(&sim)?;
+    let r = run_balance(&mut sim, &mut c, scenario.duration())?;
+    Ok((r, sim))
+}
+
+impl TiltScenario {
+    /// Checks the scenario: angle in (−1, 1) \[rad\], ramp and hold > 0 \[s\], settle >= 0 \[s\].
+    pub fn validate(&self) -> Result<()> {
+        dany_core::error::in_range("angle", self.angle, dany_core::Interval::open(-1.0, 1.0))?;
+        dany_core::error::positive("ramp", self.ramp)?;
+        dany_core::error::positive("hold", self.hold)?;
+        dany_core::error::non_negative("settle", self.settle)?;
+        Ok(())
+    }
+}
+
+/// A lateral push while standing on a flat (or `base`'s) floor: a force along ±y on the
+/// torso at its centre of mass for `duration` \[s\] after `settle` \[s\], then `after` \[s\]
+/// more to see whether the robot recovers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PushScenario {
+    /// Impulse \[N·s\] (the force is impulse / duration; its sign gives the direction,
+    /// positive toward +y, the robot's left).
+    pub impulse: f64,
+    /// Push duration \[s\] (> 0; 0.05 in the prototype).
+    pub duration: f64,
+    /// Standing time before the push \[s\] (>= 0).
+    pub settle: f64,
+    /// Time after the push \[s\] (> 0).
+    pub after: f64,
+}
+
+impl PushScenario {
+    /// A 50 ms push of `impulse` \[N·s\] after 0.5 s, watched for 2 s.
+    pub fn lateral(impulse: f64) -> Self {
+        Self {
+            impulse,
+            duration: 0.05,
+            settle: 0.5,
+            after: 2.0,
+        }
+    }
+
+    /// Checks the scenario (finite impulse, duration and after > 0, settle >= 0).
+    pub fn validate(&self) -> Result<()> {
+        dany_core::error::finite("impulse", self.impulse)?;
+        dany_core::error::positive("push duration", self.duration)?;
+        dany_core::error::non_negative("settle", self.settle)?;
+        dany_core::error::positive("after", self.after)?;
+        Ok(())
+    }
+}
+
+/// Runs a push scenario with `spec` on the default robot with `base` (its floor, sensor
+/// model, seed). Returns the report and the simulation (its log).
+pub fn run_push(
+    spec: &BalanceSpec,
+    push: &PushScenario,
+    base: &crate::SimConfig,
+) -> Result<(BalanceReport, crate::Simulation)> {
+    push.validate()?;
+    let mut sim = crate::Simulation::dany_walker(base.clone())?;
+    let root = sim.robot().root;
+    let com = sim.robot().links[root].inertial.com;
+    if push.impulse != 0.0 {
+        sim.add_push(crate::Push {
+            link: root,
+            point: [com.x, com.y, com.z],
+            force: [0.0, push.impulse / push.duration, 0.0],
+            start: push.settle,
+            duration: push.duration,
+        })?;
+    }
+    let mut c = spec.build(&sim)?;
+    let r = run_balance(&mut sim, &mut c, push.settle + push.duration + push.after)?;
+    Ok((r, sim))
+}
+
+/// The result of a search for the largest value survived.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limit {
+    /// Largest value found survived (the lower bound of the search if even that fell, in
+    /// which case `survived_low` is false).
+    pub survived: f64,
+    /// Smallest value found to fall (the upper bound of the search if it never fell).
+    pub fell: f64,
+    /// Whether the lower bound of the search was survived.
+    pub survived_low: bool,
+    /// Whether the upper bound of the search fell (false: the limit is beyond it).
+    pub fell_high: bool,
+    /// Runs made.
+    pub runs: usize,
+}
+
+/// Bisection for the largest `x` in \[`low`, `high`\] for which `survives(x)` holds,
+/// to within `tol` (> 0), assuming survival is monotone (survived below, fell above).
+/// Evaluates both ends first: if `high` survives or `low` falls, stops there.
+pub fn bisect_limit(
+    low: f64,
+    high: f64,
+    tol: f64,
+    mut survives: impl FnMut(f64) -> Result<bool>,
+) -> Result<Limit> {
+    dany_core::error::finite("low", low)?;
+    dany_core::error::finite("high", high)?;
+    dany_core::error::positive("tol", tol)?;
+    if !(high > low) {
+        return Err(dany_core::Error::Invalid {
+            parameter: "low, high",
+            message: "high must exceed low",
+        }
+        .into());
+    }
+    let mut runs = 2;
+    if survives(high)? {
+        return Ok(Limit {
+            survived: high,
+            fell: high,
+            survived_low: true,
+            fell_high: false,
+            runs: 1,
+        });
+    }
+    if !survives(low)? {
+        return Ok(Limit {
+            survived: low,
+            fell: low,
+            survived_low: false,
+            fell_high: true,
+            runs,
+        });
+    }
+    let (mut lo, mut hi) = (low, high);
+    while hi - lo > tol {
+        let mid = 0.5 * (lo + hi);
+        runs += 1;
+        if survives(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(Limit {
+        survived: lo,
+        fell: hi,
+        survived_low: true,
+        fell_high: true,
+        runs,
+    })
+}
+
+/// The largest tilt angle \[rad\] in \[`low`, `high`\] that `spec` survives on the
+/// tilting-floor profile with the given ramp, hold and settle times \[s\] (bisection to
+/// `tol` \[rad\]).
+pub fn largest_tilt(
+    spec: &BalanceSpec,
+    ramp: f64,
+    hold: f64,
+    settle: f64,
+    (low, high, tol): (f64, f64, f64),
+    base: &crate::SimConfig,
+) -> Result<Limit> {
+    bisect_limit(low, high, tol, |angle| {
+        let s = TiltScenario {
+            angle,
+            ramp,
+            hold,
+            settle,
+        };
+        Ok(!run_tilt(spec, &s, crate::TiltAxis::X, base)?.0.fell)
+    })
+}
+
+/// The largest tilt rate \[rad/s\] in \[`low`, `high`\] that `spec` survives on the
+/// tilting-floor profile to ±`angle` \[rad\] (ramp = angle / rate), bisection to `tol`
+/// \[rad/s\].
+pub fn largest_tilt_rate(
+    spec: &BalanceSpec,
+    angle: f64,
+    hold: f64,
+    settle: f64,
+    (low, high, tol): (f64, f64, f64),
+    base: &crate::SimConfig,
+) -> Result<Limit> {
+    dany_core::error::positive("angle", angle)?;
+    dany_core::error::positive("low", low)?;
+    bisect_limit(low, high, tol, |rate| {
+        let s = TiltScenario {
+            angle,
+            ramp: angle / rate,
+            hold,
+            settle,
+        };
+        Ok(!run_tilt(spec, &s, crate::TiltAxis::X, base)?.0.fell)
+    })
+}
+
+/// The largest lateral impulse \[N·s\] in \[`low`, `high`\] that `spec` survives (pushes
+/// toward +y when `high` > 0; give negative bounds' magnitudes via `direction` = −1 to
+/// push toward −y), bisection to `tol` \[N·s\].
+pub fn largest_push(
+    spec: &BalanceSpec,
+    duration: f64,
+    direction: f64,
+    (low, high, tol): (f64, f64, f64),
+    base: &crate::SimConfig,
+) -> Result<Limit> {
+    let sign = if direction < 0.0 { -1.0 } else { 1.0 };
+    bisect_limit(low, high, tol, |impulse| {
+        let p = PushScenario {
+            duration,
+            ..PushScenario::lateral(sign * impulse)
+        };
+        Ok(!run_push(spec, &p, base)?.0.fell)
+    })
 }

@@ -17,6 +17,7 @@ pub mod error;
 pub mod log;
 pub mod model;
 pub mod sensing;
+pub mod walk;
 pub mod world;
 
 pub use controller::{ControlInput, Controller, HoldPose, Imu, NoController};

@@ -4,7 +4,7 @@
 //!   forward and inverse kinematics of the sole;
 //! - [`mass`]: [`BipedMassModel`], the link centres of mass for a pose;
 //! - `gait_angles` (feature `alloc`): joint-angle trajectories of a
-//!   [`Gait`](crate::trajectory::Gait), and link COMs of a gait at any instant.
+//!   [`Gait`], and link COMs of a gait at any instant.
 
 #[cfg(feature = "alloc")]
 pub mod gait_angles;

@@ -1,0 +1,897 @@
+//! Walking (chapter section 5.6, Figure 5.21): the gait's cubic trajectories
+//! \[4.55\]–\[4.61\] through the leg inverse kinematics drive the pitch joints, and the
+//! incremental fuzzy PD (section 5.5.4) tracks a lateral ZMP set point that follows the
+//! gait phase on the roll joints, on the same controller tick (DESIGN.md section 5).
+//!
+//! - [`WalkController`]: the per-tick controller (allocation-free);
+//! - [`run_walk`]: a whole walk in the simulator, measured as a [`WalkReport`] (steps,
+//!   distance, fall, the true ZMP's margin in the support polygon in single support);
+//! - [`choose_walk`]: the choice of the gait "in the loop" (section 5.6, step 3): every
+//!   candidate is walked in simulation and the one with the best worst-case margin of the
+//!   true ZMP in single support is kept; the others are reported with why they lost.
+//!
+//! How the targets are made, per tick at time t (relative to the walk's start):
+//!
+//! 1. the gait sample at t gives the pelvis and both sole points (world frame of the plan);
+//! 2. [`LegGeometry::ik_world`] turns them into the five angles of each leg: hip pitch,
+//!    knee and ankle pitch from the sagittal geometry, hip and ankle roll from the lateral
+//!    geometry (the pelvis shifted over the stance foot; sole flat);
+//! 3. gravity feed-forward (DESIGN.md section 8): each joint target is offset by the
+//!    static torque of the planned pose divided by that servo's stiffness, so that a
+//!    position servo of finite stiffness ends at the planned angle under load;
+//! 4. balance: φ from the fuzzy PD on the lateral ZMP error (set point: the gait's
+//!    `zmp_ref`, the middle of the feet in double support, the stance foot in single
+//!    support) is added as a parallelogram to both legs, hip roll + φ and ankle roll − φ
+//!    (φ > 0 moves the pelvis toward −y and lowers the measured ZMP's y).
+
+use dany_core::fuzzy::{FuzzyPd, FuzzyPdParams};
+use dany_core::kinematics::{
+    ANKLE_PITCH, ANKLE_ROLL, BipedMassModel, HIP_PITCH, HIP_ROLL, KNEE, LegAngles, LegGeometry,
+    Side,
+};
+use dany_core::trajectory::{Gait, GaitCandidate, GaitParams, GaitSample, Phase};
+use nalgebra::Vector3;
+
+use crate::controller::{ControlInput, Controller};
+use crate::error::Result;
+use crate::sensing::{MAX_SUPPORT_POINTS, MIN_FORCE};
+use crate::world::{SimConfig, Simulation};
+
+/// Standard gravity used by the feed-forward \[m/s²\].
+const G: f64 = 9.81;
+
+/// Indices of the five joints of each leg in the actuated-joint order, in the order of
+/// [`LegAngles`] (hip roll, hip pitch, knee, ankle pitch, ankle roll).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LegJoints {
+    /// Left leg.
+    pub left: [usize; 5],
+    /// Right leg.
+    pub right: [usize; 5],
+}
+
+impl LegJoints {
+    /// Finds the joints of the default naming (`left_hip_roll`, `left_hip_pitch`,
+    /// `left_knee`, `left_ankle_pitch`, `left_ankle_roll`, then `right_…`) in `names`.
+    pub fn find(names: &[&str]) -> Result<Self> {
+        let find = |n: String| -> Result<usize> {
+            names
+                .iter()
+                .position(|x| *x == n)
+                .ok_or_else(|| crate::Error::Unknown {
+                    kind: "joint",
+                    name: n.clone(),
+                    known: names.join(", "),
+                })
+        };
+        let leg = |side: &str| -> Result<[usize; 5]> {
+            let mut out = [0; 5];
+            for (k, j) in ["hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"]
+                .iter()
+                .enumerate()
+            {
+                out[k] = find(format!("{side}_{j}"))?;
+            }
+            Ok(out)
+        };
+        Ok(Self {
+            left: leg("left")?,
+            right: leg("right")?,
+        })
+    }
+}
+
+/// Where the balance loop measures the lateral ZMP.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ZmpFrame {
+    /// Relative to the feet (the default): each foot's centre of pressure \[4.9\] in its
+    /// own frame, placed at that foot's planned position and weighted by the foot's load.
+    /// Immune to a slow drift of the whole robot on the floor.
+    #[default]
+    Feet,
+    /// The combined centre of pressure of all sensors in the world frame (the gait's
+    /// origin is the world origin).
+    World,
+}
+
+/// Settings of a walk: the gait, the balance loop and the feed-forward.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkParams {
+    /// The gait (world frame of the plan: feet start at x = 0, y = ±spacing/2).
+    pub gait: GaitParams,
+    /// The fuzzy PD of the balance loop; `None` turns the balance loop off (φ = 0).
+    pub balance: Option<FuzzyPdParams>,
+    /// Largest |φ| \[rad\] (> 0).
+    pub phi_limit: f64,
+    /// Gain of the gravity feed-forward, in \[0, 2\] (0 off, 1 the full static torque).
+    pub gravity_feedforward: f64,
+    /// Time to move from the targets in force at the first tick to the gait's first pose,
+    /// before the walk starts \[s\] (>= 0).
+    pub settle: f64,
+    /// Where the lateral ZMP is measured.
+    pub zmp_frame: ZmpFrame,
+    /// How the balance loop keeps its correction between phases.
+    pub memory: BalanceMemory,
+}
+
+/// How the balance loop's accumulated correction φ is kept over the walk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BalanceMemory {
+    /// One φ for the whole walk (the prototype of DESIGN.md section 8): what was learnt
+    /// over the left foot is carried over to the right foot, where it is wrong, and the
+    /// loop has to unlearn it at every step.
+    Single,
+    /// One φ per support (standing on both feet, on the left foot, on the right foot),
+    /// the default: the applied correction is the blend Σ w_i φ_i with weights from the
+    /// planned ZMP set point (w_left = y_ref / (spacing/2) clamped to \[0, 1\], w_right
+    /// likewise, w_both = 1 − w_left − w_right), and each fuzzy PD increment is shared
+    /// out as φ_i += w_i·Δφ. In single support it is the plain loop on that foot's φ; the
+    /// walk learns, step by step, the correction each stance foot needs.
+    #[default]
+    PerSupport,
+}
+
+impl WalkParams {
+    /// The gait that walks the default robot (tuned in simulation, see BENCHMARKS.md): a
+    /// crouched hip at 0.19 m, a 0.8 s weight shift + 0.2 s hold, T_s = 0.8 s, the
+    /// pelvis at 1.5 × the stance foot's y (the prototype's 1.3 leaves this robot's COM
+    /// 9 mm short of the stance foot: its swing leg is heavier) and 15–25 mm ahead of it,
+    /// the swing apex 12 mm at T_m = 0.4 s, 10 steps of 3 cm.
+    pub const DANY_WALKER_GAIT: GaitParams = GaitParams {
+        step_length: 0.03,
+        period: 1.8,
+        t_s: 0.8,
+        t_p: 0.8,
+        t1: 0.4,
+        t_m: 0.4,
+        z_fm: 0.012,
+        v_xhs: 0.02,
+        v_xhe: 0.02,
+        a0: 0.0,
+        hip_x_start: 0.015,
+        hip_x_mid: 0.02,
+        hip_x_end: 0.025,
+        hip_height: 0.19,
+        lateral_shift: 1.5,
+        foot_spacing: 0.08,
+        steps: 10,
+        first_stance: Side::Left,
+        t_start: 1.0,
+        t_end: 0.5,
+        t_hold: 0.2,
+    };
+
+    /// Fuzzy PD gains of the walk (DESIGN.md section 8: Gu = 0.004 rad per tick).
+    pub const DANY_WALKER_BALANCE: FuzzyPdParams = FuzzyPdParams {
+        gu: 0.004,
+        inc: 0.0004,
+        ..FuzzyPdParams::DANY_WALKER
+    };
+
+    /// The default walk of the Dany walker: [`WalkParams::DANY_WALKER_GAIT`] with the
+    /// balance loop on, φ within ±0.3 rad, full gravity feed-forward, 0.5 s settle.
+    pub const DANY_WALKER: WalkParams = WalkParams {
+        gait: Self::DANY_WALKER_GAIT,
+        balance: Some(Self::DANY_WALKER_BALANCE),
+        phi_limit: 0.3,
+        gravity_feedforward: 1.0,
+        settle: 0.5,
+        zmp_frame: ZmpFrame::Feet,
+        memory: BalanceMemory::PerSupport,
+    };
+
+    /// Total time of the walk, settle included \[s\].
+    pub fn duration(&self) -> Result<f64> {
+        Ok(self.settle + Gait::new(self.gait)?.duration())
+    }
+}
+
+impl Default for WalkParams {
+    fn default() -> Self {
+        Self::DANY_WALKER
+    }
+}
+
+/// What the walk controller did on its last tick (for logs and reports).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkTick {
+    /// Time in the gait (negative while settling) \[s\].
+    pub gait_time: f64,
+    /// Phase of the gait.
+    pub phase: Phase,
+    /// Index of the current step (`None` before the first lift-off).
+    pub step: Option<usize>,
+    /// Lateral ZMP set point (in the frame of [`ZmpFrame`]) \[m\].
+    pub setpoint: f64,
+    /// Measured lateral ZMP (`None` without load) \[m\].
+    pub measured: Option<f64>,
+    /// Roll correction φ \[rad\].
+    pub phi: f64,
+}
+
+/// The walking controller: gait + leg IK on the pitch joints, lateral geometry + fuzzy
+/// PD on the roll joints, gravity feed-forward. [`Controller::tick`] allocates nothing.
+#[derive(Debug, Clone)]
+pub struct WalkController {
+    params: WalkParams,
+    gait: Gait,
+    geometry: LegGeometry,
+    mass: BipedMassModel,
+    joints: LegJoints,
+    stiffness: Vec<f64>,
+    foot_of_sensor: Vec<usize>,
+    fuzzy: Option<FuzzyPd>,
+    start: Option<f64>,
+    home: Vec<f64>,
+    /// φ of standing on both feet, on the left foot, on the right foot [rad].
+    phis: [f64; 3],
+    phi: f64,
+    last: WalkTick,
+}
+
+/// Smooth 0 -> 1 with zero end slopes, for `s` in \[0, 1\].
+fn smoothstep(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
+
+/// Static joint torques \[N·m\] that the servos of one leg apply (on the foot side of each
+/// joint, about the joint's axis) to hold the planned pose (pelvis upright) when that
+/// foot carries the vertical force `load` \[N\] at `cop` (pelvis frame) \[m\]: minus the
+/// moment about the joint of gravity on the links below it and of the ground force.
+fn leg_static_torques(
+    geometry: &LegGeometry,
+    mass: &BipedMassModel,
+    side: Side,
+    q: &LegAngles,
+    coms: &[Vector3<f64>; 3],
+    load: f64,
+    cop: &Vector3<f64>,
+) -> [f64; 5] {
+    let p = geometry.points(side, q);
+    let x = Vector3::x();
+    let y = Vector3::y();
+    let axes = [x, p.thigh * y, p.thigh * y, p.shank * y, p.foot * x];
+    let points = [p.hip, p.hip, p.knee, p.ankle, p.ankle];
+    // Links on the foot side of each joint: thigh (0), shank (1), foot (2).
+    let first_link = [0, 0, 1, 2, 2];
+    let masses = [mass.thigh_mass, mass.shank_mass, mass.foot_mass];
+    let ground = Vector3::new(0.0, 0.0, load);
+    let mut tau = [0.0; 5];
+    for j in 0..5 {
+        let mut m = (cop - points[j]).cross(&ground);
+        for l in first_link[j]..3 {
+            m += (coms[l] - points[j]).cross(&Vector3::new(0.0, 0.0, -masses[l] * G));
+        }
+        tau[j] = -axes[j].dot(&m);
+    }
+    tau
+}
+
+impl WalkController {
+    /// A walk controller for the simulation `sim`'s robot (the Dany walker's joint
+    /// naming and leg geometry, read from the model), with the default point-mass model
+    /// for the feed-forward.
+    ///
+    /// Errors: invalid gait or balance parameters (named, with their range), φ limit
+    /// <= 0, feed-forward gain outside \[0, 2\], settle < 0, missing joints.
+    pub fn new(params: WalkParams, sim: &Simulation) -> Result<Self> {
+        let robot = sim.robot();
+        let gait = Gait::new(params.gait)?;
+        let geometry = robot.leg_geometry()?;
+        let names = sim.joint_names();
+        let joints = LegJoints::find(&names)?;
+        dany_core::error::positive("phi_limit", params.phi_limit)?;
+        dany_core::error::in_range(
+            "gravity_feedforward",
+            params.gravity_feedforward,
+            dany_core::Interval::closed(0.0, 2.0),
+        )?;
+        dany_core::error::non_negative("settle", params.settle)?;
+        let fuzzy = match params.balance {
+            Some(p) => Some(FuzzyPd::new(p)?),
+            None => None,
+        };
+        let stiffness: Vec<f64> = robot.actuated().map(|j| j.servo.stiffness).collect();
+        let foot_of_sensor = (0..robot.sensors.len())
+            .map(|s| {
+                robot
+                    .feet
+                    .iter()
+                    .position(|f| f.sensors.contains(&s))
+                    .unwrap_or(usize::MAX)
+            })
+            .collect();
+        let n = names.len();
+        Ok(Self {
+            params,
+            gait,
+            geometry,
+            mass: BipedMassModel::DANY_WALKER,
+            joints,
+            stiffness,
+            foot_of_sensor,
+            fuzzy,
+            start: None,
+            home: vec![0.0; n],
+            phis: [0.0; 3],
+            phi: 0.0,
+            last: WalkTick {
+                gait_time: -params.settle,
+                phase: Phase::DoubleSupport,
+                step: None,
+                setpoint: 0.0,
+                measured: None,
+                phi: 0.0,
+            },
+        })
+    }
+
+    /// The planned walk.
+    pub fn gait(&self) -> &Gait {
+        &self.gait
+    }
+
+    /// The settings.
+    pub fn params(&self) -> &WalkParams {
+        &self.params
+    }
+
+    /// What the last tick did.
+    pub fn last_tick(&self) -> &WalkTick {
+        &self.last
+    }
+
+    /// Simulated time at which the walk's settle began (the first tick) \[s\].
+    pub fn start_time(&self) -> Option<f64> {
+        self.start
+    }
+
+    /// Gait time \[s\] at simulated time `time` \[s\] (negative while settling).
+    pub fn gait_time(&self, time: f64) -> f64 {
+        time - self.start.unwrap_or(time) - self.params.settle
+    }
+
+    /// The pose of both legs \[rad\] of the plan at gait time `t` \[s\] with the gravity
+    /// feed-forward (no balance correction). Allocation-free.
+    pub fn planned_targets(&self, s: &GaitSample) -> Result<(LegAngles, LegAngles)> {
+        let g = &self.geometry;
+        let mut l = g.ik_world(Side::Left, &s.hip, &s.left_foot)?;
+        let mut r = g.ik_world(Side::Right, &s.hip, &s.right_foot)?;
+        let ff = self.params.gravity_feedforward;
+        if ff > 0.0 {
+            let (tl, tr) = self.static_torques(s, &l, &r);
+            for k in 0..5 {
+                l[k] += ff * tl[k] / self.stiffness[self.joints.left[k]];
+                r[k] += ff * tr[k] / self.stiffness[self.joints.right[k]];
+            }
+        }
+        Ok((l, r))
+    }
+
+    /// The static joint torques of the planned pose \[N·m\] (left, right), pelvis upright.
+    /// The vertical load is shared between the feet in contact so that the ground force's
+    /// centre of pressure lies under the centre of mass (statics): all of it on the stance
+    /// foot in single support, split by the lateral position of the COM between the two
+    /// soles in double support. Point masses of [`BipedMassModel::DANY_WALKER`].
+    pub fn static_torques(
+        &self,
+        s: &GaitSample,
+        l: &LegAngles,
+        r: &LegAngles,
+    ) -> ([f64; 5], [f64; 5]) {
+        let zero = Vector3::zeros();
+        let coms = self.mass.link_coms(&self.geometry, &zero, l, r);
+        let masses = self.mass.masses();
+        let mut com = Vector3::zeros();
+        for i in 0..coms.len() {
+            com += coms[i] * masses[i];
+        }
+        let weight = self.mass.total_mass() * G;
+        com /= self.mass.total_mass();
+        let sole_l = s.left_foot - s.hip;
+        let sole_r = s.right_foot - s.hip;
+        let share_l = match s.phase {
+            Phase::LeftSupport => 1.0,
+            Phase::RightSupport => 0.0,
+            Phase::DoubleSupport => {
+                let d = sole_l.y - sole_r.y;
+                if d.abs() < 1e-9 {
+                    0.5
+                } else {
+                    ((com.y - sole_r.y) / d).clamp(0.0, 1.0)
+                }
+            }
+        };
+        let cop = |sole: &Vector3<f64>, single: bool| -> Vector3<f64> {
+            if single {
+                Vector3::new(com.x, com.y, sole.z)
+            } else {
+                Vector3::new(com.x, sole.y, sole.z)
+            }
+        };
+        let single = s.phase != Phase::DoubleSupport;
+        let tl = leg_static_torques(
+            &self.geometry,
+            &self.mass,
+            Side::Left,
+            l,
+            &[coms[1], coms[2], coms[3]],
+            share_l * weight,
+            &cop(&sole_l, single),
+        );
+        let tr = leg_static_torques(
+            &self.geometry,
+            &self.mass,
+            Side::Right,
+            r,
+            &[coms[4], coms[5], coms[6]],
+            (1.0 - share_l) * weight,
+            &cop(&sole_r, single),
+        );
+        (tl, tr)
+    }
+
+    /// The weights of the three supports' φ (both feet, left, right) at one sample: see
+    /// [`BalanceMemory`]; always (1, 0, 0) with [`BalanceMemory::Single`].
+    pub fn support_weights(&self, s: &GaitSample) -> [f64; 3] {
+        match self.params.memory {
+            BalanceMemory::Single => [1.0, 0.0, 0.0],
+            BalanceMemory::PerSupport => {
+                let half = 0.5 * self.params.gait.foot_spacing;
+                let wl = (s.zmp_ref.y / half).clamp(0.0, 1.0);
+                let wr = (-s.zmp_ref.y / half).clamp(0.0, 1.0);
+                [1.0 - wl - wr, wl, wr]
+            }
+        }
+    }
+
+    /// The lateral ZMP measured from one input in the frame of [`WalkParams::zmp_frame`]
+    /// \[m\] (`None` without load).
+    pub fn measure(&self, input: &ControlInput<'_>, s: &GaitSample) -> Option<f64> {
+        match self.params.zmp_frame {
+            ZmpFrame::World => input.zmp.map(|z| z[1]),
+            ZmpFrame::Feet => {
+                let mut load = [0.0; 2];
+                for (i, &f) in input.sensor_forces.iter().enumerate() {
+                    let foot = self.foot_of_sensor.get(i).copied().unwrap_or(usize::MAX);
+                    if foot < 2 {
+                        load[foot] += f;
+                    }
+                }
+                let planned = [s.left_foot.y, s.right_foot.y];
+                let (mut sum, mut w) = (0.0, 0.0);
+                for foot in 0..2 {
+                    if let Some(Some(c)) = input.foot_cop.get(foot)
+                        && load[foot] > MIN_FORCE
+                    {
+                        sum += load[foot] * (planned[foot] + c[1]);
+                        w += load[foot];
+                    }
+                }
+                (w > MIN_FORCE).then(|| sum / w)
+            }
+        }
+    }
+}
+
+impl Controller for WalkController {
+    fn reset(&mut self) {
+        if let Some(a) = &mut self.fuzzy {
+            a.reset();
+        }
+        self.start = None;
+        self.phis = [0.0; 3];
+        self.phi = 0.0;
+    }
+
+    fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<()> {
+        if self.start.is_none() {
+            self.start = Some(input.time);
+            let n = self.home.len().min(input.joint_targets.len());
+            self.home[..n].copy_from_slice(&input.joint_targets[..n]);
+        }
+        let t = self.gait_time(input.time);
+        let s = self.gait.sample(t.max(0.0));
+        let (mut l, mut r) = self.planned_targets(&s)?;
+        let measured = self.measure(input, &s);
+        let setpoint = s.zmp_ref.y;
+        let w = self.support_weights(&s);
+        if let (Some(a), Some(y)) = (&mut self.fuzzy, measured) {
+            // error = set point − y; φ > 0 lowers y, so φ follows −(the increment).
+            let du = -a.step(setpoint, y)?;
+            let lim = self.params.phi_limit;
+            for i in 0..3 {
+                self.phis[i] = (self.phis[i] + w[i] * du).clamp(-lim, lim);
+            }
+        }
+        self.phi = (0..3).map(|i| w[i] * self.phis[i]).sum::<f64>();
+        for q in [&mut l, &mut r] {
+            q[HIP_ROLL] += self.phi;
+            q[ANKLE_ROLL] -= self.phi;
+        }
+        let blend = if self.params.settle > 0.0 && t < 0.0 {
+            smoothstep(1.0 + t / self.params.settle)
+        } else {
+            1.0
+        };
+        for (q, idx) in [(&l, &self.joints.left), (&r, &self.joints.right)] {
+            for k in [HIP_ROLL, HIP_PITCH, KNEE, ANKLE_PITCH, ANKLE_ROLL] {
+                let h = self.home[idx[k]];
+                targets[idx[k]] = h + blend * (q[k] - h);
+            }
+        }
+        self.last = WalkTick {
+            gait_time: t,
+            phase: if t < 0.0 {
+                Phase::DoubleSupport
+            } else {
+                s.phase
+            },
+            step: if t < 0.0 { None } else { s.step },
+            setpoint,
+            measured,
+            phi: self.phi,
+        };
+        Ok(())
+    }
+}
+
+/// What a walk measured. Margins are those of the TRUE ZMP (the centre of pressure of
+/// the true contact forces) in the support polygon (convex hull of the sensor contact
+/// points carrying load), positive inside \[m\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkReport {
+    /// Steps completed: single-support phases whose swing foot came down without a fall.
+    pub steps: usize,
+    /// Steps planned.
+    pub planned_steps: usize,
+    /// Forward distance covered by the feet (the mean of the sensor points, end minus
+    /// start) \[m\].
+    pub distance: f64,
+    /// Planned forward distance, (N − 1)·L_s \[m\].
+    pub planned_distance: f64,
+    /// Lateral drift of the feet (end minus start) \[m\].
+    pub lateral_drift: f64,
+    /// Whether the robot fell.
+    pub fell: bool,
+    /// When it fell \[s\] (simulated time).
+    pub fall_time: Option<f64>,
+    /// Time spent in planned single support \[s\].
+    pub single_support_time: f64,
+    /// Share of the single-support ticks with the true ZMP at least `min_margin` inside.
+    pub single_support_inside_share: f64,
+    /// The margin that counts as inside \[m\] (2 mm).
+    pub min_margin: f64,
+    /// Smallest true-ZMP margin in single support \[m\] (−∞ if it had no ZMP).
+    pub worst_margin: f64,
+    /// Smallest true-ZMP margin over the whole walk \[m\].
+    pub worst_margin_all: f64,
+    /// Largest |φ| used \[rad\].
+    pub max_phi: f64,
+    /// RMS of the lateral ZMP error (set point − measured) in single support \[m\].
+    pub zmp_error_rms: f64,
+    /// Simulated time \[s\].
+    pub sim_time: f64,
+    /// Wall-clock time \[s\].
+    pub wall_time: f64,
+    /// Simulated time / wall time.
+    pub real_time_factor: f64,
+}
+
+/// The true-ZMP support margin of the simulation now \[m\] (`None` without load).
+/// Allocation-free.
+pub fn true_margin(sim: &Simulation) -> Option<f64> {
+    let zmp = sim.true_zmp()?;
+    let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
+    let mut n = 0;
+    for (p, &f) in sim.sensor_positions().iter().zip(sim.true_sensor_forces()) {
+        if f > MIN_FORCE && n < MAX_SUPPORT_POINTS {
+            pts[n] = [p[0], p[1]];
+            n += 1;
+        }
+    }
+    crate::sensing::support_margin(&pts[..n], zmp)
+}
+
+fn feet_centre(sim: &Simulation) -> [f64; 2] {
+    let p = sim.sensor_positions();
+    let n = p.len().max(1) as f64;
+    [
+        p.iter().map(|s| s[0]).sum::<f64>() / n,
+        p.iter().map(|s| s[1]).sum::<f64>() / n,
+    ]
+}
+
+/// The inside threshold of the report: 2 mm \[m\].
+pub const INSIDE_MARGIN: f64 = 0.002;
+
+/// Walks `params` on `sim` (from its current state) to the end of the gait, ticking the
+/// [`WalkController`] at the controller period and reading the true ZMP margin after
+/// every tick. `progress` gets the fraction done after every tick (false stops).
+pub fn run_walk(
+    sim: &mut Simulation,
+    params: &WalkParams,
+    mut progress: Option<&mut dyn FnMut(f64) -> bool>,
+) -> Result<WalkReport> {
+    let wall = std::time::Instant::now();
+    let mut c = WalkController::new(*params, sim)?;
+    let duration = params.duration()?;
+    let period = sim.config().control_period;
+    let t_begin = sim.time();
+    let end = t_begin + duration;
+    let start_feet = feet_centre(sim);
+    let mut report = WalkReport {
+        steps: 0,
+        planned_steps: params.gait.steps,
+        distance: 0.0,
+        planned_distance: (params.gait.steps as f64 - 1.0) * params.gait.step_length,
+        lateral_drift: 0.0,
+        fell: false,
+        fall_time: None,
+        single_support_time: 0.0,
+        single_support_inside_share: 0.0,
+        min_margin: INSIDE_MARGIN,
+        worst_margin: f64::INFINITY,
+        worst_margin_all: f64::INFINITY,
+        max_phi: 0.0,
+        zmp_error_rms: 0.0,
+        sim_time: 0.0,
+        wall_time: 0.0,
+        real_time_factor: 0.0,
+    };
+    let (mut ss_ticks, mut inside, mut sq) = (0usize, 0usize, 0.0);
+    let mut prev: Option<(Phase, Option<usize>)> = None;
+    while sim.time() < end - 1e-9 {
+        let stats = sim.run(period, &mut c, None)?;
+        let tick = *c.last_tick();
+        let m = true_margin(sim).unwrap_or(f64::NEG_INFINITY);
+        report.worst_margin_all = report.worst_margin_all.min(m);
+        report.max_phi = report.max_phi.max(tick.phi.abs());
+        if tick.phase != Phase::DoubleSupport {
+            ss_ticks += 1;
+            report.worst_margin = report.worst_margin.min(m);
+            if m >= INSIDE_MARGIN {
+                inside += 1;
+            }
+            if let Some(y) = tick.measured {
+                sq += (tick.setpoint - y).powi(2);
+            }
+        }
+        // A step is complete when single support gives way to double support.
+        if let Some((p, _)) = prev
+            && p != Phase::DoubleSupport
+            && tick.phase == Phase::DoubleSupport
+        {
+            report.steps += 1;
+        }
+        prev = Some((tick.phase, tick.step));
+        if stats.fell {
+            report.fell = true;
+            report.fall_time = Some(sim.time());
+            break;
+        }
+        if let Some(cb) = progress.as_deref_mut()
+            && !cb(((sim.time() - t_begin) / duration).min(1.0))
+        {
+            break;
+        }
+    }
+    let end_feet = feet_centre(sim);
+    report.distance = end_feet[0] - start_feet[0];
+    report.lateral_drift = end_feet[1] - start_feet[1];
+    report.single_support_time = ss_ticks as f64 * period;
+    if ss_ticks > 0 {
+        report.single_support_inside_share = inside as f64 / ss_ticks as f64;
+        report.zmp_error_rms = (sq / ss_ticks as f64).sqrt();
+    }
+    if !report.worst_margin.is_finite() && ss_ticks == 0 {
+        report.worst_margin = f64::NEG_INFINITY;
+    }
+    report.sim_time = sim.time() - t_begin;
+    report.wall_time = wall.elapsed().as_secs_f64();
+    report.real_time_factor = report.sim_time / report.wall_time.max(1e-9);
+    Ok(report)
+}
+
+/// Builds the default robot with `config` and walks `params` on it; returns the report
+/// and the simulation (for its log).
+pub fn walk_dany_walker(
+    config: SimConfig,
+    params: &WalkParams,
+    progress: Option<&mut dyn FnMut(f64) -> bool>,
+) -> Result<(WalkReport, Simulation)> {
+    let mut sim = Simulation::dany_walker(config)?;
+    let report = run_walk(&mut sim, params, progress)?;
+    Ok((report, sim))
+}
+
+/// One candidate of [`choose_walk`] and how it did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkCandidateResult {
+    /// Index in the candidate list.
+    pub index: usize,
+    /// The candidate's overrides.
+    pub candidate: GaitCandidate,
+    /// The walk's report, or `None` if the parameters were invalid.
+    pub report: Option<WalkReport>,
+    /// Why it was rejected (`None` for the chosen one): an invalid parameter, a fall
+    /// (with its time), or a worse worst-case margin than the chosen one.
+    pub rejected: Option<String>,
+}
+
+/// The outcome of [`choose_walk`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkChoice {
+    /// Index of the chosen candidate (`None` if every candidate fell or was invalid).
+    pub chosen: Option<usize>,
+    /// Every candidate, in order.
+    pub results: Vec<WalkCandidateResult>,
+}
+
+/// Chooses the gait in the loop (chapter section 5.6, implementation step 3): each
+/// candidate (overrides of `base.gait`) is walked in a fresh simulation with `config`,
+/// and among those that did not fall the one with the largest worst-case true-ZMP margin
+/// in single support is kept (ties: the larger inside share). The others are reported
+/// with why they were rejected.
+pub fn choose_walk(
+    config: &SimConfig,
+    base: &WalkParams,
+    candidates: &[GaitCandidate],
+) -> Result<WalkChoice> {
+    if candidates.is_empty() {
+        return Err(dany_core::Error::Empty {
+            parameter: "candidates",
+        }
+        .into());
+    }
+    let mut results = Vec::with_capacity(candidates.len());
+    for (index, c) in candidates.iter().enumerate() {
+        let params = WalkParams {
+            gait: c.apply(&base.gait),
+            ..*base
+        };
+        let (report, rejected) = match walk_dany_walker(config.clone(), &params, None) {
+            Ok((r, _)) => {
+                let why = r.fell.then(|| {
+                    format!(
+                        "fell at t = {:.2} s after {} steps (worst margin {:.1} mm)",
+                        r.fall_time.unwrap_or(r.sim_time),
+                        r.steps,
+                        r.worst_margin * 1e3
+                    )
+                });
+                (Some(r), why)
+            }
+            Err(e) => (None, Some(format!("could not walk: {e}"))),
+        };
+        results.push(WalkCandidateResult {
+            index,
+            candidate: *c,
+            report,
+            rejected,
+        });
+    }
+    let better = |a: &WalkReport, b: &WalkReport| {
+        a.worst_margin > b.worst_margin
+            || (a.worst_margin == b.worst_margin
+                && a.single_support_inside_share > b.single_support_inside_share)
+    };
+    let mut chosen: Option<usize> = None;
+    for r in &results {
+        if r.rejected.is_some() {
+            continue;
+        }
+        let rep = r.report.as_ref().expect("walked");
+        match chosen {
+            None => chosen = Some(r.index),
+            Some(k) => {
+                if better(rep, results[k].report.as_ref().expect("walked")) {
+                    chosen = Some(r.index);
+                }
+            }
+        }
+    }
+    if let Some(k) = chosen {
+        let best = results[k].report.expect("walked");
+        for r in &mut results {
+            if r.index != k && r.rejected.is_none() {
+                let rep = r.report.as_ref().expect("walked");
+                r.rejected = Some(format!(
+                    "worst single-support margin {:.1} mm < {:.1} mm of candidate {k} \
+                     (inside {:.0} % vs {:.0} %)",
+                    rep.worst_margin * 1e3,
+                    best.worst_margin * 1e3,
+                    rep.single_support_inside_share * 100.0,
+                    best.single_support_inside_share * 100.0
+                ));
+            }
+        }
+    }
+    Ok(WalkChoice { chosen, results })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn smoothstep_ends_and_middle() {
+        assert_eq!(smoothstep(-1.0), 0.0);
+        assert_eq!(smoothstep(0.5), 0.5);
+        assert_eq!(smoothstep(2.0), 1.0);
+    }
+
+    #[test]
+    fn stance_torques_equal_the_weight_above_each_joint() {
+        // Single support on the left foot: the foot-side formula (gravity below the joint
+        // plus the ground force under the COM) equals the moment of the weight of
+        // everything above the joint (torso, the swing leg, the links between), by statics.
+        let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+        let c = WalkController::new(WalkParams::DANY_WALKER, &sim).unwrap();
+        let g = c.gait();
+        let t = g.step_start(0) + 0.3;
+        let s = g.sample(t);
+        assert_eq!(s.phase, Phase::LeftSupport);
+        let geo = c.geometry;
+        let l = geo.ik_world(Side::Left, &s.hip, &s.left_foot).unwrap();
+        let r = geo.ik_world(Side::Right, &s.hip, &s.right_foot).unwrap();
+        let (tl, tr) = c.static_torques(&s, &l, &r);
+        let coms = c.mass.link_coms(&geo, &Vector3::zeros(), &l, &r);
+        let m = c.mass.masses();
+        let p = geo.points(Side::Left, &l);
+        let grav = |i: usize| Vector3::new(0.0, 0.0, -m[i] * G);
+        // Hip roll about x through the hip point: above it are the torso (0) and the
+        // right leg (4, 5, 6).
+        let above: f64 = [0, 4, 5, 6]
+            .iter()
+            .map(|&i| Vector3::x().dot(&(coms[i] - p.hip).cross(&grav(i))))
+            .sum();
+        assert!((tl[HIP_ROLL] - above).abs() < 1e-9, "{} vs {above}", tl[HIP_ROLL]);
+        // Knee about the thigh's y through the knee: torso, right leg, left thigh (1).
+        let axis = p.thigh * Vector3::y();
+        let above: f64 = [0, 1, 4, 5, 6]
+            .iter()
+            .map(|&i| axis.dot(&(coms[i] - p.knee).cross(&grav(i))))
+            .sum();
+        assert!((tl[KNEE] - above).abs() < 1e-9, "{} vs {above}", tl[KNEE]);
+        // The crouched stance knee must push (negative torque on the shank, knee > 0).
+        assert!(l[KNEE] > 0.0 && tl[KNEE] < 0.0);
+        // The swing leg hangs: its knee holds only the shank and foot, a small torque.
+        assert!(tr[KNEE].abs() < 0.5 * tl[KNEE].abs(), "{tr:?} {tl:?}");
+    }
+
+    #[test]
+    fn support_weights_follow_the_zmp_set_point() {
+        let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+        let c = WalkController::new(WalkParams::DANY_WALKER, &sim).unwrap();
+        let g = *c.gait();
+        let w = c.support_weights(&g.sample(0.0));
+        assert_eq!(w, [1.0, 0.0, 0.0]);
+        let w = c.support_weights(&g.sample(g.step_start(0) + 0.1));
+        assert!((w[1] - 1.0).abs() < 1e-12 && w[0].abs() < 1e-12);
+        let w = c.support_weights(&g.sample(g.step_start(1) + 0.1));
+        assert!((w[2] - 1.0).abs() < 1e-12);
+        let single = WalkController::new(
+            WalkParams {
+                memory: BalanceMemory::Single,
+                ..WalkParams::DANY_WALKER
+            },
+            &sim,
+        )
+        .unwrap();
+        assert_eq!(
+            single.support_weights(&g.sample(g.step_start(1) + 0.1)),
+            [1.0, 0.0, 0.0]
+        );
+    }
+
+    #[test]
+    fn leg_joints_of_the_default_naming() {
+        let j = LegJoints::find(&crate::JOINT_NAMES).unwrap();
+        assert_eq!(j.left, [0, 1, 2, 3, 4]);
+        assert_eq!(j.right, [5, 6, 7, 8, 9]);
+        let e = LegJoints::find(&["left_hip_roll"]).unwrap_err().to_string();
+        assert!(e.contains("left_hip_pitch"), "{e}");
+    }
+}
