@@ -1,11 +1,12 @@
-"""The tilting-floor scenario from Python and the CLI."""
+"""The balance loop from Python and the CLI: tilting floor, pushes, limits, robustness."""
 
 import json
 import math
 
+import numpy as np
 import pytest
 from dany import cli
-from dany._dany import balance_tilt
+from dany._dany import balance_limit, balance_push, balance_tilt
 
 
 def test_fuzzy_pd_beats_held_joints_on_a_tilting_floor():
@@ -16,17 +17,72 @@ def test_fuzzy_pd_beats_held_joints_on_a_tilting_floor():
     assert fuzzy["real_time_factor"] > 1
 
 
+def test_fuzzy_pd_survives_25_degrees_where_held_joints_fall():
+    off = balance_tilt("off", angle=math.radians(25), settle=0.3)
+    fuzzy = balance_tilt("fuzzy_pd", angle=math.radians(25), settle=0.3)
+    assert off["fell"] and not fuzzy["fell"]
+    # Without the IMU term the CoP loop alone cannot hold 25 degrees.
+    assert balance_tilt("fuzzy_pd", angle=math.radians(25), settle=0.3, imu=False)["fell"]
+
+
+def test_the_log_shows_phi_following_the_floor():
+    r = balance_tilt("fuzzy_pd", angle=math.radians(15), settle=0.3, hold=0.5, log=True)
+    log = r["log"]
+    t, floor, phi = log["time"], log["floor_angle"], log["target/left_hip_roll"]
+    held = (floor > math.radians(14.9)) & (t > 1.5)
+    assert held.any()
+    # On the held +15 degree tilt the legs roll against it, within the joint limit.
+    assert np.all(phi[held] < -0.6 * math.radians(15)) and np.all(np.abs(phi) <= 0.5 + 1e-9)
+
+
+def test_a_push_held_joints_survive_is_also_survived_with_the_loop():
+    for law in ("off", "fuzzy_pd", "pid"):
+        assert not balance_push(law, impulse=0.45, after=1.0)["fell"], law
+    assert balance_push("off", impulse=-0.6, after=1.0)["fell"]
+
+
+def test_dead_sensors_and_noise_still_stand():
+    r = balance_tilt("fuzzy_pd", angle=math.radians(10), settle=0.3, hold=0.5, dead=[1, 4], noise_n=0.2, seed=3)
+    assert not r["fell"]
+
+
+def test_limit_search_brackets_the_threshold():
+    r = balance_limit("off", "angle", low=math.radians(5), high=math.radians(25), tol=math.radians(2), hold=0.5)
+    assert r["survived_low"] and r["fell_high"]
+    assert r["fell"] - r["survived"] <= math.radians(2) + 1e-12
+    # Held joints fall from about 14.5 degrees (a 1 s ramp).
+    assert math.radians(10) < r["survived"] < math.radians(18)
+
+
 def test_bad_input():
     with pytest.raises(ValueError, match="law"):
         balance_tilt("lqr", angle=0.1)
     with pytest.raises(ValueError, match="ramp"):
         balance_tilt("off", angle=0.1, ramp=0)
+    with pytest.raises(ValueError, match="impulse"):
+        balance_push("off", impulse=float("nan"))
+    with pytest.raises(ValueError, match="dead sensor"):
+        balance_tilt("off", angle=0.1, dead=[9])
+    with pytest.raises(ValueError, match="what"):
+        balance_limit("off", "speed", low=0, high=1, tol=0.1)
+    with pytest.raises(ValueError, match="noise_n"):
+        balance_tilt("off", angle=0.1, noise_n=-1)
 
 
-def test_cli_balance_json(capsys):
-    assert cli.main(["balance", "--tilt-deg", "5", "--law", "fuzzy_pd", "--hold", "0.5", "--json"]) == 0
+def test_cli_balance_json(capsys, tmp_path):
+    args = ["balance", "--tilt-deg", "5", "--law", "fuzzy_pd", "--hold", "0.5", "--json", "--out", str(tmp_path)]
+    assert cli.main(args) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["law"] == "fuzzy_pd" and out["fell"] is False
+    assert (tmp_path / "balance_fuzzy_pd.png").exists()
+
+
+def test_cli_balance_push_and_dead_sensor(capsys, tmp_path):
+    args = ["balance", "--law", "off", "--push-ns", "0.3", "--dead-sensor", "left_toe_out", "--no-plot", "--json"]
+    assert cli.main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["fell"] is False and out["impulse"] == 0.3
+    assert cli.main(["balance", "--dead-sensor", "nose", "--json"]) == 2
 
 
 def test_cli_fuzzy(tmp_path, capsys):

@@ -34,7 +34,7 @@ import dany
 import dany._dany as ext
 import pytest
 
-MODULES = ["dany.fuzzy", "dany.control", "dany.zmp", "dany.trajectory", "dany.kinematics", "dany.sim"]
+MODULES = ["dany.fuzzy", "dany.control", "dany.zmp", "dany.trajectory", "dany.kinematics", "dany.sim", "dany.walk"]
 STUB = pathlib.Path(dany.__file__).with_name("_dany.pyi")
 HERE = pathlib.Path(__file__).parent
 

@@ -29,9 +29,7 @@ def test_standing_sensors_carry_m_g_and_cop_is_under_com(standing: Simulation) -
     dx = log["zmp_x"][-10:].mean() - log["com_x"][-10:].mean()
     dy = log["zmp_y"][-10:].mean() - log["com_y"][-10:].mean()
     assert math.hypot(dx, dy) < 0.002
-    left = sum(
-        log[f"force/{s}"][-10:].mean() for s in standing.sensor_names if s.startswith("left")
-    )
+    left = sum(log[f"force/{s}"][-10:].mean() for s in standing.sensor_names if s.startswith("left"))
     assert abs(left / total - 0.5) < 0.05
     assert standing.support_margin is not None and standing.support_margin > 0.02
 
@@ -161,8 +159,10 @@ def test_bad_inputs() -> None:
         Simulation().set_targets(np.full(10, np.nan))
     with pytest.raises(ValueError, match="unknown sensor"):
         Simulation(dead_sensors=["nose"])
-    with pytest.raises(NotImplementedError):
-        Simulation(dim="sagittal")
+    with pytest.raises(ValueError, match="dim"):
+        Simulation(dim="transverse")
+    with pytest.raises(ValueError, match="floor axis"):
+        Simulation(dim="sagittal", floor="slope", floor_axis="x", floor_angle=0.1)
     with pytest.raises(ValueError, match="floor"):
         Simulation(floor="bumpy")
 
@@ -191,9 +191,7 @@ def test_controller_exception_becomes_an_error() -> None:
 
 def _mujoco_standing(sim: Simulation, seconds: float) -> tuple[np.ndarray, np.ndarray]:
     """The same model file standing in MuJoCo: per-sensor normal forces [N] and positions."""
-    mujoco = pytest.importorskip(
-        "mujoco", reason="the MuJoCo cross-check needs `pip install dany[mujoco]`"
-    )
+    mujoco = pytest.importorskip("mujoco", reason="the MuJoCo cross-check needs `pip install dany[mujoco]`")
     src = (Path(__file__).parents[1] / "crates/dany-sim/models/dany_walker.urdf").read_text()
     spec = mujoco.MjSpec.from_string(src)
     spec.body("pelvis").add_freejoint()
@@ -247,3 +245,25 @@ def test_mujoco_cross_check_standing() -> None:
     assert np.hypot(*(mj_cop - our_cop)) < 1e-3, (mj_cop, our_cop)
     left = [s.startswith("left") for s in sim.sensor_names]
     assert abs(ours[left].sum() / ours.sum() - mj_forces[left].sum() / mj_forces.sum()) < 0.02
+
+
+@pytest.mark.parametrize("dim", ["sagittal", "frontal"])
+def test_planar_models_stand_on_their_weight(dim: str) -> None:
+    sim = Simulation(dim=dim)
+    assert sim.dim == dim
+    stats = sim.run(1.0)
+    assert not stats["fell"]
+    total = float(np.sum(sim.sensor_forces))
+    assert abs(total - 1.5 * 9.81) < 0.01 * 1.5 * 9.81
+    zmp, com = sim.zmp, sim.com
+    assert zmp is not None
+    axis = 0 if dim == "sagittal" else 1
+    assert abs(zmp[axis] - com[axis]) < 0.002
+    assert zmp[1 - axis] == 0.0
+    log = sim.log()
+    assert set(f"force/{n}" for n in sim.sensor_names) <= set(log)
+    if dim == "sagittal":
+        assert sim.sensor_names == ["left_heel", "left_toe", "right_heel", "right_toe"]
+        assert "left_knee" in sim.joint_names and "left_hip_roll" not in sim.joint_names
+    else:
+        assert sim.joint_names == ["left_hip_roll", "left_ankle_roll", "right_hip_roll", "right_ankle_roll"]

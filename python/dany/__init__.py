@@ -17,7 +17,7 @@ Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, 
 ``ValueError`` that names the parameter and the accepted range.
 """
 
-from dany import control, fuzzy, kinematics, plot, sim, trajectory, zmp
+from dany import control, fuzzy, kinematics, plot, sim, trajectory, walk, zmp
 from dany._dany import DanyError, __version__
 
 __all__ = [
@@ -29,5 +29,6 @@ __all__ = [
     "plot",
     "sim",
     "trajectory",
+    "walk",
     "zmp",
 ]

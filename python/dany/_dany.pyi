@@ -47,6 +47,8 @@ __all__ = [
     "gait_joint_angles",
     "Simulation",
     "balance_tilt",
+    "walk",
+    "walk_choose",
 ]
 
 __version__: str
@@ -575,6 +577,9 @@ class Simulation:
         loads: Sequence[tuple[str, float, tuple[float, float, float]]] = ...,
         torque_limits: dict[str, float] | None = None,
     ) -> Simulation: ...
+    @property
+    def dim(self) -> str:
+        """The model: "3d", "sagittal" or "frontal"."""
     @property
     def time(self) -> float:
         """Simulated time [s]."""
@@ -1405,7 +1410,13 @@ def balance_tilt(
     gr: float = 0.5,
     ki: float = 2.0,
     phi_limit: float = 0.5,
+    imu: bool = True,
+    roll_gain: float = 0.8,
+    rate_gain: float = 0.03,
+    noise_n: float = 0.0,
+    dead: Sequence[int] = (),
     seed: int = 0,
+    log: bool = False,
 ) -> dict[str, Any]:
     """The tilting-floor scenario (Figure 5.15) with one balance law.
 
@@ -1424,11 +1435,278 @@ def balance_tilt(
     axis : str
         "x" (frontal plane) or "y" (sagittal).
     gu, ge, gr : float
-        Fuzzy PD gains.
+        Fuzzy PD gains: Gu [rad] per tick (inc = Gu / 12), Ge in [1/m], Gr in [s/m].
     ki : float
-        PID integral gain.
+        PID integral gain in [rad/(m s)] (Kp = Kd = 0).
     phi_limit : float
         Limit of the roll correction in [rad].
+    imu : bool
+        Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+    roll_gain : float
+        IMU roll gain in [rad/rad].
+    rate_gain : float
+        IMU roll-rate gain in [rad s/rad].
+    noise_n : float
+        Force-sensor noise standard deviation in [N].
+    dead : sequence of int
+        Indices of dead sensors (they read 0).
+    seed : int
+        Sensor-noise seed.
+    log : bool
+        Also return the run's log (dict of numpy arrays) under "log".
+    """
+
+def balance_push(
+    law: str,
+    *,
+    impulse: float,
+    duration: float = 0.05,
+    settle: float = 0.5,
+    after: float = 2.0,
+    gu: float = 0.003,
+    ge: float = 50.0,
+    gr: float = 0.5,
+    ki: float = 2.0,
+    phi_limit: float = 0.5,
+    imu: bool = True,
+    roll_gain: float = 0.8,
+    rate_gain: float = 0.03,
+    noise_n: float = 0.0,
+    dead: Sequence[int] = (),
+    seed: int = 0,
+    log: bool = False,
+) -> dict[str, Any]:
+    """A lateral push on the torso (at its centre of mass) while standing.
+
+    Parameters
+    ----------
+    law : str
+        "off", "fuzzy_pd" or "pid".
+    impulse : float
+        Impulse in [N s], positive toward +y (the robot's left).
+    duration : float
+        Push duration in [s].
+    settle : float
+        Standing time before the push in [s].
+    after : float
+        Time watched after the push in [s].
+    gu, ge, gr : float
+        Fuzzy PD gains: Gu [rad] per tick (inc = Gu / 12), Ge in [1/m], Gr in [s/m].
+    ki : float
+        PID integral gain in [rad/(m s)] (Kp = Kd = 0).
+    phi_limit : float
+        Limit of the roll correction in [rad].
+    imu : bool
+        Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+    roll_gain : float
+        IMU roll gain in [rad/rad].
+    rate_gain : float
+        IMU roll-rate gain in [rad s/rad].
+    noise_n : float
+        Force-sensor noise standard deviation in [N].
+    dead : sequence of int
+        Indices of dead sensors (they read 0).
+    seed : int
+        Sensor-noise seed.
+    log : bool
+        Also return the run's log (dict of numpy arrays) under "log".
+    """
+
+def balance_limit(
+    law: str,
+    what: str,
+    *,
+    low: float,
+    high: float,
+    tol: float,
+    angle: float = 0.17453292519943295,
+    ramp: float = 1.0,
+    hold: float = 1.0,
+    settle: float = 0.5,
+    duration: float = 0.05,
+    gu: float = 0.003,
+    ge: float = 50.0,
+    gr: float = 0.5,
+    ki: float = 2.0,
+    phi_limit: float = 0.5,
+    imu: bool = True,
+    roll_gain: float = 0.8,
+    rate_gain: float = 0.03,
+    noise_n: float = 0.0,
+    dead: Sequence[int] = (),
+    seed: int = 0,
+) -> dict[str, Any]:
+    """The largest tilt, tilt rate or push survived, by bisection (monotone survival assumed).
+
+    Parameters
+    ----------
+    law : str
+        "off", "fuzzy_pd" or "pid".
+    what : str
+        "angle" (tilt in [rad]), "rate" (tilt rate in [rad/s] to +-angle) or "push" (impulse
+        in [N s], the smaller of both directions).
+    low, high, tol : float
+        Search bounds and tolerance, in the unit of `what`.
+    angle : float
+        Tilt of the rate search in [rad].
+    ramp, hold, settle : float
+        Tilt profile times in [s].
+    duration : float
+        Push duration in [s].
+    gu, ge, gr : float
+        Fuzzy PD gains: Gu [rad] per tick (inc = Gu / 12), Ge in [1/m], Gr in [s/m].
+    ki : float
+        PID integral gain in [rad/(m s)] (Kp = Kd = 0).
+    phi_limit : float
+        Limit of the roll correction in [rad].
+    imu : bool
+        Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+    roll_gain : float
+        IMU roll gain in [rad/rad].
+    rate_gain : float
+        IMU roll-rate gain in [rad s/rad].
+    noise_n : float
+        Force-sensor noise standard deviation in [N].
+    dead : sequence of int
+        Indices of dead sensors (they read 0).
     seed : int
         Sensor-noise seed.
     """
+
+# --- walk ---
+
+def walk(
+    *,
+    steps: int | None = None,
+    step_length: float | None = None,
+    balance: bool = True,
+    gait: dict[str, Any] | None = None,
+    gu: float = 0.004,
+    ge: float = 50.0,
+    gr: float = 0.5,
+    phi_limit: float = 0.3,
+    gravity_feedforward: float = 1.0,
+    settle: float = 0.5,
+    memory: str = "per_support",
+    zmp_frame: str = "feet",
+    slope: float = 0.0,
+    seed: int = 0,
+    log_period: float | None = None,
+    progress: Any = None,
+) -> tuple[dict[str, Any], dict[str, NDArray[np.float64]]]:
+    """The default robot walks in the 3D simulator (Figure 5.21).
+
+    The gait's cubics [4.55]-[4.61] through the leg inverse kinematics drive the pitch
+    joints (with a gravity feed-forward), and the incremental fuzzy PD tracks the lateral
+    ZMP set point of the gait phase on the roll joints (parallelogram correction).
+
+    Parameters
+    ----------
+    steps : int, optional
+        Number of steps (default 10).
+    step_length : float, optional
+        Step length in [m] (default 0.03).
+    balance : bool
+        Run the balance loop (False: roll joints from the lateral geometry alone).
+    gait : dict, optional
+        Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
+        ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``).
+    gu : float
+        Fuzzy PD output gain Gu in [rad] per tick.
+    ge : float
+        Fuzzy PD error gain Ge in [1/m].
+    gr : float
+        Fuzzy PD rate gain Gr in [s/m].
+    phi_limit : float
+        Limit of the roll correction in [rad].
+    gravity_feedforward : float
+        Gain of the gravity feed-forward in [-] (0 off, 1 full static torque / stiffness).
+    settle : float
+        Time to move from the home pose to the gait's first pose in [s].
+    memory : str
+        "per_support" (one correction per stance foot, default) or "single".
+    zmp_frame : str
+        "feet" (measured relative to the feet, default) or "world".
+    slope : float
+        Frontal-plane floor slope in [rad] (0: flat).
+    seed : int
+        Sensor-noise seed.
+    log_period : float, optional
+        Log period in [s] (default: the controller period, 0.01 s).
+    progress : callable, optional
+        Called with the fraction done in [-] about 100 times; returning False stops.
+
+    Returns
+    -------
+    tuple of (dict, dict)
+        The report (steps, distance [m], planned_distance [m], fell, fall_time [s],
+        single_support_inside_share, worst_margin [m], real_time_factor, ...) and the log
+        (column name -> numpy array).
+    """
+
+def walk_choose(
+    candidates: list[dict[str, float]],
+    *,
+    steps: int | None = None,
+    step_length: float | None = None,
+    balance: bool = True,
+    gait: dict[str, Any] | None = None,
+    gu: float = 0.004,
+    ge: float = 50.0,
+    gr: float = 0.5,
+    phi_limit: float = 0.3,
+    gravity_feedforward: float = 1.0,
+    settle: float = 0.5,
+    memory: str = "per_support",
+    zmp_frame: str = "feet",
+    slope: float = 0.0,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """Chooses the gait in the loop (section 5.6, step 3).
+
+    Every candidate is walked in simulation; among those that do not fall, the one with
+    the largest worst-case margin of the true ZMP in single support is kept.
+
+    Parameters
+    ----------
+    candidates : list of dict
+        Overrides of period [s], t_s [s], t_p [s], t1 [s], t_m [s], z_fm [m],
+        v_xhs [m/s], v_xhe [m/s], step_length [m].
+    steps : int, optional
+        Number of steps of each trial walk (default 10).
+    step_length : float, optional
+        Base step length in [m].
+    balance : bool
+        Run the balance loop.
+    gait : dict, optional
+        Overrides of the base gait parameters by name.
+    gu : float
+        Fuzzy PD output gain Gu in [rad] per tick.
+    ge : float
+        Fuzzy PD error gain Ge in [1/m].
+    gr : float
+        Fuzzy PD rate gain Gr in [s/m].
+    phi_limit : float
+        Limit of the roll correction in [rad].
+    gravity_feedforward : float
+        Gain of the gravity feed-forward in [-].
+    settle : float
+        Settle time before each walk in [s].
+    memory : str
+        "per_support" or "single".
+    zmp_frame : str
+        "feet" or "world".
+    slope : float
+        Frontal-plane floor slope in [rad].
+    seed : int
+        Sensor-noise seed.
+
+    Returns
+    -------
+    dict
+        ``chosen`` (index or None) and ``results``: per candidate its ``index``,
+        ``candidate``, ``report`` (as from :func:`walk`, None if invalid) and
+        ``rejected`` (why, None for the chosen one).
+    """
+
+# --- end walk ---

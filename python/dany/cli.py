@@ -58,32 +58,225 @@ def _fuzzy(args: argparse.Namespace) -> dict[str, Any]:
     return summary
 
 
+def _balance_common(args: argparse.Namespace) -> dict[str, Any]:
+    dead = []
+    names = ["left_heel", "left_toe_out", "left_toe_in", "right_heel", "right_toe_out", "right_toe_in"]
+    for d in args.dead_sensor or []:
+        if d.isdigit():
+            dead.append(int(d))
+        elif d in names:
+            dead.append(names.index(d))
+        else:
+            raise ValueError(f"--dead-sensor {d!r} is unknown; known: 0-5 or {', '.join(names)}")
+    return dict(
+        gu=args.gu,
+        ge=args.ge,
+        gr=args.gr,
+        ki=args.ki,
+        imu=not args.no_imu,
+        roll_gain=args.roll_gain,
+        rate_gain=args.rate_gain,
+        noise_n=args.noise_n,
+        dead=dead,
+        seed=args.seed,
+    )
+
+
+def _plot_balance(log: dict[str, Any], title: str, path: pathlib.Path) -> None:
+    """Floor angle and torso roll, the roll correction phi, the lateral ZMP against the
+    support polygon's lateral extent, and the support margin, against time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from dany.plot import support_polygon
+
+    t = log["time"]
+    fig, axs = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    axs[0].plot(t, np.degrees(log["floor_angle"]), label="floor angle")
+    axs[0].plot(t, np.degrees(log["imu_roll"]), label="torso roll (IMU)")
+    axs[0].set_ylabel("[deg]")
+    axs[0].legend(fontsize="small")
+    axs[1].plot(t, log["target/left_hip_roll"], label="phi (hip roll target)")
+    axs[1].axhline(0.5, color="k", lw=0.5, ls=":")
+    axs[1].axhline(-0.5, color="k", lw=0.5, ls=":")
+    axs[1].set_ylabel("phi [rad]")
+    axs[1].legend(fontsize="small")
+    lo = np.full(len(t), np.nan)
+    hi = np.full(len(t), np.nan)
+    for i in range(len(t)):
+        poly = support_polygon(log, i)
+        if len(poly):
+            lo[i], hi[i] = poly[:, 1].min(), poly[:, 1].max()
+    axs[2].fill_between(t, 1e3 * lo, 1e3 * hi, color="0.85", label="support polygon (y extent)")
+    axs[2].plot(t, 1e3 * log["zmp_y"], label="ZMP y (sensors)")
+    axs[2].plot(t, 1e3 * log["com_y"], label="COM y", lw=0.8)
+    axs[2].set_ylabel("y [mm]")
+    axs[2].legend(fontsize="small")
+    axs[3].plot(t, 1e3 * log["margin"])
+    axs[3].axhline(0.0, color="k", lw=0.5)
+    axs[3].set_ylabel("support margin [mm]")
+    axs[3].set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def _balance(args: argparse.Namespace) -> dict[str, Any]:
     import math
 
-    from dany._dany import balance_tilt
+    from dany._dany import balance_limit, balance_push, balance_tilt
 
     laws = ["off", "fuzzy_pd", "pid"] if args.law == "all" else [args.law]
-    rows = {}
+    common = _balance_common(args)
+    rows: dict[str, Any] = {}
+    if args.find_limits:
+        for law in laws:
+            if not args.json:
+                print(f"searching the limits of {law} ...", file=sys.stderr, flush=True)
+            a = balance_limit(
+                law, "angle", low=0.0, high=math.radians(40), tol=math.radians(0.5), ramp=args.ramp,
+                hold=args.hold, settle=args.settle, **common,
+            )
+            r = balance_limit(
+                law, "rate", low=0.05, high=5.0, tol=0.02, angle=math.radians(args.rate_angle_deg),
+                hold=args.hold, settle=args.settle, **common,
+            )
+            p = balance_limit(law, "push", low=0.0, high=1.5, tol=0.01, **common)
+            rows[law] = {
+                "law": law,
+                "max_tilt_deg": math.degrees(a["survived"]),
+                "fell_at_tilt_deg": math.degrees(a["fell"]),
+                "max_tilt_rate_deg_s": math.degrees(r["survived"]),
+                "max_push_ns": p["survived"],
+                "runs": a["runs"] + r["runs"] + p["runs"],
+            }
+        return rows if len(rows) > 1 else rows[laws[0]]
+    out = pathlib.Path(args.out)
+    plots = []
     for law in laws:
-        if not args.json:
-            print(f"running {law} on a +-{args.tilt_deg:g} deg tilting floor ...", file=sys.stderr, flush=True)
-        rows[law] = balance_tilt(
-            law,
-            angle=math.radians(args.tilt_deg),
-            ramp=args.ramp,
-            hold=args.hold,
-            settle=args.settle,
-            axis=args.axis,
-            gu=args.gu,
-            ge=args.ge,
-            gr=args.gr,
-            ki=args.ki,
-            seed=args.seed,
-        )
+        if args.push_ns is not None:
+            if not args.json:
+                print(f"running {law}: a {args.push_ns:g} N s lateral push ...", file=sys.stderr, flush=True)
+            row = balance_push(law, impulse=args.push_ns, log=not args.no_plot, **common)
+            title = f"{law}: lateral push {args.push_ns:g} N s"
+        else:
+            if not args.json:
+                print(f"running {law} on a +-{args.tilt_deg:g} deg tilting floor ...", file=sys.stderr, flush=True)
+            row = balance_tilt(
+                law,
+                angle=math.radians(args.tilt_deg),
+                ramp=args.ramp,
+                hold=args.hold,
+                settle=args.settle,
+                axis=args.axis,
+                log=not args.no_plot,
+                **common,
+            )
+            title = f"{law}: floor tilting to +-{args.tilt_deg:g} deg"
+        log = row.pop("log", None)
+        if log is not None:
+            out.mkdir(parents=True, exist_ok=True)
+            path = out / f"balance_{law}.png"
+            _plot_balance(log, title, path)
+            plots.append(str(path))
+        rows[law] = row
     if len(rows) == 1:
-        return next(iter(rows.values()))
+        summary = next(iter(rows.values()))
+        if plots:
+            summary["plot"] = plots[0]
+        return summary
     return rows
+
+
+def _walk(args: argparse.Namespace) -> dict[str, Any]:
+    import math
+
+    from dany.walk import summary_lines, walk, walk_choose
+
+    gait: dict[str, Any] = {}
+    for key in ("period", "hip_height", "lateral_shift"):
+        v = getattr(args, key)
+        if v is not None:
+            gait[key] = v
+    common = dict(
+        steps=args.steps,
+        step_length=args.step_length_mm * 1e-3,
+        balance=args.balance,
+        gait=gait,
+        gu=args.gu,
+        gravity_feedforward=args.feedforward,
+        slope=math.radians(args.slope_deg),
+        seed=args.seed,
+    )
+    chosen: dict[str, Any] | None = None
+    if args.choose:
+        candidates = [{"period": p, "t_s": 0.8} for p in (1.6, 1.8, 2.0)] + [{"t_s": 0.6, "t_m": 0.3}]
+        if not args.json:
+            print(f"choosing among {len(candidates)} candidate gaits ...", file=sys.stderr, flush=True)
+        choice = walk_choose(candidates, **common)
+        for r in choice["results"]:
+            rep = r["report"]
+            if not args.json:
+                margin = "-" if rep is None else f"{1e3 * rep['worst_margin']:.2f} mm"
+                verdict = "CHOSEN" if r["rejected"] is None else f"rejected: {r['rejected']}"
+                print(f"  candidate {r['index']} {r['candidate']}: worst margin {margin}; {verdict}", file=sys.stderr)
+        if choice["chosen"] is None:
+            raise ValueError("no candidate gait walked without falling")
+        chosen = choice["results"][choice["chosen"]]
+        for k, v in chosen["candidate"].items():
+            if k == "step_length":
+                common["step_length"] = v
+            else:
+                gait[k] = v
+    progress = None
+    if not args.json:
+        from dany.sim import text_progress
+
+        progress = text_progress()
+        print(
+            f"walking {args.steps} steps of {args.step_length_mm:g} mm, balance loop "
+            f"{'on' if args.balance else 'off'} ...",
+            file=sys.stderr,
+            flush=True,
+        )
+    report, log = walk(progress=progress, **common)
+    out = pathlib.Path(args.out)
+    plots: list[str] = []
+    if not args.no_plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from dany.plot import animate_run, plot_run
+
+        out.mkdir(parents=True, exist_ok=True)
+        fig = plot_run(log, joints=["left_hip_roll", "left_knee", "right_hip_roll", "right_knee"])
+        fig.savefig(out / "walk.png", dpi=110)
+        plt.close(fig)
+        plots.append(str(out / "walk.png"))
+        if not args.no_animation:
+            every = max(1, int(round(1.0 / (args.fps * 0.01))))
+            anim = animate_run(log, path=str(out / "walk.gif"), fps=args.fps, every=every)
+            plt.close(anim._fig)
+            plots.append(str(out / "walk.gif"))
+    if args.log:
+        from dany.sim import save_log
+
+        out.mkdir(parents=True, exist_ok=True)
+        save_log(log, str(out / "walk_log.npz"))
+        plots.append(str(out / "walk_log.npz"))
+    if not args.json:
+        for line in summary_lines(report):
+            print(line, file=sys.stderr)
+    report["files"] = plots
+    if chosen is not None:
+        report["chosen_candidate"] = chosen["candidate"]
+    return report
 
 
 def _print(summary: dict[str, Any], as_json: bool) -> None:
@@ -139,9 +332,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="the tilting-floor scenario (Figure 5.15): the robot balances with each controller",
         description="The floor tilts in the frontal plane to +angle, holds, goes to -angle, holds, "
         "and returns to 0, while the balance loop (fuzzy PD, PID or none) drives the hip-roll and "
-        "ankle-roll servos from the foot force sensors. Prints, per controller: fell or not, time "
-        "reached [s], torso tilt [deg], ZMP error RMS [mm], worst support margin [mm], share of time "
-        "with the ZMP inside the support polygon, largest roll correction [rad], real-time factor.",
+        "ankle-roll servos from the foot force sensors (plus a torso IMU roll term unless --no-imu). "
+        "Prints, per controller: fell or not, time reached [s], torso tilt [deg], ZMP error RMS [mm], "
+        "worst support margin [mm], share of time with the ZMP inside the support polygon, largest "
+        "roll correction [rad], real-time factor; writes balance_<law>.png. --push-ns runs a lateral "
+        "push instead, --find-limits searches the largest tilt, tilt rate and push survived.",
     )
     b.add_argument("--tilt-deg", type=float, default=10.0, help="largest floor tilt in [deg] [default 10]")
     b.add_argument("--ramp", type=float, default=1.0, help="time to move between tilt angles in [s] [default 1]")
@@ -157,9 +352,98 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--ge", type=float, default=50.0, help="fuzzy PD error gain Ge in [1/m] [default 50]")
     b.add_argument("--gr", type=float, default=0.5, help="fuzzy PD rate gain Gr in [s/m] [default 0.5]")
     b.add_argument("--ki", type=float, default=2.0, help="PID baseline integral gain in [rad/(m s)] [default 2]")
+    b.add_argument(
+        "--no-imu", action="store_true", help="drive phi from the centre of pressure alone (no torso IMU term)"
+    )
+    b.add_argument(
+        "--roll-gain", type=float, default=0.8, help="IMU term: gain on the torso roll in [rad/rad] [default 0.8]"
+    )
+    b.add_argument(
+        "--rate-gain", type=float, default=0.03, help="IMU term: gain on the roll rate in [rad s/rad] [default 0.03]"
+    )
+    b.add_argument(
+        "--push-ns",
+        type=float,
+        default=None,
+        help="instead of the tilt: a 50 ms lateral push on the torso, standing, of this impulse in [N s] "
+        "(positive toward +y, the robot's left)",
+    )
+    b.add_argument(
+        "--noise-n", type=float, default=0.0, help="force-sensor noise, standard deviation in [N] [default 0]"
+    )
+    b.add_argument(
+        "--dead-sensor",
+        action="append",
+        metavar="NAME_OR_INDEX",
+        help="a sensor that reads 0 (repeatable): left_heel, left_toe_out, left_toe_in, right_heel, "
+        "right_toe_out, right_toe_in or 0-5",
+    )
+    b.add_argument(
+        "--find-limits",
+        action="store_true",
+        help="search (bisection) the largest tilt [deg] at --ramp, the largest tilt rate [deg/s] to "
+        "+-(--rate-angle-deg) and the largest 50 ms push [N s] each controller survives",
+    )
+    b.add_argument(
+        "--rate-angle-deg", type=float, default=10.0, help="tilt angle of the rate search in [deg] [default 10]"
+    )
     b.add_argument("--seed", type=int, default=0, help="seed of the sensor noise [default 0]")
+    b.add_argument(
+        "--out", default="dany-out", help="folder for the plots balance_<law>.png [default dany-out]"
+    )
+    b.add_argument("--no-plot", action="store_true", help="do not write plots")
     b.add_argument("--json", action="store_true", help="print the result as one JSON object")
     b.set_defaults(run=_balance)
+
+    w = sub.add_parser(
+        "walk",
+        help="the main job: the default robot walks (Figure 5.21) with the balance loop",
+        description="The Dany walker walks forward on the built-in model: the cubic hip and "
+        "swing-foot trajectories [4.55]-[4.61] through the leg inverse kinematics drive the pitch "
+        "joints (with a gravity feed-forward), and the incremental fuzzy PD tracks the lateral ZMP "
+        "set point of the gait phase on the hip- and ankle-roll servos (physics at 1 kHz, control "
+        "at 100 Hz). Prints steps taken, distance [m], fell or not, the share of single support with "
+        "the true ZMP at least 2 mm inside the support polygon, the worst margin [m] and the "
+        "real-time factor; writes walk.png and walk.gif to --out.",
+    )
+    w.add_argument("--steps", type=int, default=10, help="number of steps (>= 1) [default 10]")
+    w.add_argument("--step-length-mm", type=float, default=30.0, help="step length in [mm] [default 30]")
+    w.add_argument(
+        "--balance",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="run the fuzzy PD balance loop on the roll joints (--no-balance: roll joints from the "
+        "lateral geometry alone) [default on]",
+    )
+    w.add_argument("--period", type=float, default=None, help="step period T in [s] [default 1.8]")
+    w.add_argument("--hip-height", type=float, default=None, help="pelvis height in [m] [default 0.19]")
+    w.add_argument(
+        "--lateral-shift",
+        type=float,
+        default=None,
+        help="pelvis y in single support as a multiple of the stance foot's y [-] [default 1.5]",
+    )
+    w.add_argument("--gu", type=float, default=0.004, help="fuzzy PD output gain Gu in [rad] per tick [default 0.004]")
+    w.add_argument(
+        "--feedforward",
+        type=float,
+        default=1.0,
+        help="gravity feed-forward gain [-] (0 off, 1 static torque / servo stiffness) [default 1]",
+    )
+    w.add_argument("--slope-deg", type=float, default=0.0, help="frontal-plane floor slope in [deg] [default 0: flat]")
+    w.add_argument(
+        "--choose",
+        action="store_true",
+        help="first choose the gait in the loop among candidate periods (section 5.6 step 3), then walk it",
+    )
+    w.add_argument("--seed", type=int, default=0, help="seed of the sensor noise [default 0]")
+    w.add_argument("--out", default="dany-out", help="folder for walk.png and walk.gif [default dany-out]")
+    w.add_argument("--fps", type=int, default=10, help="frames per second of the animation [default 10]")
+    w.add_argument("--no-plots", action="store_true", help="write no plots or animation")
+    w.add_argument("--no-animation", action="store_true", help="write the plot but not the GIF")
+    w.add_argument("--log", action="store_true", help="also save the log as walk_log.npz in --out")
+    w.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    w.set_defaults(run=_walk)
     return p
 
 

@@ -95,8 +95,11 @@ class Simulation(_Simulation):
         A URDF file with the Dany extension (see ``crates/dany-sim/models/dany_walker.urdf``);
         the embedded Dany walker when omitted.
     dim : {"3d", "sagittal", "frontal"}
-        The 3D model (default). The planar models are not implemented yet
-        (NotImplementedError).
+        The 3D model (default, rapier3d), or a planar model (rapier2d) derived from the same
+        model file: "sagittal" (x-z plane: hip pitch, knee, ankle pitch; heel and toe
+        contacts) or "frontal" (y-z plane: hip roll, ankle roll; inner and outer edge
+        contacts). Planar outputs keep the 3D shapes, out-of-plane coordinates 0; joint and
+        sensor names are the planar model's (``joint_names``, ``sensor_names``).
     dt : float
         Physics time step in [s], in (0, 0.01]; default 1e-3.
     control_period : float

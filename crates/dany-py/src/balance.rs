@@ -1,36 +1,41 @@
-//! Bindings of `dany_sim::balance`: the tilting-floor scenario for a balance law.
+//! Bindings of `dany_sim::balance`: the tilting-floor and push scenarios for a balance
+//! law, and the searches for the largest tilt, tilt rate and push survived.
 
 use dany_core::control::PidParams;
 use dany_core::fuzzy::FuzzyPdParams;
 use dany_sim::balance::{
-    BalanceController, BalanceLaw, LateralSignal, RollJoints, TiltScenario, run_balance,
+    BalanceLaw, BalanceReport, BalanceSpec, ImuFeedback, Limit, PushScenario, TiltScenario,
+    largest_push, largest_tilt, largest_tilt_rate, run_push, run_tilt,
 };
-use dany_sim::{Floor, SimConfig, Simulation, TiltAxis};
+use dany_sim::{SensorModel, SimConfig, Simulation, TiltAxis};
+use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::IntoPy;
 
-/// Runs the tilting-floor scenario (Figure 5.15) with one balance law and returns the
-/// report as a dict.
-#[pyfunction]
-#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=0.003, ge=50.0, gr=0.5, ki=2.0, phi_limit=0.5, seed=0))]
-fn balance_tilt<'py>(
-    py: Python<'py>,
+/// The options shared by every balance function (a plain struct: no Python inside).
+struct Options {
+    spec: BalanceSpec,
+    base: SimConfig,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn options(
     law: &str,
-    angle: f64,
-    ramp: f64,
-    hold: f64,
-    settle: f64,
-    axis: &str,
     gu: f64,
     ge: f64,
     gr: f64,
     ki: f64,
     phi_limit: f64,
+    imu: bool,
+    roll_gain: f64,
+    rate_gain: f64,
+    noise_n: f64,
+    dead: Vec<usize>,
     seed: u64,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Options> {
     let law = match law {
         "off" => BalanceLaw::Off,
         "fuzzy_pd" => BalanceLaw::FuzzyPd(FuzzyPdParams {
@@ -47,62 +52,247 @@ fn balance_tilt<'py>(
             )));
         }
     };
-    let axis = match axis {
-        "x" => TiltAxis::X,
-        "y" => TiltAxis::Y,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "axis = `{other}` is unknown; known: x, y"
-            )));
+    let imu = if imu {
+        ImuFeedback {
+            roll_gain,
+            rate_gain,
         }
+    } else {
+        ImuFeedback::OFF
     };
-    for (name, v) in [("ramp", ramp), ("hold", hold)] {
-        dany_core::error::positive(name, v).py()?;
+    imu.validate().py()?;
+    dany_core::error::non_negative("noise_n", noise_n).py()?;
+    Ok(Options {
+        spec: BalanceSpec {
+            law,
+            imu,
+            phi_limit,
+        },
+        base: SimConfig {
+            sensor: SensorModel {
+                noise_std: noise_n,
+                dead,
+                ..SensorModel::default()
+            },
+            seed,
+            ..SimConfig::default()
+        },
+    })
+}
+
+fn axis_of(axis: &str) -> PyResult<TiltAxis> {
+    match axis {
+        "x" => Ok(TiltAxis::X),
+        "y" => Ok(TiltAxis::Y),
+        other => Err(PyValueError::new_err(format!(
+            "axis = `{other}` is unknown; known: x, y"
+        ))),
     }
-    dany_core::error::non_negative("settle", settle).py()?;
-    dany_core::error::in_range("angle", angle, dany_core::Interval::open(-1.0, 1.0)).py()?;
+}
+
+fn report_dict<'py>(
+    py: Python<'py>,
+    law: &BalanceLaw,
+    r: &BalanceReport,
+    duration: f64,
+    sim: Option<&Simulation>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("law", law.name())?;
+    d.set_item("fell", r.fell)?;
+    d.set_item("time", r.time)?;
+    d.set_item("duration", duration)?;
+    d.set_item("max_torso_tilt_deg", r.max_torso_tilt.to_degrees())?;
+    d.set_item("zmp_error_rms_mm", r.zmp_error_rms * 1e3)?;
+    d.set_item("min_margin_mm", r.min_margin * 1e3)?;
+    d.set_item("inside_share", r.inside_share)?;
+    d.set_item("max_phi", r.max_phi)?;
+    d.set_item("real_time_factor", r.time / r.wall_time.max(1e-9))?;
+    if let Some(sim) = sim {
+        let log = PyDict::new(py);
+        let l = sim.log();
+        for (name, col) in l.names().iter().zip(l.columns()) {
+            log.set_item(name, PyArray1::from_slice(py, col))?;
+        }
+        d.set_item("log", log)?;
+    }
+    Ok(d)
+}
+
+/// Runs the tilting-floor scenario (Figure 5.15) with one balance law and returns the
+/// report as a dict (with the run's log as numpy arrays under "log" if `log`).
+#[pyfunction]
+#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=0.003, ge=50.0, gr=0.5, ki=2.0, phi_limit=0.5, imu=true, roll_gain=0.8, rate_gain=0.03, noise_n=0.0, dead=Vec::new(), seed=0, log=false))]
+#[allow(clippy::too_many_arguments)]
+fn balance_tilt<'py>(
+    py: Python<'py>,
+    law: &str,
+    angle: f64,
+    ramp: f64,
+    hold: f64,
+    settle: f64,
+    axis: &str,
+    gu: f64,
+    ge: f64,
+    gr: f64,
+    ki: f64,
+    phi_limit: f64,
+    imu: bool,
+    roll_gain: f64,
+    rate_gain: f64,
+    noise_n: f64,
+    dead: Vec<usize>,
+    seed: u64,
+    log: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let o = options(
+        law, gu, ge, gr, ki, phi_limit, imu, roll_gain, rate_gain, noise_n, dead, seed,
+    )?;
+    let axis = axis_of(axis)?;
     let scenario = TiltScenario {
         angle,
         ramp,
         hold,
         settle,
     };
-    let report = py
-        .detach(|| -> dany_sim::Result<_> {
-            let (times, angles) = scenario.profile();
-            let config = SimConfig {
-                floor: Floor::Tilt {
-                    axis,
-                    times,
-                    angles,
-                },
-                seed,
-                ..SimConfig::default()
-            };
-            let mut sim = Simulation::dany_walker(config)?;
-            let joints = RollJoints::find(&sim.joint_names())?;
-            let home = sim.targets().to_vec();
-            let signal = LateralSignal::combined_for(&sim);
-            let mut c = BalanceController::new(law, joints, signal, &home, phi_limit)?;
-            run_balance(&mut sim, &mut c, scenario.duration())
-        })
+    let (report, sim) = py
+        .detach(|| run_tilt(&o.spec, &scenario, axis, &o.base))
         .py()?;
-    let d = PyDict::new(py);
-    d.set_item("law", law.name())?;
+    let d = report_dict(
+        py,
+        &o.spec.law,
+        &report,
+        scenario.duration(),
+        log.then_some(&sim),
+    )?;
     d.set_item("angle_deg", angle.to_degrees())?;
-    d.set_item("fell", report.fell)?;
-    d.set_item("time", report.time)?;
-    d.set_item("duration", scenario.duration())?;
-    d.set_item("max_torso_tilt_deg", report.max_torso_tilt.to_degrees())?;
-    d.set_item("zmp_error_rms_mm", report.zmp_error_rms * 1e3)?;
-    d.set_item("min_margin_mm", report.min_margin * 1e3)?;
-    d.set_item("inside_share", report.inside_share)?;
-    d.set_item("max_phi", report.max_phi)?;
-    d.set_item("real_time_factor", report.time / report.wall_time.max(1e-9))?;
+    Ok(d)
+}
+
+/// A lateral push on the torso while standing: `impulse` [N·s] over `duration` [s]
+/// (positive toward +y). Returns the report as a dict.
+#[pyfunction]
+#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=0.003, ge=50.0, gr=0.5, ki=2.0, phi_limit=0.5, imu=true, roll_gain=0.8, rate_gain=0.03, noise_n=0.0, dead=Vec::new(), seed=0, log=false))]
+#[allow(clippy::too_many_arguments)]
+fn balance_push<'py>(
+    py: Python<'py>,
+    law: &str,
+    impulse: f64,
+    duration: f64,
+    settle: f64,
+    after: f64,
+    gu: f64,
+    ge: f64,
+    gr: f64,
+    ki: f64,
+    phi_limit: f64,
+    imu: bool,
+    roll_gain: f64,
+    rate_gain: f64,
+    noise_n: f64,
+    dead: Vec<usize>,
+    seed: u64,
+    log: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let o = options(
+        law, gu, ge, gr, ki, phi_limit, imu, roll_gain, rate_gain, noise_n, dead, seed,
+    )?;
+    let push = PushScenario {
+        impulse,
+        duration,
+        settle,
+        after,
+    };
+    let (report, sim) = py.detach(|| run_push(&o.spec, &push, &o.base)).py()?;
+    let d = report_dict(
+        py,
+        &o.spec.law,
+        &report,
+        settle + duration + after,
+        log.then_some(&sim),
+    )?;
+    d.set_item("impulse", impulse)?;
+    Ok(d)
+}
+
+/// The largest tilt angle [rad] ("angle", profile ramp/hold/settle), tilt rate [rad/s]
+/// ("rate", to ±`angle`) or lateral push [N·s] ("push", both directions, the smaller)
+/// survived, by bisection between `low` and `high` to `tol`. Returns a dict.
+#[pyfunction]
+#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=0.003, ge=50.0, gr=0.5, ki=2.0, phi_limit=0.5, imu=true, roll_gain=0.8, rate_gain=0.03, noise_n=0.0, dead=Vec::new(), seed=0))]
+#[allow(clippy::too_many_arguments)]
+fn balance_limit<'py>(
+    py: Python<'py>,
+    law: &str,
+    what: &str,
+    low: f64,
+    high: f64,
+    tol: f64,
+    angle: f64,
+    ramp: f64,
+    hold: f64,
+    settle: f64,
+    duration: f64,
+    gu: f64,
+    ge: f64,
+    gr: f64,
+    ki: f64,
+    phi_limit: f64,
+    imu: bool,
+    roll_gain: f64,
+    rate_gain: f64,
+    noise_n: f64,
+    dead: Vec<usize>,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let o = options(
+        law, gu, ge, gr, ki, phi_limit, imu, roll_gain, rate_gain, noise_n, dead, seed,
+    )?;
+    let bounds = (low, high, tol);
+    let l: Limit = match what {
+        "angle" => py
+            .detach(|| largest_tilt(&o.spec, ramp, hold, settle, bounds, &o.base))
+            .py()?,
+        "rate" => py
+            .detach(|| largest_tilt_rate(&o.spec, angle, hold, settle, bounds, &o.base))
+            .py()?,
+        "push" => py
+            .detach(|| -> dany_sim::Result<Limit> {
+                let a = largest_push(&o.spec, duration, 1.0, bounds, &o.base)?;
+                let b = largest_push(&o.spec, duration, -1.0, bounds, &o.base)?;
+                Ok(if b.survived < a.survived {
+                    Limit {
+                        runs: a.runs + b.runs,
+                        ..b
+                    }
+                } else {
+                    Limit {
+                        runs: a.runs + b.runs,
+                        ..a
+                    }
+                })
+            })
+            .py()?,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "what = `{other}` is unknown; known: angle, rate, push"
+            )));
+        }
+    };
+    let d = PyDict::new(py);
+    d.set_item("law", o.spec.law.name())?;
+    d.set_item("what", what)?;
+    d.set_item("survived", l.survived)?;
+    d.set_item("fell", l.fell)?;
+    d.set_item("survived_low", l.survived_low)?;
+    d.set_item("fell_high", l.fell_high)?;
+    d.set_item("runs", l.runs)?;
     Ok(d)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(balance_tilt, m)?)?;
+    m.add_function(wrap_pyfunction!(balance_push, m)?)?;
+    m.add_function(wrap_pyfunction!(balance_limit, m)?)?;
     Ok(())
 }

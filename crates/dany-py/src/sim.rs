@@ -2,13 +2,14 @@
 //! dany-sim's).
 
 use numpy::PyArray1;
-use pyo3::exceptions::{PyNotImplementedError, PyTypeError};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use dany_sim::model::Robot;
 use dany_sim::{
-    ControlInput, Controller, Floor, Push, SensorModel, SimConfig, Simulation, TiltAxis,
+    ControlInput, Controller, Floor, PlanarSimulation, Plane, Push, SensorModel, SimConfig,
+    Simulation, TiltAxis,
 };
 
 use crate::errors::{DanyError, IntoPy};
@@ -95,7 +96,22 @@ impl Controller for PyController {
 /// The Dany walker simulator (rapier3d), see `dany.sim.Simulation` for the documentation.
 #[pyclass(name = "Simulation", module = "dany._dany", subclass)]
 pub struct PySimulation {
-    sim: Simulation,
+    sim: Inner,
+}
+
+/// The 3D model or a planar one: every method dispatches to the same-named Rust method.
+enum Inner {
+    D3(Box<Simulation>),
+    D2(Box<PlanarSimulation>),
+}
+
+macro_rules! each {
+    ($inner:expr, $s:ident => $e:expr) => {
+        match $inner {
+            Inner::D3($s) => $e,
+            Inner::D2($s) => $e,
+        }
+    };
 }
 
 #[pymethods]
@@ -133,19 +149,16 @@ impl PySimulation {
         loads: Vec<(String, f64, [f64; 3])>,
         torque_limits: Option<Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        match dim {
-            "3d" | "3D" => {}
-            "sagittal" | "frontal" => {
-                return Err(PyNotImplementedError::new_err(format!(
-                    "dim = {dim:?}: the planar rapier2d models are not implemented yet; use dim=\"3d\""
-                )));
-            }
+        let plane = match dim {
+            "3d" | "3D" => None,
+            "sagittal" => Some(Plane::Sagittal),
+            "frontal" => Some(Plane::Frontal),
             other => {
                 return Err(DanyError::new_err(format!(
                     "dim = {other:?}: accepted \"3d\", \"sagittal\", \"frontal\""
                 )));
             }
-        }
+        };
         let mut robot = match model {
             None => Robot::dany_walker().py()?,
             Some(p) => Robot::from_file(&p).py()?,
@@ -167,21 +180,24 @@ impl PySimulation {
                 robot.joints[i].servo.torque_limit = limit;
             }
         }
-        let mut dead = Vec::with_capacity(dead_sensors.len());
-        for name in dead_sensors {
-            let i = robot
+        let sensor_names: Vec<String> = match plane {
+            None => robot.sensors.iter().map(|s| s.name.clone()).collect(),
+            Some(p) => dany_sim::planar::PlanarModel::from_robot(&robot, p)
+                .py()?
                 .sensors
                 .iter()
-                .position(|s| s.name == name)
+                .map(|s| s.name.clone())
+                .collect(),
+        };
+        let mut dead = Vec::with_capacity(dead_sensors.len());
+        for name in dead_sensors {
+            let i = sensor_names
+                .iter()
+                .position(|s| *s == name)
                 .ok_or_else(|| {
                     DanyError::new_err(format!(
                         "unknown sensor `{name}`; known: {}",
-                        robot
-                            .sensors
-                            .iter()
-                            .map(|s| s.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
+                        sensor_names.join(", ")
                     ))
                 })?;
             dead.push(i);
@@ -225,53 +241,56 @@ impl PySimulation {
             stop_on_fall,
             realtime,
         };
-        Ok(Self {
-            sim: Simulation::new(robot, config).py()?,
-        })
+        let sim = match plane {
+            None => Inner::D3(Box::new(Simulation::new(robot, config).py()?)),
+            Some(p) => Inner::D2(Box::new(PlanarSimulation::new(robot, p, config).py()?)),
+        };
+        Ok(Self { sim })
+    }
+
+    /// The model: "3d", "sagittal" or "frontal".
+    #[getter]
+    fn dim(&self) -> &'static str {
+        match &self.sim {
+            Inner::D3(_) => "3d",
+            Inner::D2(s) => s.plane().name(),
+        }
     }
 
     /// Simulated time [s].
     #[getter]
     fn time(&self) -> f64 {
-        self.sim.time()
+        each!(&self.sim, s => s.time())
     }
 
     /// Physics time step [s].
     #[getter]
     fn dt(&self) -> f64 {
-        self.sim.config().dt
+        each!(&self.sim, s => s.config()).dt
     }
 
     /// Controller period [s].
     #[getter]
     fn control_period(&self) -> f64 {
-        self.sim.config().control_period
+        each!(&self.sim, s => s.config()).control_period
     }
 
     /// Names of the actuated joints.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.sim
-            .joint_names()
-            .iter()
-            .map(|s| s.to_string())
-            .collect()
+        each!(&self.sim, s => s.joint_names().iter().map(|n| n.to_string()).collect())
     }
 
     /// Names of the force sensors.
     #[getter]
     fn sensor_names(&self) -> Vec<String> {
-        self.sim
-            .sensor_names()
-            .iter()
-            .map(|s| s.to_string())
-            .collect()
+        each!(&self.sim, s => s.sensor_names().iter().map(|n| n.to_string()).collect())
     }
 
     /// Names of the feet (links with sensors).
     #[getter]
     fn foot_names(&self) -> Vec<String> {
-        let r = self.sim.robot();
+        let r = self.robot();
         r.feet
             .iter()
             .map(|f| r.links[f.link].name.clone())
@@ -281,23 +300,18 @@ impl PySimulation {
     /// Names of the links.
     #[getter]
     fn link_names(&self) -> Vec<String> {
-        self.sim
-            .robot()
-            .links
-            .iter()
-            .map(|l| l.name.clone())
-            .collect()
+        self.robot().links.iter().map(|l| l.name.clone()).collect()
     }
 
     /// Total mass [kg].
     #[getter]
     fn total_mass(&self) -> f64 {
-        self.sim.robot().total_mass()
+        self.robot().total_mass()
     }
 
     /// Leg geometry read from the model: dict hip_y, thigh, shank, ankle_height [m].
     fn leg_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let g = self.sim.robot().leg_geometry().py()?;
+        let g = self.robot().leg_geometry().py()?;
         let d = PyDict::new(py);
         d.set_item("hip_y", g.hip_y)?;
         d.set_item("thigh", g.thigh)?;
@@ -308,91 +322,107 @@ impl PySimulation {
 
     /// Sensor contact points in their foot frames, shape (n_sensors, 3) [m].
     fn sensor_points_local<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v: Vec<f64> = self
-            .sim
-            .robot()
-            .sensors
-            .iter()
-            .flat_map(|s| [s.point.x, s.point.y, s.point.z])
-            .collect();
-        crate::arrays::to_numpy(py, v, &[self.sim.robot().sensors.len(), 3])
+        let v: Vec<f64> = match &self.sim {
+            Inner::D3(sim) => sim
+                .robot()
+                .sensors
+                .iter()
+                .flat_map(|s| [s.point.x, s.point.y, s.point.z])
+                .collect(),
+            Inner::D2(sim) => {
+                let z: Vec<f64> = sim
+                    .model()
+                    .sensors
+                    .iter()
+                    .map(|s| sim.robot().sensors[s.merged[0]].point.z)
+                    .collect();
+                sim.model()
+                    .sensors
+                    .iter()
+                    .zip(z)
+                    .flat_map(|(s, z)| [s.foot_point[0], s.foot_point[1], z])
+                    .collect()
+            }
+        };
+        let n = v.len() / 3;
+        crate::arrays::to_numpy(py, v, &[n, 3])
     }
 
     /// Joint positions [rad].
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        arr(py, self.sim.joint_positions())
+        arr(py, each!(&self.sim, s => s.joint_positions()))
     }
 
     /// Joint velocities [rad/s].
     #[getter]
     fn qd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        arr(py, self.sim.joint_velocities())
+        arr(py, each!(&self.sim, s => s.joint_velocities()))
     }
 
     /// Commanded joint targets [rad].
     #[getter]
     fn targets<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        arr(py, self.sim.targets())
+        arr(py, each!(&self.sim, s => s.targets()))
     }
 
     /// Servo torques from the servo law [N m].
     #[getter]
     fn torques<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        arr(py, self.sim.joint_torques())
+        arr(py, each!(&self.sim, s => s.joint_torques()))
     }
 
     /// Sensor readings after the sensor model [N].
     #[getter]
     fn sensor_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        arr(py, self.sim.sensor_forces())
+        arr(py, each!(&self.sim, s => s.sensor_forces()))
     }
 
     /// True normal contact forces at the sensors [N].
     #[getter]
     fn true_sensor_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        arr(py, self.sim.true_sensor_forces())
+        arr(py, each!(&self.sim, s => s.true_sensor_forces()))
     }
 
     /// True centre of mass (x, y, z) [m].
     #[getter]
     fn com(&self) -> [f64; 3] {
-        self.sim.com()
+        each!(&self.sim, s => s.com())
     }
 
     /// Combined ZMP (x, y) from the readings [m], or None without load.
     #[getter]
     fn zmp(&self) -> Option<[f64; 2]> {
-        self.sim.zmp()
+        each!(&self.sim, s => s.zmp())
     }
 
     /// Lateral total [4.10] [m], or None.
     #[getter]
     fn lateral_total(&self) -> Option<f64> {
-        self.sim.lateral_total()
+        each!(&self.sim, s => s.lateral_total())
     }
 
     /// Support polygon margin of the ZMP [m] (positive inside), or None.
     #[getter]
     fn support_margin(&self) -> Option<f64> {
-        self.sim.support_margin()
+        each!(&self.sim, s => s.support_margin())
     }
 
     /// Whether the robot has fallen.
     #[getter]
     fn fallen(&self) -> bool {
-        self.sim.fallen()
+        each!(&self.sim, s => s.fallen())
     }
 
     /// Base position [m] and orientation quaternion (w, x, y, z).
     #[getter]
     fn base_pose(&self) -> ([f64; 3], [f64; 4]) {
-        self.sim.base_pose()
+        each!(&self.sim, s => s.base_pose())
     }
 
     /// Torso IMU: dict orientation (w, x, y, z), roll, pitch, yaw [rad], angular_velocity [rad/s].
     fn imu<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let i = self.sim.imu();
+        let i = each!(&self.sim, s => s.imu());
         let d = PyDict::new(py);
         d.set_item("orientation", i.orientation.to_vec())?;
         d.set_item("roll", i.roll)?;
@@ -408,12 +438,12 @@ impl PySimulation {
             for (k, v) in map.iter() {
                 let name: String = k.extract()?;
                 let value: f64 = v.extract()?;
-                self.sim.set_target(&name, value).py()?;
+                each!(&mut self.sim, s => s.set_target(&name, value)).py()?;
             }
             return Ok(());
         }
         let v: Vec<f64> = crate::arrays::as_f64_array(targets)?.as_slice()?.to_vec();
-        self.sim.set_targets(&v).py()
+        each!(&mut self.sim, s => s.set_targets(&v)).py()
     }
 
     /// Schedules a push: `force` (world) [N] at `point` (link frame) [m] of `link`, from
@@ -427,17 +457,16 @@ impl PySimulation {
         start: Option<f64>,
         point: [f64; 3],
     ) -> PyResult<()> {
-        let l = self.sim.robot().link_index(link).py()?;
-        let start = start.unwrap_or(self.sim.time());
-        self.sim
-            .add_push(Push {
-                link: l,
-                point,
-                force,
-                start,
-                duration,
-            })
-            .py()
+        let l = self.robot().link_index(link).py()?;
+        let start = start.unwrap_or(each!(&self.sim, s => s.time()));
+        let push = Push {
+            link: l,
+            point,
+            force,
+            start,
+            duration,
+        };
+        each!(&mut self.sim, s => s.add_push(push)).py()
     }
 
     /// Advances `n` physics steps without a controller (targets stay as set).
@@ -446,7 +475,7 @@ impl PySimulation {
         let sim = &mut self.sim;
         py.detach(|| -> dany_sim::Result<()> {
             for _ in 0..n {
-                sim.step()?;
+                each!(&mut *sim, s => s.step())?;
             }
             Ok(())
         })
@@ -467,10 +496,12 @@ impl PySimulation {
     ) -> PyResult<Bound<'py, PyDict>> {
         let names = self.joint_names();
         let mut boxed: Box<dyn Controller + Send> = match &controller {
-            None => Box::new(dany_sim::HoldPose::new(self.sim.targets().to_vec())),
-            Some(c) if c.extract::<String>().is_ok_and(|s| s == "hold") => {
-                Box::new(dany_sim::HoldPose::new(self.sim.targets().to_vec()))
-            }
+            None => Box::new(dany_sim::HoldPose::new(
+                each!(&self.sim, s => s.targets()).to_vec(),
+            )),
+            Some(c) if c.extract::<String>().is_ok_and(|s| s == "hold") => Box::new(
+                dany_sim::HoldPose::new(each!(&self.sim, s => s.targets()).to_vec()),
+            ),
             Some(c) if c.is_callable() => Box::new(PyController {
                 callable: c.clone().unbind(),
                 names,
@@ -502,7 +533,7 @@ impl PySimulation {
                         }),
                     }
                 };
-                sim.run(duration, boxed.as_mut(), Some(&mut cb))
+                each!(&mut *sim, s => s.run(duration, boxed.as_mut(), Some(&mut cb)))
             })
             .py()?;
         let d = PyDict::new(py);
@@ -519,11 +550,17 @@ impl PySimulation {
     /// The log as a dict of 1-D numpy arrays (column name -> values).
     fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        let log = self.sim.log();
+        let log = each!(&self.sim, s => s.log());
         for (name, col) in log.names().iter().zip(log.columns()) {
             d.set_item(name, arr(py, col))?;
         }
         Ok(d)
+    }
+}
+
+impl PySimulation {
+    fn robot(&self) -> &Robot {
+        each!(&self.sim, s => s.robot())
     }
 }
 

@@ -335,9 +335,7 @@ fn walk_choose<'py>(
     for c in candidates.iter() {
         cands.push(walk_candidate(c.cast::<PyDict>()?)?);
     }
-    let choice = py
-        .detach(|| choose_walk(&config, &params, &cands))
-        .py()?;
+    let choice = py.detach(|| choose_walk(&config, &params, &cands)).py()?;
     let out = PyDict::new(py);
     out.set_item("chosen", choice.chosen)?;
     let results = PyList::empty(py);

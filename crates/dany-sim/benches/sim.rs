@@ -4,7 +4,7 @@
 //! step (the reported time per iteration is the inverse of the steps/s).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dany_sim::{HoldPose, SimConfig, Simulation};
+use dany_sim::{HoldPose, PlanarSimulation, Plane, SimConfig, Simulation};
 
 fn standing(c: &mut Criterion) {
     for iterations in [1usize, 2, 4] {
@@ -33,5 +33,16 @@ fn standing(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, standing);
+fn planar(c: &mut Criterion) {
+    for plane in [Plane::Sagittal, Plane::Frontal] {
+        let mut sim = PlanarSimulation::dany_walker(plane, SimConfig::default()).unwrap();
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        sim.run(0.3, &mut hold, None).unwrap();
+        c.bench_function(&format!("stand_{}_step_dt1ms", plane.name()), |b| {
+            b.iter(|| sim.step().unwrap())
+        });
+    }
+}
+
+criterion_group!(benches, standing, planar);
 criterion_main!(benches);

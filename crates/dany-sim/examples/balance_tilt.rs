@@ -79,7 +79,11 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
 
 fn limits(what: &str) -> dany_sim::Result<()> {
     let base = SimConfig::default();
+    let only = std::env::var("SPEC").ok();
     for (name, spec) in specs() {
+        if only.as_deref().is_some_and(|o| o != name) {
+            continue;
+        }
         let t0 = std::time::Instant::now();
         let l = match what {
             "angle" => largest_tilt(

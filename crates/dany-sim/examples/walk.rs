@@ -1,8 +1,10 @@
 //! The default robot walks (Figure 5.21), with the balance loop on and off:
 //! `cargo run --release -p dany-sim --example walk -- [steps] [step_length_mm]`.
 
+use dany_sim::Simulation;
+use dany_sim::controller::{ControlInput, Controller, Imu};
+use dany_sim::walk::{WalkController, WalkParams, walk_dany_walker};
 use dany_sim::{Floor, SimConfig, TiltAxis};
-use dany_sim::walk::{WalkParams, walk_dany_walker};
 
 fn main() -> dany_sim::Result<()> {
     let arg = |i: usize, d: f64| {
@@ -57,5 +59,34 @@ fn main() -> dany_sim::Result<()> {
             r.real_time_factor
         );
     }
+    // The controller tick alone (gait sample, 2 x IK, feed-forward, fuzzy PD), on a
+    // synthetic input, over a whole walk.
+    let sim = Simulation::dany_walker(SimConfig::default())?;
+    let mut c = WalkController::new(params, &sim)?;
+    let q = sim.joint_positions().to_vec();
+    let targets0 = sim.targets().to_vec();
+    let mut targets = targets0.clone();
+    let forces = [2.45; 6];
+    let cops = [Some([0.025, 0.0]), Some([0.025, 0.0])];
+    let n = (params.duration()? / 0.01) as usize;
+    let t0 = std::time::Instant::now();
+    for k in 0..n {
+        let input = ControlInput {
+            time: k as f64 * 0.01,
+            period: 0.01,
+            joint_positions: &q,
+            joint_velocities: &q,
+            joint_targets: &targets0,
+            sensor_forces: &forces,
+            sensor_points: &[],
+            foot_cop: &cops,
+            lateral_total: None,
+            zmp: None,
+            imu: Imu::default(),
+        };
+        c.tick(&input, &mut targets)?;
+    }
+    let per_tick = t0.elapsed().as_secs_f64() / n as f64;
+    println!("walk controller tick: {:.2} us ({n} ticks)", per_tick * 1e6);
     Ok(())
 }

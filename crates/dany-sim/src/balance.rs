@@ -126,15 +126,20 @@ impl LateralSignal {
 ///
 /// Why it helps: with both feet flat the parallelogram keeps the pelvis parallel to the
 /// floor, so the torso roll measures the floor tilt (plus any tipping of the whole robot).
-/// `roll_gain` = 1 puts the legs vertical in the world at once, which the ZMP loop alone
+/// `roll_gain` = 1 would put the legs vertical in the world at once, which the ZMP loop alone
 /// reaches only through a rate-limited integrator (and the centre of pressure is a
 /// non-minimum-phase output of the centre-of-mass shift, so that integrator cannot be
 /// fast). The ZMP law then only trims the remainder.
+///
+/// Tuned values ([`IMU_TUNED`]): roll_gain 0.8 (1.0 survives the same tilts but makes the
+/// robot weaker than held joints against pushes: while the whole robot tips on a foot
+/// edge, moving the pelvis back pushes the feet the other way), rate_gain 0.03 s (damps
+/// the rocking when the floor stops; 0.1 falls at 10°, a negative gain weakens pushes).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ImuFeedback {
-    /// Gain on the torso roll \[rad/rad\], >= 0 (0: off).
+    /// Gain on the torso roll \[rad/rad\] (0: off).
     pub roll_gain: f64,
-    /// Gain on the torso roll rate \[rad·s/rad\], >= 0 (0: off).
+    /// Gain on the torso roll rate \[rad·s/rad\] (0: off).
     pub rate_gain: f64,
 }
 
@@ -145,7 +150,7 @@ impl ImuFeedback {
         rate_gain: 0.0,
     };
 
-    /// Checks the gains (finite, >= 0).
+    /// Checks the gains (finite).
     pub fn validate(&self) -> Result<()> {
         dany_core::error::finite("imu roll_gain", self.roll_gain)?;
         dany_core::error::finite("imu rate_gain", self.rate_gain)?;
@@ -450,7 +455,7 @@ pub const FUZZY_TUNED: FuzzyPdParams = FuzzyPdParams {
 
 /// The IMU term used with the tuned controllers.
 pub const IMU_TUNED: ImuFeedback = ImuFeedback {
-    roll_gain: 1.0,
+    roll_gain: 0.8,
     rate_gain: 0.03,
 };
 

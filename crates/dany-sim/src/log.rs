@@ -36,6 +36,19 @@ impl Log {
 
     /// The columns of a simulation of `robot` (see the module documentation).
     pub fn for_robot(robot: &Robot) -> Self {
+        let joints: Vec<&str> = robot.actuated().map(|j| j.name.as_str()).collect();
+        let sensors: Vec<&str> = robot.sensors.iter().map(|s| s.name.as_str()).collect();
+        let feet: Vec<&str> = robot
+            .feet
+            .iter()
+            .map(|f| robot.links[f.link].name.as_str())
+            .collect();
+        Self::for_names(&joints, &sensors, &feet)
+    }
+
+    /// The columns of a simulation with these joint, sensor and foot names (see the module
+    /// documentation): the same layout for the 3D and the planar models.
+    pub fn for_names(joints: &[&str], sensors: &[&str], feet: &[&str]) -> Self {
         let mut n: Vec<String> = [
             "time",
             "base_x",
@@ -55,24 +68,22 @@ impl Log {
         .iter()
         .map(|s| s.to_string())
         .collect();
-        let joints: Vec<&str> = robot.actuated().map(|j| j.name.as_str()).collect();
         for prefix in ["q", "qd", "target", "torque"] {
             n.extend(joints.iter().map(|j| format!("{prefix}/{j}")));
         }
         for prefix in ["force", "true_force"] {
-            n.extend(robot.sensors.iter().map(|s| format!("{prefix}/{}", s.name)));
+            n.extend(sensors.iter().map(|s| format!("{prefix}/{s}")));
         }
-        for s in &robot.sensors {
-            n.push(format!("sensor_x/{}", s.name));
-            n.push(format!("sensor_y/{}", s.name));
+        for s in sensors {
+            n.push(format!("sensor_x/{s}"));
+            n.push(format!("sensor_y/{s}"));
         }
-        for f in &robot.feet {
-            let name = &robot.links[f.link].name;
-            n.push(format!("cop_x/{name}"));
-            n.push(format!("cop_y/{name}"));
+        for f in feet {
+            n.push(format!("cop_x/{f}"));
+            n.push(format!("cop_y/{f}"));
         }
-        for f in &robot.feet {
-            n.push(format!("contact/{}", robot.links[f.link].name));
+        for f in feet {
+            n.push(format!("contact/{f}"));
         }
         n.extend(
             [
@@ -91,6 +102,11 @@ impl Log {
             .map(|s| s.to_string()),
         );
         Self::new(n)
+    }
+
+    /// An empty log with the same columns as this one.
+    pub fn empty_like(&self) -> Self {
+        Self::new(self.names.clone())
     }
 
     /// Column names, in order.
@@ -140,5 +156,85 @@ impl Log {
             self.columns.len(),
             "a log row must fill every column"
         );
+    }
+}
+
+/// One row of state, as the 3D and the planar simulations record it.
+pub(crate) struct Row<'a> {
+    pub time: f64,
+    pub base_p: [f64; 3],
+    pub base_q: [f64; 4],
+    pub imu: crate::controller::Imu,
+    pub q: &'a [f64],
+    pub qd: &'a [f64],
+    pub targets: &'a [f64],
+    pub torque: &'a [f64],
+    pub readings: &'a [f64],
+    pub true_forces: &'a [f64],
+    pub sensor_world: &'a [[f64; 3]],
+    pub foot_cop: &'a [Option<[f64; 2]>],
+    pub foot_of_sensor: &'a [usize],
+    pub lateral: Option<f64>,
+    pub zmp: Option<[f64; 2]>,
+    pub true_zmp: Option<[f64; 2]>,
+    pub com: [f64; 3],
+    pub margin: Option<f64>,
+    pub floor: f64,
+}
+
+impl Log {
+    /// Appends `row` in the column order of [`Log::for_names`].
+    pub(crate) fn push_row(&mut self, r: &Row<'_>) {
+        self.begin_row();
+        self.push(r.time);
+        for v in r.base_p.iter().chain(&r.base_q) {
+            self.push(*v);
+        }
+        for v in [r.imu.roll, r.imu.pitch, r.imu.yaw] {
+            self.push(v);
+        }
+        for v in r.imu.angular_velocity {
+            self.push(v);
+        }
+        for s in [r.q, r.qd, r.targets, r.torque, r.readings, r.true_forces] {
+            for v in s {
+                self.push(*v);
+            }
+        }
+        for p in r.sensor_world {
+            self.push(p[0]);
+            self.push(p[1]);
+        }
+        for c in r.foot_cop {
+            let c = c.unwrap_or([f64::NAN, f64::NAN]);
+            self.push(c[0]);
+            self.push(c[1]);
+        }
+        for fi in 0..r.foot_cop.len() {
+            let total: f64 = r
+                .foot_of_sensor
+                .iter()
+                .zip(r.readings)
+                .filter(|(f, _)| **f == fi)
+                .map(|(_, v)| *v)
+                .sum();
+            self.push(if total > crate::sensing::MIN_FORCE {
+                1.0
+            } else {
+                0.0
+            });
+        }
+        self.push(r.lateral.unwrap_or(f64::NAN));
+        for z in [r.zmp, r.true_zmp] {
+            let z = z.unwrap_or([f64::NAN, f64::NAN]);
+            self.push(z[0]);
+            self.push(z[1]);
+        }
+        for v in r.com {
+            self.push(v);
+        }
+        self.push(r.margin.unwrap_or(f64::NAN));
+        self.push(r.floor);
+        self.end_row();
     }
 }

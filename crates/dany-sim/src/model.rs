@@ -87,6 +87,23 @@ pub struct Servo {
     pub speed_limit: f64,
 }
 
+impl Servo {
+    /// The servo law, shared by the 3D and the planar simulations: the torque the servo
+    /// applies at motor target `target` \[rad\], position `q` \[rad\] and velocity `qd`
+    /// \[rad/s\], τ = clamp(k·(q* − q) − d·q̇, −τ_max, τ_max) \[N·m\].
+    pub fn torque(&self, target: f64, q: f64, qd: f64) -> f64 {
+        (self.stiffness * (target - q) - self.damping * qd)
+            .clamp(-self.torque_limit, self.torque_limit)
+    }
+
+    /// The motor target after one step of `dt` \[s\]: it moves from `current` toward the
+    /// commanded `target` \[rad\] at most `speed_limit · dt` \[rad\].
+    pub fn rate_limited(&self, current: f64, target: f64, dt: f64) -> f64 {
+        let max_step = self.speed_limit * dt;
+        current + (target - current).clamp(-max_step, max_step)
+    }
+}
+
 /// One joint between a parent and a child link.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {
@@ -798,6 +815,26 @@ impl Robot {
         inr.mass = m;
         inr.com = c;
         Ok(())
+    }
+
+    /// Every link's pose in the world frame at the home pose, the root link's frame at the
+    /// origin (forward kinematics through the joint tree) \[m\].
+    pub fn home_link_poses(&self) -> Vec<nalgebra::Isometry3<f64>> {
+        use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+        let mut link_pose = vec![Isometry3::<f64>::identity(); self.links.len()];
+        for j in &self.joints {
+            let rot = if j.kind == JointKind::Fixed {
+                UnitQuaternion::identity()
+            } else {
+                UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(j.axis), j.home)
+            };
+            let local = Isometry3::from_parts(
+                Translation3::from(j.origin_xyz),
+                UnitQuaternion::from_rotation_matrix(&j.origin_rot) * rot,
+            );
+            link_pose[j.child] = link_pose[j.parent] * local;
+        }
+        link_pose
     }
 
     /// Total mass \[kg\].

@@ -798,7 +798,7 @@ pub fn choose_walk(
             if r.index != k && r.rejected.is_none() {
                 let rep = r.report.as_ref().expect("walked");
                 r.rejected = Some(format!(
-                    "worst single-support margin {:.1} mm < {:.1} mm of candidate {k} \
+                    "worst single-support margin {:.2} mm < {:.2} mm of candidate {k} \
                      (inside {:.0} % vs {:.0} %)",
                     rep.worst_margin * 1e3,
                     best.worst_margin * 1e3,
@@ -847,7 +847,11 @@ mod tests {
             .iter()
             .map(|&i| Vector3::x().dot(&(coms[i] - p.hip).cross(&grav(i))))
             .sum();
-        assert!((tl[HIP_ROLL] - above).abs() < 1e-9, "{} vs {above}", tl[HIP_ROLL]);
+        assert!(
+            (tl[HIP_ROLL] - above).abs() < 1e-9,
+            "{} vs {above}",
+            tl[HIP_ROLL]
+        );
         // Knee about the thigh's y through the knee: torso, right leg, left thigh (1).
         let axis = p.thigh * Vector3::y();
         let above: f64 = [0, 1, 4, 5, 6]

@@ -1,8 +1,6 @@
 //! The 3D simulation of a robot model with rapier3d: the multibody, the servos, the foot
 //! force sensors, the floor, pushes, the IMU, and the fixed-step loop with its log.
 
-use std::time::{Duration, Instant};
-
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
@@ -66,14 +64,14 @@ impl Floor {
         }
     }
 
-    fn axis(&self) -> TiltAxis {
+    pub(crate) fn axis(&self) -> TiltAxis {
         match self {
             Floor::Flat => TiltAxis::X,
             Floor::Slope { axis, .. } | Floor::Tilt { axis, .. } => *axis,
         }
     }
 
-    fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         let limit =
             dany_core::Interval::open(-core::f64::consts::FRAC_PI_3, core::f64::consts::FRAC_PI_3);
         match self {
@@ -639,7 +637,7 @@ impl Simulation {
 
     /// Takes the log out, leaving an empty one with the same columns.
     pub fn take_log(&mut self) -> Log {
-        let empty = Log::for_robot(&self.robot);
+        let empty = self.log.empty_like();
         std::mem::replace(&mut self.log, empty)
     }
 
@@ -727,10 +725,13 @@ impl Simulation {
     pub fn com(&self) -> [f64; 3] {
         let mut c = [0.0; 3];
         let mut m = 0.0;
-        for &h in &self.bodies {
-            let rb = &self.world.bodies[h];
-            let p = rb.center_of_mass();
-            let mi = rb.mass() as f64;
+        // From the model's mass properties and the link poses (rapier's world-space centre
+        // of mass is only updated by a step: the first log row would read NaN).
+        for (link, &h) in self.robot.links.iter().zip(&self.bodies) {
+            let p = self.world.bodies[h]
+                .position()
+                .transform_point(v3(&link.inertial.com));
+            let mi = link.inertial.mass;
             c[0] += mi * p.x as f64;
             c[1] += mi * p.y as f64;
             c[2] += mi * p.z as f64;
@@ -835,9 +836,7 @@ impl Simulation {
         // Servo targets, rate-limited to the speed limit.
         for (k, s) in self.slots.iter().enumerate() {
             let servo = self.robot.joints[self.actuated[k]].servo;
-            let max_step = servo.speed_limit * dt;
-            let delta = (self.targets[k] - self.motor_targets[k]).clamp(-max_step, max_step);
-            self.motor_targets[k] += delta;
+            self.motor_targets[k] = servo.rate_limited(self.motor_targets[k], self.targets[k], dt);
             if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle)
                 && let Some(link) = mb.link_mut(s.link_id)
             {
@@ -888,8 +887,7 @@ impl Simulation {
             self.q[k] = q;
             self.qd[k] = qd;
             let servo = self.robot.joints[self.actuated[k]].servo;
-            self.torque[k] = (servo.stiffness * (self.motor_targets[k] - q) - servo.damping * qd)
-                .clamp(-servo.torque_limit, servo.torque_limit);
+            self.torque[k] = servo.torque(self.motor_targets[k], q, qd);
         }
         // Base.
         let (p, _) = self.base_pose();
@@ -925,19 +923,12 @@ impl Simulation {
     /// foot's centre of pressure \[4.9\] in its own frame. Allocates nothing.
     pub fn process_sensors(&mut self) {
         self.bank.process(&self.true_forces, &mut self.readings);
-        for fi in 0..self.robot.feet.len() {
-            let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
-            let mut fs = [0.0; MAX_SUPPORT_POINTS];
-            let mut n = 0;
-            for (s, &fo) in self.foot_of_sensor.iter().enumerate() {
-                if fo == fi && n < MAX_SUPPORT_POINTS {
-                    pts[n] = self.sensor_local[s];
-                    fs[n] = self.readings[s];
-                    n += 1;
-                }
-            }
-            self.foot_cop[fi] = sensing::centre_of_pressure(&pts[..n], &fs[..n], MIN_FORCE);
-        }
+        sensing::foot_cops(
+            &self.foot_of_sensor,
+            &self.sensor_local,
+            &self.readings,
+            &mut self.foot_cop,
+        );
     }
 
     /// One controller tick: builds the [`ControlInput`] from the current state and lets
@@ -982,63 +973,29 @@ impl Simulation {
 
     /// Appends the current state as one row of the log.
     pub fn record(&mut self) {
-        let zmp = self.zmp();
-        let true_zmp = self.true_zmp();
-        let margin = self.support_margin();
-        let lateral = self.lateral_total();
-        let (p, r) = self.base_pose();
-        let com = self.com();
-        let imu = self.imu();
-        let floor = self.floor_angle();
-        let log = &mut self.log;
-        log.begin_row();
-        log.push(self.time);
-        for v in p.iter().chain(&r) {
-            log.push(*v);
-        }
-        for v in [imu.roll, imu.pitch, imu.yaw] {
-            log.push(v);
-        }
-        for v in imu.angular_velocity {
-            log.push(v);
-        }
-        for s in [&self.q, &self.qd, &self.targets, &self.torque] {
-            for v in s.iter() {
-                log.push(*v);
-            }
-        }
-        for v in &self.readings {
-            log.push(*v);
-        }
-        for v in &self.true_forces {
-            log.push(*v);
-        }
-        for p in &self.sensor_world {
-            log.push(p[0]);
-            log.push(p[1]);
-        }
-        for c in &self.foot_cop {
-            let c = c.unwrap_or([f64::NAN, f64::NAN]);
-            log.push(c[0]);
-            log.push(c[1]);
-        }
-        for foot in &self.robot.feet {
-            let total: f64 = foot.sensors.iter().map(|&s| self.readings[s]).sum();
-            log.push(if total > MIN_FORCE { 1.0 } else { 0.0 });
-        }
-        log.push(lateral.unwrap_or(f64::NAN));
-        let z = zmp.unwrap_or([f64::NAN, f64::NAN]);
-        log.push(z[0]);
-        log.push(z[1]);
-        let z = true_zmp.unwrap_or([f64::NAN, f64::NAN]);
-        log.push(z[0]);
-        log.push(z[1]);
-        for v in com {
-            log.push(v);
-        }
-        log.push(margin.unwrap_or(f64::NAN));
-        log.push(floor);
-        log.end_row();
+        let (base_p, base_q) = self.base_pose();
+        let row = crate::log::Row {
+            time: self.time,
+            base_p,
+            base_q,
+            imu: self.imu(),
+            q: &self.q,
+            qd: &self.qd,
+            targets: &self.targets,
+            torque: &self.torque,
+            readings: &self.readings,
+            true_forces: &self.true_forces,
+            sensor_world: &self.sensor_world,
+            foot_cop: &self.foot_cop,
+            foot_of_sensor: &self.foot_of_sensor,
+            lateral: self.lateral_total(),
+            zmp: self.zmp(),
+            true_zmp: self.true_zmp(),
+            com: self.com(),
+            margin: self.support_margin(),
+            floor: self.floor_angle(),
+        };
+        self.log.push_row(&row);
     }
 
     /// Runs for `duration` \[s\] with `controller` ticking every controller period (the
@@ -1050,70 +1007,38 @@ impl Simulation {
         &mut self,
         duration: f64,
         controller: &mut dyn Controller,
-        mut progress: Option<&mut dyn FnMut(f64) -> bool>,
+        progress: Option<&mut dyn FnMut(f64) -> bool>,
     ) -> Result<RunStats> {
-        dany_core::error::non_negative("duration", duration)?;
-        let total_steps = (duration / self.config.dt).round() as u64;
-        let ticks = total_steps.div_ceil(self.steps_per_tick as u64) as usize;
-        let rows = total_steps.div_ceil(self.steps_per_log as u64) as usize + 1;
-        self.log.reserve(rows);
-        let mut times: Vec<f64> = Vec::with_capacity(ticks);
-        let mut scratch = vec![0.0; self.targets.len()];
-        let mut stats = RunStats::default();
-        let period = Duration::from_secs_f64(self.config.control_period);
-        let t0 = Instant::now();
-        let mut done = 0u64;
-        if self.step == 0 && self.log.rows() == 0 {
-            self.record();
-        }
-        while done < total_steps {
-            let tick_start = Instant::now();
-            if self.step.is_multiple_of(self.steps_per_tick as u64) {
-                self.control_tick(controller, &mut scratch)?;
-            }
-            let mut n = 0;
-            while done < total_steps
-                && (n == 0 || !self.step.is_multiple_of(self.steps_per_tick as u64))
-            {
-                self.step()?;
-                done += 1;
-                n += 1;
-                if self.step.is_multiple_of(self.steps_per_log as u64) {
-                    self.record();
-                }
-            }
-            let elapsed = tick_start.elapsed();
-            times.push(elapsed.as_secs_f64());
-            stats.ticks += 1;
-            if elapsed > period {
-                stats.deadline_misses += 1;
-            }
-            if self.config.realtime {
-                let deadline = t0 + period * stats.ticks as u32;
-                let now = Instant::now();
-                if deadline > now {
-                    std::thread::sleep(deadline - now);
-                }
-            }
-            if self.fallen() {
-                stats.fell = true;
-                if self.config.stop_on_fall {
-                    break;
-                }
-            }
-            if let Some(cb) = progress.as_deref_mut()
-                && !cb(done as f64 / total_steps.max(1) as f64)
-            {
-                break;
-            }
-        }
-        stats.steps = done;
-        times.sort_by(|a, b| a.total_cmp(b));
-        if !times.is_empty() {
-            stats.tick_median = times[times.len() / 2];
-            stats.tick_p99 = times[((times.len() as f64 * 0.99) as usize).min(times.len() - 1)];
-            stats.tick_max = times[times.len() - 1];
-        }
-        Ok(stats)
+        crate::controller::run_fixed_step(self, duration, controller, progress)
+    }
+}
+
+impl crate::controller::Plant for Simulation {
+    fn physics_steps(&self) -> u64 {
+        self.step
+    }
+    fn timing(&self) -> (f64, usize, usize) {
+        (self.config.dt, self.steps_per_tick, self.steps_per_log)
+    }
+    fn settings(&self) -> &SimConfig {
+        &self.config
+    }
+    fn num_joints(&self) -> usize {
+        self.targets.len()
+    }
+    fn physics_step(&mut self) -> Result<()> {
+        self.step()
+    }
+    fn tick(&mut self, controller: &mut dyn Controller, scratch: &mut [f64]) -> Result<()> {
+        self.control_tick(controller, scratch)
+    }
+    fn record_row(&mut self) {
+        self.record()
+    }
+    fn has_fallen(&self) -> bool {
+        self.fallen()
+    }
+    fn log_mut(&mut self) -> &mut Log {
+        &mut self.log
     }
 }

@@ -1,42 +1,43 @@
-//! The balance loop on a tilting floor (Figure 5.15): physical outcomes.
+//! The balance loop on a tilting floor (Figure 5.15) and while standing: physical outcomes.
+//! Every scenario is deterministic (fixed seeds) and short.
 
 use dany_core::fuzzy::FuzzyPdParams;
 use dany_sim::balance::{
-    BalanceController, BalanceLaw, BalanceReport, LateralSignal, RollJoints, TiltScenario,
-    run_balance,
+    BalanceController, BalanceLaw, BalanceReport, BalanceSpec, ImuFeedback, LateralSignal,
+    PushScenario, RollJoints, TiltScenario, bisect_limit, run_balance, run_push, run_tilt,
 };
-use dany_sim::{Floor, SimConfig, Simulation, TiltAxis};
+use dany_sim::{Floor, SensorModel, SimConfig, Simulation, TiltAxis};
 
-/// Fuzzy PD gains for the default robot's stiff servos (Gu lower than the soft-servo
-/// prototype's 0.006 of DESIGN.md section 8).
+/// Fuzzy PD gains for the default robot's stiff servos without the IMU term (Gu lower
+/// than the soft-servo prototype's 0.006 of DESIGN.md section 8).
 const GAINS: FuzzyPdParams = FuzzyPdParams {
     gu: 0.003,
     inc: 0.00025,
     ..FuzzyPdParams::DANY_WALKER
 };
 
-fn tilt(law: BalanceLaw, deg: f64) -> BalanceReport {
-    let scenario = TiltScenario {
+fn scenario(deg: f64) -> TiltScenario {
+    TiltScenario {
         angle: deg.to_radians(),
         ramp: 1.0,
         hold: 1.0,
         settle: 0.3,
+    }
+}
+
+fn tilt(law: BalanceLaw, deg: f64) -> BalanceReport {
+    let spec = BalanceSpec {
+        law,
+        imu: ImuFeedback::OFF,
+        phi_limit: 0.5,
     };
-    let (times, angles) = scenario.profile();
-    let config = SimConfig {
-        floor: Floor::Tilt {
-            axis: TiltAxis::X,
-            times,
-            angles,
-        },
-        ..SimConfig::default()
-    };
-    let mut sim = Simulation::dany_walker(config).unwrap();
-    let joints = RollJoints::find(&sim.joint_names()).unwrap();
-    let home = sim.targets().to_vec();
-    let signal = LateralSignal::combined_for(&sim);
-    let mut c = BalanceController::new(law, joints, signal, &home, 0.5).unwrap();
-    run_balance(&mut sim, &mut c, scenario.duration()).unwrap()
+    run_tilt(&spec, &scenario(deg), TiltAxis::X, &SimConfig::default())
+        .unwrap()
+        .0
+}
+
+fn tilt_spec(spec: &BalanceSpec, deg: f64, base: &SimConfig) -> BalanceReport {
+    run_tilt(spec, &scenario(deg), TiltAxis::X, base).unwrap().0
 }
 
 #[test]
@@ -57,11 +58,164 @@ fn fuzzy_pd_keeps_the_zmp_closer_to_the_middle_than_held_joints_on_a_10_degree_t
 }
 
 #[test]
-fn fuzzy_pd_outlasts_held_joints_on_a_15_degree_tilt() {
-    let off = tilt(BalanceLaw::Off, 15.0);
-    let fuzzy = tilt(BalanceLaw::FuzzyPd(GAINS), 15.0);
+fn the_zmp_law_alone_survives_16_degrees_where_held_joints_fall() {
+    // The prototype's gains (Gu = 0.006) on the CoP alone: held joints fall near 14.5°.
+    let off = tilt(BalanceLaw::Off, 16.0);
+    let fuzzy = tilt(BalanceLaw::FuzzyPd(FuzzyPdParams::DANY_WALKER), 16.0);
     assert!(off.fell, "{off:?}");
-    assert!(fuzzy.time > off.time + 1.5, "fuzzy {fuzzy:?}\noff {off:?}");
+    assert!(!fuzzy.fell, "{fuzzy:?}");
+}
+
+#[test]
+fn fuzzy_pd_with_the_imu_term_survives_25_degrees_where_held_joints_fall() {
+    let base = SimConfig::default();
+    let off = tilt_spec(&BalanceSpec::OFF, 25.0, &base);
+    let fuzzy = tilt_spec(&BalanceSpec::FUZZY, 25.0, &base);
+    assert!(off.fell, "{off:?}");
+    assert!(!fuzzy.fell, "{fuzzy:?}");
+    // The legs stand nearly vertical: the roll correction approaches the floor angle,
+    // within the joints' ±0.5 rad.
+    assert!(
+        fuzzy.max_phi > 0.8 * 25f64.to_radians() && fuzzy.max_phi <= 0.5,
+        "{fuzzy:?}"
+    );
+    // The torso stays within a few degrees of the floor's tilt (pelvis parallel to it).
+    assert!(fuzzy.max_torso_tilt < 30f64.to_radians(), "{fuzzy:?}");
+    assert!(fuzzy.inside_share > 0.9, "{fuzzy:?}");
+}
+
+#[test]
+fn the_pid_baseline_with_the_same_imu_term_also_survives_25_degrees() {
+    let pid = tilt_spec(&BalanceSpec::PID, 25.0, &SimConfig::default());
+    assert!(!pid.fell, "{pid:?}");
+}
+
+fn push(spec: &BalanceSpec, impulse: f64) -> BalanceReport {
+    let p = PushScenario {
+        after: 1.5,
+        ..PushScenario::lateral(impulse)
+    };
+    run_push(spec, &p, &SimConfig::default()).unwrap().0
+}
+
+#[test]
+fn the_balance_loop_survives_pushes_that_topple_held_joints() {
+    // Held joints survive about 0.50 N·s (50 ms on the torso); the tuned fuzzy PD with the
+    // IMU term about 0.53 N·s: the loop must not make the robot weaker.
+    for sign in [1.0, -1.0] {
+        assert!(!push(&BalanceSpec::OFF, sign * 0.45).fell);
+        assert!(push(&BalanceSpec::OFF, sign * 0.52).fell);
+        let f = push(&BalanceSpec::FUZZY, sign * 0.52);
+        assert!(!f.fell, "{sign}: {f:?}");
+    }
+    // A push is a real disturbance: it brings the ZMP to the edge of the support.
+    let f = push(&BalanceSpec::FUZZY, 0.45);
+    assert!(f.min_margin < 0.005, "{f:?}");
+}
+
+#[test]
+fn with_one_dead_sensor_per_foot_the_robot_still_stands_on_a_tilting_floor() {
+    // The outer toe sensors (left_toe_out = 1, right_toe_out = 4) read 0.
+    let base = SimConfig {
+        sensor: SensorModel {
+            dead: vec![1, 4],
+            ..SensorModel::default()
+        },
+        ..SimConfig::default()
+    };
+    let r = tilt_spec(&BalanceSpec::FUZZY, 10.0, &base);
+    assert!(!r.fell, "{r:?}");
+    assert!(r.max_phi < 0.5, "{r:?}");
+}
+
+#[test]
+fn with_sensor_noise_the_robot_still_stands_on_a_20_degree_tilt() {
+    // 0.3 N of noise per reading at 1 kHz (each sensor carries about 2.5 N), fixed seed.
+    let base = SimConfig {
+        sensor: SensorModel {
+            noise_std: 0.3,
+            ..SensorModel::default()
+        },
+        seed: 7,
+        ..SimConfig::default()
+    };
+    let r = tilt_spec(&BalanceSpec::FUZZY, 20.0, &base);
+    assert!(!r.fell, "{r:?}");
+}
+
+#[test]
+fn on_a_fixed_slope_the_loop_brings_the_centre_of_pressure_back_to_the_middle() {
+    // A 5° frontal slope: held joints leave the CoP downhill of the feet's middle, the
+    // fuzzy PD (an integrator on the CoP) brings it back.
+    let run = |spec: &BalanceSpec| {
+        let config = SimConfig {
+            floor: Floor::Slope {
+                axis: TiltAxis::X,
+                angle: 5f64.to_radians(),
+            },
+            ..SimConfig::default()
+        };
+        let mut sim = Simulation::dany_walker(config).unwrap();
+        let mut c = spec.build(&sim).unwrap();
+        let LateralSignal::CombinedCop { sensor_y } = LateralSignal::combined_for(&sim) else {
+            unreachable!()
+        };
+        let r = run_balance(&mut sim, &mut c, 3.0).unwrap();
+        let cop = dany_core::zmp::centre_of_pressure(sim.sensor_forces(), &sensor_y, 0.1).unwrap();
+        (r, cop)
+    };
+    let (off, cop_off) = run(&BalanceSpec::OFF);
+    let (fuzzy, cop_fuzzy) = run(&BalanceSpec::FUZZY);
+    assert!(!off.fell && !fuzzy.fell);
+    assert!(cop_off < -5e-3, "held joints: CoP {cop_off} m");
+    assert!(cop_fuzzy.abs() < 2e-3, "fuzzy: CoP {cop_fuzzy} m");
+}
+
+#[test]
+fn bisect_limit_finds_a_known_threshold() {
+    let l = bisect_limit(0.0, 1.0, 1e-4, |x| Ok(x <= 0.3)).unwrap();
+    assert!(l.survived <= 0.3 && l.fell > 0.3 && l.fell - l.survived <= 1e-4);
+    assert!(l.survived_low && l.fell_high);
+    let l = bisect_limit(0.0, 1.0, 1e-3, |_| Ok(true)).unwrap();
+    assert!(!l.fell_high && l.survived == 1.0);
+    let l = bisect_limit(0.0, 1.0, 1e-3, |_| Ok(false)).unwrap();
+    assert!(!l.survived_low);
+    assert!(bisect_limit(1.0, 0.0, 1e-3, |_| Ok(true)).is_err());
+    assert!(bisect_limit(0.0, 1.0, 0.0, |_| Ok(true)).is_err());
+}
+
+#[test]
+fn bad_inputs_are_rejected_with_their_names() {
+    let e = BalanceSpec::named("lqr").unwrap_err().to_string();
+    assert!(e.contains("lqr") && e.contains("fuzzy_pd"), "{e}");
+    let bad = TiltScenario {
+        ramp: 0.0,
+        ..scenario(10.0)
+    };
+    let e = run_tilt(&BalanceSpec::OFF, &bad, TiltAxis::X, &SimConfig::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("ramp"), "{e}");
+    let e = run_push(
+        &BalanceSpec::OFF,
+        &PushScenario::lateral(f64::NAN),
+        &SimConfig::default(),
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("impulse"), "{e}");
+    let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let c = BalanceSpec::OFF.build(&sim).unwrap();
+    let e = c
+        .with_imu(ImuFeedback {
+            roll_gain: f64::INFINITY,
+            rate_gain: 0.0,
+        })
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("roll_gain"), "{e}");
 }
 
 #[test]
@@ -92,4 +246,32 @@ fn a_positive_correction_moves_the_centre_of_pressure_right() {
         plus < zero - 3e-3 && minus > zero + 3e-3,
         "{minus} {zero} {plus}"
     );
+}
+
+#[test]
+fn the_imu_term_has_the_sign_that_rolls_the_legs_against_the_tilt() {
+    // A torso rolled by +0.2 rad (right side down, as on a floor tilted by +0.2 rad) asks
+    // for φ = −0.8·0.2: the pelvis moves left (+y), uphill.
+    let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let _ = BalanceController::new(
+        BalanceLaw::Off,
+        RollJoints::find(&sim.joint_names()).unwrap(),
+        LateralSignal::LateralTotal,
+        sim.targets(),
+        0.5,
+    )
+    .unwrap();
+    let mut c = BalanceSpec::FUZZY.build(&sim).unwrap();
+    let imu = dany_sim::Imu {
+        roll: 0.2,
+        ..Default::default()
+    };
+    let phi = c.update_with_imu(None, &imu).unwrap();
+    assert!((phi + 0.8 * 0.2).abs() < 1e-12, "{phi}");
+    // Saturates at the limit.
+    let imu = dany_sim::Imu {
+        roll: 1.0,
+        ..Default::default()
+    };
+    assert_eq!(c.update_with_imu(None, &imu).unwrap(), -0.5);
 }

@@ -65,3 +65,42 @@ fn controller_tick_and_sensor_processing_allocate_nothing() {
         after - before
     );
 }
+
+#[test]
+fn planar_controller_tick_and_sensor_processing_allocate_nothing() {
+    let config = SimConfig {
+        sensor: SensorModel {
+            noise_std: 0.1,
+            cutoff_hz: Some(20.0),
+            ..SensorModel::default()
+        },
+        ..SimConfig::default()
+    };
+    for plane in [dany_sim::Plane::Sagittal, dany_sim::Plane::Frontal] {
+        let mut sim = dany_sim::PlanarSimulation::dany_walker(plane, config.clone()).unwrap();
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        let mut scratch = vec![0.0; 10];
+        for _ in 0..50 {
+            sim.step().unwrap();
+        }
+        let before = ALLOCS.load(Ordering::SeqCst);
+        for _ in 0..200 {
+            sim.process_sensors();
+            sim.control_tick(&mut hold, &mut scratch).unwrap();
+            let _ = (
+                sim.zmp(),
+                sim.support_margin(),
+                sim.lateral_total(),
+                sim.imu(),
+                sim.com(),
+            );
+        }
+        let after = ALLOCS.load(Ordering::SeqCst);
+        assert_eq!(
+            after - before,
+            0,
+            "{plane:?}: {} allocations",
+            after - before
+        );
+    }
+}

@@ -104,7 +104,10 @@ fn balance_loop_corrects_a_short_lateral_shift() {
         Floor::Flat,
     );
     assert!(!on.fell && !off.fell);
-    assert!(on.zmp_error_rms < 0.75 * off.zmp_error_rms, "{on:?} {off:?}");
+    assert!(
+        on.zmp_error_rms < 0.75 * off.zmp_error_rms,
+        "{on:?} {off:?}"
+    );
     // One φ for both feet carries the left foot's correction onto the right foot.
     assert!(on.zmp_error_rms < single.zmp_error_rms, "{on:?} {single:?}");
     assert!(on.single_support_inside_share > single.single_support_inside_share);
@@ -141,10 +144,25 @@ fn feed_forward_puts_the_stance_leg_where_the_ik_wants_it() {
     let phi = c.last_tick().phi;
     // Pitch joints: within 0.02 rad; roll joints: within 0.02 rad after the balance φ.
     for k in 1..4 {
-        assert!((q[k] - want[k]).abs() < 0.02, "joint {k}: {} vs {}", q[k], want[k]);
+        assert!(
+            (q[k] - want[k]).abs() < 0.02,
+            "joint {k}: {} vs {}",
+            q[k],
+            want[k]
+        );
     }
-    assert!((q[0] - (want[0] + phi)).abs() < 0.02, "{} vs {}", q[0], want[0] + phi);
-    assert!((q[4] - (want[4] - phi)).abs() < 0.02, "{} vs {}", q[4], want[4] - phi);
+    assert!(
+        (q[0] - (want[0] + phi)).abs() < 0.02,
+        "{} vs {}",
+        q[0],
+        want[0] + phi
+    );
+    assert!(
+        (q[4] - (want[4] - phi)).abs() < 0.02,
+        "{} vs {}",
+        q[4],
+        want[4] - phi
+    );
 }
 
 #[test]
@@ -169,7 +187,10 @@ fn choose_walk_keeps_the_best_worst_case_margin_and_says_why() {
     assert!(choice.results[k].rejected.is_none());
     let invalid = &choice.results[1];
     assert!(invalid.report.is_none());
-    assert!(invalid.rejected.as_ref().unwrap().contains("t_s"), "{invalid:?}");
+    assert!(
+        invalid.rejected.as_ref().unwrap().contains("t_s"),
+        "{invalid:?}"
+    );
     let best = choice.results[k].report.unwrap();
     assert!(!best.fell);
     for r in &choice.results {

@@ -1,0 +1,1184 @@
+//! The planar models with rapier2d: the sagittal model (x–z plane: hip pitch, knee and
+//! ankle pitch per leg; heel and toe contacts) and the frontal model (y–z plane: hip roll
+//! and ankle roll per leg; inner and outer edge contacts), both derived from the same
+//! [`Robot`] as the 3D simulation.
+//!
+//! Derivation ([`PlanarModel::from_robot`]): the robot is placed at its home pose; joints
+//! whose axis is normal to the plane are kept, joints whose axis lies in the plane (and
+//! fixed joints) are frozen at their home position, and the links they connect are welded
+//! into one planar body (mass and centre of mass summed, the inertia about the plane's
+//! normal by the parallel-axis theorem). Each foot's sensors are projected onto the plane;
+//! its two extreme points along the plane's horizontal axis become the foot's two contacts
+//! (sensors at the same extreme are merged into one contact: in 2D three collinear sensors
+//! are statically indeterminate). The force of a merged contact corresponds to the sum of
+//! the 3D sensors it replaces.
+//!
+//! Shared with the 3D model, from one source: the servo law ([`crate::model::Servo`]), the
+//! sensor model ([`crate::sensing::SensorBank`]), each foot's centre of pressure \[4.9\] and
+//! the lateral total \[4.10\], the log layout ([`Log::for_names`]), the [`Controller`] trait
+//! with [`ControlInput`], and the fixed-step loop. Every output keeps the 3D shape (world
+//! x, y, z; quaternions), with the out-of-plane coordinate 0.
+
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use rapier2d::prelude::*;
+
+use crate::controller::{ControlInput, Controller, Imu, Plant};
+use crate::error::{Error, Result};
+use crate::log::{Log, Row};
+use crate::model::{JointKind, Robot, Servo};
+use crate::sensing::{self, MIN_FORCE, SensorBank};
+use crate::world::{Floor, Push, RunStats, SimConfig, TiltAxis, steps_per};
+
+/// The plane of a planar model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    /// The x–z plane (forward and up): pitch joints, heel and toe contacts.
+    Sagittal,
+    /// The y–z plane (left and up): roll joints, inner and outer edge contacts.
+    Frontal,
+}
+
+impl Plane {
+    /// The plane's horizontal world axis u (x for sagittal, y for frontal); v is world z.
+    pub fn u_axis(self) -> Vector3<f64> {
+        match self {
+            Plane::Sagittal => Vector3::x(),
+            Plane::Frontal => Vector3::y(),
+        }
+    }
+
+    /// The plane's normal n = u × z (−y for sagittal, +x for frontal): a planar angle
+    /// (counter-clockwise from u toward z) is a rotation about n \[rad\].
+    pub fn normal(self) -> Vector3<f64> {
+        self.u_axis().cross(&Vector3::z())
+    }
+
+    /// The name: `"sagittal"` or `"frontal"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Plane::Sagittal => "sagittal",
+            Plane::Frontal => "frontal",
+        }
+    }
+
+    fn project(self, p: &Vector3<f64>) -> [f64; 2] {
+        [p.dot(&self.u_axis()), p.z]
+    }
+
+    /// A planar point (u, v) as a world point (x, y, z), out-of-plane coordinate 0 \[m\].
+    pub fn lift(self, u: f64, v: f64) -> [f64; 3] {
+        match self {
+            Plane::Sagittal => [u, 0.0, v],
+            Plane::Frontal => [0.0, u, v],
+        }
+    }
+
+    /// The floor tilt axis that acts in this plane.
+    pub fn tilt_axis(self) -> TiltAxis {
+        match self {
+            Plane::Sagittal => TiltAxis::Y,
+            Plane::Frontal => TiltAxis::X,
+        }
+    }
+
+    /// Planar angle of a rotation by +1 rad about the tilt axis (world +y or +x).
+    fn tilt_sign(self) -> f64 {
+        match self {
+            Plane::Sagittal => -1.0,
+            Plane::Frontal => 1.0,
+        }
+    }
+}
+
+/// A rigid planar body: one or more robot links welded together.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarBody {
+    /// Name of its first link.
+    pub name: String,
+    /// Indices of the welded links in [`Robot::links`].
+    pub links: Vec<usize>,
+    /// Origin of the body frame (its first link's origin) at home, planar world (u, v) \[m\]
+    /// with the root at (0, 0); body axes are the world's at home.
+    pub origin: [f64; 2],
+    /// Mass \[kg\].
+    pub mass: f64,
+    /// Centre of mass in the body frame (u, v) \[m\].
+    pub com: [f64; 2],
+    /// Moment of inertia about the plane's normal through the centre of mass \[kg·m²\].
+    pub inertia: f64,
+}
+
+/// A kept (in-plane) joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarJoint {
+    /// The robot joint's name.
+    pub name: String,
+    /// Index in [`Robot::joints`].
+    pub joint: usize,
+    /// Parent body index.
+    pub parent: usize,
+    /// Child body index.
+    pub child: usize,
+    /// The joint point in the parent body frame (u, v) \[m\] (the child frame's origin).
+    pub anchor: [f64; 2],
+    /// +1 or −1: the joint axis (world, at home) dotted with the plane's normal; the planar
+    /// angle is `sign · (q − home)`.
+    pub sign: f64,
+    /// Home position \[rad\].
+    pub home: f64,
+    /// Lower limit \[rad\].
+    pub lower: f64,
+    /// Upper limit \[rad\].
+    pub upper: f64,
+    /// The servo.
+    pub servo: Servo,
+}
+
+/// A planar ground contact (a force sensor, or several merged).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarSensor {
+    /// `<foot>_heel`/`<foot>_toe` (sagittal) or `<foot>_inner`/`<foot>_outer` (frontal),
+    /// `<foot>` the foot link's name without a trailing `_foot`.
+    pub name: String,
+    /// Index of its foot in [`PlanarModel::feet`].
+    pub foot: usize,
+    /// Contact point in the body frame (u, v) \[m\].
+    pub point: [f64; 2],
+    /// Ball radius \[m\].
+    pub radius: f64,
+    /// Contact point in the 3D foot link frame (x, y), out-of-plane coordinate 0 \[m\].
+    pub foot_point: [f64; 2],
+    /// The 3D sensors it stands for (indices in [`Robot::sensors`]).
+    pub merged: Vec<usize>,
+}
+
+/// A foot of the planar model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarFoot {
+    /// The foot link's name.
+    pub name: String,
+    /// Its body index.
+    pub body: usize,
+    /// Its contacts (indices in [`PlanarModel::sensors`]): the lower u first.
+    pub sensors: Vec<usize>,
+}
+
+/// A planar model derived from a [`Robot`] (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarModel {
+    /// The plane.
+    pub plane: Plane,
+    /// Bodies; body 0 holds the root link.
+    pub bodies: Vec<PlanarBody>,
+    /// Kept joints, parent before child.
+    pub joints: Vec<PlanarJoint>,
+    /// Contacts.
+    pub sensors: Vec<PlanarSensor>,
+    /// Feet, in [`Robot::feet`] order.
+    pub feet: Vec<PlanarFoot>,
+    /// Body of each robot link.
+    pub body_of_link: Vec<usize>,
+    /// Each robot link's pose at home (root at the origin).
+    pub link_poses: Vec<Isometry3<f64>>,
+}
+
+fn model_err(robot: &Robot, element: String, message: String) -> Error {
+    Error::Model {
+        file: robot.source.clone(),
+        element,
+        message,
+    }
+}
+
+impl PlanarModel {
+    /// Derives the planar model of `robot` in `plane`.
+    ///
+    /// Errors ([`Error::Model`]): a movable joint whose axis is neither normal to the plane
+    /// nor in it; a foot whose sensors have no extent along the plane.
+    pub fn from_robot(robot: &Robot, plane: Plane) -> Result<Self> {
+        let poses = robot.home_link_poses();
+        let n = plane.normal();
+        let mut body_of_link = vec![usize::MAX; robot.links.len()];
+        body_of_link[robot.root] = 0;
+        let mut groups: Vec<Vec<usize>> = vec![vec![robot.root]];
+        let mut kept: Vec<(usize, f64)> = Vec::new();
+        for (ji, j) in robot.joints.iter().enumerate() {
+            let s = if j.kind == JointKind::Fixed {
+                0.0
+            } else {
+                (poses[j.child].rotation * j.axis).dot(&n)
+            };
+            if s.abs() > 1.0 - 1e-6 {
+                body_of_link[j.child] = groups.len();
+                groups.push(vec![j.child]);
+                kept.push((ji, s.signum()));
+            } else if s.abs() < 1e-6 {
+                let g = body_of_link[j.parent];
+                body_of_link[j.child] = g;
+                groups[g].push(j.child);
+            } else {
+                return Err(model_err(
+                    robot,
+                    format!("joint \"{}\"", j.name),
+                    format!(
+                        "its axis is neither normal to the {} plane nor in it: no planar model",
+                        plane.name()
+                    ),
+                ));
+            }
+        }
+        let bodies: Vec<PlanarBody> = groups
+            .iter()
+            .map(|links| {
+                let origin = plane.project(&poses[links[0]].translation.vector);
+                let mut mass = 0.0;
+                let mut c = [0.0; 2];
+                let pts: Vec<[f64; 2]> = links
+                    .iter()
+                    .map(|&l| {
+                        let p = poses[l] * Point3::from(robot.links[l].inertial.com);
+                        plane.project(&p.coords)
+                    })
+                    .collect();
+                for (&l, p) in links.iter().zip(&pts) {
+                    let m = robot.links[l].inertial.mass;
+                    mass += m;
+                    c[0] += m * p[0];
+                    c[1] += m * p[1];
+                }
+                c = [c[0] / mass, c[1] / mass];
+                let mut inertia = 0.0;
+                for (&l, p) in links.iter().zip(&pts) {
+                    let inr = &robot.links[l].inertial;
+                    let r = poses[l].rotation.to_rotation_matrix();
+                    let world = r.matrix() * inr.inertia * r.matrix().transpose();
+                    let d = [p[0] - c[0], p[1] - c[1]];
+                    inertia += n.dot(&(world * n)) + inr.mass * (d[0] * d[0] + d[1] * d[1]);
+                }
+                PlanarBody {
+                    name: robot.links[links[0]].name.clone(),
+                    links: links.clone(),
+                    origin,
+                    mass,
+                    com: [c[0] - origin[0], c[1] - origin[1]],
+                    inertia,
+                }
+            })
+            .collect();
+        let joints = kept
+            .iter()
+            .map(|&(ji, sign)| {
+                let j = &robot.joints[ji];
+                let (parent, child) = (body_of_link[j.parent], body_of_link[j.child]);
+                let a = plane.project(&poses[j.child].translation.vector);
+                let o = bodies[parent].origin;
+                PlanarJoint {
+                    name: j.name.clone(),
+                    joint: ji,
+                    parent,
+                    child,
+                    anchor: [a[0] - o[0], a[1] - o[1]],
+                    sign,
+                    home: j.home,
+                    lower: j.lower,
+                    upper: j.upper,
+                    servo: j.servo,
+                }
+            })
+            .collect();
+        let mut sensors = Vec::new();
+        let mut feet = Vec::new();
+        for (fi, f) in robot.feet.iter().enumerate() {
+            let body = body_of_link[f.link];
+            let o = bodies[body].origin;
+            let local: Vec<[f64; 2]> = f
+                .sensors
+                .iter()
+                .map(|&s| {
+                    let p = poses[f.link] * Point3::from(robot.sensors[s].point);
+                    let q = plane.project(&p.coords);
+                    [q[0] - o[0], q[1] - o[1]]
+                })
+                .collect();
+            let umin = local.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
+            let umax = local.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
+            let fname = robot.links[f.link].name.clone();
+            if !(umax - umin > 1e-6) {
+                return Err(model_err(
+                    robot,
+                    format!("link \"{fname}\""),
+                    format!(
+                        "the foot's sensors have no extent along the {} plane: no heel/toe or edge contacts",
+                        plane.name()
+                    ),
+                ));
+            }
+            let prefix = fname
+                .strip_suffix("_foot")
+                .filter(|p| !p.is_empty())
+                .unwrap_or(&fname)
+                .to_string();
+            let outward_is_max = poses[f.link].translation.vector.dot(&plane.u_axis()) >= 0.0;
+            let mut ids = Vec::new();
+            for (k, target) in [umin, umax].into_iter().enumerate() {
+                let members: Vec<usize> = (0..local.len())
+                    .filter(|&i| (local[i][0] - target).abs() < 1e-6)
+                    .collect();
+                let m = members.len() as f64;
+                let point = [
+                    members.iter().map(|&i| local[i][0]).sum::<f64>() / m,
+                    members.iter().map(|&i| local[i][1]).sum::<f64>() / m,
+                ];
+                let radius = members
+                    .iter()
+                    .map(|&i| robot.sensors[f.sensors[i]].radius)
+                    .sum::<f64>()
+                    / m;
+                let fx = members
+                    .iter()
+                    .map(|&i| robot.sensors[f.sensors[i]].point.x)
+                    .sum::<f64>()
+                    / m;
+                let fy = members
+                    .iter()
+                    .map(|&i| robot.sensors[f.sensors[i]].point.y)
+                    .sum::<f64>()
+                    / m;
+                let (suffix, foot_point) = match plane {
+                    Plane::Sagittal => (if k == 0 { "heel" } else { "toe" }, [fx, 0.0]),
+                    Plane::Frontal => (
+                        if (k == 1) == outward_is_max {
+                            "outer"
+                        } else {
+                            "inner"
+                        },
+                        [0.0, fy],
+                    ),
+                };
+                ids.push(sensors.len());
+                sensors.push(PlanarSensor {
+                    name: format!("{prefix}_{suffix}"),
+                    foot: fi,
+                    point,
+                    radius,
+                    foot_point,
+                    merged: members.iter().map(|&i| f.sensors[i]).collect(),
+                });
+            }
+            feet.push(PlanarFoot {
+                name: fname,
+                body,
+                sensors: ids,
+            });
+        }
+        Ok(Self {
+            plane,
+            bodies,
+            joints,
+            sensors,
+            feet,
+            body_of_link,
+            link_poses: poses,
+        })
+    }
+
+    /// Total mass \[kg\] (equal to the robot's).
+    pub fn total_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.mass).sum()
+    }
+}
+
+struct Slot {
+    handle: MultibodyJointHandle,
+    link_id: usize,
+    assembly_id: usize,
+}
+
+const GROUP_SENSOR: Group = Group::GROUP_1;
+const GROUP_FLOOR: Group = Group::GROUP_2;
+
+fn v2(p: [f64; 2]) -> Vector {
+    Vector::new(p[0] as f32, p[1] as f32)
+}
+
+/// A planar (rapier2d) simulation of a robot standing on a floor (see the module
+/// documentation). Its methods mirror [`crate::Simulation`]'s, with the same units.
+pub struct PlanarSimulation {
+    robot: Robot,
+    model: PlanarModel,
+    config: SimConfig,
+    world: PhysicsWorld,
+    bodies: Vec<RigidBodyHandle>,
+    slots: Vec<Slot>,
+    sensor_colliders: Vec<ColliderHandle>,
+    floor_body: RigidBodyHandle,
+    floor_collider: ColliderHandle,
+    steps_per_tick: usize,
+    steps_per_log: usize,
+    targets: Vec<f64>,
+    motor_targets: Vec<f64>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    torque: Vec<f64>,
+    true_forces: Vec<f64>,
+    readings: Vec<f64>,
+    sensor_local: Vec<[f64; 2]>,
+    sensor_world: Vec<[f64; 3]>,
+    sensor_u: Vec<f64>,
+    foot_of_sensor: Vec<usize>,
+    bank: SensorBank,
+    foot_cop: Vec<Option<[f64; 2]>>,
+    pushes: Vec<Push>,
+    time: f64,
+    step: u64,
+    home_height: f64,
+    log: Log,
+}
+
+impl PlanarSimulation {
+    /// The default robot (the Dany walker) in `plane` with `config`.
+    pub fn dany_walker(plane: Plane, config: SimConfig) -> Result<Self> {
+        Self::new(Robot::dany_walker()?, plane, config)
+    }
+
+    /// Builds the rapier2d world of `robot`'s planar model in `plane`, at the home pose
+    /// with its lowest contact touching the floor.
+    ///
+    /// Errors: those of [`crate::Simulation::new`] (dt, periods, sensor model indices now
+    /// referring to [`PlanarSimulation::sensor_names`], friction, iterations, fall tilt); a
+    /// tilting or sloped floor whose axis does not act in the plane; the errors of
+    /// [`PlanarModel::from_robot`].
+    pub fn new(robot: Robot, plane: Plane, config: SimConfig) -> Result<Self> {
+        dany_core::error::in_range("dt", config.dt, dany_core::Interval::open_closed(0.0, 0.01))?;
+        let steps_per_tick = steps_per("control_period", config.control_period, config.dt)?;
+        let steps_per_log = steps_per(
+            "log_period",
+            config.log_period.unwrap_or(config.control_period),
+            config.dt,
+        )?;
+        config.floor.validate()?;
+        if config.floor != Floor::Flat && config.floor.axis() != plane.tilt_axis() {
+            return Err(dany_core::Error::Invalid {
+                parameter: "floor axis",
+                message: "a planar floor tilts in its plane only: accepted y (sagittal), x (frontal)",
+            }
+            .into());
+        }
+        dany_core::error::non_negative("friction", config.friction)?;
+        if config.solver_iterations == 0 {
+            return Err(dany_core::Error::OutOfRange {
+                parameter: "solver_iterations",
+                value: 0.0,
+                accepted: dany_core::Interval::closed(1.0, 64.0),
+            }
+            .into());
+        }
+        dany_core::error::in_range(
+            "fall_tilt",
+            config.fall_tilt,
+            dany_core::Interval::open_closed(0.0, core::f64::consts::PI),
+        )?;
+        let model = PlanarModel::from_robot(&robot, plane)?;
+        let n_s = model.sensors.len();
+        let bank = SensorBank::new(config.sensor.clone(), n_s, config.dt, config.seed)?;
+
+        let lowest = model
+            .sensors
+            .iter()
+            .map(|s| model.bodies[model.feet[s.foot].body].origin[1] + s.point[1])
+            .fold(f64::INFINITY, f64::min);
+        let lift = -lowest + 1e-4;
+
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, -9.81);
+        world.integration_parameters.dt = config.dt as f32;
+        world.integration_parameters.num_solver_iterations = config.solver_iterations;
+        // As in 3D: recompute contacts every step (a tilting floor moves the normals).
+        world.integration_parameters.contact_recycling = false;
+
+        let floor_body = world.insert_body(
+            RigidBodyBuilder::kinematic_position_based()
+                .rotation((plane.tilt_sign() * config.floor.angle_at(0.0)) as f32)
+                .can_sleep(false),
+        );
+        let floor_collider = world.insert_collider(
+            ColliderBuilder::cuboid(2.0, 0.05)
+                .translation(Vector::new(0.0, -0.05))
+                .friction(config.friction as f32)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .restitution(0.0)
+                .collision_groups(InteractionGroups::new(
+                    GROUP_FLOOR,
+                    GROUP_SENSOR,
+                    InteractionTestMode::And,
+                )),
+            Some(floor_body),
+        );
+
+        let mut bodies = Vec::with_capacity(model.bodies.len());
+        for b in &model.bodies {
+            let mprops = MassProperties::new(v2(b.com), b.mass as f32, b.inertia as f32);
+            let rb = RigidBodyBuilder::dynamic()
+                .translation(Vector::new(b.origin[0] as f32, (b.origin[1] + lift) as f32))
+                .additional_mass_properties(mprops)
+                .can_sleep(false);
+            bodies.push(world.insert_body(rb));
+        }
+        let mut sensor_colliders = Vec::with_capacity(n_s);
+        for s in &model.sensors {
+            let c = ColliderBuilder::ball(s.radius as f32)
+                .translation(v2([s.point[0], s.point[1] + s.radius]))
+                .density(0.0)
+                .friction(config.friction as f32)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .restitution(0.0)
+                .collision_groups(InteractionGroups::new(
+                    GROUP_SENSOR,
+                    GROUP_FLOOR,
+                    InteractionTestMode::And,
+                ));
+            sensor_colliders.push(world.insert_collider(c, Some(bodies[model.feet[s.foot].body])));
+        }
+        let mut handles = Vec::with_capacity(model.joints.len());
+        for j in &model.joints {
+            let mut b = RevoluteJointBuilder::new()
+                .local_anchor1(v2(j.anchor))
+                .local_anchor2(Vector::ZERO)
+                .motor_model(MotorModel::ForceBased)
+                .motor_position(0.0, j.servo.stiffness as f32, j.servo.damping as f32)
+                .motor_max_force(j.servo.torque_limit as f32);
+            if j.lower.is_finite() && j.upper.is_finite() {
+                let a = j.sign * (j.lower - j.home);
+                let c = j.sign * (j.upper - j.home);
+                b = b.limits([a.min(c) as f32, a.max(c) as f32]);
+            }
+            let h = world
+                .multibody_joints
+                .insert(bodies[j.parent], bodies[j.child], b.build(), true)
+                .ok_or_else(|| Error::Model {
+                    file: robot.source.clone(),
+                    element: format!("joint \"{}\"", j.name),
+                    message: "rapier2d rejected the joint (not a tree?)".into(),
+                })?;
+            handles.push(h);
+        }
+        let mut slots = Vec::with_capacity(handles.len());
+        for (k, &h) in handles.iter().enumerate() {
+            let (mb, link_id) = world
+                .multibody_joints
+                .get_mut(h)
+                .ok_or_else(|| model_err(&robot, "multibody".into(), "joint lost".into()))?;
+            let assembly_id = mb.link(link_id).map(|l| l.assembly_id()).unwrap_or(0);
+            mb.damping_mut()[assembly_id] = 0.0;
+            mb.armature_mut()[assembly_id] = model.joints[k].servo.armature as f32;
+            slots.push(Slot {
+                handle: h,
+                link_id,
+                assembly_id,
+            });
+        }
+        if let Some(&h) = handles.first()
+            && let Some((mb, _)) = world.multibody_joints.get_mut(h)
+        {
+            // The free root's damping too: no artificial damping anywhere.
+            for d in mb.damping_mut().iter_mut() {
+                *d = 0.0;
+            }
+        }
+
+        let n_j = model.joints.len();
+        let home: Vec<f64> = model.joints.iter().map(|j| j.home).collect();
+        let joint_names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+        let sensor_names: Vec<&str> = model.sensors.iter().map(|s| s.name.as_str()).collect();
+        let foot_names: Vec<&str> = model.feet.iter().map(|f| f.name.as_str()).collect();
+        let log = Log::for_names(&joint_names, &sensor_names, &foot_names);
+        let sensor_local = model.sensors.iter().map(|s| s.foot_point).collect();
+        let foot_of_sensor = model.sensors.iter().map(|s| s.foot).collect();
+        let n_feet = model.feet.len();
+        let mut sim = Self {
+            robot,
+            model,
+            config,
+            world,
+            bodies,
+            slots,
+            sensor_colliders,
+            floor_body,
+            floor_collider,
+            steps_per_tick,
+            steps_per_log,
+            targets: home.clone(),
+            motor_targets: home,
+            q: vec![0.0; n_j],
+            qd: vec![0.0; n_j],
+            torque: vec![0.0; n_j],
+            true_forces: vec![0.0; n_s],
+            readings: vec![0.0; n_s],
+            sensor_local,
+            sensor_world: vec![[0.0; 3]; n_s],
+            sensor_u: vec![0.0; n_s],
+            foot_of_sensor,
+            bank,
+            foot_cop: vec![None; n_feet],
+            pushes: Vec::new(),
+            time: 0.0,
+            step: 0,
+            home_height: lift,
+            log,
+        };
+        sim.read_state()?;
+        Ok(sim)
+    }
+
+    /// The robot model the planar model was derived from.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The planar model.
+    pub fn model(&self) -> &PlanarModel {
+        &self.model
+    }
+
+    /// The plane.
+    pub fn plane(&self) -> Plane {
+        self.model.plane
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Simulated time \[s\].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Physics steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// Names of the kept (actuated) joints, in the order of every joint array.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.model.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+
+    /// Names of the planar contacts, in the order of every sensor array.
+    pub fn sensor_names(&self) -> Vec<&str> {
+        self.model.sensors.iter().map(|s| s.name.as_str()).collect()
+    }
+
+    /// Joint positions \[rad\] (the 3D joint coordinates).
+    pub fn joint_positions(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// Joint velocities \[rad/s\].
+    pub fn joint_velocities(&self) -> &[f64] {
+        &self.qd
+    }
+
+    /// Commanded joint targets \[rad\].
+    pub fn targets(&self) -> &[f64] {
+        &self.targets
+    }
+
+    /// The servos' rate-limited targets \[rad\].
+    pub fn motor_targets(&self) -> &[f64] {
+        &self.motor_targets
+    }
+
+    /// Torque each servo applies, from the servo law \[N·m\].
+    pub fn joint_torques(&self) -> &[f64] {
+        &self.torque
+    }
+
+    /// Contact readings after the sensor model \[N\].
+    pub fn sensor_forces(&self) -> &[f64] {
+        &self.readings
+    }
+
+    /// True normal contact forces: Σ normal impulses / dt \[N\].
+    pub fn true_sensor_forces(&self) -> &[f64] {
+        &self.true_forces
+    }
+
+    /// Contact points in the world frame (out-of-plane coordinate 0) \[m\].
+    pub fn sensor_positions(&self) -> &[[f64; 3]] {
+        &self.sensor_world
+    }
+
+    /// Each foot's centre of pressure in its own frame from the readings \[4.9\] \[m\].
+    pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
+        &self.foot_cop
+    }
+
+    /// The floor's tilt angle \[rad\].
+    pub fn floor_angle(&self) -> f64 {
+        self.config.floor.angle_at(self.time)
+    }
+
+    /// The log recorded so far.
+    pub fn log(&self) -> &Log {
+        &self.log
+    }
+
+    /// Takes the log out, leaving an empty one with the same columns.
+    pub fn take_log(&mut self) -> Log {
+        let empty = self.log.empty_like();
+        std::mem::replace(&mut self.log, empty)
+    }
+
+    /// Sets all joint targets \[rad\] (finite; clamped to the joint limits).
+    pub fn set_targets(&mut self, targets: &[f64]) -> Result<()> {
+        dany_core::error::same_length("targets", self.targets.len(), targets.len())?;
+        for &t in targets {
+            dany_core::error::finite("targets", t)?;
+        }
+        for (k, &t) in targets.iter().enumerate() {
+            let j = &self.model.joints[k];
+            self.targets[k] = t.clamp(j.lower, j.upper);
+        }
+        Ok(())
+    }
+
+    /// Sets the target of the joint called `name` \[rad\]; a joint of the robot that is
+    /// frozen in this plane is an [`Error::Unknown`] naming the planar joints.
+    pub fn set_target(&mut self, name: &str, target: f64) -> Result<()> {
+        dany_core::error::finite("target", target)?;
+        let k = self
+            .model
+            .joints
+            .iter()
+            .position(|j| j.name == name)
+            .ok_or_else(|| Error::Unknown {
+                kind: "planar joint",
+                name: name.to_string(),
+                known: self.joint_names().join(", "),
+            })?;
+        let j = &self.model.joints[k];
+        self.targets[k] = target.clamp(j.lower, j.upper);
+        Ok(())
+    }
+
+    /// Schedules a push (its force projected onto the plane). Errors: as in 3D.
+    pub fn add_push(&mut self, push: Push) -> Result<()> {
+        if push.link >= self.robot.links.len() {
+            return Err(dany_core::Error::OutOfRange {
+                parameter: "push link",
+                value: push.link as f64,
+                accepted: dany_core::Interval::closed(0.0, self.robot.links.len() as f64 - 1.0),
+            }
+            .into());
+        }
+        for v in push.point.iter().chain(&push.force) {
+            dany_core::error::finite("push", *v)?;
+        }
+        dany_core::error::finite("push start", push.start)?;
+        dany_core::error::positive("push duration", push.duration)?;
+        self.pushes.push(push);
+        Ok(())
+    }
+
+    fn root_angle(&self) -> (f64, f64) {
+        let rb = &self.world.bodies[self.bodies[0]];
+        (rb.rotation().angle() as f64, rb.angvel() as f64)
+    }
+
+    /// The torso IMU: the root body's orientation (a rotation about the plane's normal) and
+    /// body-frame angular velocity.
+    pub fn imu(&self) -> Imu {
+        let (a, w) = self.root_angle();
+        let n = self.model.plane.normal();
+        let uq = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(n), a);
+        let (roll, pitch, yaw) = uq.euler_angles();
+        Imu {
+            orientation: [uq.w, uq.i, uq.j, uq.k],
+            roll,
+            pitch,
+            yaw,
+            angular_velocity: [n.x * w, n.y * w, n.z * w],
+        }
+    }
+
+    /// The base (root body) position \[m\] and orientation quaternion (w, x, y, z).
+    pub fn base_pose(&self) -> ([f64; 3], [f64; 4]) {
+        let rb = &self.world.bodies[self.bodies[0]];
+        let t = rb.translation();
+        let imu = self.imu();
+        (
+            self.model.plane.lift(t.x as f64, t.y as f64),
+            imu.orientation,
+        )
+    }
+
+    /// The true centre of mass in the world frame (out-of-plane coordinate 0) \[m\].
+    pub fn com(&self) -> [f64; 3] {
+        let mut c = [0.0; 2];
+        let mut m = 0.0;
+        // From the model's mass properties and the body poses (rapier's world-space centre
+        // of mass is only updated by a step).
+        for (b, &h) in self.model.bodies.iter().zip(&self.bodies) {
+            let p = self.world.bodies[h].position().transform_point(v2(b.com));
+            let mi = b.mass;
+            c[0] += mi * p.x as f64;
+            c[1] += mi * p.y as f64;
+            m += mi;
+        }
+        self.model.plane.lift(c[0] / m, c[1] / m)
+    }
+
+    fn weighted_u(&self, forces: &[f64]) -> Option<f64> {
+        let total: f64 = forces.iter().sum();
+        if !(total > MIN_FORCE) {
+            return None;
+        }
+        Some(
+            self.sensor_u
+                .iter()
+                .zip(forces)
+                .map(|(u, f)| u * f)
+                .sum::<f64>()
+                / total,
+        )
+    }
+
+    fn lift_xy(&self, u: f64) -> [f64; 2] {
+        let p = self.model.plane.lift(u, 0.0);
+        [p[0], p[1]]
+    }
+
+    /// The combined ZMP from the readings, world (x, y), out-of-plane coordinate 0 \[m\].
+    pub fn zmp(&self) -> Option<[f64; 2]> {
+        self.weighted_u(&self.readings).map(|u| self.lift_xy(u))
+    }
+
+    /// The combined centre of pressure from the true contact forces \[m\].
+    pub fn true_zmp(&self) -> Option<[f64; 2]> {
+        self.weighted_u(&self.true_forces).map(|u| self.lift_xy(u))
+    }
+
+    /// The lateral total \[4.10\] from the readings (E5 convention) \[m\] (0 in the sagittal
+    /// plane, where every contact is on the foot's midline).
+    pub fn lateral_total(&self) -> Option<f64> {
+        if self.foot_cop.len() < 2 {
+            return None;
+        }
+        sensing::lateral_total(
+            self.foot_cop[0].map(|c| c[1]),
+            self.foot_cop[1].map(|c| c[1]),
+        )
+    }
+
+    /// Signed distance of the combined ZMP from the ends of the support interval (the span
+    /// of the loaded contacts along the plane) \[4.8\], positive inside \[m\].
+    pub fn support_margin(&self) -> Option<f64> {
+        let z = self.weighted_u(&self.readings)?;
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for (&u, &f) in self.sensor_u.iter().zip(&self.readings) {
+            if f > MIN_FORCE {
+                lo = lo.min(u);
+                hi = hi.max(u);
+            }
+        }
+        Some((z - lo).min(hi - z))
+    }
+
+    /// Whether the robot has fallen: torso tilt beyond `fall_tilt`, or the pelvis below
+    /// half its home height.
+    pub fn fallen(&self) -> bool {
+        let (a, _) = self.root_angle();
+        let t = self.world.bodies[self.bodies[0]].translation();
+        a.abs() > self.config.fall_tilt || (t.y as f64) < 0.5 * self.home_height
+    }
+
+    /// One physics step of `dt` (as [`crate::Simulation::step`]).
+    pub fn step(&mut self) -> Result<()> {
+        let dt = self.config.dt;
+        let t_next = self.time + dt;
+        let plane = self.model.plane;
+        if matches!(self.config.floor, Floor::Tilt { .. }) {
+            let a = plane.tilt_sign() * self.config.floor.angle_at(t_next);
+            self.world.bodies[self.floor_body].set_next_kinematic_rotation(Rotation::new(a as f32));
+        }
+        for (bi, &h) in self.bodies.iter().enumerate() {
+            let rb = &mut self.world.bodies[h];
+            let mut any = false;
+            for p in &self.pushes {
+                if self.model.body_of_link[p.link] != bi
+                    || !(self.time >= p.start && self.time < p.start + p.duration)
+                {
+                    continue;
+                }
+                if !any {
+                    rb.reset_forces(false);
+                    any = true;
+                }
+                let w = self.model.link_poses[p.link] * Point3::from(p.point);
+                let q = plane.project(&w.coords);
+                let o = self.model.bodies[bi].origin;
+                let world_point = rb
+                    .position()
+                    .transform_point(v2([q[0] - o[0], q[1] - o[1]]));
+                let f = plane.project(&Vector3::from(p.force));
+                rb.add_force_at_point(v2(f), world_point, true);
+            }
+            if !any && rb.user_force() != Vector::ZERO {
+                rb.reset_forces(false);
+            }
+        }
+        for (k, s) in self.slots.iter().enumerate() {
+            let j = &self.model.joints[k];
+            self.motor_targets[k] =
+                j.servo
+                    .rate_limited(self.motor_targets[k], self.targets[k], dt);
+            if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle)
+                && let Some(link) = mb.link_mut(s.link_id)
+            {
+                link.joint.data.set_motor_position(
+                    JointAxis::AngX,
+                    (j.sign * (self.motor_targets[k] - j.home)) as f32,
+                    j.servo.stiffness as f32,
+                    j.servo.damping as f32,
+                );
+            }
+        }
+        self.world.step();
+        self.time = t_next;
+        self.step += 1;
+        self.read_state()
+    }
+
+    fn unstable(&self, location: String, message: String) -> Error {
+        Error::Unstable {
+            time: self.time,
+            step: self.step,
+            location,
+            message,
+        }
+    }
+
+    fn read_state(&mut self) -> Result<()> {
+        let dt = self.config.dt;
+        for (k, s) in self.slots.iter().enumerate() {
+            let j = &self.model.joints[k];
+            let (mb, _) = self
+                .world
+                .multibody_joints
+                .get(s.handle)
+                .ok_or_else(|| self.unstable("multibody".into(), "joint lost".into()))?;
+            let link = mb
+                .link(s.link_id)
+                .ok_or_else(|| self.unstable("multibody".into(), "link lost".into()))?;
+            let q = j.home + j.sign * link.joint.coords()[2] as f64;
+            let qd = j.sign * mb.generalized_velocity()[s.assembly_id] as f64;
+            if !q.is_finite() || !qd.is_finite() || qd.abs() > 1e3 {
+                return Err(self.unstable(
+                    format!("joint \"{}\"", j.name),
+                    format!("q = {q} rad, qd = {qd} rad/s"),
+                ));
+            }
+            self.q[k] = q;
+            self.qd[k] = qd;
+            self.torque[k] = j.servo.torque(self.motor_targets[k], q, qd);
+        }
+        let t = self.world.bodies[self.bodies[0]].translation();
+        if !(t.x.is_finite() && t.y.is_finite() && t.x.abs() < 1e3 && t.y.abs() < 1e3) {
+            return Err(self.unstable(
+                format!("body \"{}\"", self.model.bodies[0].name),
+                format!("position ({}, {}) m", t.x, t.y),
+            ));
+        }
+        let plane = self.model.plane;
+        for (i, &c) in self.sensor_colliders.iter().enumerate() {
+            let f = match self.world.narrow_phase.contact_pair(c, self.floor_collider) {
+                Some(pair) => pair.total_impulse_magnitude() as f64 / dt,
+                None => 0.0,
+            };
+            if !f.is_finite() || f > 1e5 {
+                return Err(self.unstable(
+                    format!("sensor \"{}\"", self.model.sensors[i].name),
+                    format!("force {f} N"),
+                ));
+            }
+            self.true_forces[i] = f;
+            let spec = &self.model.sensors[i];
+            let rb = &self.world.bodies[self.bodies[self.model.feet[spec.foot].body]];
+            let w = rb.position().transform_point(v2(spec.point));
+            self.sensor_u[i] = w.x as f64;
+            self.sensor_world[i] = plane.lift(w.x as f64, w.y as f64);
+        }
+        self.process_sensors();
+        Ok(())
+    }
+
+    /// The sensor processing of one step (the sensor model, then each foot's centre of
+    /// pressure \[4.9\]); the same code as the 3D model's. Allocates nothing.
+    pub fn process_sensors(&mut self) {
+        self.bank.process(&self.true_forces, &mut self.readings);
+        sensing::foot_cops(
+            &self.foot_of_sensor,
+            &self.sensor_local,
+            &self.readings,
+            &mut self.foot_cop,
+        );
+    }
+
+    /// One controller tick (as [`crate::Simulation::control_tick`]). Allocates nothing.
+    pub fn control_tick(
+        &mut self,
+        controller: &mut dyn Controller,
+        scratch: &mut [f64],
+    ) -> Result<()> {
+        let n = self.targets.len();
+        let scratch = &mut scratch[..n];
+        scratch.copy_from_slice(&self.targets);
+        let input = ControlInput {
+            time: self.time,
+            period: self.config.control_period,
+            joint_positions: &self.q,
+            joint_velocities: &self.qd,
+            joint_targets: &self.targets,
+            sensor_forces: &self.readings,
+            sensor_points: &self.sensor_local,
+            foot_cop: &self.foot_cop,
+            lateral_total: self.lateral_total(),
+            zmp: self.zmp(),
+            imu: self.imu(),
+        };
+        controller.tick(&input, scratch)?;
+        for (k, &t) in scratch.iter().enumerate() {
+            if !t.is_finite() {
+                return Err(dany_core::Error::NotFinite {
+                    parameter: "controller target",
+                    value: t,
+                }
+                .into());
+            }
+            let j = &self.model.joints[k];
+            self.targets[k] = t.clamp(j.lower, j.upper);
+        }
+        Ok(())
+    }
+
+    /// Appends the current state as one row of the log.
+    pub fn record(&mut self) {
+        let (base_p, base_q) = self.base_pose();
+        let row = Row {
+            time: self.time,
+            base_p,
+            base_q,
+            imu: self.imu(),
+            q: &self.q,
+            qd: &self.qd,
+            targets: &self.targets,
+            torque: &self.torque,
+            readings: &self.readings,
+            true_forces: &self.true_forces,
+            sensor_world: &self.sensor_world,
+            foot_cop: &self.foot_cop,
+            foot_of_sensor: &self.foot_of_sensor,
+            lateral: self.lateral_total(),
+            zmp: self.zmp(),
+            true_zmp: self.true_zmp(),
+            com: self.com(),
+            margin: self.support_margin(),
+            floor: self.floor_angle(),
+        };
+        self.log.push_row(&row);
+    }
+
+    /// Runs for `duration` \[s\] with `controller` (as [`crate::Simulation::run`], the same
+    /// loop).
+    pub fn run(
+        &mut self,
+        duration: f64,
+        controller: &mut dyn Controller,
+        progress: Option<&mut dyn FnMut(f64) -> bool>,
+    ) -> Result<RunStats> {
+        crate::controller::run_fixed_step(self, duration, controller, progress)
+    }
+}
+
+impl Plant for PlanarSimulation {
+    fn physics_steps(&self) -> u64 {
+        self.step
+    }
+    fn timing(&self) -> (f64, usize, usize) {
+        (self.config.dt, self.steps_per_tick, self.steps_per_log)
+    }
+    fn settings(&self) -> &SimConfig {
+        &self.config
+    }
+    fn num_joints(&self) -> usize {
+        self.targets.len()
+    }
+    fn physics_step(&mut self) -> Result<()> {
+        self.step()
+    }
+    fn tick(&mut self, controller: &mut dyn Controller, scratch: &mut [f64]) -> Result<()> {
+        self.control_tick(controller, scratch)
+    }
+    fn record_row(&mut self) {
+        self.record()
+    }
+    fn has_fallen(&self) -> bool {
+        self.fallen()
+    }
+    fn log_mut(&mut self) -> &mut Log {
+        &mut self.log
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sagittal_model_keeps_the_pitch_joints_and_welds_the_rest() {
+        let r = Robot::dany_walker().unwrap();
+        let m = PlanarModel::from_robot(&r, Plane::Sagittal).unwrap();
+        let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "left_hip_pitch",
+                "left_knee",
+                "left_ankle_pitch",
+                "right_hip_pitch",
+                "right_knee",
+                "right_ankle_pitch"
+            ]
+        );
+        assert_eq!(m.bodies.len(), 7);
+        assert!((m.total_mass() - r.total_mass()).abs() < 1e-12);
+        let s: Vec<&str> = m.sensors.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(s, ["left_heel", "left_toe", "right_heel", "right_toe"]);
+        // The toe contact stands for both toe corners, at their mean point.
+        assert_eq!(m.sensors[1].merged.len(), 2);
+        assert!((m.sensors[1].foot_point[0] - 0.055).abs() < 1e-12);
+    }
+
+    #[test]
+    fn frontal_model_keeps_the_roll_joints_with_inner_and_outer_edges() {
+        let r = Robot::dany_walker().unwrap();
+        let m = PlanarModel::from_robot(&r, Plane::Frontal).unwrap();
+        assert_eq!(m.joints.len(), 4);
+        assert_eq!(m.bodies.len(), 5);
+        let s: Vec<&str> = m.sensors.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(
+            s,
+            ["left_inner", "left_outer", "right_outer", "right_inner"]
+        );
+        // Left foot outward is +y, right foot outward is −y (in their own frames).
+        assert!(m.sensors[1].foot_point[1] > 0.0 && m.sensors[2].foot_point[1] < 0.0);
+        // Parallel axis: a welded body's inertia is at least that of its parts about the
+        // plane normal through their own centres of mass.
+        let leg = &m.bodies[1];
+        assert_eq!(leg.links.len(), 4);
+        assert!(leg.inertia > 4.0 * 7.5e-6);
+    }
+}

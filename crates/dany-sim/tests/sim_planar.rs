@@ -1,0 +1,222 @@
+//! The planar models: they stay in their plane, standing carries m·g with the centre of
+//! pressure under the centre of mass, and they agree with the 3D model in the quasi-static
+//! case (centre of pressure, load share between heel and toe or left and right, servo
+//! torques).
+
+use dany_sim::model::Robot;
+use dany_sim::{Floor, HoldPose, PlanarSimulation, Plane, SimConfig, Simulation, TiltAxis};
+
+const G: f64 = 9.81;
+
+fn tail_mean(log: &dany_sim::Log, name: &str, window: usize) -> f64 {
+    let c = log
+        .column(name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    let s = &c[c.len() - window..];
+    s.iter().sum::<f64>() / s.len() as f64
+}
+
+fn settle_2d(robot: Robot, plane: Plane, seconds: f64) -> PlanarSimulation {
+    let mut sim = PlanarSimulation::new(robot, plane, SimConfig::default()).unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    let stats = sim.run(seconds, &mut hold, None).unwrap();
+    assert!(!stats.fell, "the planar robot fell while standing");
+    sim
+}
+
+fn settle_3d(robot: Robot, seconds: f64) -> Simulation {
+    let mut sim = Simulation::new(robot, SimConfig::default()).unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    assert!(!sim.run(seconds, &mut hold, None).unwrap().fell);
+    sim
+}
+
+fn sum_forces(log: &dany_sim::Log, names: &[String], filter: &str) -> f64 {
+    names
+        .iter()
+        .filter(|n| n.contains(filter))
+        .map(|n| tail_mean(log, &format!("force/{n}"), 20))
+        .sum()
+}
+
+#[test]
+fn both_planes_stand_carrying_m_g_with_the_cop_under_the_com() {
+    for plane in [Plane::Sagittal, Plane::Frontal] {
+        let robot = Robot::dany_walker().unwrap();
+        let mg = robot.total_mass() * G;
+        let sim = settle_2d(robot, plane, 1.5);
+        let log = sim.log();
+        let names: Vec<String> = sim.sensor_names().iter().map(|s| s.to_string()).collect();
+        let total = sum_forces(log, &names, "");
+        assert!(
+            (total - mg).abs() < 0.01 * mg,
+            "{plane:?}: {total} N vs m g {mg} N"
+        );
+        let (z, c) = match plane {
+            Plane::Sagittal => ("zmp_x", "com_x"),
+            Plane::Frontal => ("zmp_y", "com_y"),
+        };
+        let d = tail_mean(log, z, 20) - tail_mean(log, c, 20);
+        assert!(d.abs() < 0.002, "{plane:?}: CoP - COM = {d} m");
+        assert!(sim.support_margin().unwrap() > 0.01);
+    }
+}
+
+#[test]
+fn they_stay_in_their_plane() {
+    for (plane, out) in [(Plane::Sagittal, "base_y"), (Plane::Frontal, "base_x")] {
+        let sim = settle_2d(Robot::dany_walker().unwrap(), plane, 0.5);
+        let log = sim.log();
+        assert!(log.column(out).unwrap().iter().all(|&v| v == 0.0));
+        let cz = log.column("com_z").unwrap();
+        assert!(cz.iter().all(|v| v.is_finite()), "{:?}", &cz[..3]);
+        // The torso only turns about the plane's normal: the quaternion's other parts are 0.
+        let (qa, qb) = match plane {
+            Plane::Sagittal => ("base_qx", "base_qz"),
+            Plane::Frontal => ("base_qy", "base_qz"),
+        };
+        for name in [qa, qb] {
+            assert!(
+                log.column(name).unwrap().iter().all(|&v| v == 0.0),
+                "{name}"
+            );
+        }
+        for p in sim.sensor_positions() {
+            let o = if plane == Plane::Sagittal { p[1] } else { p[0] };
+            assert_eq!(o, 0.0);
+        }
+    }
+}
+
+#[test]
+fn sagittal_agrees_with_3d_on_cop_heel_share_and_knee_torque() {
+    let s2 = settle_2d(Robot::dany_walker().unwrap(), Plane::Sagittal, 1.5);
+    let s3 = settle_3d(Robot::dany_walker().unwrap(), 1.5);
+    let n2: Vec<String> = s2.sensor_names().iter().map(|s| s.to_string()).collect();
+    let n3: Vec<String> = s3.sensor_names().iter().map(|s| s.to_string()).collect();
+    let (l2, l3) = (s2.log(), s3.log());
+    // CoP relative to the feet: both put the foot's ankle at the same x at home.
+    let cop2 = tail_mean(l2, "zmp_x", 20) - tail_mean(l2, "com_x", 20);
+    let cop3 = tail_mean(l3, "zmp_x", 20) - tail_mean(l3, "com_x", 20);
+    assert!((cop2 - cop3).abs() < 0.002, "2D {cop2} 3D {cop3}");
+    let com2 = tail_mean(l2, "com_x", 20) - tail_mean(l2, "sensor_x/left_heel", 20);
+    let com3 = tail_mean(l3, "com_x", 20) - tail_mean(l3, "sensor_x/left_heel", 20);
+    assert!(
+        (com2 - com3).abs() < 0.002,
+        "COM ahead of the heel: 2D {com2} 3D {com3}"
+    );
+    // Heel share: statics of a beam on two supports (heel, toe) in both models.
+    let heel2 = sum_forces(l2, &n2, "heel") / sum_forces(l2, &n2, "");
+    let heel3 = sum_forces(l3, &n3, "heel") / sum_forces(l3, &n3, "");
+    assert!(
+        (heel2 - heel3).abs() < 0.03,
+        "heel share 2D {heel2} 3D {heel3}"
+    );
+    let lever = (0.055 - (com3 + (-0.035))) / 0.09;
+    assert!(
+        (heel3 - lever).abs() < 0.03,
+        "3D heel share {heel3} vs lever rule {lever}"
+    );
+    // Same servo torques holding the pose (the sign of each joint's coordinate is kept).
+    for name in ["left_knee", "left_hip_pitch", "left_ankle_pitch"] {
+        let t2 = tail_mean(l2, &format!("torque/{name}"), 20);
+        let t3 = tail_mean(l3, &format!("torque/{name}"), 20);
+        assert!(
+            (t2 - t3).abs() < 0.1 * t3.abs() + 0.01,
+            "{name}: 2D {t2} N m, 3D {t3} N m"
+        );
+    }
+}
+
+#[test]
+fn frontal_agrees_with_3d_on_a_side_load() {
+    let loaded = || {
+        let mut r = Robot::dany_walker().unwrap();
+        let pelvis = r.link_index("pelvis").unwrap();
+        r.add_point_mass(pelvis, 0.2, [0.0, 0.04, 0.05]).unwrap();
+        r
+    };
+    let s2 = settle_2d(loaded(), Plane::Frontal, 1.5);
+    let s3 = settle_3d(loaded(), 1.5);
+    let n2: Vec<String> = s2.sensor_names().iter().map(|s| s.to_string()).collect();
+    let n3: Vec<String> = s3.sensor_names().iter().map(|s| s.to_string()).collect();
+    let (l2, l3) = (s2.log(), s3.log());
+    let (z2, z3) = (tail_mean(l2, "zmp_y", 20), tail_mean(l3, "zmp_y", 20));
+    assert!((z2 - z3).abs() < 0.002, "zmp_y 2D {z2} 3D {z3}");
+    let left2 = sum_forces(l2, &n2, "left") / sum_forces(l2, &n2, "");
+    let left3 = sum_forces(l3, &n3, "left") / sum_forces(l3, &n3, "");
+    assert!(
+        (left2 - left3).abs() < 0.03,
+        "left share 2D {left2} 3D {left3}"
+    );
+    assert!(left2 > 0.55);
+    let total = sum_forces(l2, &n2, "");
+    assert!((total - 1.7 * G).abs() < 0.01 * 1.7 * G);
+}
+
+#[test]
+fn frontal_tilt_shifts_the_load_downhill_and_floor_axis_is_checked() {
+    let floor = Floor::Tilt {
+        axis: TiltAxis::X,
+        times: vec![0.2, 0.7],
+        angles: vec![0.0, 0.05],
+    };
+    let mut sim = PlanarSimulation::dany_walker(
+        Plane::Frontal,
+        SimConfig {
+            floor,
+            ..SimConfig::default()
+        },
+    )
+    .unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    assert!(!sim.run(1.2, &mut hold, None).unwrap().fell);
+    let total: f64 = sim.true_sensor_forces().iter().sum();
+    let expect = 1.5 * G * 0.05f64.cos();
+    assert!(
+        (total - expect).abs() < 0.02 * expect,
+        "{total} vs {expect}"
+    );
+    assert!(sim.zmp().unwrap()[1] < sim.com()[1] + 0.002);
+    // A sagittal model cannot tilt about x.
+    let bad = PlanarSimulation::dany_walker(
+        Plane::Sagittal,
+        SimConfig {
+            floor: Floor::Slope {
+                axis: TiltAxis::X,
+                angle: 0.1,
+            },
+            ..SimConfig::default()
+        },
+    );
+    assert!(bad.is_err());
+    // Frozen joints are not planar joints.
+    let mut s = PlanarSimulation::dany_walker(Plane::Sagittal, SimConfig::default()).unwrap();
+    assert!(s.set_target("left_hip_roll", 0.1).is_err());
+    assert!(s.set_target("left_knee", f64::NAN).is_err());
+}
+
+#[test]
+fn planar_runs_are_deterministic() {
+    let run = || {
+        let mut s = PlanarSimulation::dany_walker(
+            Plane::Sagittal,
+            SimConfig {
+                seed: 3,
+                sensor: dany_sim::SensorModel {
+                    noise_std: 0.05,
+                    ..Default::default()
+                },
+                ..SimConfig::default()
+            },
+        )
+        .unwrap();
+        let mut hold = HoldPose::new(s.targets().to_vec());
+        s.run(0.3, &mut hold, None).unwrap();
+        s.take_log()
+    };
+    let (a, b) = (run(), run());
+    for (ca, cb) in a.columns().iter().zip(b.columns()) {
+        assert!(ca.iter().zip(cb).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+}

@@ -1,0 +1,55 @@
+"""Walking in the 3D simulator (the chapter's Figure 5.21) and choosing the gait in the loop.
+
+:func:`walk` runs the default robot (the Dany walker) over a planned gait: the cubic hip
+and swing-foot trajectories [4.55]-[4.61] through the leg inverse kinematics drive the
+pitch joints with a gravity feed-forward, and the incremental fuzzy PD tracks the lateral
+ZMP set point of the gait phase (the middle of the feet in double support, the stance
+foot in single support) on the hip- and ankle-roll servos. It returns the report (steps,
+distance, fall, share of single support with the true ZMP at least 2 mm inside the
+support polygon, worst margin, real-time factor) and the log.
+
+:func:`walk_choose` walks several candidate gaits and keeps the one with the best
+worst-case margin (section 5.6, step 3).
+
+Units are SI: [m], [s], [rad].
+
+Examples
+--------
+>>> from dany.walk import walk
+>>> report, log = walk(steps=2)
+>>> report["fell"], report["steps"]
+(False, 2)
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from dany._dany import walk, walk_choose
+
+__all__ = ["walk", "walk_choose", "summary_lines"]
+
+
+def summary_lines(report: dict[str, Any]) -> list[str]:
+    """Human-readable lines of a walk report, in millimetres and percent.
+
+    Parameters
+    ----------
+    report : dict
+        The report returned by :func:`walk`.
+
+    Returns
+    -------
+    list of str
+        One line per figure.
+    """
+    r = report
+    fell = f"yes, at t = {r['fall_time']:.2f} s" if r["fell"] else "no"
+    return [
+        f"steps taken        {r['steps']} of {r['planned_steps']}",
+        f"distance           {1e3 * r['distance']:.1f} mm of {1e3 * r['planned_distance']:.1f} mm planned",
+        f"fell               {fell}",
+        f"ZMP inside (>=2mm) {100 * r['single_support_inside_share']:.1f} % of single support",
+        f"worst margin       {1e3 * r['worst_margin']:.2f} mm (single support)",
+        f"real-time factor   {r['real_time_factor']:.1f}",
+    ]

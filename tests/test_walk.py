@@ -1,0 +1,129 @@
+"""Walking from Python: dany._dany.walk / walk_choose and the ``dany walk`` command."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import dany
+import numpy as np
+import pytest
+from dany import cli
+from dany.walk import summary_lines, walk, walk_choose
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+
+@pytest.fixture(scope="module")
+def short_walk() -> tuple[dict, dict]:
+    return walk(steps=3)
+
+
+def test_three_steps_without_falling(short_walk: tuple[dict, dict]) -> None:
+    report, _ = short_walk
+    assert report["fell"] is False
+    assert report["steps"] == 3
+    assert report["single_support_inside_share"] >= 0.95
+    assert report["min_margin"] == pytest.approx(0.002)
+    # (N - 1) * L_s of feet travel, within 15 %.
+    assert report["planned_distance"] == pytest.approx(0.06)
+    assert abs(report["distance"] - 0.06) <= 0.15 * 0.06
+    assert report["real_time_factor"] > 1.0
+
+
+def test_log_follows_the_walk(short_walk: tuple[dict, dict]) -> None:
+    report, log = short_walk
+    t = log["time"]
+    assert isinstance(t, np.ndarray) and t.ndim == 1
+    assert t[-1] == pytest.approx(report["sim_time"], abs=0.011)
+    # The feet moved forward by the distance reported: mean of the sensor x at the end.
+    names = [k[len("sensor_x/") :] for k in log if k.startswith("sensor_x/")]
+    start = np.mean([log[f"sensor_x/{n}"][0] for n in names])
+    end = np.mean([log[f"sensor_x/{n}"][-1] for n in names])
+    assert end - start == pytest.approx(report["distance"], abs=1e-6)
+    # The robot's weight stays on the sensors (1.5 kg), averaged over the walk.
+    total = sum(log[f"true_force/{n}"] for n in names)
+    assert np.mean(total) / 9.81 == pytest.approx(1.5, rel=0.05)
+    # Both feet leave the ground in turn.
+    assert (log["contact/left_foot"] == 0).any() and (log["contact/right_foot"] == 0).any()
+
+
+def test_no_feed_forward_falls() -> None:
+    report, _ = walk(steps=3, gravity_feedforward=0.0)
+    assert report["fell"] is True
+    assert report["fall_time"] is not None and report["fall_time"] > 0
+
+
+def test_balance_on_beats_off_on_a_slope() -> None:
+    on, _ = walk(steps=4, slope=math.radians(3.0))
+    off, _ = walk(steps=4, slope=math.radians(3.0), balance=False)
+    assert not on["fell"]
+    assert off["fell"]
+    assert off["max_phi"] == 0.0
+
+
+def test_progress_is_called_and_can_stop() -> None:
+    seen: list[float] = []
+
+    def cb(f: float) -> bool:
+        seen.append(f)
+        return f < 0.3
+
+    report, _ = walk(steps=3, progress=cb)
+    assert seen and all(0.0 <= f <= 1.0 for f in seen)
+    assert report["steps"] < 3 and not report["fell"]
+
+
+def test_bad_parameters_raise_named_errors() -> None:
+    with pytest.raises(dany.DanyError, match="phi_limit"):
+        walk(steps=1, phi_limit=0.0)
+    with pytest.raises(ValueError, match="memory"):
+        walk(steps=1, memory="both")
+    with pytest.raises(ValueError, match="unknown gait parameter"):
+        walk(steps=1, gait={"hip": 0.2})
+    with pytest.raises(ValueError, match="steps"):
+        walk(steps=0)
+    with pytest.raises(ValueError, match="unknown candidate parameter"):
+        walk_choose([{"speed": 1.0}], steps=1)
+
+
+@settings(max_examples=5, deadline=None)
+@given(st.floats(min_value=-1.0, max_value=1.0).filter(lambda v: abs(v) > 0.5))
+def test_out_of_range_feed_forward_rejected(v: float) -> None:
+    with pytest.raises(ValueError, match="gravity_feedforward"):
+        walk(steps=1, gravity_feedforward=2.0 + 4.0 * abs(v))
+
+
+def test_choose_reports_every_candidate() -> None:
+    res = walk_choose([{}, {"t_s": 5.0}, {"step_length": 0.05}], steps=2, settle=0.3)
+    assert len(res["results"]) == 3
+    k = res["chosen"]
+    assert k is not None and res["results"][k]["rejected"] is None
+    assert res["results"][1]["report"] is None
+    assert "t_s" in res["results"][1]["rejected"]
+    best = res["results"][k]["report"]["worst_margin"]
+    for r in res["results"]:
+        if r["index"] != k and r["report"] is not None and not r["report"]["fell"]:
+            assert r["report"]["worst_margin"] <= best
+
+
+def test_summary_lines(short_walk: tuple[dict, dict]) -> None:
+    lines = summary_lines(short_walk[0])
+    assert any("steps taken" in x for x in lines) and any("mm" in x for x in lines)
+
+
+def test_cli_walk_json(tmp_path, capsys) -> None:
+    rc = cli.main(["walk", "--steps", "2", "--json", "--no-animation", "--out", str(tmp_path)])
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["steps"] == 2 and out["fell"] is False
+    assert (tmp_path / "walk.png").exists()
+
+
+def test_cli_walk_help_has_units(capsys) -> None:
+    with pytest.raises(SystemExit):
+        cli.main(["walk", "--help"])
+    text = capsys.readouterr().out
+    for flag in ("--steps", "--step-length-mm", "--no-balance", "--out", "--json", "--choose"):
+        assert flag in text
+    assert "[mm]" in text and "[deg]" in text and "[s]" in text
