@@ -138,12 +138,26 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
             if not args.json:
                 print(f"searching the limits of {law} ...", file=sys.stderr, flush=True)
             a = balance_limit(
-                law, "angle", low=0.0, high=math.radians(40), tol=math.radians(0.5), ramp=args.ramp,
-                hold=args.hold, settle=args.settle, **common,
+                law,
+                "angle",
+                low=0.0,
+                high=math.radians(40),
+                tol=math.radians(0.5),
+                ramp=args.ramp,
+                hold=args.hold,
+                settle=args.settle,
+                **common,
             )
             r = balance_limit(
-                law, "rate", low=0.05, high=5.0, tol=0.02, angle=math.radians(args.rate_angle_deg),
-                hold=args.hold, settle=args.settle, **common,
+                law,
+                "rate",
+                low=0.05,
+                high=5.0,
+                tol=0.02,
+                angle=math.radians(args.rate_angle_deg),
+                hold=args.hold,
+                settle=args.settle,
+                **common,
             )
             p = balance_limit(law, "push", low=0.0, high=1.5, tol=0.01, **common)
             rows[law] = {
@@ -388,9 +402,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--rate-angle-deg", type=float, default=10.0, help="tilt angle of the rate search in [deg] [default 10]"
     )
     b.add_argument("--seed", type=int, default=0, help="seed of the sensor noise [default 0]")
-    b.add_argument(
-        "--out", default="dany-out", help="folder for the plots balance_<law>.png [default dany-out]"
-    )
+    b.add_argument("--out", default="dany-out", help="folder for the plots balance_<law>.png [default dany-out]")
     b.add_argument("--no-plot", action="store_true", help="do not write plots")
     b.add_argument("--json", action="store_true", help="print the result as one JSON object")
     b.set_defaults(run=_balance)

@@ -228,6 +228,31 @@ pub fn support_margin(points: &[[f64; 2]], p: [f64; 2]) -> Option<f64> {
     Some(poly.margin(p))
 }
 
+/// Each foot's centre of pressure \[4.9\] in its own frame from the readings: sensor `s`
+/// belongs to foot `foot_of_sensor[s]`, sits at `points[s]` (foot frame, x, y) \[m\] and reads
+/// `forces[s]` \[N\]; `out[f]` is `None` without load (below [`MIN_FORCE`]). Shared by the 3D
+/// and the planar simulations. Allocates nothing.
+pub fn foot_cops(
+    foot_of_sensor: &[usize],
+    points: &[[f64; 2]],
+    forces: &[f64],
+    out: &mut [Option<[f64; 2]>],
+) {
+    for (fi, cop) in out.iter_mut().enumerate() {
+        let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
+        let mut fs = [0.0; MAX_SUPPORT_POINTS];
+        let mut n = 0;
+        for (s, &fo) in foot_of_sensor.iter().enumerate() {
+            if fo == fi && n < MAX_SUPPORT_POINTS && s < points.len() && s < forces.len() {
+                pts[n] = points[s];
+                fs[n] = forces[s];
+                n += 1;
+            }
+        }
+        *cop = centre_of_pressure(&pts[..n], &fs[..n], MIN_FORCE);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -343,30 +368,5 @@ mod tests {
             .validate(3)
             .is_err()
         );
-    }
-}
-
-/// Each foot's centre of pressure \[4.9\] in its own frame from the readings: sensor `s`
-/// belongs to foot `foot_of_sensor[s]`, sits at `points[s]` (foot frame, x, y) \[m\] and reads
-/// `forces[s]` \[N\]; `out[f]` is `None` without load (below [`MIN_FORCE`]). Shared by the 3D
-/// and the planar simulations. Allocates nothing.
-pub fn foot_cops(
-    foot_of_sensor: &[usize],
-    points: &[[f64; 2]],
-    forces: &[f64],
-    out: &mut [Option<[f64; 2]>],
-) {
-    for (fi, cop) in out.iter_mut().enumerate() {
-        let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
-        let mut fs = [0.0; MAX_SUPPORT_POINTS];
-        let mut n = 0;
-        for (s, &fo) in foot_of_sensor.iter().enumerate() {
-            if fo == fi && n < MAX_SUPPORT_POINTS && s < points.len() && s < forces.len() {
-                pts[n] = points[s];
-                fs[n] = forces[s];
-                n += 1;
-            }
-        }
-        *cop = centre_of_pressure(&pts[..n], &fs[..n], MIN_FORCE);
     }
 }

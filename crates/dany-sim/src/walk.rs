@@ -35,7 +35,7 @@ use nalgebra::Vector3;
 use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
 use crate::sensing::{MAX_SUPPORT_POINTS, MIN_FORCE};
-use crate::world::{SimConfig, Simulation};
+use crate::world::{Floor, SimConfig, Simulation};
 
 /// Standard gravity used by the feed-forward \[m/s²\].
 const G: f64 = 9.81;
@@ -704,6 +704,197 @@ pub fn walk_dany_walker(
     let mut sim = Simulation::dany_walker(config)?;
     let report = run_walk(&mut sim, params, progress)?;
     Ok((report, sim))
+}
+
+/// Direction of a push in the world's horizontal plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PushDirection {
+    /// Toward +y, the robot's left (the default).
+    #[default]
+    Left,
+    /// Toward −y, the robot's right.
+    Right,
+    /// Toward +x, forward.
+    Forward,
+    /// Toward −x, backward.
+    Backward,
+}
+
+impl PushDirection {
+    /// The unit vector of the direction in the world's x, y \[-\].
+    pub fn unit(self) -> [f64; 2] {
+        match self {
+            Self::Left => [0.0, 1.0],
+            Self::Right => [0.0, -1.0],
+            Self::Forward => [1.0, 0.0],
+            Self::Backward => [-1.0, 0.0],
+        }
+    }
+
+    /// The direction called `name` ("left", "right", "forward", "backward").
+    pub fn named(name: &str) -> Result<Self> {
+        Ok(match name {
+            "left" => Self::Left,
+            "right" => Self::Right,
+            "forward" => Self::Forward,
+            "backward" => Self::Backward,
+            other => {
+                return Err(crate::Error::Unknown {
+                    kind: "push direction",
+                    name: other.to_string(),
+                    known: "left, right, forward, backward".to_string(),
+                });
+            }
+        })
+    }
+}
+
+/// A push on the torso during a walk (issue 5, robustness while walking): a constant
+/// horizontal force at the torso's centre of mass for `duration` \[s\], of total impulse
+/// `impulse` \[N·s\] (force = impulse / duration), starting at gait time `at` \[s\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkPush {
+    /// Impulse \[N·s\] (>= 0).
+    pub impulse: f64,
+    /// Direction of the force.
+    pub direction: PushDirection,
+    /// Duration of the push \[s\] (> 0; 0.05 as in the prototype of DESIGN.md section 8).
+    pub duration: f64,
+    /// Start of the push in gait time \[s\] (>= 0: after the settle, 0 is the walk's start).
+    pub at: f64,
+}
+
+impl WalkPush {
+    /// A 50 ms push of `impulse` \[N·s\] toward `direction` whose middle falls in the
+    /// middle of step `step`'s single support (gait time
+    /// `step_start(step) + T_s/2 − 25 ms`).
+    ///
+    /// Errors: `step` not below the gait's number of steps, invalid gait.
+    pub fn mid_single_support(
+        impulse: f64,
+        direction: PushDirection,
+        step: usize,
+        gait: &GaitParams,
+    ) -> Result<Self> {
+        let g = Gait::new(*gait)?;
+        if step >= gait.steps {
+            return Err(dany_core::Error::OutOfRange {
+                parameter: "push step",
+                value: step as f64,
+                accepted: dany_core::Interval::closed(0.0, gait.steps as f64 - 1.0),
+            }
+            .into());
+        }
+        let duration = 0.05;
+        Ok(Self {
+            impulse,
+            direction,
+            duration,
+            at: g.step_start(step) + 0.5 * gait.t_s - 0.5 * duration,
+        })
+    }
+
+    /// Checks the push: impulse >= 0, duration > 0, start >= 0 (all finite).
+    pub fn validate(&self) -> Result<()> {
+        dany_core::error::non_negative("push impulse", self.impulse)?;
+        dany_core::error::positive("push duration", self.duration)?;
+        dany_core::error::non_negative("push time", self.at)?;
+        Ok(())
+    }
+
+    /// Schedules the push on `sim` for a walk of `params` that starts now (the walk
+    /// controller's first tick at the simulation's current time, then `params.settle`).
+    pub fn schedule(&self, sim: &mut Simulation, params: &WalkParams) -> Result<()> {
+        self.validate()?;
+        if self.impulse == 0.0 {
+            return Ok(());
+        }
+        let root = sim.robot().root;
+        let com = sim.robot().links[root].inertial.com;
+        let u = self.direction.unit();
+        let f = self.impulse / self.duration;
+        sim.add_push(crate::Push {
+            link: root,
+            point: [com.x, com.y, com.z],
+            force: [f * u[0], f * u[1], 0.0],
+            start: sim.time() + params.settle + self.at,
+            duration: self.duration,
+        })
+    }
+}
+
+/// Builds the default robot with `config`, schedules `push` (if any) and walks `params`;
+/// returns the report and the simulation (for its log).
+pub fn walk_dany_walker_pushed(
+    config: SimConfig,
+    params: &WalkParams,
+    push: Option<&WalkPush>,
+    progress: Option<&mut dyn FnMut(f64) -> bool>,
+) -> Result<(WalkReport, Simulation)> {
+    let mut sim = Simulation::dany_walker(config)?;
+    if let Some(p) = push {
+        p.schedule(&mut sim, params)?;
+    }
+    let report = run_walk(&mut sim, params, progress)?;
+    Ok((report, sim))
+}
+
+/// The largest impulse \[N·s\] in \[`low`, `high`\] of `push` (its direction, duration and
+/// time kept, its impulse searched) that the walk `params` on `config` survives without a
+/// fall to its end, by bisection to `tol` \[N·s\] (assumes survival is monotone in the
+/// impulse: see [`crate::balance::bisect_limit`]).
+pub fn largest_walk_push(
+    config: &SimConfig,
+    params: &WalkParams,
+    push: &WalkPush,
+    (low, high, tol): (f64, f64, f64),
+) -> Result<crate::balance::Limit> {
+    dany_core::error::non_negative("low", low)?;
+    let mut template = *push;
+    template.impulse = 0.0;
+    template.validate()?;
+    crate::balance::bisect_limit(low, high, tol, |impulse| {
+        let p = WalkPush {
+            impulse,
+            ..template
+        };
+        let (r, _) = walk_dany_walker_pushed(config.clone(), params, Some(&p), None)?;
+        Ok(!r.fell)
+    })
+}
+
+/// A slowly tilting floor for a walk: about `axis`, the angle goes linearly from 0 (held
+/// until `start` \[s\]) to +`amplitude`, then to −`amplitude`, then back to 0, at `rate`
+/// \[rad/s\], and stays flat. Simulated time, so `start` counts the settle.
+///
+/// Errors: |amplitude| not in (0, π/3), rate <= 0, start < 0.
+pub fn tilting_floor(
+    axis: crate::TiltAxis,
+    amplitude: f64,
+    rate: f64,
+    start: f64,
+) -> Result<Floor> {
+    let a = amplitude.abs();
+    dany_core::error::in_range(
+        "tilt amplitude",
+        a,
+        dany_core::Interval::open(0.0, core::f64::consts::FRAC_PI_3),
+    )?;
+    dany_core::error::positive("tilt rate", rate)?;
+    dany_core::error::non_negative("tilt start", start)?;
+    let ramp = a / rate;
+    let floor = Floor::Tilt {
+        axis,
+        times: vec![
+            0.0,
+            start.max(1e-6),
+            start + ramp,
+            start + 3.0 * ramp,
+            start + 4.0 * ramp,
+        ],
+        angles: vec![0.0, 0.0, amplitude, -amplitude, 0.0],
+    };
+    Ok(floor)
 }
 
 /// One candidate of [`choose_walk`] and how it did.
