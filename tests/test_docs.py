@@ -34,7 +34,16 @@ import dany
 import dany._dany as ext
 import pytest
 
-MODULES = ["dany.fuzzy", "dany.control", "dany.zmp", "dany.trajectory", "dany.kinematics", "dany.sim", "dany.walk"]
+MODULES = [
+    "dany.fuzzy",
+    "dany.control",
+    "dany.zmp",
+    "dany.trajectory",
+    "dany.kinematics",
+    "dany.sim",
+    "dany.walk",
+    "dany.walk_sagittal",
+]
 STUB = pathlib.Path(dany.__file__).with_name("_dany.pyi")
 HERE = pathlib.Path(__file__).parent
 

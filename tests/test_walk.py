@@ -48,10 +48,12 @@ def test_log_follows_the_walk(short_walk: tuple[dict, dict]) -> None:
     assert (log["contact/left_foot"] == 0).any() and (log["contact/right_foot"] == 0).any()
 
 
-def test_no_feed_forward_falls() -> None:
-    report, _ = walk(steps=3, gravity_feedforward=0.0)
+def test_no_feed_forward_falls_open_loop_and_walks_badly_closed_loop() -> None:
+    report, _ = walk(steps=3, gravity_feedforward=0.0, balance=False)
     assert report["fell"] is True
     assert report["fall_time"] is not None and report["fall_time"] > 0
+    on, _ = walk(steps=3, gravity_feedforward=0.0)
+    assert on["fell"] or on["single_support_inside_share"] < 0.8
 
 
 def test_balance_on_beats_off_on_a_slope() -> None:
@@ -127,3 +129,100 @@ def test_cli_walk_help_has_units(capsys) -> None:
     for flag in ("--steps", "--step-length-mm", "--no-balance", "--out", "--json", "--choose"):
         assert flag in text
     assert "[mm]" in text and "[deg]" in text and "[s]" in text
+
+
+# --- robustness while walking (issue 5) ---
+
+from dany.walk import walk_push_limit  # noqa: E402
+
+
+def test_noise_and_dead_sensors_the_loop_walks() -> None:
+    r, _ = walk(steps=3, noise_std=2.0)
+    assert not r["fell"] and r["steps"] == 3 and r["single_support_inside_share"] >= 0.95
+    dead = ["left_toe_out", "right_toe_out"]
+    r, _ = walk(steps=3, dead_sensors=dead)
+    assert not r["fell"] and r["single_support_inside_share"] >= 0.9
+    # The raw readings (no dead-sensor estimate, no swing-foot gating) drive it over.
+    raw, _ = walk(steps=3, dead_sensors=dead, raw_sensing=True)
+    assert raw["fell"]
+
+
+def test_push_at_mid_single_support() -> None:
+    small, _ = walk(steps=3, push_impulse=0.1, push_step=1, push_direction="right")
+    big, _ = walk(steps=3, push_impulse=0.6, push_step=1, push_direction="right")
+    assert not small["fell"] and big["fell"]
+    # Mid single support of step 1: t_start + T + T_s / 2 - 25 ms = 1 + 1.8 + 0.4 - 0.025.
+    assert small["push_time"] == pytest.approx(3.175)
+    assert small["push_impulse"] == pytest.approx(0.1)
+
+
+def test_push_limit_loop_not_weaker_than_open_loop() -> None:
+    kw = dict(steps=3, push_step=1, push_direction="right", high=0.8, tol=0.02)
+    on = walk_push_limit(balance=True, **kw)
+    off = walk_push_limit(balance=False, **kw)
+    assert on["survived_low"] and on["fell_high"]
+    assert on["survived"] >= off["survived"] - 0.02
+    assert 0.1 < on["survived"] < 0.8
+
+
+def test_sagittal_slope_and_tilting_floor() -> None:
+    r, _ = walk(steps=3, slope=math.radians(3.0), slope_axis="y")
+    assert not r["fell"] and r["single_support_inside_share"] >= 0.9
+    r, _ = walk(steps=4, tilt=math.radians(3.0), tilt_rate=math.radians(0.5))
+    assert not r["fell"] and r["steps"] == 4
+
+
+def test_bad_disturbances_raise_named_errors() -> None:
+    with pytest.raises(ValueError, match="slope_axis"):
+        walk(steps=1, slope=0.05, slope_axis="z")
+    with pytest.raises(ValueError, match="left_toe_out"):
+        walk(steps=1, dead_sensors=["left_toe"])
+    with pytest.raises(ValueError, match="push direction"):
+        walk(steps=1, push_impulse=0.1, push_direction="up")
+    with pytest.raises(ValueError, match="push duration"):
+        walk(steps=1, push_impulse=0.1, push_duration=0.0)
+    with pytest.raises(ValueError, match="slope and tilt"):
+        walk(steps=1, slope=0.05, tilt=0.05)
+    with pytest.raises(ValueError, match="noise_std"):
+        walk(steps=1, noise_std=-1.0)
+
+
+def test_cli_walk_disturbance_flags(tmp_path, capsys) -> None:
+    rc = cli.main(
+        [
+            "walk",
+            "--steps",
+            "2",
+            "--noise-n",
+            "1",
+            "--dead-sensor",
+            "left_heel",
+            "--push-ns",
+            "0.05",
+            "--push-step",
+            "1",
+            "--json",
+            "--no-plots",
+            "--out",
+            str(tmp_path),
+        ]
+    )
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["fell"] is False and out["push_impulse"] == pytest.approx(0.05)
+    with pytest.raises(SystemExit):
+        cli.main(["walk", "--help"])
+    text = capsys.readouterr().out
+    for flag in (
+        "--noise-n",
+        "--dead-sensor",
+        "--push-ns",
+        "--push-time-s",
+        "--push-direction",
+        "--slope-axis",
+        "--tilt-deg",
+        "--tilt-rate-degps",
+        "--push-limit",
+    ):
+        assert flag in text
+    assert "[N]" in text and "[N s]" in text and "[deg/s]" in text

@@ -17,7 +17,7 @@ Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, 
 ``ValueError`` that names the parameter and the accepted range.
 """
 
-from dany import control, fuzzy, kinematics, plot, sim, trajectory, walk, zmp
+from dany import control, fuzzy, kinematics, plot, sim, trajectory, walk, walk_sagittal, zmp
 from dany._dany import DanyError, __version__
 
 __all__ = [
@@ -30,5 +30,6 @@ __all__ = [
     "sim",
     "trajectory",
     "walk",
+    "walk_sagittal",
     "zmp",
 ]

@@ -47,8 +47,12 @@ __all__ = [
     "gait_joint_angles",
     "Simulation",
     "balance_tilt",
+    "balance_push",
+    "balance_limit",
     "walk",
     "walk_choose",
+    "walk_sagittal",
+    "walk_push_limit",
 ]
 
 __version__: str
@@ -1414,7 +1418,7 @@ def balance_tilt(
     roll_gain: float = 0.8,
     rate_gain: float = 0.03,
     noise_n: float = 0.0,
-    dead: Sequence[int] = (),
+    dead: Sequence[int] = ...,
     seed: int = 0,
     log: bool = False,
 ) -> dict[str, Any]:
@@ -1472,7 +1476,7 @@ def balance_push(
     roll_gain: float = 0.8,
     rate_gain: float = 0.03,
     noise_n: float = 0.0,
-    dead: Sequence[int] = (),
+    dead: Sequence[int] = ...,
     seed: int = 0,
     log: bool = False,
 ) -> dict[str, Any]:
@@ -1533,7 +1537,7 @@ def balance_limit(
     roll_gain: float = 0.8,
     rate_gain: float = 0.03,
     noise_n: float = 0.0,
-    dead: Sequence[int] = (),
+    dead: Sequence[int] = ...,
     seed: int = 0,
 ) -> dict[str, Any]:
     """The largest tilt, tilt rate or push survived, by bisection (monotone survival assumed).
@@ -1593,6 +1597,18 @@ def walk(
     seed: int = 0,
     log_period: float | None = None,
     progress: Any = None,
+    slope_axis: str = "x",
+    tilt: float = 0.0,
+    tilt_rate: float = 0.008726646259971648,
+    noise_std: float = 0.0,
+    sensor_cutoff_hz: float | None = None,
+    dead_sensors: list[str] | None = None,
+    raw_sensing: bool = False,
+    push_impulse: float = 0.0,
+    push_time: float | None = None,
+    push_step: int = 2,
+    push_direction: str = "left",
+    push_duration: float = 0.05,
 ) -> tuple[dict[str, Any], dict[str, NDArray[np.float64]]]:
     """The default robot walks in the 3D simulator (Figure 5.21).
 
@@ -1635,6 +1651,32 @@ def walk(
         Log period in [s] (default: the controller period, 0.01 s).
     progress : callable, optional
         Called with the fraction done in [-] about 100 times; returning False stops.
+    slope_axis : str
+        Axis of ``slope`` or ``tilt``: "x" (frontal plane, default) or "y" (sagittal).
+    tilt : float
+        Amplitude of a slowly tilting floor in [rad] (0: none): 0 -> +tilt -> -tilt -> 0,
+        starting 1 s after the settle. Exclusive with ``slope``.
+    tilt_rate : float
+        Rate of the tilting floor in [rad/s] (default 0.5 deg/s).
+    noise_std : float
+        Standard deviation of the force sensors' Gaussian noise in [N] (per 1 ms sample).
+    sensor_cutoff_hz : float, optional
+        Cut-off of the sensors' first-order low-pass in [Hz] (None: no filter).
+    dead_sensors : list of str, optional
+        Names of sensors that read 0 (e.g. ``["left_toe_out", "right_toe_out"]``).
+    raw_sensing : bool
+        Use the raw readings in the balance loop (no swing-foot gating, no dead-sensor
+        detection), for comparison.
+    push_impulse : float
+        Impulse of a horizontal push at the torso's centre of mass in [N s] (0: none).
+    push_time : float, optional
+        Start of the push in gait time in [s] (default: mid single support of ``push_step``).
+    push_step : int
+        Step whose mid single support is pushed when ``push_time`` is None.
+    push_direction : str
+        "left" (+y), "right" (-y), "forward" (+x) or "backward" (-x).
+    push_duration : float
+        Duration of the push in [s] (> 0).
 
     Returns
     -------
@@ -1709,4 +1751,117 @@ def walk_choose(
         ``rejected`` (why, None for the chosen one).
     """
 
+def walk_push_limit(
+    *,
+    steps: int = 5,
+    balance: bool = True,
+    push_step: int = 2,
+    push_time: float | None = None,
+    push_direction: str = "left",
+    push_duration: float = 0.05,
+    low: float = 0.0,
+    high: float = 1.5,
+    tol: float = 0.01,
+    noise_std: float = 0.0,
+    dead_sensors: list[str] | None = None,
+    slope: float = 0.0,
+    slope_axis: str = "x",
+    seed: int = 0,
+) -> dict[str, Any]:
+    """The largest push survived while walking (issue 5), by bisection of the impulse.
+
+    Parameters
+    ----------
+    steps : int
+        Steps of each trial walk.
+    balance : bool
+        Run the balance loop.
+    push_step : int
+        Step whose mid single support is pushed (when ``push_time`` is None).
+    push_time : float, optional
+        Start of the push in gait time in [s].
+    push_direction : str
+        "left", "right", "forward" or "backward".
+    push_duration : float
+        Duration of the push in [s].
+    low : float
+        Lower bound of the impulse in [N s].
+    high : float
+        Upper bound of the impulse in [N s].
+    tol : float
+        Tolerance of the bisection in [N s].
+    noise_std : float
+        Sensor noise in [N].
+    dead_sensors : list of str, optional
+        Names of dead sensors.
+    slope : float
+        Floor slope in [rad].
+    slope_axis : str
+        "x" or "y".
+    seed : int
+        Sensor-noise seed.
+
+    Returns
+    -------
+    dict
+        ``survived`` and ``fell`` [N s], ``survived_low``, ``fell_high``, ``runs``,
+        ``push_time`` [s], ``balance``.
+    """
+
 # --- end walk ---
+
+# --- walk_sagittal ---
+
+def walk_sagittal(
+    *,
+    steps: int | None = None,
+    step_length: float | None = None,
+    gait: dict[str, Any] | None = None,
+    gravity_feedforward: float = 1.0,
+    settle: float = 0.5,
+    slope: float = 0.0,
+    seed: int = 0,
+    log_period: float | None = None,
+    progress: Any = None,
+) -> tuple[dict[str, Any], dict[str, NDArray[np.float64]]]:
+    """The default robot walks in the 2D sagittal model (x-z plane, rapier2d).
+
+    The same gait as :func:`walk` (cubics [4.55]-[4.61] through the leg inverse
+    kinematics, with a gravity feed-forward) drives the hip-pitch, knee and ankle-pitch
+    servos; the roll joints are frozen and there is no lateral loop (the robot cannot fall
+    sideways in this plane). The ZMP criterion [4.8] is checked on the stance foot's
+    support interval (heel to toe contact).
+
+    Parameters
+    ----------
+    steps : int, optional
+        Number of steps (default 10).
+    step_length : float, optional
+        Step length in [m] (default 0.03).
+    gait : dict, optional
+        Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
+        ...; see ``dany.trajectory.Gait``); the lateral ones have no effect in this plane.
+    gravity_feedforward : float
+        Gain of the gravity feed-forward in [-] (0 off, 1 full static torque / stiffness).
+    settle : float
+        Time to move from the home pose to the gait's first pose in [s].
+    slope : float
+        Sagittal floor slope in [rad], a rotation about +y (positive: downhill ahead).
+    seed : int
+        Sensor-noise seed.
+    log_period : float, optional
+        Log period in [s] (default: the controller period, 0.01 s).
+    progress : callable, optional
+        Called with the fraction done in [-] about 100 times; returning False stops.
+
+    Returns
+    -------
+    tuple of (dict, dict)
+        The report (steps, planned_steps, distance [m], planned_distance [m], fell,
+        fall_time [s], single_support_time [s], single_support_inside_share, min_margin
+        [m], worst_margin [m], worst_margin_all [m], zmp_error_rms [m], max_torso_pitch
+        [rad], sim_time [s], wall_time [s], real_time_factor, step_length [m], period
+        [s], plane) and the log (column name -> numpy array).
+    """
+
+# --- end walk_sagittal ---

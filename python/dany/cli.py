@@ -209,7 +209,7 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
 def _walk(args: argparse.Namespace) -> dict[str, Any]:
     import math
 
-    from dany.walk import summary_lines, walk, walk_choose
+    from dany.walk import summary_lines, walk, walk_choose, walk_push_limit
 
     gait: dict[str, Any] = {}
     for key in ("period", "hip_height", "lateral_shift"):
@@ -226,6 +226,36 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         slope=math.radians(args.slope_deg),
         seed=args.seed,
     )
+    disturbances: dict[str, Any] = dict(
+        slope_axis=args.slope_axis,
+        tilt=math.radians(args.tilt_deg),
+        tilt_rate=math.radians(args.tilt_rate_degps),
+        noise_std=args.noise_n,
+        dead_sensors=args.dead_sensor or None,
+        push_impulse=args.push_ns,
+        push_time=args.push_time_s,
+        push_step=args.push_step,
+        push_direction=args.push_direction,
+    )
+    if args.push_limit:
+        rows: dict[str, Any] = {}
+        for on in (True, False):
+            if not args.json:
+                state = "on" if on else "off"
+                print(f"searching the largest {args.push_direction} push, balance {state} ...", file=sys.stderr)
+            rows["balance_on" if on else "balance_off"] = walk_push_limit(
+                steps=min(args.steps, args.push_step + 3),
+                balance=on,
+                push_step=args.push_step,
+                push_time=args.push_time_s,
+                push_direction=args.push_direction,
+                noise_std=args.noise_n,
+                dead_sensors=args.dead_sensor or None,
+                slope=math.radians(args.slope_deg),
+                slope_axis=args.slope_axis,
+                seed=args.seed,
+            )
+        return rows
     chosen: dict[str, Any] | None = None
     if args.choose:
         candidates = [{"period": p, "t_s": 0.8} for p in (1.6, 1.8, 2.0)] + [{"t_s": 0.6, "t_m": 0.3}]
@@ -257,7 +287,20 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
             file=sys.stderr,
             flush=True,
         )
-    report, log = walk(progress=progress, **common)
+    if args.dim == "sagittal":
+        from dany.walk_sagittal import walk_sagittal
+
+        report, log = walk_sagittal(
+            steps=args.steps,
+            step_length=args.step_length_mm * 1e-3,
+            gait=gait,
+            gravity_feedforward=args.feedforward,
+            slope=math.radians(args.slope_deg),
+            seed=args.seed,
+            progress=progress,
+        )
+    else:
+        report, log = walk(progress=progress, **common, **disturbances)
     out = pathlib.Path(args.out)
     plots: list[str] = []
     if not args.no_plots:
@@ -269,7 +312,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         from dany.plot import animate_run, plot_run
 
         out.mkdir(parents=True, exist_ok=True)
-        fig = plot_run(log, joints=["left_hip_roll", "left_knee", "right_hip_roll", "right_knee"])
+        roll = "pitch" if args.dim == "sagittal" else "roll"
+        fig = plot_run(log, joints=[f"left_hip_{roll}", "left_knee", f"right_hip_{roll}", "right_knee"])
         fig.savefig(out / "walk.png", dpi=110)
         plt.close(fig)
         plots.append(str(out / "walk.png"))
@@ -419,6 +463,13 @@ def build_parser() -> argparse.ArgumentParser:
         "real-time factor; writes walk.png and walk.gif to --out.",
     )
     w.add_argument("--steps", type=int, default=10, help="number of steps (>= 1) [default 10]")
+    w.add_argument(
+        "--dim",
+        choices=["3d", "sagittal"],
+        default="3d",
+        help="model: the 3D robot, or the 2D sagittal model (x-z plane, no lateral loop; "
+        "--slope-deg then tilts about y) [default 3d]",
+    )
     w.add_argument("--step-length-mm", type=float, default=30.0, help="step length in [mm] [default 30]")
     w.add_argument(
         "--balance",
@@ -442,7 +493,56 @@ def build_parser() -> argparse.ArgumentParser:
         default=1.0,
         help="gravity feed-forward gain [-] (0 off, 1 static torque / servo stiffness) [default 1]",
     )
-    w.add_argument("--slope-deg", type=float, default=0.0, help="frontal-plane floor slope in [deg] [default 0: flat]")
+    w.add_argument(
+        "--slope-deg", type=float, default=0.0, help="floor slope about --slope-axis in [deg] [default 0: flat]"
+    )
+    w.add_argument(
+        "--slope-axis",
+        choices=("x", "y"),
+        default="x",
+        help="axis of --slope-deg / --tilt-deg: x frontal plane, y sagittal plane [default x]",
+    )
+    w.add_argument(
+        "--tilt-deg",
+        type=float,
+        default=0.0,
+        help="slowly tilting floor: 0 -> +A -> -A -> 0 of amplitude A in [deg], from 1 s after the settle "
+        "[default 0: none]",
+    )
+    w.add_argument(
+        "--tilt-rate-degps", type=float, default=0.5, help="rate of the tilting floor in [deg/s] [default 0.5]"
+    )
+    w.add_argument(
+        "--noise-n", type=float, default=0.0, help="force-sensor noise, standard deviation in [N] [default 0]"
+    )
+    w.add_argument(
+        "--dead-sensor",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="a sensor that reads 0 (repeatable), e.g. left_toe_out [default none]",
+    )
+    w.add_argument(
+        "--push-ns", type=float, default=0.0, help="push on the torso: impulse in [N s] over 50 ms [default 0: none]"
+    )
+    w.add_argument(
+        "--push-time-s",
+        type=float,
+        default=None,
+        help="start of the push in gait time [s] [default: mid single support of --push-step]",
+    )
+    w.add_argument("--push-step", type=int, default=2, help="step pushed in its mid single support [default 2]")
+    w.add_argument(
+        "--push-direction",
+        choices=("left", "right", "forward", "backward"),
+        default="left",
+        help="direction of the push (left +y, right -y) [default left]",
+    )
+    w.add_argument(
+        "--push-limit",
+        action="store_true",
+        help="instead of walking, search the largest push survived [N s] with the balance loop on and off",
+    )
     w.add_argument(
         "--choose",
         action="store_true",

@@ -158,7 +158,7 @@ class Simulation(_Simulation):
         Parameters
         ----------
         duration : float
-            Simulated time to run, in [s].
+            Simulated time to run, in [s], >= 0 and at most 1e9 physics steps.
         controller : None, "hold" or callable
             None or "hold" holds the current targets (a Rust controller: no Python per
             tick). A callable gets a dict (``time`` [s], ``q`` [rad], ``qd`` [rad/s],
@@ -168,7 +168,8 @@ class Simulation(_Simulation):
             new targets (an array, a dict joint name -> target, or None to keep them).
         progress : bool or callable, optional
             True draws a text bar on stderr; a callable gets the fraction done (0..1)
-            about 100 times and may return False to stop.
+            about 100 times and may return False to stop; an exception it raises stops
+            the run and propagates.
 
         Returns
         -------

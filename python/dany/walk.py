@@ -11,6 +11,12 @@ support polygon, worst margin, real-time factor) and the log.
 :func:`walk_choose` walks several candidate gaits and keeps the one with the best
 worst-case margin (section 5.6, step 3).
 
+Robustness (issue 5): :func:`walk` takes sensor noise (``noise_std`` [N]), dead sensors
+(``dead_sensors``, by name), a push on the torso (``push_impulse`` [N s], ``push_time`` [s]
+or ``push_step``, ``push_direction``), a fixed slope (``slope`` [rad] about ``slope_axis``)
+or a slowly tilting floor (``tilt`` [rad] at ``tilt_rate`` [rad/s]);
+:func:`walk_push_limit` finds the largest push survived at a fixed phase of the gait.
+
 Units are SI: [m], [s], [rad].
 
 Examples
@@ -25,9 +31,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from dany._dany import walk, walk_choose
+from dany._dany import walk, walk_choose, walk_push_limit
 
-__all__ = ["walk", "walk_choose", "summary_lines"]
+__all__ = ["walk", "walk_choose", "walk_push_limit", "summary_lines"]
 
 
 def summary_lines(report: dict[str, Any]) -> list[str]:
@@ -52,4 +58,8 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
         f"ZMP inside (>=2mm) {100 * r['single_support_inside_share']:.1f} % of single support",
         f"worst margin       {1e3 * r['worst_margin']:.2f} mm (single support)",
         f"real-time factor   {r['real_time_factor']:.1f}",
-    ]
+    ] + (
+        [f"push               {r['push_impulse']:.3f} N s at gait time {r['push_time']:.2f} s"]
+        if r.get("push_impulse")
+        else []
+    )

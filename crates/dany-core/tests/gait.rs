@@ -296,3 +296,33 @@ fn choose_gait_ranks_and_explains() {
     let tr = gait_zmp(&g, &geo, &m, &o).unwrap();
     assert!(tr.margin.iter().all(|&x| x > 0.0));
 }
+
+/// Regression: a tiny `dt` made `times` ask for ~10^20 samples (a capacity-overflow
+/// panic, or an abort on allocation); it is now a range error naming `dt`, and the
+/// finest accepted grid still ends at the duration.
+#[test]
+fn times_with_a_tiny_dt_is_a_range_error() {
+    let g = Gait::new(GaitParams::default()).unwrap();
+    for dt in [
+        1e-320,
+        1e-12,
+        g.duration() / (2.0 * MAX_GRID_SAMPLES as f64),
+    ] {
+        match g.times(dt) {
+            Err(Error::OutOfRange { parameter, .. }) => assert_eq!(parameter, "dt"),
+            other => panic!("dt = {dt}: {other:?}"),
+        }
+    }
+    let ts = g.times(g.duration() / 1000.0).unwrap();
+    assert!((ts[ts.len() - 1] - g.duration()).abs() < 1e-12);
+}
+
+/// Regression: lengths near f64::MAX passed validation and the gait's cubics were NaN.
+#[test]
+fn overflowing_gait_is_rejected() {
+    let p = GaitParams {
+        hip_x_mid: 1e308,
+        ..GaitParams::default()
+    };
+    assert!(matches!(Gait::new(p), Err(Error::Invalid { .. })));
+}

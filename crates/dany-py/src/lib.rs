@@ -18,6 +18,7 @@ mod kinematics;
 mod sim;
 mod trajectory;
 mod walk;
+mod walk_sagittal;
 mod zmp;
 
 /// The extension module. The public API is re-exported by the `dany` package.
@@ -33,5 +34,6 @@ fn _dany(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     balance::register(m)?;
     walk::register(m)?;
+    walk_sagittal::register(m)?;
     Ok(())
 }

@@ -202,6 +202,8 @@ impl PySimulation {
                 })?;
             dead.push(i);
         }
+        // Checked even for a flat floor, which ignores it: a typo must not pass silently.
+        axis_of(floor_axis)?;
         let floor = match floor {
             "flat" => Floor::Flat,
             "slope" => Floor::Slope {
@@ -485,7 +487,8 @@ impl PySimulation {
     /// Runs for `duration` [s]. `controller`: None or "hold" (hold the current targets), or
     /// a callable taking a dict of the tick's inputs and returning targets (array or dict)
     /// or None. `progress`: a callable taking the fraction done (0..1), called about 100
-    /// times; returning False stops the run. Returns the run statistics as a dict.
+    /// times; returning False stops the run, raising stops it and re-raises. Returns the
+    /// run statistics as a dict.
     #[pyo3(signature = (duration, controller=None, progress=None))]
     fn run<'py>(
         &mut self,
@@ -514,6 +517,8 @@ impl PySimulation {
         };
         let progress = progress.map(|p| p.unbind());
         let sim = &mut self.sim;
+        // An exception raised by `progress` stops the run and is re-raised after it.
+        let mut progress_error: Option<PyErr> = None;
         let stats = py
             .detach(|| {
                 let mut next = 0.0;
@@ -527,7 +532,7 @@ impl PySimulation {
                         Some(p) => Python::attach(|py| match p.bind(py).call1((f,)) {
                             Ok(r) => !(r.extract::<bool>().is_ok_and(|b| !b)),
                             Err(e) => {
-                                e.print(py);
+                                progress_error = Some(e);
                                 false
                             }
                         }),
@@ -536,6 +541,9 @@ impl PySimulation {
                 each!(&mut *sim, s => s.run(duration, boxed.as_mut(), Some(&mut cb)))
             })
             .py()?;
+        if let Some(e) = progress_error {
+            return Err(e);
+        }
         let d = PyDict::new(py);
         d.set_item("ticks", stats.ticks)?;
         d.set_item("steps", stats.steps)?;

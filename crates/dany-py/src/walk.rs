@@ -4,9 +4,10 @@
 use dany_core::kinematics::Side;
 use dany_core::trajectory::{GaitCandidate, GaitParams};
 use dany_sim::walk::{
-    BalanceMemory, WalkParams, WalkReport, ZmpFrame, choose_walk, walk_dany_walker,
+    BalanceMemory, PushDirection, WalkParams, WalkPush, WalkReport, ZmpFrame, choose_walk,
+    largest_walk_push, tilting_floor, walk_dany_walker_pushed,
 };
-use dany_sim::{Floor, SimConfig, TiltAxis};
+use dany_sim::{Floor, SensorModel, SimConfig, TiltAxis};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -140,6 +141,60 @@ fn walk_report_dict<'py>(py: Python<'py>, r: &WalkReport) -> PyResult<Bound<'py,
     Ok(d)
 }
 
+/// The disturbances of a walk from the keyword arguments (issue 5, robustness).
+struct WalkDisturbances<'a> {
+    slope_axis: &'a str,
+    tilt: f64,
+    tilt_rate: f64,
+    noise_std: f64,
+    sensor_cutoff_hz: Option<f64>,
+    dead_sensors: Vec<String>,
+    raw_sensing: bool,
+}
+
+impl Default for WalkDisturbances<'_> {
+    fn default() -> Self {
+        Self {
+            slope_axis: "x",
+            tilt: 0.0,
+            tilt_rate: 0.5f64.to_radians(),
+            noise_std: 0.0,
+            sensor_cutoff_hz: None,
+            dead_sensors: Vec::new(),
+            raw_sensing: false,
+        }
+    }
+}
+
+fn walk_axis(name: &str) -> PyResult<TiltAxis> {
+    match name {
+        "x" => Ok(TiltAxis::X),
+        "y" => Ok(TiltAxis::Y),
+        other => Err(DanyError::new_err(format!(
+            "slope_axis = {other:?}: accepted \"x\" (frontal plane) or \"y\" (sagittal plane)"
+        ))),
+    }
+}
+
+/// The push from its keyword arguments (None without impulse).
+fn walk_push(
+    params: &WalkParams,
+    impulse: f64,
+    time: Option<f64>,
+    step: usize,
+    direction: &str,
+    duration: f64,
+) -> PyResult<Option<WalkPush>> {
+    let direction = PushDirection::named(direction).py()?;
+    let mut p = WalkPush::mid_single_support(impulse, direction, step, &params.gait).py()?;
+    p.duration = duration;
+    if let Some(t) = time {
+        p.at = t;
+    }
+    p.validate().py()?;
+    Ok((impulse != 0.0).then_some(p))
+}
+
 /// Builds the walk settings and the simulation settings from the keyword arguments.
 fn walk_setup(
     steps: Option<usize>,
@@ -157,6 +212,7 @@ fn walk_setup(
     slope: f64,
     seed: u64,
     log_period: Option<f64>,
+    dist: &WalkDisturbances<'_>,
 ) -> PyResult<(WalkParams, SimConfig)> {
     let mut p = WalkParams::DANY_WALKER;
     if let Some(g) = gait {
@@ -196,18 +252,46 @@ fn walk_setup(
             )));
         }
     };
-    let floor = if slope == 0.0 {
+    if dist.raw_sensing {
+        p.sensing = dany_sim::walk::WalkSensing::RAW;
+    }
+    let axis = walk_axis(dist.slope_axis)?;
+    if slope != 0.0 && dist.tilt != 0.0 {
+        return Err(DanyError::new_err(
+            "slope and tilt: give one of them (a fixed slope or a slowly tilting floor)",
+        ));
+    }
+    let floor = if dist.tilt != 0.0 {
+        tilting_floor(axis, dist.tilt, dist.tilt_rate, p.settle + 1.0).py()?
+    } else if slope == 0.0 {
         Floor::Flat
     } else {
-        Floor::Slope {
-            axis: TiltAxis::X,
-            angle: slope,
-        }
+        Floor::Slope { axis, angle: slope }
     };
+    let robot = dany_sim::Robot::dany_walker().py()?;
+    let mut dead = Vec::with_capacity(dist.dead_sensors.len());
+    for name in &dist.dead_sensors {
+        match robot.sensors.iter().position(|s| &s.name == name) {
+            Some(i) => dead.push(i),
+            None => {
+                let known: Vec<&str> = robot.sensors.iter().map(|s| s.name.as_str()).collect();
+                return Err(DanyError::new_err(format!(
+                    "unknown sensor {name:?} in dead_sensors; known: {}",
+                    known.join(", ")
+                )));
+            }
+        }
+    }
     let config = SimConfig {
         floor,
         seed,
         log_period,
+        sensor: SensorModel {
+            noise_std: dist.noise_std,
+            cutoff_hz: dist.sensor_cutoff_hz,
+            dead,
+            ..SensorModel::default()
+        },
         ..SimConfig::default()
     };
     Ok((p, config))
@@ -217,7 +301,11 @@ fn walk_setup(
 #[pyfunction]
 #[pyo3(signature = (*, steps=None, step_length=None, balance=true, gait=None, gu=0.004, ge=50.0,
     gr=0.5, phi_limit=0.3, gravity_feedforward=1.0, settle=0.5, memory="per_support",
-    zmp_frame="feet", slope=0.0, seed=0, log_period=None, progress=None))]
+    zmp_frame="feet", slope=0.0, seed=0, log_period=None, progress=None, slope_axis="x",
+    tilt=0.0, tilt_rate=0.008726646259971648, noise_std=0.0, sensor_cutoff_hz=None,
+    dead_sensors=None, raw_sensing=false, push_impulse=0.0, push_time=None, push_step=2,
+    push_direction="left", push_duration=0.05))]
+#[allow(clippy::too_many_arguments)]
 fn walk<'py>(
     py: Python<'py>,
     steps: Option<usize>,
@@ -236,7 +324,28 @@ fn walk<'py>(
     seed: u64,
     log_period: Option<f64>,
     progress: Option<Bound<'py, PyAny>>,
+    slope_axis: &str,
+    tilt: f64,
+    tilt_rate: f64,
+    noise_std: f64,
+    sensor_cutoff_hz: Option<f64>,
+    dead_sensors: Option<Vec<String>>,
+    raw_sensing: bool,
+    push_impulse: f64,
+    push_time: Option<f64>,
+    push_step: usize,
+    push_direction: &str,
+    push_duration: f64,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let dist = WalkDisturbances {
+        slope_axis,
+        tilt,
+        tilt_rate,
+        noise_std,
+        sensor_cutoff_hz,
+        dead_sensors: dead_sensors.unwrap_or_default(),
+        raw_sensing,
+    };
     let (params, config) = walk_setup(
         steps,
         step_length,
@@ -253,7 +362,21 @@ fn walk<'py>(
         slope,
         seed,
         log_period,
+        &dist,
     )?;
+    let push = if push_impulse != 0.0 {
+        let steps = params.gait.steps;
+        walk_push(
+            &params,
+            push_impulse,
+            push_time,
+            push_step.min(steps.saturating_sub(1)),
+            push_direction,
+            push_duration,
+        )?
+    } else {
+        None
+    };
     let progress = progress.map(|p| p.unbind());
     let (report, sim) = py
         .detach(|| {
@@ -274,13 +397,15 @@ fn walk<'py>(
                     }),
                 }
             };
-            walk_dany_walker(config, &params, Some(&mut cb))
+            walk_dany_walker_pushed(config, &params, push.as_ref(), Some(&mut cb))
         })
         .py()?;
     let d = walk_report_dict(py, &report)?;
     d.set_item("balance", balance)?;
     d.set_item("step_length", params.gait.step_length)?;
     d.set_item("period", params.gait.period)?;
+    d.set_item("push_impulse", push.map_or(0.0, |p| p.impulse))?;
+    d.set_item("push_time", push.map(|p| p.at))?;
     let log = PyDict::new(py);
     let l = sim.log();
     for (name, col) in l.names().iter().zip(l.columns()) {
@@ -330,6 +455,7 @@ fn walk_choose<'py>(
         slope,
         seed,
         None,
+        &WalkDisturbances::default(),
     )?;
     let mut cands = Vec::with_capacity(candidates.len());
     for c in candidates.iter() {
@@ -354,8 +480,78 @@ fn walk_choose<'py>(
     Ok(out)
 }
 
+/// The largest push survived while walking: bisection of the impulse of a push at a
+/// fixed time of the gait (the middle of single support of `push_step` by default).
+#[pyfunction]
+#[pyo3(signature = (*, steps=5, balance=true, push_step=2, push_time=None, push_direction="left",
+    push_duration=0.05, low=0.0, high=1.5, tol=0.01, noise_std=0.0, dead_sensors=None,
+    slope=0.0, slope_axis="x", seed=0))]
+#[allow(clippy::too_many_arguments)]
+fn walk_push_limit<'py>(
+    py: Python<'py>,
+    steps: usize,
+    balance: bool,
+    push_step: usize,
+    push_time: Option<f64>,
+    push_direction: &str,
+    push_duration: f64,
+    low: f64,
+    high: f64,
+    tol: f64,
+    noise_std: f64,
+    dead_sensors: Option<Vec<String>>,
+    slope: f64,
+    slope_axis: &str,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dist = WalkDisturbances {
+        slope_axis,
+        noise_std,
+        dead_sensors: dead_sensors.unwrap_or_default(),
+        ..WalkDisturbances::default()
+    };
+    let base = WalkParams::DANY_WALKER_BALANCE;
+    let (params, config) = walk_setup(
+        Some(steps),
+        None,
+        balance,
+        None,
+        base.gu,
+        base.ge,
+        base.gr,
+        WalkParams::DANY_WALKER.phi_limit,
+        1.0,
+        WalkParams::DANY_WALKER.settle,
+        "per_support",
+        "feet",
+        slope,
+        seed,
+        None,
+        &dist,
+    )?;
+    let direction = PushDirection::named(push_direction).py()?;
+    let mut push = WalkPush::mid_single_support(0.0, direction, push_step, &params.gait).py()?;
+    push.duration = push_duration;
+    if let Some(t) = push_time {
+        push.at = t;
+    }
+    let lim = py
+        .detach(|| largest_walk_push(&config, &params, &push, (low, high, tol)))
+        .py()?;
+    let d = PyDict::new(py);
+    d.set_item("survived", lim.survived)?;
+    d.set_item("fell", lim.fell)?;
+    d.set_item("survived_low", lim.survived_low)?;
+    d.set_item("fell_high", lim.fell_high)?;
+    d.set_item("runs", lim.runs)?;
+    d.set_item("push_time", push.at)?;
+    d.set_item("balance", balance)?;
+    Ok(d)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(walk, m)?)?;
+    m.add_function(wrap_pyfunction!(walk_push_limit, m)?)?;
     m.add_function(wrap_pyfunction!(walk_choose, m)?)?;
     Ok(())
 }

@@ -157,6 +157,12 @@ pub(crate) trait Plant {
     fn log_mut(&mut self) -> &mut crate::log::Log;
 }
 
+/// The most physics steps one run may take [-] (about 11.6 days at 1 ms).
+pub const MAX_RUN_STEPS: u64 = 1_000_000_000;
+
+/// The most log rows and tick times reserved before a run [-].
+const MAX_RESERVED: usize = 1 << 22;
+
 /// The fixed-step loop shared by every model: `controller` ticks every controller period
 /// (the first tick at the current time), physics every `dt`, a log row every log period;
 /// per-tick compute times, deadline misses, optional wall-clock pacing, fall detection.
@@ -167,14 +173,22 @@ pub(crate) fn run_fixed_step<P: Plant>(
     mut progress: Option<&mut dyn FnMut(f64) -> bool>,
 ) -> Result<crate::world::RunStats> {
     use std::time::{Duration, Instant};
-    dany_core::error::non_negative("duration", duration)?;
     let (dt, per_tick, per_log) = sim.timing();
+    // At most MAX_RUN_STEPS physics steps per call: a longer (or infinite) duration
+    // would overflow the step count and the buffers' capacity.
+    dany_core::error::in_range(
+        "duration",
+        duration,
+        dany_core::Interval::closed(0.0, MAX_RUN_STEPS as f64 * dt),
+    )?;
     let (per_tick, per_log) = (per_tick as u64, per_log as u64);
     let total_steps = (duration / dt).round() as u64;
     let ticks = total_steps.div_ceil(per_tick) as usize;
     let rows = total_steps.div_ceil(per_log) as usize + 1;
-    sim.log_mut().reserve(rows);
-    let mut times: Vec<f64> = Vec::with_capacity(ticks);
+    // Reserved up front so that the loop does not allocate; very long runs grow
+    // (rarely, amortised) past this cap instead of asking for it all at once.
+    sim.log_mut().reserve(rows.min(MAX_RESERVED));
+    let mut times: Vec<f64> = Vec::with_capacity(ticks.min(MAX_RESERVED));
     let mut scratch = vec![0.0; sim.num_joints()];
     let mut stats = crate::world::RunStats::default();
     let config = sim.settings();

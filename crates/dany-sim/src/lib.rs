@@ -19,6 +19,7 @@ pub mod model;
 pub mod planar;
 pub mod sensing;
 pub mod walk;
+pub mod walk_sagittal;
 pub mod world;
 
 pub use controller::{ControlInput, Controller, HoldPose, Imu, NoController};

@@ -112,6 +112,54 @@ pub struct WalkParams {
     pub zmp_frame: ZmpFrame,
     /// How the balance loop keeps its correction between phases.
     pub memory: BalanceMemory,
+    /// How the balance loop reads the force sensors (swing-foot gating, dead sensors,
+    /// filtering).
+    pub sensing: WalkSensing,
+}
+
+/// How the walk's balance loop reads the force sensors (issue 5, robustness: noise and a
+/// dead sensor per foot). Not in the chapter; each option is off with its zero value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkSensing {
+    /// In planned single support, ignore the swing foot's sensors (default true). A noisy
+    /// sensor of a foot in the air reads the positive part of its noise (readings are
+    /// clamped at 0): with 2 N of noise the three sensors of the lifted foot "carry" about
+    /// 2.4 N, which pulls the measured lateral ZMP some 10 mm toward the swing foot.
+    pub gate_swing_foot: bool,
+    /// A sensor that reads below [`MIN_FORCE`] for this long \[s\] while the other sensors
+    /// of its foot carry more than half the robot's weight is taken as dead (0: never),
+    /// default 0.3 s. A healthy sensor reads 0 only while the foot's centre of pressure is on
+    /// the line through the other two, the edge of the support polygon; a reading above
+    /// [`MIN_FORCE`] clears the verdict at once. A dead sensor's force is estimated from
+    /// the weight: the robot's weight (the mass model's) minus every live reading, shared
+    /// among the dead sensors in proportion to the live load of their feet (in single
+    /// support: all of it to the stance foot, as statics requires).
+    pub dead_sensor_time: f64,
+    /// Time constant \[s\] of a first-order low-pass on the measured lateral ZMP before
+    /// the fuzzy PD (0: none, the default).
+    pub zmp_filter: f64,
+}
+
+impl WalkSensing {
+    /// The defaults: swing foot gated, dead sensors detected after 0.3 s, no filter.
+    pub const DEFAULT: Self = Self {
+        gate_swing_foot: true,
+        dead_sensor_time: 0.3,
+        zmp_filter: 0.0,
+    };
+
+    /// The raw readings: no gating, no dead-sensor detection, no filter.
+    pub const RAW: Self = Self {
+        gate_swing_foot: false,
+        dead_sensor_time: 0.0,
+        zmp_filter: 0.0,
+    };
+}
+
+impl Default for WalkSensing {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 /// How the balance loop's accumulated correction φ is kept over the walk.
@@ -178,6 +226,7 @@ impl WalkParams {
         settle: 0.5,
         zmp_frame: ZmpFrame::Feet,
         memory: BalanceMemory::PerSupport,
+        sensing: WalkSensing::DEFAULT,
     };
 
     /// Total time of the walk, settle included \[s\].
@@ -227,6 +276,15 @@ pub struct WalkController {
     phis: [f64; 3],
     phi: f64,
     last: WalkTick,
+    /// Per sensor: the readings with dead sensors estimated \[N\], ticks read below
+    /// [`MIN_FORCE`] with a loaded foot, whether taken as dead.
+    forces: Vec<f64>,
+    low_ticks: Vec<u32>,
+    dead: Vec<bool>,
+    /// Per foot: the centre of pressure of `forces` in the foot's frame \[m\].
+    cops: Vec<Option<[f64; 2]>>,
+    /// The filtered measurement \[m\].
+    filtered: Option<f64>,
 }
 
 /// Smooth 0 -> 1 with zero end slopes, for `s` in \[0, 1\].
@@ -288,6 +346,8 @@ impl WalkController {
             dany_core::Interval::closed(0.0, 2.0),
         )?;
         dany_core::error::non_negative("settle", params.settle)?;
+        dany_core::error::non_negative("dead_sensor_time", params.sensing.dead_sensor_time)?;
+        dany_core::error::non_negative("zmp_filter", params.sensing.zmp_filter)?;
         let fuzzy = match params.balance {
             Some(p) => Some(FuzzyPd::new(p)?),
             None => None,
@@ -303,6 +363,8 @@ impl WalkController {
             })
             .collect();
         let n = names.len();
+        let ns = robot.sensors.len();
+        let nf = robot.feet.len();
         Ok(Self {
             params,
             gait,
@@ -324,6 +386,11 @@ impl WalkController {
                 measured: None,
                 phi: 0.0,
             },
+            forces: vec![0.0; ns],
+            low_ticks: vec![0; ns],
+            dead: vec![false; ns],
+            cops: vec![None; nf],
+            filtered: None,
         })
     }
 
@@ -446,23 +513,103 @@ impl WalkController {
         }
     }
 
+    /// Which sensors the controller currently takes as dead (see
+    /// [`WalkSensing::dead_sensor_time`]).
+    pub fn dead_sensors(&self) -> &[bool] {
+        &self.dead
+    }
+
+    /// Updates the dead-sensor verdicts from one input and fills the corrected readings
+    /// and the feet's centres of pressure \[4.9\]. Allocation-free.
+    fn condition(&mut self, input: &ControlInput<'_>) {
+        let n = self.forces.len().min(input.sensor_forces.len());
+        let weight = self.mass.total_mass() * G;
+        let limit = if input.period > 0.0 {
+            (self.params.sensing.dead_sensor_time / input.period).round() as u32
+        } else {
+            0
+        };
+        let mut foot_load = [0.0; 2];
+        for i in 0..n {
+            let foot = self.foot_of_sensor[i];
+            if foot < 2 {
+                foot_load[foot] += input.sensor_forces[i];
+            }
+        }
+        let (mut live, mut dead_share) = (0.0, [0.0; 2]);
+        for i in 0..n {
+            let f = input.sensor_forces[i];
+            let foot = self.foot_of_sensor[i];
+            let others = if foot < 2 { foot_load[foot] - f } else { 0.0 };
+            if f > MIN_FORCE {
+                self.low_ticks[i] = 0;
+                self.dead[i] = false;
+            } else if limit > 0 && others > 0.5 * weight {
+                self.low_ticks[i] = self.low_ticks[i].saturating_add(1);
+                if self.low_ticks[i] >= limit {
+                    self.dead[i] = true;
+                }
+            }
+            if self.dead[i] && foot < 2 {
+                dead_share[foot] = foot_load[foot];
+            } else {
+                live += f;
+            }
+        }
+        let missing = (weight - live).max(0.0);
+        let total_share = dead_share[0] + dead_share[1];
+        // Dead sensors per foot, to share a foot's part among them.
+        let mut count = [0usize; 2];
+        for i in 0..n {
+            let foot = self.foot_of_sensor[i];
+            if self.dead[i] && foot < 2 {
+                count[foot] += 1;
+            }
+        }
+        for i in 0..n {
+            let foot = self.foot_of_sensor[i];
+            self.forces[i] = if self.dead[i] && foot < 2 && total_share > MIN_FORCE {
+                missing * dead_share[foot] / total_share / count[foot] as f64
+            } else {
+                input.sensor_forces[i]
+            };
+        }
+        let m = n.min(input.sensor_points.len());
+        crate::sensing::foot_cops(
+            &self.foot_of_sensor[..m],
+            &input.sensor_points[..m],
+            &self.forces[..m],
+            &mut self.cops,
+        );
+    }
+
     /// The lateral ZMP measured from one input in the frame of [`WalkParams::zmp_frame`]
-    /// \[m\] (`None` without load).
+    /// \[m\] (`None` without load), from the readings as conditioned by
+    /// [`WalkParams::sensing`] on the last tick (dead sensors estimated; the swing foot
+    /// ignored in single support if gated). With [`ZmpFrame::World`] the simulator's
+    /// combined ZMP of the raw readings is used as is.
     pub fn measure(&self, input: &ControlInput<'_>, s: &GaitSample) -> Option<f64> {
         match self.params.zmp_frame {
             ZmpFrame::World => input.zmp.map(|z| z[1]),
             ZmpFrame::Feet => {
                 let mut load = [0.0; 2];
-                for (i, &f) in input.sensor_forces.iter().enumerate() {
+                for (i, &f) in self.forces.iter().enumerate() {
                     let foot = self.foot_of_sensor.get(i).copied().unwrap_or(usize::MAX);
                     if foot < 2 {
                         load[foot] += f;
                     }
                 }
+                if self.params.sensing.gate_swing_foot {
+                    match s.phase {
+                        Phase::LeftSupport => load[1] = 0.0,
+                        Phase::RightSupport => load[0] = 0.0,
+                        Phase::DoubleSupport => {}
+                    }
+                }
                 let planned = [s.left_foot.y, s.right_foot.y];
                 let (mut sum, mut w) = (0.0, 0.0);
                 for foot in 0..2 {
-                    if let Some(Some(c)) = input.foot_cop.get(foot)
+                    if let Some(Some(c)) = self.cops.get(foot)
                         && load[foot] > MIN_FORCE
                     {
                         sum += load[foot] * (planned[foot] + c[1]);
@@ -483,6 +630,9 @@ impl Controller for WalkController {
         self.start = None;
         self.phis = [0.0; 3];
         self.phi = 0.0;
+        self.low_ticks.fill(0);
+        self.dead.fill(false);
+        self.filtered = None;
     }
 
     fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<()> {
@@ -494,7 +644,17 @@ impl Controller for WalkController {
         let t = self.gait_time(input.time);
         let s = self.gait.sample(t.max(0.0));
         let (mut l, mut r) = self.planned_targets(&s)?;
-        let measured = self.measure(input, &s);
+        self.condition(input);
+        let mut measured = self.measure(input, &s);
+        let tau = self.params.sensing.zmp_filter;
+        if let Some(y) = measured
+            && tau > 0.0
+        {
+            let a = input.period / (tau + input.period);
+            let f = self.filtered.map_or(y, |p| p + a * (y - p));
+            self.filtered = Some(f);
+            measured = Some(f);
+        }
         let setpoint = s.zmp_ref.y;
         let w = self.support_weights(&s);
         if let (Some(a), Some(y)) = (&mut self.fuzzy, measured) {

@@ -3,23 +3,31 @@
 #![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use dany_sim::{HoldPose, SensorModel, SimConfig, Simulation};
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+// Per thread: the test harness runs tests in parallel threads, and a global counter would
+// count the other test's allocations.
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCS.with(|a| a.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        ALLOCS.with(|a| a.set(a.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        ALLOCS.with(|a| a.set(a.get() + 1));
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -45,7 +53,7 @@ fn controller_tick_and_sensor_processing_allocate_nothing() {
     for _ in 0..50 {
         sim.step().unwrap();
     }
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = allocations();
     for _ in 0..200 {
         sim.process_sensors();
         sim.control_tick(&mut hold, &mut scratch).unwrap();
@@ -57,7 +65,7 @@ fn controller_tick_and_sensor_processing_allocate_nothing() {
             sim.com(),
         );
     }
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(
         after - before,
         0,
@@ -83,7 +91,7 @@ fn planar_controller_tick_and_sensor_processing_allocate_nothing() {
         for _ in 0..50 {
             sim.step().unwrap();
         }
-        let before = ALLOCS.load(Ordering::SeqCst);
+        let before = allocations();
         for _ in 0..200 {
             sim.process_sensors();
             sim.control_tick(&mut hold, &mut scratch).unwrap();
@@ -95,7 +103,7 @@ fn planar_controller_tick_and_sensor_processing_allocate_nothing() {
                 sim.com(),
             );
         }
-        let after = ALLOCS.load(Ordering::SeqCst);
+        let after = allocations();
         assert_eq!(
             after - before,
             0,

@@ -206,3 +206,23 @@ fn numerical_blow_up_stops_with_an_error_saying_when_and_where() {
         );
     }
 }
+
+/// Regression: a huge or infinite duration made the loop reserve ~10^311 log rows (a
+/// capacity-overflow panic); durations beyond MAX_RUN_STEPS physics steps are a range
+/// error naming `duration`, and nothing was simulated.
+#[test]
+fn an_endless_run_is_a_range_error() {
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let mut hold = HoldPose::new(vec![0.0; 10]);
+    let too_long = (dany_sim::controller::MAX_RUN_STEPS as f64 + 10.0) * sim.config().dt;
+    for d in [f64::INFINITY, f64::NAN, 1e308, too_long] {
+        match sim.run(d, &mut hold, None) {
+            Err(Error::Core(dany_core::Error::OutOfRange { parameter, .. }))
+            | Err(Error::Core(dany_core::Error::NotFinite { parameter, .. })) => {
+                assert_eq!(parameter, "duration")
+            }
+            other => panic!("duration {d}: {other:?}"),
+        }
+    }
+    assert_eq!(sim.steps(), 0);
+}

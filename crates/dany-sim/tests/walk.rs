@@ -114,15 +114,22 @@ fn balance_loop_corrects_a_short_lateral_shift() {
 }
 
 #[test]
-fn without_gravity_feed_forward_the_soft_servos_sag_and_it_falls() {
-    // DESIGN.md section 8: the stance leg sags under load without the feed-forward.
+fn without_gravity_feed_forward_the_soft_servos_sag_and_the_walk_fails() {
+    // DESIGN.md section 8: the stance leg sags under load without the feed-forward. The
+    // open-loop gait falls; the balance loop (gated sensors) keeps it up, but the true ZMP
+    // is inside for only about half of single support and the feet fall short.
     let p = WalkParams {
         gravity_feedforward: 0.0,
         ..with_steps(3)
     };
-    let r = walk(&p, Floor::Flat);
-    assert!(r.fell, "{r:?}");
-    assert!(r.steps < 3);
+    let off = walk(&WalkParams { balance: None, ..p }, Floor::Flat);
+    assert!(off.fell && off.steps < 3, "{off:?}");
+    let on = walk(&p, Floor::Flat);
+    assert!(on.fell || on.single_support_inside_share < 0.8, "{on:?}");
+    assert!(
+        on.fell || on.distance < 0.85 * on.planned_distance,
+        "{on:?}"
+    );
 }
 
 #[test]

@@ -76,11 +76,14 @@ impl Region {
 /// evaluates without branches (it vectorises). No checks: see [`fuzzy_pd_checked`].
 #[inline(always)]
 pub fn fuzzy_pd(e: f64, r: f64, l: f64) -> f64 {
-    let ec = e.clamp(-l, l);
-    let rc = r.clamp(-l, l);
+    // Evaluated on the inputs normalised by L, ê = Ê/L and r̂ = R̂/L in [−1, 1]:
+    // u* = L·(ê + r̂) / 2(2 − max(|ê|, |r̂|)), the same expression, but nothing
+    // overflows for L near f64::MAX (2L would): the quotient stays in [−1, 1].
+    let ec = e.clamp(-l, l) / l;
+    let rc = r.clamp(-l, l) / l;
     let m = ec.abs().max(rc.abs());
     // The clamp only removes rounding at the corners: |u*| <= L exactly.
-    (l * (ec + rc) / (2.0 * (2.0 * l - m))).clamp(-l, l)
+    (l * ((ec + rc) / (2.0 * (2.0 - m)))).clamp(-l, l)
 }
 
 /// [`fuzzy_pd`] with its inputs checked: finite `e`, `r`, and `l > 0`.
@@ -170,7 +173,8 @@ pub fn fuzzy_pd_rules_direct(e: f64, r: f64, l: f64) -> Result<f64> {
     finite("E", e)?;
     finite("R", r)?;
     positive("l", l)?;
-    let mu = |x: f64, sign: f64| ((l + sign * x) / (2.0 * l)).clamp(0.0, 1.0);
+    // (L ± x)/2L written as 1/2 ± x/2L: no overflow of 2L for L near f64::MAX.
+    let mu = |x: f64, sign: f64| (0.5 + 0.5 * sign * (x / l)).clamp(0.0, 1.0);
     let (ep, en, rp, rn) = (mu(e, 1.0), mu(e, -1.0), mu(r, 1.0), mu(r, -1.0));
     let and = TNorm::Minimum;
     let r1 = and.apply(ep, rp);
@@ -322,6 +326,26 @@ mod tests {
                     "printed formulas jump at ({e}, {r}) {ra:?}/{rb:?}"
                 );
             }
+        }
+    }
+
+    /// Regression: with L near f64::MAX, 2L overflowed and u* was NaN. First principles:
+    /// u* is homogeneous, u*(kE, kR; kL) = k·u*(E, R; L), and the printed formulas give
+    /// u*(L/2, 0) = L·(L/2)/(2·(3L/2)) = L/6 and u*(L, L) = L.
+    #[test]
+    fn huge_l_does_not_overflow() {
+        let l = f64::MAX;
+        assert_eq!(fuzzy_pd(l, l, l), l);
+        assert_eq!(fuzzy_pd(-l, -l, l), -l);
+        assert_eq!(fuzzy_pd(l, -l, l), 0.0);
+        let u = fuzzy_pd(0.5 * l, 0.0, l);
+        assert!((u / l - 1.0 / 6.0).abs() < 1e-15, "{u}");
+        let direct = fuzzy_pd_rules_direct(0.5 * l, 0.0, l).unwrap();
+        assert!((direct / l - 1.0 / 6.0).abs() < 1e-15, "{direct}");
+        for &(e, r) in &[(0.3, 0.1), (-0.7, 0.2), (1.5, -0.4), (0.0, 0.9)] {
+            let k = 1e300;
+            let big = fuzzy_pd(k * e, k * r, k);
+            assert!((big / k - fuzzy_pd(e, r, 1.0)).abs() < 1e-15, "{e} {r}");
         }
     }
 }

@@ -113,9 +113,9 @@ impl FuzzyPd {
         self.g_inc
     }
 
-    /// One controller tick: the output increment for this set point and measurement
-    /// (same unit as the measurement, e.g. [m] for a ZMP). Errors on non-finite input
-    /// (the state is then left unchanged).
+    /// One controller tick: the output increment (in the unit of G_u, e.g. \[rad\] for a
+    /// joint) for this set point and measurement (both in one unit, e.g. \[m\] for a
+    /// ZMP). Errors on non-finite input (the state is then left unchanged).
     #[inline]
     pub fn step(&mut self, setpoint: f64, measured: f64) -> Result<f64> {
         let error = finite("setpoint", setpoint)? - finite("measured", measured)?;
@@ -123,13 +123,18 @@ impl FuzzyPd {
     }
 
     /// One tick from an already formed, finite error = set point − measurement \[4.37\].
+    /// An error beyond ±f64::MAX (two finite inputs can differ by more) saturates there,
+    /// as does the rate: u\* saturates long before, and nothing becomes NaN.
     #[inline]
     pub fn step_error(&mut self, error: f64) -> f64 {
+        let error = error.clamp(-f64::MAX, f64::MAX);
         let p = &self.params;
         let rate = match self.previous_error {
             Some(previous) => (error - previous) / p.dt,
             None => 0.0,
         };
+        // Finite even when the difference overflows (Gr = 0 times inf would be NaN).
+        let rate = rate.clamp(-f64::MAX, f64::MAX);
         self.previous_error = Some(error);
         let e = p.ge * error;
         let u_star = fuzzy_pd(e, p.gr * rate, p.l);
@@ -362,5 +367,25 @@ mod tests {
         );
         assert!(FuzzyPdActuator::new(params(), 1.0, -0.1, 0.1).is_err());
         assert!(FuzzyPdActuator::new(params(), 0.0, 0.1, -0.1).is_err());
+    }
+
+    /// Regression: set point and measurement both finite but their difference beyond
+    /// f64::MAX gave an infinite error, then inf − inf = NaN for the rate and a NaN
+    /// increment; with Gr = 0, 0·inf was NaN too. The error saturates: a huge positive
+    /// error with no rate is region IC9 with R = 0, u* = L/2, times G_u (G_inc is 0 on
+    /// the first tick, so that one is 0).
+    #[test]
+    fn overflowing_error_saturates_instead_of_nan() {
+        for gr in [0.0, 0.1] {
+            let mut c = FuzzyPd::new(FuzzyPdParams { gr, ..params() }).unwrap();
+            let big = f64::MAX;
+            let u0 = c.step(big, -big).unwrap();
+            let u1 = c.step(big, -big).unwrap();
+            let u2 = c.step(-big, big).unwrap();
+            assert_eq!(u0, 0.0);
+            // G_inc = inc = 0.2 on the second tick; rate 0 -> u* = L/2.
+            assert!((u1 - 0.2 * 0.5).abs() < 1e-15, "{u1}");
+            assert!(u2.is_finite() && u2 <= 0.0, "{u2}");
+        }
     }
 }

@@ -63,19 +63,26 @@ pub enum MembershipFunction {
 }
 
 impl MembershipFunction {
-    /// Checks the parameters: finite, ordered, widths > 0 where a width divides.
+    /// Checks the parameters: finite, ordered, widths > 0 where a width divides, and
+    /// the span from the first to the last point finite (no overflow of f64).
     pub fn validate(&self) -> Result<()> {
         let ordered = |names: &'static str, v: &[f64]| -> Result<()> {
             for &x in v {
                 finite(names, x)?;
             }
-            if v.windows(2).all(|w| w[0] <= w[1]) {
-                Ok(())
-            } else {
+            if !v.windows(2).all(|w| w[0] <= w[1]) {
                 Err(Error::Invalid {
                     parameter: names,
                     message: "points must be in non-decreasing order",
                 })
+            } else if v.len() > 1 && !(v[v.len() - 1] - v[0]).is_finite() {
+                // The degrees divide by these widths: an infinite one made every degree 0.
+                Err(Error::Invalid {
+                    parameter: names,
+                    message: "the span from the first to the last point overflows f64",
+                })
+            } else {
+                Ok(())
             }
         };
         match *self {
@@ -249,6 +256,37 @@ mod tests {
             }
             .validate()
             .is_err()
+        );
+    }
+
+    /// Regression: a ramp over ±f64::MAX/… had an infinite width, every degree was
+    /// (x − start)/inf = 0 and the engine silently returned its default.
+    #[test]
+    fn an_overflowing_span_is_rejected() {
+        let big = 1e308;
+        for mf in [
+            MembershipFunction::RampUp {
+                start: -big,
+                end: big,
+            },
+            MembershipFunction::Triangle {
+                a: -big,
+                b: 0.0,
+                c: big,
+            },
+        ] {
+            assert!(
+                matches!(mf.validate(), Err(Error::Invalid { .. })),
+                "{mf:?}"
+            );
+        }
+        assert!(
+            MembershipFunction::RampUp {
+                start: -1e307,
+                end: 1e307
+            }
+            .validate()
+            .is_ok()
         );
     }
 }

@@ -30,4 +30,4 @@ pub use incremental::{FuzzyPd, FuzzyPdActuator, FuzzyPdParams, RampMode};
 pub use membership::MembershipFunction;
 pub use operators::{Implication, SNorm, TNorm};
 #[cfg(feature = "alloc")]
-pub use surface::ControlSurface;
+pub use surface::{ControlSurface, MAX_OVERSAMPLE};

@@ -10,6 +10,9 @@ use crate::Error;
 use crate::error::{Result, finite, positive};
 use crate::fuzzy::closed_form::fuzzy_pd;
 
+/// The largest `oversample` accepted by [`ControlSurface::max_error`].
+pub const MAX_OVERSAMPLE: usize = 64;
+
 /// u\*(E, R) sampled on a regular grid over `[-E_max, E_max] × [-R_max, R_max]` and
 /// evaluated by bilinear interpolation, inputs clamped to the grid.
 ///
@@ -42,7 +45,8 @@ impl ControlSurface {
         }
         let axis = |n: usize, m: f64| -> Vec<f64> {
             (0..n)
-                .map(|i| -m + 2.0 * m * i as f64 / (n - 1) as f64)
+                // m·(2i/(n−1) − 1), not −m + 2m·i/(n−1): no overflow for m near f64::MAX.
+                .map(|i| m * (2.0 * i as f64 / (n - 1) as f64 - 1.0))
                 .collect()
         };
         let e_axis = axis(n_e, e_max);
@@ -95,29 +99,35 @@ impl ControlSurface {
     }
 
     /// The largest |table − closed form| over a grid `oversample` times finer than the
-    /// table (cell centres and edges included), spanning the table's range.
+    /// table (cell centres and edges included), spanning the table's range [-].
+    /// `oversample` must be in \[1, [`MAX_OVERSAMPLE`]\]; the fine grid is not stored.
     pub fn max_error(&self, oversample: usize) -> Result<f64> {
-        if oversample == 0 {
+        if !(1..=MAX_OVERSAMPLE).contains(&oversample) {
             return Err(Error::OutOfRange {
                 parameter: "oversample",
-                value: 0.0,
-                accepted: crate::Interval::closed(1.0, f64::INFINITY),
+                value: oversample as f64,
+                accepted: crate::Interval::closed(1.0, MAX_OVERSAMPLE as f64),
             });
         }
-        let fine = |axis: &[f64]| -> Vec<f64> {
-            let k = oversample * 2;
-            let mut v = Vec::with_capacity((axis.len() - 1) * k + 1);
-            for w in axis.windows(2) {
-                for q in 0..k {
-                    v.push(w[0] + (w[1] - w[0]) * q as f64 / k as f64);
+        // The fine grid is walked, not stored: 2·oversample sub-steps per cell plus the
+        // last node of the axis.
+        let k = oversample * 2;
+        let fine = |axis: &[f64], idx: usize| -> f64 {
+            let cell = idx / k;
+            match axis.get(cell + 1) {
+                Some(&hi) => {
+                    let lo = axis[cell];
+                    lo + (hi - lo) * (idx % k) as f64 / k as f64
                 }
+                None => axis[axis.len() - 1],
             }
-            v.push(*axis.last().unwrap());
-            v
         };
+        let count = |axis: &[f64]| (axis.len() - 1) * k + 1;
         let mut worst: f64 = 0.0;
-        for &e in &fine(&self.e_axis) {
-            for &r in &fine(&self.r_axis) {
+        for a in 0..count(&self.e_axis) {
+            let e = fine(&self.e_axis, a);
+            for b in 0..count(&self.r_axis) {
+                let r = fine(&self.r_axis, b);
                 worst = worst.max((self.eval(e, r)? - fuzzy_pd(e, r, self.l)).abs());
             }
         }
@@ -287,5 +297,40 @@ mod tests {
         assert!(s.to_c_header("9bad").is_err());
         assert!(s.to_c_header("ok name").is_err());
         assert!(s.max_error(0).is_err());
+    }
+
+    /// Regression: a huge `oversample` asked for a fine grid of ~10^10 points (an abort
+    /// on allocation); it is now a range error and the fine grid is not stored.
+    #[test]
+    fn oversample_out_of_range_is_an_error() {
+        let s = ControlSurface::square(1.0, 5).unwrap();
+        for bad in [0, MAX_OVERSAMPLE + 1, usize::MAX] {
+            match s.max_error(bad) {
+                Err(Error::OutOfRange { parameter, .. }) => assert_eq!(parameter, "oversample"),
+                other => panic!("{other:?}"),
+            }
+        }
+        assert!(s.max_error(MAX_OVERSAMPLE).is_ok());
+    }
+
+    /// A 2×2 table over ±1 holds the corners u*(∓1, ∓1) = ∓1 and u*(±1, ∓1) = 0, so its
+    /// bilinear interpolation is (E + R)/2. At (0.5, 0.5), a node of the fine grid for
+    /// oversample 8 (steps of 1/8), the closed form is 1·1/(2·(2 − 0.5)) = 1/3: the
+    /// error there is 1/2 − 1/3 = 1/6, so max_error must be at least that.
+    #[test]
+    fn max_error_of_a_coarse_table_is_at_least_a_hand_computed_one() {
+        let s = ControlSurface::square(1.0, 2).unwrap();
+        assert!((s.eval(0.5, 0.5).unwrap() - 0.5).abs() < 1e-15);
+        let err = s.max_error(8).unwrap();
+        assert!(err >= 1.0 / 6.0 - 1e-12, "{err}");
+        assert!(err <= 1.0, "{err}");
+    }
+
+    /// Regression: e_max near f64::MAX made the axis −m + 2m·i/(n−1) = NaN.
+    #[test]
+    fn huge_span_gives_a_finite_axis() {
+        let s = ControlSurface::new(1.0, 3, 3, f64::MAX, f64::MAX).unwrap();
+        assert_eq!(s.e_axis(), &[-f64::MAX, 0.0, f64::MAX]);
+        assert!(s.table().iter().all(|v| v.is_finite()));
     }
 }

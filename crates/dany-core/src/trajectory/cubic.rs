@@ -41,7 +41,8 @@ pub struct Cubic {
 
 impl Cubic {
     /// The cubic Hermite piece from position `p0` [m] and velocity `v0` [m/s] at `t0` [s]
-    /// to `p1`, `v1` at `t1` [s] (`t1 > t0`, all finite). This is the closed form of
+    /// to `p1`, `v1` at `t1` [s] (`t1 > t0`, all finite, and the piece must not overflow
+    /// f64, see [`Error::Invalid`]). This is the closed form of
     /// \[4.55\]: `c2 = (3(p1 − p0) − (2v0 + v1)h)/h²`, `c3 = (2(p0 − p1) + (v0 + v1)h)/h³`.
     pub fn hermite(t0: f64, p0: f64, v0: f64, t1: f64, p1: f64, v1: f64) -> Result<Self> {
         finite("t0", t0)?;
@@ -57,7 +58,7 @@ impl Cubic {
                 accepted: Interval::open(t0, f64::INFINITY),
             });
         }
-        Ok(Self::hermite_unchecked(t0, p0, v0, t1, p1, v1))
+        Self::hermite_unchecked(t0, p0, v0, t1, p1, v1).finite_over_piece("p0, v0, p1, v1")
     }
 
     /// [`Cubic::hermite`] for callers that have validated their numbers.
@@ -76,6 +77,29 @@ impl Cubic {
     /// A cubic from its coefficients in local time `s = t − t0` on `[t0, t1]`.
     pub(crate) fn from_coefficients(t0: f64, t1: f64, c: [f64; 4]) -> Self {
         Self { t0, t1, c }
+    }
+
+    /// `Ok(self)` when the piece and its first two derivatives stay finite over
+    /// `[t0, t1]` (so do Horner's intermediate sums), else [`Error::Invalid`] on
+    /// `parameter`. Finite end conditions can still overflow: positions near f64::MAX
+    /// or a piece of subnormal duration (1/h³).
+    pub(crate) fn finite_over_piece(self, parameter: &'static str) -> Result<Self> {
+        let h = (self.t1 - self.t0).max(1.0);
+        let bound = self
+            .c
+            .iter()
+            .rev()
+            .fold(0.0_f64, |acc, &c| acc * h + c.abs());
+        // 6·c3 is the largest coefficient factor (in the acceleration).
+        if (6.0 * bound).is_finite() {
+            Ok(self)
+        } else {
+            Err(Error::Invalid {
+                parameter,
+                message: "the cubic overflows f64: positions or velocities too large \
+                          for the durations (or a duration too short)",
+            })
+        }
     }
 
     /// Start time [s].
@@ -164,5 +188,22 @@ mod tests {
             })
         ));
         assert!(Derivative::from_order(3).is_err());
+    }
+
+    /// Regression: finite end conditions with an overflowing cubic (positions near
+    /// f64::MAX, or a subnormal duration, 1/h³ = inf) evaluated to NaN; now an error.
+    #[test]
+    fn overflowing_pieces_are_rejected() {
+        assert!(matches!(
+            Cubic::hermite(0.0, 1e308, 0.0, 0.8, 0.0, 0.0),
+            Err(Error::Invalid { .. })
+        ));
+        assert!(matches!(
+            Cubic::hermite(0.0, 0.0, 0.0, 1e-320, 1.0, 0.0),
+            Err(Error::Invalid { .. })
+        ));
+        // A long, large but finite piece is fine: p(t1) = p1.
+        let c = Cubic::hermite(0.0, 1e150, 0.0, 1e50, -1e150, 0.0).unwrap();
+        assert_eq!(c.position(1e50), -1e150);
     }
 }

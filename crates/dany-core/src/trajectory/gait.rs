@@ -9,6 +9,9 @@ use super::single_support::{FootHeight, FootHeightParams, HipForward, HipForward
 use crate::error::{Error, Interval, Result, finite, in_range, positive};
 use crate::kinematics::Side;
 
+/// The most samples [`Gait::times`] and [`Gait::sample_grid`] produce [-].
+pub const MAX_GRID_SAMPLES: usize = 10_000_000;
+
 /// Phase of the walk at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Phase {
@@ -265,17 +268,33 @@ impl Gait {
             t_m: p.t_m,
             t_s: p.t_s,
         });
+        // Finite parameters can still overflow a cubic (huge lengths, subnormal times).
+        let ok = |c: Cubic| c.finite_over_piece("GaitParams");
         Ok(Self {
             p,
-            hip_x,
-            hip_x_join,
-            hip_x_final,
-            hip_x_initial,
-            foot_z,
-            shift_initial: Cubic::hermite_unchecked(0.0, 0.0, 0.0, shift_end, 1.0, 0.0),
-            shift_between: Cubic::hermite_unchecked(p.t_s, 0.0, 0.0, t - p.t_hold, 1.0, 0.0),
-            shift_final: Cubic::hermite_unchecked(p.t_s, 0.0, 0.0, t + p.t_end, 1.0, 0.0),
-            foot_x: Cubic::hermite_unchecked(0.0, 0.0, 0.0, p.t_s, 1.0, 0.0),
+            hip_x: hip_x.finite_over_pieces("GaitParams")?,
+            hip_x_join: hip_x_join.map(ok).transpose()?,
+            hip_x_final: ok(hip_x_final)?,
+            hip_x_initial: ok(hip_x_initial)?,
+            foot_z: foot_z.finite_over_pieces("GaitParams")?,
+            shift_initial: ok(Cubic::hermite_unchecked(0.0, 0.0, 0.0, shift_end, 1.0, 0.0))?,
+            shift_between: ok(Cubic::hermite_unchecked(
+                p.t_s,
+                0.0,
+                0.0,
+                t - p.t_hold,
+                1.0,
+                0.0,
+            ))?,
+            shift_final: ok(Cubic::hermite_unchecked(
+                p.t_s,
+                0.0,
+                0.0,
+                t + p.t_end,
+                1.0,
+                0.0,
+            ))?,
+            foot_x: ok(Cubic::hermite_unchecked(0.0, 0.0, 0.0, p.t_s, 1.0, 0.0))?,
         })
     }
 
@@ -426,11 +445,16 @@ impl Gait {
     }
 
     /// Sample times `0, dt, 2dt, ...` up to and including the duration (the last sample
-    /// is at the duration) [s]. `dt` must be in (0, duration].
+    /// is at the duration) [s]. `dt` must be in \[duration / [`MAX_GRID_SAMPLES`],
+    /// duration\] (a finer grid would not fit in memory).
     #[cfg(feature = "alloc")]
     pub fn times(&self, dt: f64) -> Result<alloc::vec::Vec<f64>> {
         let dur = self.duration();
-        in_range("dt", dt, Interval::open_closed(0.0, dur))?;
+        in_range(
+            "dt",
+            dt,
+            Interval::closed(dur / MAX_GRID_SAMPLES as f64, dur),
+        )?;
         let n = (dur / dt + 1e-9) as usize;
         let mut ts: alloc::vec::Vec<f64> = (0..=n).map(|i| i as f64 * dt).collect();
         if dur - ts[n] > 1e-9 * dur {

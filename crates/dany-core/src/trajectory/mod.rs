@@ -25,7 +25,7 @@ pub use choose::{
     gait_zmp,
 };
 pub use cubic::{Cubic, Derivative};
-pub use gait::{Gait, GaitParams, GaitSample, Phase};
+pub use gait::{Gait, GaitParams, GaitSample, MAX_GRID_SAMPLES, Phase};
 #[cfg(feature = "alloc")]
 pub use interpolate::interpolate_vec;
 pub use interpolate::{evaluate, interpolate};

@@ -36,7 +36,8 @@ pub struct HipHeight {
 }
 
 impl HipHeight {
-    /// Validates (`t_s > 0`, all finite; errors name the chapter's symbol) and builds.
+    /// Validates (`t_s > 0`, all finite, no overflow; errors name the chapter's symbol)
+    /// and builds.
     pub fn new(p: HipHeightParams) -> Result<Self> {
         finite("z_hs", p.z_hs)?;
         finite("z_he", p.z_he)?;
@@ -44,7 +45,8 @@ impl HipHeight {
         finite("v_zhe", p.v_zhe)?;
         positive("t_s", p.t_s)?;
         Ok(Self {
-            cubic: Cubic::hermite_unchecked(0.0, p.z_hs, p.v_zhs, p.t_s, p.z_he, p.v_zhe),
+            cubic: Cubic::hermite_unchecked(0.0, p.z_hs, p.v_zhs, p.t_s, p.z_he, p.v_zhe)
+                .finite_over_piece("HipHeightParams")?,
         })
     }
 
@@ -91,7 +93,7 @@ pub struct HipForward {
 }
 
 impl HipForward {
-    /// Validates (`t_p > 0`, `0 < t1 < t_p`, all finite) and builds.
+    /// Validates (`t_p > 0`, `0 < t1 < t_p`, all finite, no overflow) and builds.
     pub fn new(p: HipForwardParams) -> Result<Self> {
         finite("x_hs", p.x_hs)?;
         finite("x_hl", p.x_hl)?;
@@ -101,7 +103,14 @@ impl HipForward {
         finite("a0", p.a0)?;
         positive("t_p", p.t_p)?;
         in_open("t1", p.t1, 0.0, p.t_p)?;
-        Ok(Self::build(p))
+        Self::build(p).finite_over_pieces("HipForwardParams")
+    }
+
+    /// `Ok(self)` when neither piece overflows (see [`Cubic`]'s `finite_over_piece`).
+    pub(crate) fn finite_over_pieces(self, parameter: &'static str) -> Result<Self> {
+        self.first.finite_over_piece(parameter)?;
+        self.second.finite_over_piece(parameter)?;
+        Ok(self)
     }
 
     pub(crate) fn build(p: HipForwardParams) -> Self {
@@ -148,13 +157,14 @@ pub struct FootForward {
 }
 
 impl FootForward {
-    /// Validates (`t_s > 0`, all finite) and builds.
+    /// Validates (`t_s > 0`, all finite, no overflow of the cubic) and builds.
     pub fn new(p: FootForwardParams) -> Result<Self> {
         finite("x_fs", p.x_fs)?;
         finite("x_fe", p.x_fe)?;
         positive("t_s", p.t_s)?;
         Ok(Self {
-            cubic: Cubic::hermite_unchecked(0.0, p.x_fs, 0.0, p.t_s, p.x_fe, 0.0),
+            cubic: Cubic::hermite_unchecked(0.0, p.x_fs, 0.0, p.t_s, p.x_fe, 0.0)
+                .finite_over_piece("FootForwardParams")?,
         })
     }
 
@@ -190,14 +200,21 @@ pub struct FootHeight {
 }
 
 impl FootHeight {
-    /// Validates (`t_s > 0`, `0 < t_m < t_s`, all finite) and builds.
+    /// Validates (`t_s > 0`, `0 < t_m < t_s`, all finite, no overflow) and builds.
     pub fn new(p: FootHeightParams) -> Result<Self> {
         finite("z_fs", p.z_fs)?;
         finite("z_fm", p.z_fm)?;
         finite("z_fe", p.z_fe)?;
         positive("t_s", p.t_s)?;
         in_open("t_m", p.t_m, 0.0, p.t_s)?;
-        Ok(Self::build(p))
+        Self::build(p).finite_over_pieces("FootHeightParams")
+    }
+
+    /// `Ok(self)` when neither piece overflows (see [`Cubic`]'s `finite_over_piece`).
+    pub(crate) fn finite_over_pieces(self, parameter: &'static str) -> Result<Self> {
+        self.rise.finite_over_piece(parameter)?;
+        self.fall.finite_over_piece(parameter)?;
+        Ok(self)
     }
 
     pub(crate) fn build(p: FootHeightParams) -> Self {
@@ -274,5 +291,51 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    /// Regression: positions near f64::MAX or a subnormal T_s passed validation and the
+    /// trajectories evaluated to NaN; each constructor now rejects them.
+    #[test]
+    fn overflowing_trajectories_are_rejected() {
+        let bad = |r: Result<()>| assert!(matches!(r, Err(Error::Invalid { .. })), "{r:?}");
+        bad(FootForward::new(FootForwardParams {
+            x_fs: 1e308,
+            x_fe: 0.03,
+            t_s: 0.8,
+        })
+        .map(|_| ()));
+        bad(FootForward::new(FootForwardParams {
+            x_fs: 0.0,
+            x_fe: 0.03,
+            t_s: 1e-320,
+        })
+        .map(|_| ()));
+        bad(FootHeight::new(FootHeightParams {
+            z_fs: 0.0,
+            z_fm: 1e308,
+            z_fe: 0.0,
+            t_m: 0.4,
+            t_s: 0.8,
+        })
+        .map(|_| ()));
+        bad(HipHeight::new(HipHeightParams {
+            z_hs: -1e308,
+            z_he: 0.2,
+            v_zhs: 0.0,
+            v_zhe: 0.0,
+            t_s: 0.8,
+        })
+        .map(|_| ()));
+        bad(HipForward::new(HipForwardParams {
+            x_hs: 0.0,
+            x_hl: 0.01,
+            x_he: 0.02,
+            v_xhs: 0.0,
+            v_xhe: 0.0,
+            a0: 0.0,
+            t1: 1e-320,
+            t_p: 0.8,
+        })
+        .map(|_| ()));
     }
 }
