@@ -4,6 +4,7 @@
 //! step (the reported time per iteration is the inverse of the steps/s).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dany_sim::world::JointModel;
 use dany_sim::{HoldPose, PlanarSimulation, Plane, SimConfig, Simulation};
 
 fn standing(c: &mut Criterion) {
@@ -16,6 +17,19 @@ fn standing(c: &mut Criterion) {
         let mut hold = HoldPose::new(sim.targets().to_vec());
         sim.run(0.3, &mut hold, None).unwrap();
         c.bench_function(&format!("stand_3d_step_dt1ms_iter{iterations}"), |b| {
+            b.iter(|| sim.step().unwrap())
+        });
+    }
+    // The same robot joined by impulse joints (maximal coordinates).
+    for iterations in [1usize, 2, 4] {
+        let config = SimConfig {
+            solver_iterations: iterations,
+            ..SimConfig::default()
+        };
+        let mut sim = Simulation::dany_walker_with(config, JointModel::Impulse).unwrap();
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        sim.run(0.3, &mut hold, None).unwrap();
+        c.bench_function(&format!("stand_3d_impulse_step_dt1ms_iter{iterations}"), |b| {
             b.iter(|| sim.step().unwrap())
         });
     }

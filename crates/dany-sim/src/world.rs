@@ -208,10 +208,33 @@ pub struct RunStats {
     pub fell: bool,
 }
 
+/// How the links of the 3D model are joined in rapier.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum JointModel {
+    /// Reduced coordinates: one rapier multibody on a floating base (the default). Joints
+    /// cannot drift apart; the servo armature enters the joint-space mass matrix exactly.
+    #[default]
+    Multibody,
+    /// Maximal coordinates: every link a free rigid body, joined by rapier impulse joints
+    /// (the same frames, limits and force-based motors). Joints hold by constraint
+    /// stabilisation, so they separate slightly under load; the servo armature is added to
+    /// the child link's inertia about the joint axis (a rotor turning with the child link).
+    Impulse,
+}
+
 struct JointSlot {
     handle: MultibodyJointHandle,
     link_id: usize,
     assembly_id: usize,
+}
+
+/// One actuated impulse joint: its handle, its two bodies and its frames on them.
+struct ImpulseSlot {
+    handle: ImpulseJointHandle,
+    body1: RigidBodyHandle,
+    body2: RigidBodyHandle,
+    frame1: Pose,
+    frame2: Pose,
 }
 
 /// The 3D simulation of a robot standing on a floor.
@@ -221,6 +244,8 @@ pub struct Simulation {
     world: PhysicsWorld,
     bodies: Vec<RigidBodyHandle>,
     slots: Vec<JointSlot>,
+    impulse_slots: Vec<ImpulseSlot>,
+    joint_model: JointModel,
     actuated: Vec<usize>,
     sensor_colliders: Vec<ColliderHandle>,
     floor_body: RigidBodyHandle,
@@ -277,6 +302,17 @@ impl Simulation {
     /// multiple of `dt`, a bad sensor model or floor profile, friction < 0, zero solver
     /// iterations, a fall tilt outside (0, π].
     pub fn new(robot: Robot, config: SimConfig) -> Result<Self> {
+        Self::with_joint_model(robot, config, JointModel::default())
+    }
+
+    /// The default robot (the Dany walker) with `config`, joined as `joints`.
+    pub fn dany_walker_with(config: SimConfig, joints: JointModel) -> Result<Self> {
+        Self::with_joint_model(Robot::dany_walker()?, config, joints)
+    }
+
+    /// As [`Simulation::new`], with the links joined as `joints` (a multibody or impulse
+    /// joints, see [`JointModel`]). Same errors as [`Simulation::new`].
+    pub fn with_joint_model(robot: Robot, config: SimConfig, joints: JointModel) -> Result<Self> {
         dany_core::error::in_range("dt", config.dt, dany_core::Interval::open_closed(0.0, 0.01))?;
         let steps_per_tick = steps_per("control_period", config.control_period, config.dt)?;
         let steps_per_log = steps_per(
@@ -370,7 +406,17 @@ impl Simulation {
         let mut bodies = Vec::with_capacity(n_links);
         for (i, link) in robot.links.iter().enumerate() {
             let inr = &link.inertial;
-            let m = inr.inertia;
+            let mut m = inr.inertia;
+            if joints == JointModel::Impulse
+                && let Some(j) = robot
+                    .joints
+                    .iter()
+                    .find(|j| j.child == i && j.kind != JointKind::Fixed)
+            {
+                // The rotor's inertia about the joint axis (child frame), see JointModel::Impulse.
+                let a = j.axis.normalize();
+                m += a * a.transpose() * j.servo.armature;
+            }
             let mat = Matrix::from_cols_array(&[
                 m[(0, 0)] as f32,
                 m[(1, 0)] as f32,
@@ -409,6 +455,7 @@ impl Simulation {
 
         // Joints, parent before child (the model's joint order is topological).
         let mut handles = Vec::with_capacity(robot.joints.len());
+        let mut impulse_slots = Vec::new();
         for j in &robot.joints {
             let data: GenericJoint = if j.kind == JointKind::Fixed {
                 GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
@@ -440,6 +487,23 @@ impl Simulation {
                 }
                 b.build()
             };
+            if joints == JointModel::Impulse {
+                // The bodies already sit at the home pose (forward kinematics above).
+                let (frame1, frame2) = (data.local_frame1, data.local_frame2);
+                let h = world
+                    .impulse_joints
+                    .insert(bodies[j.parent], bodies[j.child], data, true);
+                if j.kind != JointKind::Fixed {
+                    impulse_slots.push(ImpulseSlot {
+                        handle: h,
+                        body1: bodies[j.parent],
+                        body2: bodies[j.child],
+                        frame1,
+                        frame2,
+                    });
+                }
+                continue;
+            }
             let h = world
                 .multibody_joints
                 .insert(bodies[j.parent], bodies[j.child], data, true)
@@ -456,7 +520,7 @@ impl Simulation {
 
         // Home pose in the multibody's coordinates, armature, no artificial damping.
         let mut slots = Vec::with_capacity(actuated.len());
-        {
+        if joints == JointModel::Multibody {
             let (mb, _) = world
                 .multibody_joints
                 .get_mut(handles[0])
@@ -518,6 +582,8 @@ impl Simulation {
             world,
             bodies,
             slots,
+            impulse_slots,
+            joint_model: joints,
             actuated,
             sensor_colliders,
             floor_body,
@@ -554,6 +620,23 @@ impl Simulation {
     /// The settings.
     pub fn config(&self) -> &SimConfig {
         &self.config
+    }
+
+    /// How the links are joined (multibody or impulse joints).
+    pub fn joint_model(&self) -> JointModel {
+        self.joint_model
+    }
+
+    /// The largest separation of a joint's two frame origins \[m\] (0 for a multibody: its
+    /// joints cannot drift apart; with impulse joints the constraint error).
+    pub fn joint_separation(&self) -> f64 {
+        let mut worst = 0.0f64;
+        for s in &self.impulse_slots {
+            let a = self.world.bodies[s.body1].position() * s.frame1.translation;
+            let b = self.world.bodies[s.body2].position() * s.frame2.translation;
+            worst = worst.max((a - b).length() as f64);
+        }
+        worst
     }
 
     /// Simulated time \[s\].
@@ -834,6 +917,18 @@ impl Simulation {
             }
         }
         // Servo targets, rate-limited to the speed limit.
+        for (k, s) in self.impulse_slots.iter().enumerate() {
+            let servo = self.robot.joints[self.actuated[k]].servo;
+            self.motor_targets[k] = servo.rate_limited(self.motor_targets[k], self.targets[k], dt);
+            if let Some(joint) = self.world.impulse_joints.get_mut(s.handle, false) {
+                joint.data.set_motor_position(
+                    JointAxis::AngX,
+                    self.motor_targets[k] as f32,
+                    servo.stiffness as f32,
+                    servo.damping as f32,
+                );
+            }
+        }
         for (k, s) in self.slots.iter().enumerate() {
             let servo = self.robot.joints[self.actuated[k]].servo;
             self.motor_targets[k] = servo.rate_limited(self.motor_targets[k], self.targets[k], dt);
@@ -866,6 +961,9 @@ impl Simulation {
     fn read_state(&mut self) -> Result<()> {
         let dt = self.config.dt;
         // Joints.
+        if self.joint_model == JointModel::Impulse {
+            self.read_impulse_joints()?;
+        }
         for (k, s) in self.slots.iter().enumerate() {
             let (mb, _) = self
                 .world
@@ -916,6 +1014,39 @@ impl Simulation {
             self.sensor_world[i] = [w.x as f64, w.y as f64, w.z as f64];
         }
         self.process_sensors();
+        Ok(())
+    }
+
+    /// Joint angles and rates of the impulse joints from the two bodies' poses: the twist
+    /// about the joint axis (frame x) of frame 2 relative to frame 1, and the relative
+    /// angular velocity along that axis.
+    fn read_impulse_joints(&mut self) -> Result<()> {
+        for (k, s) in self.impulse_slots.iter().enumerate() {
+            let b1 = &self.world.bodies[s.body1];
+            let b2 = &self.world.bodies[s.body2];
+            let r1 = b1.rotation() * s.frame1.rotation;
+            let r2 = b2.rotation() * s.frame2.rotation;
+            let mut rel = r1.inverse() * r2;
+            if rel.w < 0.0 {
+                rel = -rel;
+            }
+            let q = 2.0 * (rel.x as f64).atan2(rel.w as f64);
+            let axis = r1 * Vector::X;
+            let qd = axis.dot(b2.angvel() - b1.angvel()) as f64;
+            if !q.is_finite() || !qd.is_finite() || qd.abs() > 1e3 {
+                let name = self.robot.joints[self.actuated[k]].name.clone();
+                return Err(Error::Unstable {
+                    time: self.time,
+                    step: self.step,
+                    location: format!("joint \"{name}\""),
+                    message: format!("q = {q} rad, qd = {qd} rad/s"),
+                });
+            }
+            self.q[k] = q;
+            self.qd[k] = qd;
+            let servo = self.robot.joints[self.actuated[k]].servo;
+            self.torque[k] = servo.torque(self.motor_targets[k], q, qd);
+        }
         Ok(())
     }
 
