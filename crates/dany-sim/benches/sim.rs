@@ -29,9 +29,10 @@ fn standing(c: &mut Criterion) {
         let mut sim = Simulation::dany_walker_with(config, JointModel::Impulse).unwrap();
         let mut hold = HoldPose::new(sim.targets().to_vec());
         sim.run(0.3, &mut hold, None).unwrap();
-        c.bench_function(&format!("stand_3d_impulse_step_dt1ms_iter{iterations}"), |b| {
-            b.iter(|| sim.step().unwrap())
-        });
+        c.bench_function(
+            &format!("stand_3d_impulse_step_dt1ms_iter{iterations}"),
+            |b| b.iter(|| sim.step().unwrap()),
+        );
     }
     // A whole controller tick: 10 physics steps and the hold-pose controller.
     let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();

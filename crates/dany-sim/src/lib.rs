@@ -28,4 +28,4 @@ pub use log::Log;
 pub use model::{JOINT_NAMES, Robot};
 pub use planar::{PlanarSimulation, Plane};
 pub use sensing::SensorModel;
-pub use world::{Floor, Push, RunStats, SimConfig, Simulation, TiltAxis};
+pub use world::{Floor, JointModel, Push, RunStats, SimConfig, Simulation, TiltAxis};

@@ -219,6 +219,12 @@ pub enum JointModel {
     /// (the same frames, limits and force-based motors). Joints hold by constraint
     /// stabilisation, so they separate slightly under load; the servo armature is added to
     /// the child link's inertia about the joint axis (a rotor turning with the child link).
+    ///
+    /// Measured (`cargo bench -p dany-sim --bench sim`): 2.7x faster than the multibody
+    /// (18 µs against 50 µs per 1 ms standing step), standing forces within 1 % of m·g and
+    /// the feet flat, joint separation about 0.16 mm; but the balance and walking
+    /// controllers tuned on the multibody fall with it (the first single support topples),
+    /// so it is not the default.
     Impulse,
 }
 
@@ -227,6 +233,10 @@ struct JointSlot {
     link_id: usize,
     assembly_id: usize,
 }
+
+/// Natural frequency of the contact softness with impulse joints \[Hz\] (rapier's default
+/// is 30 Hz; see [`JointModel::Impulse`]).
+const IMPULSE_CONTACT_FREQUENCY: f32 = 300.0;
 
 /// One actuated impulse joint: its handle, its two bodies and its frames on them.
 struct ImpulseSlot {
@@ -245,6 +255,7 @@ pub struct Simulation {
     bodies: Vec<RigidBodyHandle>,
     slots: Vec<JointSlot>,
     impulse_slots: Vec<ImpulseSlot>,
+    impulse_fixed: Vec<ImpulseSlot>,
     joint_model: JointModel,
     actuated: Vec<usize>,
     sensor_colliders: Vec<ColliderHandle>,
@@ -376,6 +387,21 @@ impl Simulation {
         // moves less than 5 cm: far too coarse for a 0.3 m robot on a tilting floor (the
         // normals stayed vertical while the floor tilted). Always recompute contacts.
         world.integration_parameters.contact_recycling = false;
+        if joints == JointModel::Impulse {
+            // Rapier's contact softness is a spring relative to the effective mass of the
+            // contact: a lone foot body (maximal coordinates) instead of the whole robot
+            // (multibody), so the default 30 Hz let the heel sink 4 mm and the robot pitch
+            // 2 degrees back. Stiffen it so the feet stay flat as in the multibody.
+            let f = IMPULSE_CONTACT_FREQUENCY;
+            world
+                .integration_parameters
+                .contact_softness
+                .natural_frequency = f;
+            world
+                .integration_parameters
+                .static_contact_softness
+                .natural_frequency = f;
+        }
 
         // Floor: a kinematic slab whose top face passes through the body origin.
         let floor_body = world.insert_body(
@@ -456,6 +482,7 @@ impl Simulation {
         // Joints, parent before child (the model's joint order is topological).
         let mut handles = Vec::with_capacity(robot.joints.len());
         let mut impulse_slots = Vec::new();
+        let mut impulse_fixed = Vec::new();
         for j in &robot.joints {
             let data: GenericJoint = if j.kind == JointKind::Fixed {
                 GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
@@ -493,14 +520,17 @@ impl Simulation {
                 let h = world
                     .impulse_joints
                     .insert(bodies[j.parent], bodies[j.child], data, true);
-                if j.kind != JointKind::Fixed {
-                    impulse_slots.push(ImpulseSlot {
-                        handle: h,
-                        body1: bodies[j.parent],
-                        body2: bodies[j.child],
-                        frame1,
-                        frame2,
-                    });
+                let slot = ImpulseSlot {
+                    handle: h,
+                    body1: bodies[j.parent],
+                    body2: bodies[j.child],
+                    frame1,
+                    frame2,
+                };
+                if j.kind == JointKind::Fixed {
+                    impulse_fixed.push(slot);
+                } else {
+                    impulse_slots.push(slot);
                 }
                 continue;
             }
@@ -583,6 +613,7 @@ impl Simulation {
             bodies,
             slots,
             impulse_slots,
+            impulse_fixed,
             joint_model: joints,
             actuated,
             sensor_colliders,
@@ -631,10 +662,29 @@ impl Simulation {
     /// joints cannot drift apart; with impulse joints the constraint error).
     pub fn joint_separation(&self) -> f64 {
         let mut worst = 0.0f64;
-        for s in &self.impulse_slots {
+        for s in self.impulse_slots.iter().chain(&self.impulse_fixed) {
             let a = self.world.bodies[s.body1].position() * s.frame1.translation;
             let b = self.world.bodies[s.body2].position() * s.frame2.translation;
             worst = worst.max((a - b).length() as f64);
+        }
+        worst
+    }
+
+    /// The largest angular error of a joint \[rad\]: the tilt of a revolute joint's axis
+    /// between its two links, or the whole relative rotation of a fixed joint (0 for a
+    /// multibody).
+    pub fn joint_misalignment(&self) -> f64 {
+        let mut worst = 0.0f64;
+        let fixed = self.impulse_fixed.iter().map(|s| (s, true));
+        for (s, is_fixed) in self.impulse_slots.iter().map(|s| (s, false)).chain(fixed) {
+            let r1 = self.world.bodies[s.body1].rotation() * s.frame1.rotation;
+            let r2 = self.world.bodies[s.body2].rotation() * s.frame2.rotation;
+            let err = if is_fixed {
+                r1.angle_between(r2) as f64
+            } else {
+                (r1 * Vector::X).angle_between(r2 * Vector::X) as f64
+            };
+            worst = worst.max(err);
         }
         worst
     }
