@@ -580,10 +580,14 @@ class Simulation:
         realtime: bool = False,
         loads: Sequence[tuple[str, float, tuple[float, float, float]]] = ...,
         torque_limits: dict[str, float] | None = None,
+        joints: str = "multibody",
     ) -> Simulation: ...
     @property
     def dim(self) -> str:
         """The model: "3d", "sagittal" or "frontal"."""
+    @property
+    def joints(self) -> str | None:
+        """How the 3D links are joined: "multibody" or "impulse" (None for a planar model)."""
     @property
     def time(self) -> float:
         """Simulated time [s]."""

@@ -145,6 +145,12 @@ class Simulation(_Simulation):
         model.
     torque_limits : dict of str to float, optional
         Per-joint servo torque limits in [N m] replacing the model's.
+    joints : {"multibody", "impulse"}
+        How the 3D links are joined in rapier: ``"multibody"`` (reduced coordinates, the
+        default: the balance and walking controllers are tuned on it) or ``"impulse"``
+        (maximal coordinates, about 2.7x faster per step, standing statics within 1 %, but
+        the walking and balance controllers fall with it). The planar models accept only
+        ``"multibody"``.
 
     Raises
     ------

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use dany_sim::model::Robot;
+use dany_sim::world::JointModel;
 use dany_sim::{
     ControlInput, Controller, Floor, PlanarSimulation, Plane, Push, SensorModel, SimConfig,
     Simulation, TiltAxis,
@@ -121,7 +122,7 @@ impl PySimulation {
         noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=f64::INFINITY, dead_sensors=Vec::new(),
         floor="flat", floor_axis="x", floor_angle=0.0, floor_times=None, floor_angles=None,
         friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
-        torque_limits=None))]
+        torque_limits=None, joints="multibody"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         model: Option<std::path::PathBuf>,
@@ -148,6 +149,7 @@ impl PySimulation {
         realtime: bool,
         loads: Vec<(String, f64, [f64; 3])>,
         torque_limits: Option<Bound<'_, PyDict>>,
+        joints: &str,
     ) -> PyResult<Self> {
         let plane = match dim {
             "3d" | "3D" => None,
@@ -159,6 +161,20 @@ impl PySimulation {
                 )));
             }
         };
+        let joint_model = match joints {
+            "multibody" => JointModel::Multibody,
+            "impulse" => JointModel::Impulse,
+            other => {
+                return Err(DanyError::new_err(format!(
+                    "joints = {other:?}: accepted \"multibody\", \"impulse\""
+                )));
+            }
+        };
+        if plane.is_some() && joint_model != JointModel::Multibody {
+            return Err(DanyError::new_err(format!(
+                "joints = {joints:?} with dim = {dim:?}: the planar models accept only \"multibody\""
+            )));
+        }
         let mut robot = match model {
             None => Robot::dany_walker().py()?,
             Some(p) => Robot::from_file(&p).py()?,
@@ -244,7 +260,9 @@ impl PySimulation {
             realtime,
         };
         let sim = match plane {
-            None => Inner::D3(Box::new(Simulation::new(robot, config).py()?)),
+            None => Inner::D3(Box::new(
+                Simulation::with_joint_model(robot, config, joint_model).py()?,
+            )),
             Some(p) => Inner::D2(Box::new(PlanarSimulation::new(robot, p, config).py()?)),
         };
         Ok(Self { sim })
@@ -256,6 +274,18 @@ impl PySimulation {
         match &self.sim {
             Inner::D3(_) => "3d",
             Inner::D2(s) => s.plane().name(),
+        }
+    }
+
+    /// How the 3D links are joined: "multibody" or "impulse" (None for a planar model).
+    #[getter]
+    fn joints(&self) -> Option<&'static str> {
+        match &self.sim {
+            Inner::D3(s) => Some(match s.joint_model() {
+                JointModel::Multibody => "multibody",
+                JointModel::Impulse => "impulse",
+            }),
+            Inner::D2(_) => None,
         }
     }
 

@@ -225,6 +225,19 @@ pub enum JointModel {
     /// the feet flat, joint separation about 0.16 mm; but the balance and walking
     /// controllers tuned on the multibody fall with it (the first single support topples),
     /// so it is not the default.
+    ///
+    /// Why it falls (10-step walk, compared step by step with the multibody): it is not the
+    /// contact nor the joint separation (0.09 mm), but the solve. With one solver iteration
+    /// and one PGS sweep the impulses of the 11-link chain do not converge: the stance hip
+    /// roll servo lags its target by 0.10 rad at 1.2 s (0.02 rad in the multibody), the
+    /// joint axes tilt by 1° (`joint_misalignment` 0.018 rad), the torso rolls off at
+    /// 1.53 s. Warm-starting joints, 4 stabilisation iterations, 30–1000 Hz contacts change
+    /// nothing; 4 substeps × 4 PGS sweeps walk the 10 steps (ZMP inside for only 61 % of
+    /// single support, 9 cm lateral drift) but cost 2.1 s against 1.2 s for the multibody.
+    /// The armature as child-link inertia is not the servo's joint-space inertia (0.001
+    /// kg·m², up to 130 times the small links'), yet the exact joint-space form (a
+    /// backward-Euler inertial term folded into the motor's damping and target velocity)
+    /// falls earlier, in double support, for the same lack of convergence.
     Impulse,
 }
 
