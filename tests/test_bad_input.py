@@ -433,3 +433,268 @@ def test_simulation_methods() -> None:
     for attr in ["zmp", "lateral_total", "support_margin", "com", "q", "sensor_forces"]:
         rejected_or_finite(getattr, s, attr)
     rejected_or_finite(s.imu)
+
+
+# --- the 2D models, walking, balance and the CLI (review of issues 4 and 5) ---
+
+PLANES = ["sagittal", "frontal"]
+
+
+@pytest.mark.parametrize("dim", PLANES)
+def test_planar_simulation_with_endless_solver_iterations_is_a_range_error(dim: str) -> None:
+    # Before: only 0 was rejected although the message says [1, 64]; 10^9 iterations hung
+    # the first step.
+    for n in (65, 10**9):
+        with pytest.raises(ValueError, match="solver_iterations"):
+            d.Simulation(dim=dim, solver_iterations=n)
+    assert d.Simulation(dim=dim, solver_iterations=64).dim == dim
+
+
+@pytest.mark.parametrize("dim", PLANES)
+def test_planar_simulation_methods(dim: str) -> None:
+    s = d.Simulation(dim=dim)
+    n = len(s.joint_names)
+    frozen = "left_hip_roll" if dim == "sagittal" else "left_knee"
+    for t in [
+        np.empty(0),
+        np.zeros(n + 1),
+        np.full(n, NAN),
+        np.full(n, INF),
+        np.zeros((2, n)),
+        {"nope": 1.0},
+        {frozen: 0.1},
+        {s.joint_names[0]: NAN},
+        "abc",
+    ]:
+        with pytest.raises((ValueError, TypeError)):
+            s.set_targets(t)
+    # Huge targets are clamped to the joint limits, not passed on.
+    s.set_targets(np.full(n, BIG))
+    assert np.isfinite(s.targets).all() and (np.abs(s.targets) < 4.0).all()
+    for steps in [-1, 0]:
+        rejected_or_finite(s.step, steps)
+    for link in s.link_names:
+        for force, duration, start in itertools.product(
+            [(NAN, 0, 0), (BIG, 0, 0), (0, 0)], [NAN, -1.0, 0.0, INF], [None, NAN, -BIG]
+        ):
+            rejected_or_finite(s.push, link, force, duration, start)
+    with pytest.raises(ValueError):
+        s.push("nope", (1.0, 0.0, 0.0), 0.1)
+    for attr in [
+        "zmp",
+        "lateral_total",
+        "support_margin",
+        "com",
+        "q",
+        "qd",
+        "targets",
+        "torques",
+        "sensor_forces",
+        "true_sensor_forces",
+        "base_pose",
+        "fallen",
+    ]:
+        rejected_or_finite(getattr, s, attr)
+    rejected_or_finite(s.imu)
+    rejected_or_finite(s.sensor_points_local)
+    for controller in [
+        lambda inp: np.full(n + 1, 1.0),
+        lambda inp: np.full(n, NAN),
+        lambda inp: {"nope": 1.0},
+        lambda inp: {frozen: 0.1},
+        "nope",
+        5,
+    ]:
+        with pytest.raises((ValueError, TypeError)):
+            d.Simulation(dim=dim).run(0.05, controller)
+    for duration in [NAN, INF, -1.0, BIG]:
+        with pytest.raises(ValueError, match="duration"):
+            d.Simulation(dim=dim).run(duration)
+
+
+@pytest.mark.parametrize("dim", PLANES)
+def test_a_huge_push_on_a_planar_model_stops_with_an_error_not_nan(dim: str) -> None:
+    s = d.Simulation(dim=dim)
+    s.push(s.link_names[0], (1e30, 1e30, 1e30), 0.1)
+    with pytest.raises(ValueError):
+        s.run(0.05)
+    assert np.isfinite(s.q).all()
+
+
+@pytest.mark.parametrize("dim", PLANES)
+def test_an_exception_in_progress_propagates_from_a_planar_run(dim: str) -> None:
+    def progress(fraction: float) -> bool:
+        raise RuntimeError("stop here")
+
+    s = d.Simulation(dim=dim)
+    with pytest.raises(RuntimeError, match="stop here"):
+        s.run(0.05, None, progress)
+    assert s.time < 0.05
+
+
+@pytest.mark.parametrize("walker", ["walk", "walk_sagittal"])
+def test_an_exception_in_walk_progress_propagates(walker: str) -> None:
+    # Before: walk and walk_sagittal printed it to stderr and returned a report of the
+    # stopped walk as if nothing had happened.
+    calls: list[float] = []
+
+    def progress(fraction: float) -> bool:
+        calls.append(fraction)
+        raise RuntimeError("stop the walk")
+
+    with pytest.raises(RuntimeError, match="stop the walk"):
+        getattr(d, walker)(steps=1, progress=progress)
+    assert len(calls) == 1
+
+
+def test_walk_with_an_overflowing_push_force_names_it() -> None:
+    # Before: impulse / duration = inf became inf * 0 = NaN in the force, and the error
+    # said "push must be a finite number, got NaN".
+    with pytest.raises(ValueError, match=r"push force \(impulse / duration\)"):
+        d.walk(steps=1, push_impulse=1e308, push_step=0)
+    with pytest.raises(ValueError, match="push force"):
+        d.walk(steps=1, push_impulse=1.0, push_step=0, push_duration=1e-320)
+
+
+@pytest.mark.parametrize("key", ["ramp", "hold", "settle"])
+def test_balance_tilt_with_an_endless_phase_is_a_range_error(key: str) -> None:
+    # Before: hold = 1e308 made the profile's times coincide: "floor times: must be
+    # strictly increasing", which names neither the parameter nor its range.
+    with pytest.raises(ValueError, match=key):
+        d.balance_tilt("off", angle=0.1, **{key: 1e308})
+
+
+def test_balance_tilt_without_settle_runs() -> None:
+    # Before: settle = 0 gave the floor the times 0, 0, ...: "must be strictly increasing".
+    r = d.balance_tilt("fuzzy_pd", angle=0.02, settle=0.0, ramp=0.2, hold=0.2)
+    assert not r["fell"] and r["time"] == pytest.approx(1.4, abs=0.011)
+
+
+def test_walk_and_balance_parameters() -> None:
+    for kw in [
+        dict(steps=0),
+        dict(steps=-1),
+        dict(step_length=NAN),
+        dict(gu=INF),
+        dict(slope=BIG),
+        dict(memory="x"),
+        dict(zmp_frame="x"),
+        dict(slope_axis="z"),
+        dict(dead_sensors=["nope"]),
+        dict(noise_std=-1.0),
+        dict(push_impulse=NAN),
+        dict(push_direction="up", push_impulse=0.1),
+        dict(push_step=-1, push_impulse=0.1),
+        dict(gait={"nope": 1.0}),
+        dict(gait={"period": NAN}),
+        dict(seed=-1),
+        dict(tilt=0.1, slope=0.1),
+        dict(log_period=0.0),
+    ]:
+        with pytest.raises((ValueError, TypeError, OverflowError)):
+            d.walk(**kw)
+    for kw in [dict(steps=0), dict(step_length=INF), dict(gait={"period": -1.0}), dict(slope=NAN), dict(settle=-1.0)]:
+        with pytest.raises((ValueError, TypeError, OverflowError)):
+            d.walk_sagittal(**kw)
+    for kw in [
+        dict(angle=NAN),
+        dict(angle=2.0),
+        dict(ramp=0.0),
+        dict(axis="z"),
+        dict(gu=NAN),
+        dict(noise_n=-1.0),
+        dict(dead=[99]),
+        dict(dead=[-1]),
+    ]:
+        with pytest.raises((ValueError, TypeError, OverflowError)):
+            d.balance_tilt(kw.pop("law", "fuzzy_pd"), **{"angle": 0.1, **kw})
+    for kw in [dict(impulse=NAN), dict(impulse=1e308), dict(duration=0.0), dict(after=-1.0)]:
+        with pytest.raises(ValueError):
+            d.balance_push("off", **{"impulse": 0.1, **kw})
+    with pytest.raises(ValueError):
+        d.balance_tilt("nope", angle=0.1)
+    with pytest.raises(ValueError):
+        d.balance_limit("off", "nope", low=0.0, high=1.0, tol=0.1)
+    with pytest.raises(ValueError):
+        d.walk_choose([])
+
+
+# The CLI: a bad flag is a one-line message and exit code 2, never a traceback.
+CLI_BAD = [
+    ["walk", "--steps", "-1"],
+    ["walk", "--steps", "99999999999999999999"],
+    ["walk", "--steps", "0"],
+    ["walk", "--seed", "-1"],
+    ["walk", "--dim", "sagittal", "--seed", "-1"],
+    ["walk", "--fps", "0"],
+    ["walk", "--fps", "-3"],
+    ["walk", "--push-step", "-1", "--push-ns", "0.1"],
+    ["walk", "--push-limit", "--push-step", "-2"],
+    ["walk", "--period", "nan"],
+    ["walk", "--push-ns", "1e308"],
+    ["walk", "--dead-sensor", "nope"],
+    ["balance", "--seed", "-1"],
+    ["balance", "--tilt-deg", "nan"],
+    ["balance", "--hold", "1e308"],
+    ["balance", "--dead-sensor", "nope"],
+    ["balance", "--law", "nope"],
+    ["fuzzy", "--dt", "0"],
+    ["fuzzy", "--dt", "nan"],
+    ["fuzzy", "--duration", "1e308"],
+    ["fuzzy", "--duration", "0.1"],
+    ["fuzzy", "--table-points", "1"],
+    ["fuzzy", "--gu", "abc"],
+]
+
+
+@pytest.mark.parametrize("argv", CLI_BAD, ids=" ".join)
+def test_cli_bad_flag_is_a_message_and_exit_code_2(
+    argv: list[str], capsys: pytest.CaptureFixture[str], tmp_path: Any
+) -> None:
+    from dany.cli import main
+
+    try:
+        rc = main([*argv, "--out", str(tmp_path)])
+    except SystemExit as e:  # argparse's usage errors
+        rc = e.code
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    assert "Traceback" not in err
+    assert err.strip().splitlines()[-1].startswith("dany"), err
+
+
+@pytest.mark.parametrize("command", ["fuzzy", "balance", "walk"])
+def test_cli_output_folder_that_cannot_be_written(
+    command: str, capsys: pytest.CaptureFixture[str], tmp_path: Any
+) -> None:
+    # Before: a FileNotFoundError traceback.
+    from dany.cli import main
+
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    extra = {
+        "balance": ["--law", "off", "--tilt-deg", "1", "--hold", "0.1", "--ramp", "0.1", "--settle", "0"],
+        "walk": ["--steps", "1", "--no-animation"],
+        "fuzzy": [],
+    }[command]
+    rc = main([command, *extra, "--out", str(blocker / "sub"), "--json"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "cannot write" in err and "Traceback" not in err, err
+
+
+def test_cli_every_numeric_flag_states_its_unit() -> None:
+    import argparse
+    import re
+
+    from dany.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    missing = []
+    for name, parser in sub.choices.items():
+        for action in parser._actions:
+            if action.nargs == 0 or action.choices is not None or action.dest == "out":
+                continue  # switches, choices and the output folder carry no unit
+            text = re.sub(r"\[default[^\]]*\]", "", action.help or "")
+            if not re.search(r"\[[^\]]+\]", text):
+                missing.append(f"{name} {action.option_strings}")
+    assert not missing, missing

@@ -11,22 +11,78 @@ import argparse
 import json
 import pathlib
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
+
+
+def _int_in(lo: int, hi: int | None = None) -> Callable[[str], int]:
+    """An argparse type: an integer in [lo, hi] (a clear usage error, exit code 2, otherwise)."""
+
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if v < lo or (hi is not None and v > hi):
+            accepted = f"[{lo}, {hi}]" if hi is not None else f"[{lo}, inf)"
+            raise argparse.ArgumentTypeError(f"{v} is out of range: accepted {accepted}")
+        return v
+
+    return parse
+
+
+_SEED = _int_in(0, 2**64 - 1)
+
+
+class _Progress:
+    """The text progress bar of a long run, which ends its line even when the run stops early."""
+
+    def __init__(self) -> None:
+        from dany.sim import text_progress
+
+        self._bar = text_progress()
+        self._last = 0.0
+
+    def __call__(self, fraction: float) -> bool:
+        self._last = fraction
+        return self._bar(fraction)
+
+    def close(self) -> None:
+        if 0.0 < self._last < 1.0:
+            print(file=sys.stderr, flush=True)
 
 
 def _fuzzy(args: argparse.Namespace) -> dict[str, Any]:
     import matplotlib
 
     matplotlib.use("Agg")
+    import math
+
     import matplotlib.pyplot as plt
 
     from dany import _fuzzy_plot as fp
     from dany.fuzzy import ControlSurface
 
+    if not (math.isfinite(args.dt) and 0.0 < args.dt <= 1.0):
+        raise ValueError(f"--dt {args.dt:g} s is out of range: accepted (0, 1]")
+    if not (math.isfinite(args.duration) and args.duration > 0.2):
+        raise ValueError(
+            f"--duration {args.duration:g} s is out of range: accepted (0.2, inf) (the step comes at 0.2 s)"
+        )
+    if args.duration / args.dt > _FUZZY_MAX_TICKS:
+        raise ValueError(
+            f"--duration / --dt = {args.duration / args.dt:.3g} ticks is too long: accepted up to {_FUZZY_MAX_TICKS:g}"
+        )
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if not args.json:
+        print(
+            f"sampling the control surface ({args.table_points} x {args.table_points}) ...", file=sys.stderr, flush=True
+        )
     summary = fp.surface_summary(args.l, args.table_points)
+    if not args.json:
+        ticks = int(round(args.duration / args.dt))
+        print(f"step response: fuzzy PD and PI, {ticks} ticks each ...", file=sys.stderr, flush=True)
     resp = fp.step_response(
         duration=args.duration,
         dt=args.dt,
@@ -56,6 +112,9 @@ def _fuzzy(args: argparse.Namespace) -> dict[str, Any]:
     summary["plots"] = [str(out / "fuzzy_surface.png"), str(out / "fuzzy_step_response.png")]
     summary["c_header"] = str(header)
     return summary
+
+
+_FUZZY_MAX_TICKS = 1e6
 
 
 def _balance_common(args: argparse.Namespace) -> dict[str, Any]:
@@ -136,7 +195,7 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     if args.find_limits:
         for law in laws:
             if not args.json:
-                print(f"searching the limits of {law} ...", file=sys.stderr, flush=True)
+                print(f"{law}: searching the largest tilt ...", file=sys.stderr, flush=True)
             a = balance_limit(
                 law,
                 "angle",
@@ -148,6 +207,13 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
                 settle=args.settle,
                 **common,
             )
+            if not args.json:
+                print(
+                    f"{law}: largest tilt {math.degrees(a['survived']):.1f} deg ({a['runs']} runs); "
+                    "searching the largest tilt rate ...",
+                    file=sys.stderr,
+                    flush=True,
+                )
             r = balance_limit(
                 law,
                 "rate",
@@ -159,7 +225,16 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
                 settle=args.settle,
                 **common,
             )
+            if not args.json:
+                print(
+                    f"{law}: largest tilt rate {math.degrees(r['survived']):.1f} deg/s ({r['runs']} runs); "
+                    "searching the largest push ...",
+                    file=sys.stderr,
+                    flush=True,
+                )
             p = balance_limit(law, "push", low=0.0, high=1.5, tol=0.01, **common)
+            if not args.json:
+                print(f"{law}: largest push {p['survived']:.3f} N s ({p['runs']} runs)", file=sys.stderr, flush=True)
             rows[law] = {
                 "law": law,
                 "max_tilt_deg": math.degrees(a["survived"]),
@@ -242,7 +317,11 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         for on in (True, False):
             if not args.json:
                 state = "on" if on else "off"
-                print(f"searching the largest {args.push_direction} push, balance {state} ...", file=sys.stderr)
+                print(
+                    f"searching the largest {args.push_direction} push, balance {state} ...",
+                    file=sys.stderr,
+                    flush=True,
+                )
             rows["balance_on" if on else "balance_off"] = walk_push_limit(
                 steps=min(args.steps, args.push_step + 3),
                 balance=on,
@@ -278,29 +357,31 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
                 gait[k] = v
     progress = None
     if not args.json:
-        from dany.sim import text_progress
-
-        progress = text_progress()
+        progress = _Progress()
         print(
             f"walking {args.steps} steps of {args.step_length_mm:g} mm, balance loop "
             f"{'on' if args.balance else 'off'} ...",
             file=sys.stderr,
             flush=True,
         )
-    if args.dim == "sagittal":
-        from dany.walk_sagittal import walk_sagittal
+    try:
+        if args.dim == "sagittal":
+            from dany.walk_sagittal import walk_sagittal
 
-        report, log = walk_sagittal(
-            steps=args.steps,
-            step_length=args.step_length_mm * 1e-3,
-            gait=gait,
-            gravity_feedforward=args.feedforward,
-            slope=math.radians(args.slope_deg),
-            seed=args.seed,
-            progress=progress,
-        )
-    else:
-        report, log = walk(progress=progress, **common, **disturbances)
+            report, log = walk_sagittal(
+                steps=args.steps,
+                step_length=args.step_length_mm * 1e-3,
+                gait=gait,
+                gravity_feedforward=args.feedforward,
+                slope=math.radians(args.slope_deg),
+                seed=args.seed,
+                progress=progress,
+            )
+        else:
+            report, log = walk(progress=progress, **common, **disturbances)
+    finally:
+        if progress is not None:
+            progress.close()
     out = pathlib.Path(args.out)
     plots: list[str] = []
     if not args.no_plots:
@@ -369,17 +450,32 @@ def build_parser() -> argparse.ArgumentParser:
         "C header), and runs the incremental fuzzy PD and a PI on a lag plant of the lateral "
         "ZMP with a step disturbance. Writes PNG plots and the header to --out.",
     )
-    f.add_argument("--l", type=float, default=1.0, help="membership constant L = H (> 0, unitless) [default 1]")
-    f.add_argument("--table-points", type=int, default=33, help="look-up table points per axis (>= 2) [default 33]")
+    f.add_argument("--l", type=float, default=1.0, help="membership constant L = H [-] (> 0, unitless) [default 1]")
+    f.add_argument(
+        "--table-points",
+        type=_int_in(2, 4096),
+        default=33,
+        help="look-up table points per axis [-] (2 to 4096) [default 33]",
+    )
     f.add_argument("--ge", type=float, default=50.0, help="error gain Ge in [1/m] [default 50]")
     f.add_argument("--gr", type=float, default=0.5, help="rate gain Gr in [s/m] [default 0.5]")
     f.add_argument("--gu", type=float, default=0.006, help="output gain Gu in [rad] per tick [default 0.006]")
-    f.add_argument("--theta", type=float, default=0.3, help="error boundary theta on |Ge*error| [default 0.3]")
     f.add_argument(
-        "--inc", type=float, default=0.0005, help="increment of the incremental gain per tick [default 0.0005]"
+        "--theta", type=float, default=0.3, help="error boundary theta on |Ge*error| [-] (unitless) [default 0.3]"
     )
-    f.add_argument("--dt", type=float, default=0.01, help="controller period in [s] [default 0.01]")
-    f.add_argument("--duration", type=float, default=4.0, help="length of the step response in [s] [default 4]")
+    f.add_argument(
+        "--inc",
+        type=float,
+        default=0.0005,
+        help="increment of the incremental gain Gu in [rad] per tick [default 0.0005]",
+    )
+    f.add_argument("--dt", type=float, default=0.01, help="controller period in [s] (0 to 1] [default 0.01]")
+    f.add_argument(
+        "--duration",
+        type=float,
+        default=4.0,
+        help="length of the step response in [s] (> 0.2, at most 1e6 ticks) [default 4]",
+    )
     f.add_argument("--disturbance-mm", type=float, default=10.0, help="ZMP step disturbance in [mm] [default 10]")
     f.add_argument("--out", default="dany-out", help="folder for plots and the C header [default dany-out]")
     f.add_argument("--json", action="store_true", help="print the summary as one JSON object")
@@ -433,7 +529,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--dead-sensor",
         action="append",
         metavar="NAME_OR_INDEX",
-        help="a sensor that reads 0 (repeatable): left_heel, left_toe_out, left_toe_in, right_heel, "
+        help="a force sensor that reads 0 [N] (repeatable): left_heel, left_toe_out, left_toe_in, right_heel, "
         "right_toe_out, right_toe_in or 0-5",
     )
     b.add_argument(
@@ -445,7 +541,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument(
         "--rate-angle-deg", type=float, default=10.0, help="tilt angle of the rate search in [deg] [default 10]"
     )
-    b.add_argument("--seed", type=int, default=0, help="seed of the sensor noise [default 0]")
+    b.add_argument("--seed", type=_SEED, default=0, help="seed of the sensor noise [-] (0 to 2^64 - 1) [default 0]")
     b.add_argument("--out", default="dany-out", help="folder for the plots balance_<law>.png [default dany-out]")
     b.add_argument("--no-plot", action="store_true", help="do not write plots")
     b.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -462,7 +558,7 @@ def build_parser() -> argparse.ArgumentParser:
         "the true ZMP at least 2 mm inside the support polygon, the worst margin [m] and the "
         "real-time factor; writes walk.png and walk.gif to --out.",
     )
-    w.add_argument("--steps", type=int, default=10, help="number of steps (>= 1) [default 10]")
+    w.add_argument("--steps", type=_int_in(1, 10_000), default=10, help="number of steps [-] (1 to 10000) [default 10]")
     w.add_argument(
         "--dim",
         choices=["3d", "sagittal"],
@@ -520,7 +616,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="append",
         default=[],
         metavar="NAME",
-        help="a sensor that reads 0 (repeatable), e.g. left_toe_out [default none]",
+        help="a force sensor that reads 0 [N] (repeatable), e.g. left_toe_out [default none]",
     )
     w.add_argument(
         "--push-ns", type=float, default=0.0, help="push on the torso: impulse in [N s] over 50 ms [default 0: none]"
@@ -531,7 +627,12 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="start of the push in gait time [s] [default: mid single support of --push-step]",
     )
-    w.add_argument("--push-step", type=int, default=2, help="step pushed in its mid single support [default 2]")
+    w.add_argument(
+        "--push-step",
+        type=_int_in(0),
+        default=2,
+        help="step pushed in its mid single support [-] (0-based) [default 2]",
+    )
     w.add_argument(
         "--push-direction",
         choices=("left", "right", "forward", "backward"),
@@ -548,9 +649,11 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="first choose the gait in the loop among candidate periods (section 5.6 step 3), then walk it",
     )
-    w.add_argument("--seed", type=int, default=0, help="seed of the sensor noise [default 0]")
+    w.add_argument("--seed", type=_SEED, default=0, help="seed of the sensor noise [-] (0 to 2^64 - 1) [default 0]")
     w.add_argument("--out", default="dany-out", help="folder for walk.png and walk.gif [default dany-out]")
-    w.add_argument("--fps", type=int, default=10, help="frames per second of the animation [default 10]")
+    w.add_argument(
+        "--fps", type=_int_in(1, 100), default=10, help="frame rate of the animation in [1/s] (1 to 100) [default 10]"
+    )
     w.add_argument("--no-plots", action="store_true", help="write no plots or animation")
     w.add_argument("--no-animation", action="store_true", help="write the plot but not the GIF")
     w.add_argument("--log", action="store_true", help="also save the log as walk_log.npz in --out")
@@ -565,9 +668,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         summary = args.run(args)
-    except ValueError as e:
+    except (ValueError, OverflowError, TypeError) as e:
+        # Bad flag values the parser cannot see (ranges checked by the library).
         print(f"dany {args.command}: {e}", file=sys.stderr)
         return 2
+    except OSError as e:
+        # An --out folder that cannot be written.
+        print(f"dany {args.command}: cannot write the output: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"dany {args.command}: interrupted", file=sys.stderr)
+        return 130
     _print(summary, args.json)
     return 0
 

@@ -11,11 +11,33 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["plot_run", "animate_run", "support_polygon"]
+__all__ = ["plot_run", "animate_run", "support_polygon", "link_frames"]
 
 
 def _names(log: Mapping[str, np.ndarray], prefix: str) -> list[str]:
     return [k[len(prefix) :] for k in log if k.startswith(prefix)]
+
+
+def _hull(points: Sequence[Sequence[float]] | np.ndarray) -> np.ndarray:
+    """Convex hull (x, y), counter-clockwise, of 2D points (Andrew's monotone chain)."""
+    pts = sorted({(float(p[0]), float(p[1])) for p in points})
+    if len(pts) <= 2:
+        return np.array(pts, dtype=float).reshape(-1, 2)
+
+    def cross(o: Sequence[float], a: Sequence[float], b: Sequence[float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple[float, float]] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple[float, float]] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1], dtype=float)
 
 
 def support_polygon(log: Mapping[str, np.ndarray], row: int, min_force: float = 0.05) -> np.ndarray:
@@ -40,24 +62,7 @@ def support_polygon(log: Mapping[str, np.ndarray], row: int, min_force: float = 
         for s in _names(log, "force/")
         if log[f"force/{s}"][row] > min_force
     ]
-    pts = sorted(set(pts))
-    if len(pts) <= 2:
-        return np.array(pts, dtype=float).reshape(-1, 2)
-
-    def cross(o: Sequence[float], a: Sequence[float], b: Sequence[float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower: list[tuple[float, float]] = []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    upper: list[tuple[float, float]] = []
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return np.array(lower[:-1] + upper[:-1], dtype=float)
+    return _hull(pts)
 
 
 def plot_run(
@@ -102,9 +107,7 @@ def plot_run(
         poly = support_polygon(log, row)
         if len(poly):
             closed = np.vstack([poly, poly[:1]])
-            ax.plot(
-                closed[:, 0], closed[:, 1], "k" + style, lw=1, label=f"support t={t[row]:.2f} s"
-            )
+            ax.plot(closed[:, 0], closed[:, 1], "k" + style, lw=1, label=f"support t={t[row]:.2f} s")
     ax.plot(log["zmp_x"], log["zmp_y"], label="ZMP")
     ax.plot(log["com_x"], log["com_y"], label="COM (ground)")
     ax.set_aspect("equal", adjustable="datalim")
@@ -128,16 +131,89 @@ def plot_run(
     return fig
 
 
-def _stick_points(log: Mapping[str, np.ndarray], row: int) -> dict[str, np.ndarray]:
-    """Base, sensors (per foot) and COM at one row, for drawing."""
-    base = np.array([log["base_x"][row], log["base_y"][row], log["base_z"][row]])
-    feet: dict[str, list[np.ndarray]] = {}
-    for s in _names(log, "force/"):
-        side = s.split("_")[0]
-        p = np.array([log[f"sensor_x/{s}"][row], log[f"sensor_y/{s}"][row]])
-        feet.setdefault(side, []).append(p)
-    com = np.array([log["com_x"][row], log["com_y"][row], log["com_z"][row]])
-    return {"base": base, "com": com, **{k: np.array(v) for k, v in feet.items()}}
+# The Dany walker's visual boxes (crates/dany-sim/models/dany_walker.urdf): centre and size
+# in the link frame [m]. A link without an entry is drawn as a joint dot only.
+TORSO_BOX = ((0.0, 0.0, 0.05), (0.05, 0.1, 0.12))
+SOLE_BOX = ((0.01, 0.0, -0.025), (0.1, 0.06, 0.01))
+
+_LEG_COLOURS = {"left": "tab:blue", "right": "tab:orange"}
+
+
+def _quat_matrices(w: np.ndarray, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Rotation matrices, shape (n, 3, 3), of unit quaternions (w, x, y, z)."""
+    n = np.sqrt(w * w + x * x + y * y + z * z)
+    n = np.where(n > 0, n, 1.0)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
+
+
+def link_frames(log: Mapping[str, np.ndarray]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The world frame of every logged link: origin and rotation at each row.
+
+    Parameters
+    ----------
+    log : mapping of str to ndarray
+        The log (its ``link/<link>/x|y|z|qw|qx|qy|qz`` columns).
+
+    Returns
+    -------
+    dict of str to (ndarray, ndarray)
+        Link name -> (origins, shape (n, 3), in [m]; rotation matrices, shape (n, 3, 3)), in
+        the log's link order (empty for a log without link columns).
+    """
+    out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    for key in log:
+        if key.startswith("link/") and key.endswith("/x"):
+            name = key[len("link/") : -len("/x")]
+            p = np.stack([log[f"link/{name}/{c}"] for c in "xyz"], -1)
+            r = _quat_matrices(*(log[f"link/{name}/q{c}"] for c in "wxyz"))
+            out[name] = (p, r)
+    return out
+
+
+def _box_corners(box: tuple[Sequence[float], Sequence[float]]) -> np.ndarray:
+    c, s = np.asarray(box[0], float), np.asarray(box[1], float)
+    signs = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
+    return c + 0.5 * signs * s
+
+
+def _legs(log: Mapping[str, np.ndarray], names: Sequence[str]) -> dict[str, list[str]]:
+    """Per foot (``contact/<foot>`` names): the links of its leg, hip to foot, in log order."""
+    legs: dict[str, list[str]] = {}
+    for foot in _names(log, "contact/"):
+        side = foot[: -len("_foot")] if foot.endswith("_foot") else foot.split("_")[0]
+        legs[side] = [n for n in names if n.startswith(side + "_")]
+    return legs
+
+
+def _floor_z(log: Mapping[str, np.ndarray], row: int, view: int, h: np.ndarray) -> np.ndarray:
+    """Floor height [m] at horizontal coordinate(s) `h` of a view (1: y, front; 0: x, side)."""
+    if view == 1:
+        a = log["floor_roll"][row] if "floor_roll" in log else 0.0
+        return np.tan(a) * h
+    a = log["floor_pitch"][row] if "floor_pitch" in log else 0.0
+    return -np.tan(a) * h
+
+
+def _view_limits(
+    log: Mapping[str, np.ndarray], frames: Mapping[str, tuple[np.ndarray, np.ndarray]], rows: list[int]
+) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float], float]:
+    """Fixed y and z windows, the walk's x extent, and the side view's window width [m]."""
+    pts = [p[rows] for p, _ in frames.values()]
+    if not pts:
+        pts = [np.stack([log["base_x"][rows], log["base_y"][rows], log["base_z"][rows]], -1)]
+    allp = np.concatenate(pts)
+    ylo, yhi = allp[:, 1].min() - 0.08, allp[:, 1].max() + 0.08
+    zlo, zhi = min(-0.04, allp[:, 2].min() - 0.04), allp[:, 2].max() + 0.16
+    xlo, xhi = allp[:, 0].min() - 0.1, allp[:, 0].max() + 0.1
+    return (ylo, yhi), (zlo, zhi), (xlo, xhi), max(yhi - ylo, 0.45)
 
 
 def animate_run(
@@ -146,8 +222,16 @@ def animate_run(
     fps: int = 25,
     every: int = 1,
 ) -> Any:
-    """An animation of a run from its log: front (y-z) and side (x-z) views of the pelvis,
-    the feet's sensor points, the COM, and the ZMP on the floor.
+    """An animation of a run from its log: the robot as a stick figure in a front (y-z) and
+    a side (x-z) view.
+
+    Drawn from the ``link/...`` columns: the torso box, the hips (joined by the pelvis), the
+    knees, the ankles, and each foot's sole box (filled while the foot is loaded); the floor
+    (tilted by ``floor_roll`` / ``floor_pitch``), the support polygon's extent along the
+    view on the floor (green bar), the ZMP (triangle), the COM (star) with its ground
+    projection (cross), and the time. The side view spans the whole walk, or for a long walk
+    follows the pelvis. A log without link columns (an old one) shows the pelvis-to-feet
+    lines only.
 
     Parameters
     ----------
@@ -163,42 +247,127 @@ def animate_run(
     Returns
     -------
     matplotlib.animation.FuncAnimation
-        The animation (its figure is ``anim._fig``).
+        The animation (its figure is ``anim._fig``), one frame per used row.
     """
     import matplotlib.pyplot as plt
     from matplotlib import animation
+    from matplotlib.patches import Polygon
 
     rows = list(range(0, len(log["time"]), max(1, every)))
-    fig, (front, side) = plt.subplots(1, 2, figsize=(8, 4))
-    arts: dict[tuple[Any, str], Any] = {}
-    for ax, label in ((front, "y [m]"), (side, "x [m]")):
-        ax.set_xlim(-0.15, 0.15)
-        ax.set_ylim(-0.02, 0.4)
+    frames = link_frames(log)
+    names = list(frames)
+    legs = _legs(log, names)
+    root = names[0] if names else None
+    torso = _box_corners(TORSO_BOX)
+    sole = _box_corners(SOLE_BOX)
+    (ylim, zlim, xspan, width) = _view_limits(log, frames, rows)
+    follow = xspan[1] - xspan[0] > width + 0.05
+
+    fig, (front, side) = plt.subplots(
+        1,
+        2,
+        figsize=(10, 5),
+        gridspec_kw={"width_ratios": [ylim[1] - ylim[0], width if follow else xspan[1] - xspan[0]]},
+    )
+    views = ((front, 1, "y (left) [m]", "front view"), (side, 0, "x (forward) [m]", "side view"))
+    arts: dict[tuple[int, str], Any] = {}
+    for ax, i, label, name in views:
+        ax.set_ylim(*zlim)
+        ax.set_xlim(*(ylim if i == 1 else (xspan if not follow else (0.0, width))))
         ax.set_aspect("equal")
         ax.set_xlabel(label)
         ax.set_ylabel("z [m]")
-        ax.axhline(0.0, color="0.5", lw=1)
-        arts[(ax, "legs")] = [ax.plot([], [], "o-", lw=2)[0] for _ in range(2)]
-        arts[(ax, "com")] = ax.plot([], [], "r*", ms=10)[0]
-        arts[(ax, "zmp")] = ax.plot([], [], "g^", ms=8)[0]
-    title = fig.suptitle("")
+        ax.set_title(name, fontsize="medium")
+        ax.grid(True, lw=0.3, alpha=0.5)
+        arts[(i, "ground")] = ax.add_patch(Polygon(np.zeros((4, 2)), closed=True, fc="0.9", ec="none", zorder=0))
+        arts[(i, "floor")] = ax.plot([], [], color="0.3", lw=1.5, zorder=1)[0]
+        arts[(i, "support")] = ax.plot(
+            [], [], color="tab:green", lw=6, alpha=0.6, solid_capstyle="butt", zorder=2, label="support polygon extent"
+        )[0]
+        arts[(i, "torso")] = ax.add_patch(
+            Polygon(np.zeros((3, 2)), closed=True, fc="0.75", ec="0.2", lw=1.2, alpha=0.8, zorder=4)
+        )
+        arts[(i, "pelvis")] = ax.plot([], [], "-", color="0.2", lw=2.5, zorder=5)[0]
+        for side_name in legs or ("left", "right"):
+            colour = _LEG_COLOURS.get(side_name, None)
+            line = ax.plot([], [], "o-", lw=2.5, ms=4, color=colour, zorder=6, label=f"{side_name} leg")[0]
+            arts[(i, "leg/" + side_name)] = line
+            arts[(i, "sole/" + side_name)] = ax.add_patch(
+                Polygon(np.zeros((3, 2)), closed=True, ec=line.get_color(), fc=line.get_color(), lw=1.2, zorder=6)
+            )
+        arts[(i, "com_line")] = ax.plot([], [], ":", color="tab:red", lw=1, zorder=7)[0]
+        arts[(i, "com")] = ax.plot([], [], "*", color="tab:red", ms=11, zorder=8, label="COM")[0]
+        arts[(i, "com_ground")] = ax.plot(
+            [], [], "x", color="tab:red", ms=8, mew=2, zorder=8, label="COM ground projection"
+        )[0]
+        arts[(i, "zmp")] = ax.plot([], [], "^", color="tab:green", mec="k", ms=9, zorder=9, label="ZMP")[0]
+    handles, labels = side.get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize="small", loc="lower center", ncol=len(labels), frameon=False)
+    title = fig.suptitle("", fontsize="large")
+    fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
+
+    def proj(p: np.ndarray, i: int) -> np.ndarray:
+        return np.stack([p[..., i], p[..., 2]], -1)
 
     def draw(k: int) -> list[Any]:
         row = rows[k]
-        pts = _stick_points(log, row)
-        out = []
-        for ax, i in ((front, 1), (side, 0)):
-            for line, foot in zip(arts[(ax, "legs")], ("left", "right")):
-                if foot in pts:
-                    fp = pts[foot][:, i].mean()
-                    line.set_data([pts["base"][i], fp], [pts["base"][2], 0.0])
-                out.append(line)
-            arts[(ax, "com")].set_data([pts["com"][i]], [pts["com"][2]])
-            z = log["zmp_y"][row] if i == 1 else log["zmp_x"][row]
-            arts[(ax, "zmp")].set_data([z], [0.0])
-            out += [arts[(ax, "com")], arts[(ax, "zmp")]]
-        title.set_text(f"t = {log['time'][row]:.2f} s")
-        return out
+        centre_x = log["base_x"][row]
+        for ax, i, _label, _name in views:
+            if i == 0 and follow:
+                lo = min(max(centre_x - 0.5 * width, xspan[0]), xspan[1] - width)
+                ax.set_xlim(lo, lo + width)
+            lo, hi = ax.get_xlim()
+            h = np.array([lo, hi])
+            fz = _floor_z(log, row, i, h)
+            arts[(i, "floor")].set_data(h, fz)
+            arts[(i, "ground")].set_xy([[lo, fz[0]], [hi, fz[1]], [hi, zlim[0]], [lo, zlim[0]]])
+            poly = support_polygon(log, row)
+            if len(poly):
+                j = 1 if i == 1 else 0
+                ext = np.array([poly[:, j].min(), poly[:, j].max()])
+                if ext[1] - ext[0] < 1e-3:
+                    ext += np.array([-1.5e-3, 1.5e-3])
+                arts[(i, "support")].set_data(ext, _floor_z(log, row, i, ext))
+            else:
+                arts[(i, "support")].set_data([], [])
+            if root is not None:
+                p, r = frames[root]
+                corners = p[row] + torso @ r[row].T
+                arts[(i, "torso")].set_xy(_hull(proj(corners, i)))
+                hips = [frames[legs[s][0]][0][row] for s in legs if legs[s]]
+                arts[(i, "pelvis")].set_data(*proj(np.array([hips[0], p[row], hips[-1]]), i).T)
+                for s, chain in legs.items():
+                    pts = np.array([frames[n][0][row] for n in chain])
+                    arts[(i, "leg/" + s)].set_data(*proj(pts, i).T)
+                    fp, fr = frames[chain[-1]]
+                    arts[(i, "sole/" + s)].set_xy(_hull(proj(fp[row] + sole @ fr[row].T, i)))
+                    loaded = any(
+                        log[f"contact/{f}"][row] > 0.5
+                        for f in _names(log, "contact/")
+                        if f.startswith(s + "_") or f == s
+                    )
+                    arts[(i, "sole/" + s)].set_alpha(0.85 if loaded else 0.25)
+            else:
+                base = np.array([log["base_x"][row], log["base_y"][row], log["base_z"][row]])
+                for s in ("left", "right"):
+                    sx = [log[f"sensor_x/{n}"][row] for n in _names(log, "force/") if n.startswith(s)]
+                    sy = [log[f"sensor_y/{n}"][row] for n in _names(log, "force/") if n.startswith(s)]
+                    if sx:
+                        foot = np.array([np.mean(sx), np.mean(sy), 0.0])
+                        arts[(i, "leg/" + s)].set_data(*proj(np.array([base, foot]), i).T)
+            com = np.array([log["com_x"][row], log["com_y"][row], log["com_z"][row]])
+            g = float(_floor_z(log, row, i, np.array(com[i])))
+            arts[(i, "com")].set_data([com[i]], [com[2]])
+            arts[(i, "com_line")].set_data([com[i], com[i]], [com[2], g])
+            arts[(i, "com_ground")].set_data([com[i]], [g])
+            zmp = log["zmp_y"][row] if i == 1 else log["zmp_x"][row]
+            arts[(i, "zmp")].set_data([zmp], [float(_floor_z(log, row, i, np.array(zmp)))])
+        floor = log["floor_angle"][row] if "floor_angle" in log else 0.0
+        text = f"t = {log['time'][row]:.2f} s"
+        if floor != 0.0:
+            text += f"   floor {np.degrees(floor):+.1f}°"
+        title.set_text(text)
+        return list(arts.values()) + [title]
 
     anim = animation.FuncAnimation(fig, draw, frames=len(rows), interval=1000 / fps, blit=False)
     if path is not None:

@@ -18,6 +18,17 @@
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+// The unit tests run on a host with std even when the crate is built `no_std`
+// (`cargo test -p dany-core --no-default-features --lib`): they may format messages.
+#[cfg(test)]
+extern crate std;
+
+#[cfg(test)]
+#[allow(unused_imports)]
+pub(crate) mod test_prelude {
+    pub use std::string::{String, ToString};
+}
+
 pub mod control;
 pub mod error;
 pub mod fuzzy;

@@ -8,7 +8,6 @@ use dany_sim::balance::{
     largest_push, largest_tilt, largest_tilt_rate, run_push, run_tilt,
 };
 use dany_sim::{SensorModel, SimConfig, Simulation, TiltAxis};
-use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -109,12 +108,7 @@ fn report_dict<'py>(
     d.set_item("max_phi", r.max_phi)?;
     d.set_item("real_time_factor", r.time / r.wall_time.max(1e-9))?;
     if let Some(sim) = sim {
-        let log = PyDict::new(py);
-        let l = sim.log();
-        for (name, col) in l.names().iter().zip(l.columns()) {
-            log.set_item(name, PyArray1::from_slice(py, col))?;
-        }
-        d.set_item("log", log)?;
+        d.set_item("log", crate::sim::log_dict(py, sim.log())?)?;
     }
     Ok(d)
 }

@@ -545,35 +545,14 @@ impl PySimulation {
                 ));
             }
         };
-        let progress = progress.map(|p| p.unbind());
+        let mut progress = PyProgress::new(progress);
         let sim = &mut self.sim;
-        // An exception raised by `progress` stops the run and is re-raised after it.
-        let mut progress_error: Option<PyErr> = None;
-        let stats = py
-            .detach(|| {
-                let mut next = 0.0;
-                let mut cb = |f: f64| -> bool {
-                    if f + 1e-12 < next {
-                        return true;
-                    }
-                    next = f + 0.01;
-                    match &progress {
-                        None => true,
-                        Some(p) => Python::attach(|py| match p.bind(py).call1((f,)) {
-                            Ok(r) => !(r.extract::<bool>().is_ok_and(|b| !b)),
-                            Err(e) => {
-                                progress_error = Some(e);
-                                false
-                            }
-                        }),
-                    }
-                };
-                each!(&mut *sim, s => s.run(duration, boxed.as_mut(), Some(&mut cb)))
-            })
-            .py()?;
-        if let Some(e) = progress_error {
-            return Err(e);
-        }
+        let stats = py.detach(|| {
+            let mut cb = |f: f64| progress.report(f);
+            each!(&mut *sim, s => s.run(duration, boxed.as_mut(), Some(&mut cb)))
+        });
+        progress.finish()?;
+        let stats = stats.py()?;
         let d = PyDict::new(py);
         d.set_item("ticks", stats.ticks)?;
         d.set_item("steps", stats.steps)?;
@@ -587,12 +566,64 @@ impl PySimulation {
 
     /// The log as a dict of 1-D numpy arrays (column name -> values).
     fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        let log = each!(&self.sim, s => s.log());
-        for (name, col) in log.names().iter().zip(log.columns()) {
-            d.set_item(name, arr(py, col))?;
+        log_dict(py, each!(&self.sim, s => s.log()))
+    }
+}
+
+/// A log as a dict of 1-D numpy arrays (column name -> values); shared by the simulator,
+/// walking and balance bindings.
+pub(crate) fn log_dict<'py>(py: Python<'py>, log: &dany_sim::Log) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, col) in log.names().iter().zip(log.columns()) {
+        d.set_item(name, arr(py, col))?;
+    }
+    Ok(d)
+}
+
+/// A Python progress callable driven from a run without the GIL (shared by `run`, `walk`
+/// and `walk_sagittal`): [`PyProgress::report`] calls it with the fraction done (0..1)
+/// about 100 times; it returning False stops the run; an exception it raises stops the
+/// run and is kept, and [`PyProgress::finish`] re-raises it after the run.
+pub(crate) struct PyProgress {
+    callable: Option<Py<PyAny>>,
+    next: f64,
+    error: Option<PyErr>,
+}
+
+impl PyProgress {
+    /// Wraps the optional callable.
+    pub(crate) fn new(callable: Option<Bound<'_, PyAny>>) -> Self {
+        Self {
+            callable: callable.map(Bound::unbind),
+            next: 0.0,
+            error: None,
         }
-        Ok(d)
+    }
+
+    /// Reports `fraction` done (calls the callable at most every 1 %); false stops the run.
+    pub(crate) fn report(&mut self, fraction: f64) -> bool {
+        if self.error.is_some() {
+            return false;
+        }
+        if fraction + 1e-12 < self.next {
+            return true;
+        }
+        self.next = fraction + 0.01;
+        let Some(p) = &self.callable else {
+            return true;
+        };
+        Python::attach(|py| match p.bind(py).call1((fraction,)) {
+            Ok(r) => !r.extract::<bool>().is_ok_and(|b| !b),
+            Err(e) => {
+                self.error = Some(e);
+                false
+            }
+        })
+    }
+
+    /// The exception the callable raised, if any.
+    pub(crate) fn finish(self) -> PyResult<()> {
+        self.error.map_or(Ok(()), Err)
     }
 }
 

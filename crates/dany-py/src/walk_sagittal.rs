@@ -5,11 +5,11 @@ use dany_core::kinematics::Side;
 use dany_core::trajectory::GaitParams;
 use dany_sim::walk_sagittal::{SagittalWalkParams, SagittalWalkReport, walk_sagittal_dany_walker};
 use dany_sim::{Floor, SimConfig, TiltAxis};
-use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{DanyError, IntoPy};
+use crate::sim::{PyProgress, log_dict};
 
 const SAGITTAL_GAIT_KEYS: &str = "step_length, period, t_s, t_p, t1, t_m, z_fm, v_xhs, v_xhe, \
      a0, hip_x_start, hip_x_mid, hip_x_end, hip_height, lateral_shift, foot_spacing, steps, \
@@ -136,39 +136,18 @@ fn walk_sagittal<'py>(
         log_period,
         ..SimConfig::default()
     };
-    let progress = progress.map(|p| p.unbind());
-    let (report, sim) = py
-        .detach(|| {
-            let mut next = 0.0;
-            let mut cb = |f: f64| -> bool {
-                if f + 1e-12 < next {
-                    return true;
-                }
-                next = f + 0.01;
-                match &progress {
-                    None => true,
-                    Some(p) => Python::attach(|py| match p.bind(py).call1((f,)) {
-                        Ok(r) => !(r.extract::<bool>().is_ok_and(|b| !b)),
-                        Err(e) => {
-                            e.print(py);
-                            false
-                        }
-                    }),
-                }
-            };
-            walk_sagittal_dany_walker(config, &params, Some(&mut cb))
-        })
-        .py()?;
+    let mut progress = PyProgress::new(progress);
+    let result = py.detach(|| {
+        let mut cb = |f: f64| progress.report(f);
+        walk_sagittal_dany_walker(config, &params, Some(&mut cb))
+    });
+    progress.finish()?;
+    let (report, sim) = result.py()?;
     let d = sagittal_report_dict(py, &report)?;
     d.set_item("step_length", params.gait.step_length)?;
     d.set_item("period", params.gait.period)?;
     d.set_item("plane", "sagittal")?;
-    let log = PyDict::new(py);
-    let l = sim.log();
-    for (name, col) in l.names().iter().zip(l.columns()) {
-        log.set_item(name, PyArray1::from_slice(py, col))?;
-    }
-    Ok((d, log))
+    Ok((d, log_dict(py, sim.log())?))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -320,7 +320,7 @@ impl TiltScenario {
     /// The floor's (times [s], angles [rad]) profile.
     pub fn profile(&self) -> (Vec<f64>, Vec<f64>) {
         let (r, h, s) = (self.ramp, self.hold, self.settle);
-        let times = vec![
+        let mut times = vec![
             0.0,
             s,
             s + r,
@@ -330,7 +330,13 @@ impl TiltScenario {
             s + 4.0 * r + 2.0 * h,
         ];
         let a = self.angle;
-        (times, vec![0.0, 0.0, a, a, -a, -a, 0.0])
+        let mut angles = vec![0.0, 0.0, a, a, -a, -a, 0.0];
+        if s == 0.0 {
+            // No settle: the first two points coincide (the profile's times must increase).
+            times.remove(0);
+            angles.remove(0);
+        }
+        (times, angles)
     }
 
     /// Total length of the scenario [s] (with a last hold at 0).
@@ -548,12 +554,16 @@ pub fn run_tilt(
 }
 
 impl TiltScenario {
-    /// Checks the scenario: angle in (−1, 1) \[rad\], ramp and hold > 0 \[s\], settle >= 0 \[s\].
+    /// Checks the scenario: angle in (−1, 1) \[rad\], ramp and hold in (0, 10^5\] \[s\],
+    /// settle in \[0, 10^5\] \[s\] (longer phases would make the profile's times
+    /// coincide in floating point or the run exceed the simulator's step cap).
     pub fn validate(&self) -> Result<()> {
-        dany_core::error::in_range("angle", self.angle, dany_core::Interval::open(-1.0, 1.0))?;
-        dany_core::error::positive("ramp", self.ramp)?;
-        dany_core::error::positive("hold", self.hold)?;
-        dany_core::error::non_negative("settle", self.settle)?;
+        const MAX_PHASE: f64 = 1e5;
+        use dany_core::Interval;
+        dany_core::error::in_range("angle", self.angle, Interval::open(-1.0, 1.0))?;
+        dany_core::error::in_range("ramp", self.ramp, Interval::open_closed(0.0, MAX_PHASE))?;
+        dany_core::error::in_range("hold", self.hold, Interval::open_closed(0.0, MAX_PHASE))?;
+        dany_core::error::in_range("settle", self.settle, Interval::closed(0.0, MAX_PHASE))?;
         Ok(())
     }
 }
@@ -757,4 +767,54 @@ pub fn largest_push(
         };
         Ok(!run_push(spec, &p, base)?.0.fell)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tilt_profile_without_settle_starts_level_and_its_times_increase() {
+        // Before: settle = 0 gave the times 0, 0, ... and the floor rejected the profile.
+        for settle in [0.0, 0.5] {
+            let s = TiltScenario {
+                angle: 0.2,
+                ramp: 1.0,
+                hold: 2.0,
+                settle,
+            };
+            let (t, a) = s.profile();
+            assert_eq!((t[0], a[0]), (0.0, 0.0));
+            assert!(t.windows(2).all(|w| w[1] > w[0]), "{t:?}");
+            // Level until the settle ends, +angle after one ramp, -angle after three, level
+            // again at the end (the hold times are between).
+            assert_eq!(a[t.iter().position(|&x| x == settle + 1.0).unwrap()], 0.2);
+            assert_eq!(a[t.iter().position(|&x| x == settle + 5.0).unwrap()], -0.2);
+            assert_eq!(
+                (*t.last().unwrap(), *a.last().unwrap()),
+                (settle + 8.0, 0.0)
+            );
+        }
+    }
+
+    #[test]
+    fn a_tilt_phase_beyond_its_range_is_rejected() {
+        let ok = TiltScenario {
+            angle: 0.1,
+            ramp: 1.0,
+            hold: 1.0,
+            settle: 0.0,
+        };
+        assert!(ok.validate().is_ok());
+        for bad in [
+            TiltScenario { hold: 1e308, ..ok },
+            TiltScenario { ramp: 1e6, ..ok },
+            TiltScenario {
+                settle: f64::NAN,
+                ..ok
+            },
+        ] {
+            assert!(bad.validate().is_err(), "{bad:?}");
+        }
+    }
 }

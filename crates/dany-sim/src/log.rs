@@ -11,7 +11,13 @@
 //! `contact/<foot>` (1 when loaded); `lateral_total` \[4.10\] \[m\]; `zmp_x`, `zmp_y`
 //! (combined ZMP from the readings, world) and `true_zmp_x`, `true_zmp_y` \[m\];
 //! `com_x`, `com_y`, `com_z` (true COM) \[m\]; `margin` (signed distance of the ZMP from the
-//! support polygon's edge, positive inside) \[m\]; `floor_angle` \[rad\].
+//! support polygon's edge, positive inside) \[m\]; `floor_angle` \[rad\];
+//! `floor_roll`, `floor_pitch` (the floor's tilt about world x and world y: `floor_angle`
+//! on its axis, 0 on the other) \[rad\]; per link (model order), `link/<link>/x`,
+//! `link/<link>/y`, `link/<link>/z` (the link frame's origin, world) \[m\] and
+//! `link/<link>/qw`, `link/<link>/qx`, `link/<link>/qy`, `link/<link>/qz` (its orientation).
+//! The planar models log every robot link of their welded bodies, each link keeping its home
+//! out-of-plane coordinate (so a sagittal run still shows the hips apart).
 
 use crate::model::Robot;
 
@@ -36,6 +42,7 @@ impl Log {
 
     /// The columns of a simulation of `robot` (see the module documentation).
     pub fn for_robot(robot: &Robot) -> Self {
+        let links: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
         let joints: Vec<&str> = robot.actuated().map(|j| j.name.as_str()).collect();
         let sensors: Vec<&str> = robot.sensors.iter().map(|s| s.name.as_str()).collect();
         let feet: Vec<&str> = robot
@@ -43,12 +50,12 @@ impl Log {
             .iter()
             .map(|f| robot.links[f.link].name.as_str())
             .collect();
-        Self::for_names(&joints, &sensors, &feet)
+        Self::for_names(&joints, &sensors, &feet, &links)
     }
 
-    /// The columns of a simulation with these joint, sensor and foot names (see the module
-    /// documentation): the same layout for the 3D and the planar models.
-    pub fn for_names(joints: &[&str], sensors: &[&str], feet: &[&str]) -> Self {
+    /// The columns of a simulation with these joint, sensor, foot and link names (see the
+    /// module documentation): the same layout for the 3D and the planar models.
+    pub fn for_names(joints: &[&str], sensors: &[&str], feet: &[&str], links: &[&str]) -> Self {
         let mut n: Vec<String> = [
             "time",
             "base_x",
@@ -97,10 +104,17 @@ impl Log {
                 "com_z",
                 "margin",
                 "floor_angle",
+                "floor_roll",
+                "floor_pitch",
             ]
             .iter()
             .map(|s| s.to_string()),
         );
+        for l in links {
+            for c in LINK_COORDS {
+                n.push(format!("link/{l}/{c}"));
+            }
+        }
         Self::new(n)
     }
 
@@ -159,6 +173,13 @@ impl Log {
     }
 }
 
+/// The per-link log columns' suffixes, in the order of a [`LinkPose`].
+const LINK_COORDS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
+
+/// A link frame's world pose as logged: origin x, y, z \[m\] then the orientation
+/// quaternion w, x, y, z.
+pub type LinkPose = [f64; 7];
+
 /// One row of state, as the 3D and the planar simulations record it.
 pub(crate) struct Row<'a> {
     pub time: f64,
@@ -180,6 +201,8 @@ pub(crate) struct Row<'a> {
     pub com: [f64; 3],
     pub margin: Option<f64>,
     pub floor: f64,
+    pub floor_axis: crate::world::TiltAxis,
+    pub links: &'a [LinkPose],
 }
 
 impl Log {
@@ -235,6 +258,39 @@ impl Log {
         }
         self.push(r.margin.unwrap_or(f64::NAN));
         self.push(r.floor);
+        let (roll, pitch) = match r.floor_axis {
+            crate::world::TiltAxis::X => (r.floor, 0.0),
+            crate::world::TiltAxis::Y => (0.0, r.floor),
+        };
+        self.push(roll);
+        self.push(pitch);
+        for l in r.links {
+            for v in l {
+                self.push(*v);
+            }
+        }
         self.end_row();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn link_and_floor_columns_follow_the_old_ones() {
+        let log = Log::for_names(&["j"], &["s"], &["f"], &["a", "b"]);
+        let names = log.names();
+        let floor = names.iter().position(|n| n == "floor_angle").unwrap();
+        assert_eq!(names[floor + 1], "floor_roll");
+        assert_eq!(names[floor + 2], "floor_pitch");
+        let links: Vec<&str> = names[floor + 3..].iter().map(String::as_str).collect();
+        assert_eq!(links.len(), 14);
+        assert_eq!(links[..3], ["link/a/x", "link/a/y", "link/a/z"]);
+        assert_eq!(
+            links[7..11],
+            ["link/b/x", "link/b/y", "link/b/z", "link/b/qw"]
+        );
+        assert_eq!(links[13], "link/b/qz");
     }
 }

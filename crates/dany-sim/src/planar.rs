@@ -24,7 +24,7 @@ use rapier2d::prelude::*;
 
 use crate::controller::{ControlInput, Controller, Imu, Plant};
 use crate::error::{Error, Result};
-use crate::log::{Log, Row};
+use crate::log::{LinkPose, Log, Row};
 use crate::model::{JointKind, Robot, Servo};
 use crate::sensing::{self, MIN_FORCE, SensorBank};
 use crate::world::{Floor, Push, RunStats, SimConfig, TiltAxis, steps_per};
@@ -432,6 +432,10 @@ pub struct PlanarSimulation {
     time: f64,
     step: u64,
     home_height: f64,
+    // Per robot link: its origin in its body's frame (u, v) [m], its home out-of-plane
+    // coordinate [m] and its home orientation; and its world pose for the log.
+    link_local: Vec<([f64; 2], f64, UnitQuaternion<f64>)>,
+    link_world: Vec<LinkPose>,
     log: Log,
 }
 
@@ -465,10 +469,11 @@ impl PlanarSimulation {
             .into());
         }
         dany_core::error::non_negative("friction", config.friction)?;
-        if config.solver_iterations == 0 {
+        // The accepted range is enforced, not only named: 10^9 iterations would hang a step.
+        if !(1..=64).contains(&config.solver_iterations) {
             return Err(dany_core::Error::OutOfRange {
                 parameter: "solver_iterations",
-                value: 0.0,
+                value: config.solver_iterations as f64,
                 accepted: dany_core::Interval::closed(1.0, 64.0),
             }
             .into());
@@ -591,7 +596,24 @@ impl PlanarSimulation {
         let joint_names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
         let sensor_names: Vec<&str> = model.sensors.iter().map(|s| s.name.as_str()).collect();
         let foot_names: Vec<&str> = model.feet.iter().map(|f| f.name.as_str()).collect();
-        let log = Log::for_names(&joint_names, &sensor_names, &foot_names);
+        let link_names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+        let log = Log::for_names(&joint_names, &sensor_names, &foot_names, &link_names);
+        let link_local: Vec<([f64; 2], f64, UnitQuaternion<f64>)> = model
+            .link_poses
+            .iter()
+            .zip(&model.body_of_link)
+            .map(|(pose, &b)| {
+                let p = pose.translation.vector;
+                let uv = plane.project(&p);
+                let o = model.bodies[b].origin;
+                let off = match plane {
+                    Plane::Sagittal => p.y,
+                    Plane::Frontal => p.x,
+                };
+                ([uv[0] - o[0], uv[1] - o[1]], off, pose.rotation)
+            })
+            .collect();
+        let n_links = link_local.len();
         let sensor_local = model.sensors.iter().map(|s| s.foot_point).collect();
         let foot_of_sensor = model.sensors.iter().map(|s| s.foot).collect();
         let n_feet = model.feet.len();
@@ -624,6 +646,8 @@ impl PlanarSimulation {
             time: 0.0,
             step: 0,
             home_height: lift,
+            link_local,
+            link_world: vec![[0.0; 7]; n_links],
             log,
         };
         sim.read_state()?;
@@ -723,6 +747,12 @@ impl PlanarSimulation {
     /// The log recorded so far.
     pub fn log(&self) -> &Log {
         &self.log
+    }
+
+    /// Reserves room in the log for `rows` more rows, so that [`Self::record`] allocates
+    /// nothing for them (the run loop reserves for its own run).
+    pub fn reserve_log(&mut self, rows: usize) {
+        self.log.reserve(rows);
     }
 
     /// Takes the log out, leaving an empty one with the same columns.
@@ -1064,8 +1094,37 @@ impl PlanarSimulation {
         Ok(())
     }
 
+    /// The world pose of every robot link frame (model order; welded links move with their
+    /// body): origin x, y, z \[m\] with the link's home out-of-plane coordinate, and
+    /// orientation quaternion w, x, y, z, as of the last log row (see [`Log`]).
+    pub fn link_poses(&self) -> &[LinkPose] {
+        &self.link_world
+    }
+
     /// Appends the current state as one row of the log.
     pub fn record(&mut self) {
+        let plane = self.model.plane;
+        let n = nalgebra::Unit::new_unchecked(plane.normal());
+        for ((out, (rel, off, home_rot)), &b) in self
+            .link_world
+            .iter_mut()
+            .zip(&self.link_local)
+            .zip(&self.model.body_of_link)
+        {
+            let rb = &self.world.bodies[self.bodies[b]];
+            let t = rb.translation();
+            let a = rb.rotation().angle() as f64;
+            let (s, c) = (a.sin(), a.cos());
+            let u = t.x as f64 + c * rel[0] - s * rel[1];
+            let v = t.y as f64 + s * rel[0] + c * rel[1];
+            let mut p = plane.lift(u, v);
+            match plane {
+                Plane::Sagittal => p[1] = *off,
+                Plane::Frontal => p[0] = *off,
+            }
+            let q = UnitQuaternion::from_axis_angle(&n, a) * home_rot;
+            *out = [p[0], p[1], p[2], q.w, q.i, q.j, q.k];
+        }
         let (base_p, base_q) = self.base_pose();
         let row = Row {
             time: self.time,
@@ -1087,6 +1146,8 @@ impl PlanarSimulation {
             com: self.com(),
             margin: self.support_margin(),
             floor: self.floor_angle(),
+            floor_axis: plane.tilt_axis(),
+            links: &self.link_world,
         };
         self.log.push_row(&row);
     }

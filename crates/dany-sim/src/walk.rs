@@ -954,11 +954,16 @@ impl WalkPush {
         })
     }
 
-    /// Checks the push: impulse >= 0, duration > 0, start >= 0 (all finite).
+    /// Checks the push: impulse >= 0, duration > 0, start >= 0 (all finite), and a finite
+    /// force impulse / duration \[N\] (a huge impulse or a tiny duration overflows).
     pub fn validate(&self) -> Result<()> {
         dany_core::error::non_negative("push impulse", self.impulse)?;
         dany_core::error::positive("push duration", self.duration)?;
         dany_core::error::non_negative("push time", self.at)?;
+        dany_core::error::finite(
+            "push force (impulse / duration)",
+            self.impulse / self.duration,
+        )?;
         Ok(())
     }
 
@@ -1128,26 +1133,25 @@ pub fn choose_walk(
             || (a.worst_margin == b.worst_margin
                 && a.single_support_inside_share > b.single_support_inside_share)
     };
+    // A candidate that is not rejected has a report (it walked without falling).
     let mut chosen: Option<usize> = None;
     for r in &results {
-        if r.rejected.is_some() {
+        let Some(rep) = r.report.as_ref().filter(|_| r.rejected.is_none()) else {
             continue;
-        }
-        let rep = r.report.as_ref().expect("walked");
-        match chosen {
-            None => chosen = Some(r.index),
-            Some(k) => {
-                if better(rep, results[k].report.as_ref().expect("walked")) {
-                    chosen = Some(r.index);
-                }
-            }
+        };
+        if chosen
+            .and_then(|k| results[k].report.as_ref())
+            .is_none_or(|best| better(rep, best))
+        {
+            chosen = Some(r.index);
         }
     }
-    if let Some(k) = chosen {
-        let best = results[k].report.expect("walked");
+    if let Some((k, best)) = chosen.and_then(|k| results[k].report.map(|b| (k, b))) {
         for r in &mut results {
-            if r.index != k && r.rejected.is_none() {
-                let rep = r.report.as_ref().expect("walked");
+            if r.index == k || r.rejected.is_some() {
+                continue;
+            }
+            if let Some(rep) = &r.report {
                 r.rejected = Some(format!(
                     "worst single-support margin {:.2} mm < {:.2} mm of candidate {k} \
                      (inside {:.0} % vs {:.0} %)",

@@ -6,7 +6,7 @@ use rapier3d::prelude::*;
 
 use crate::controller::{ControlInput, Controller, Imu};
 use crate::error::{Error, Result};
-use crate::log::Log;
+use crate::log::{LinkPose, Log};
 use crate::model::{JointKind, Robot};
 use crate::sensing::{self, MAX_SUPPORT_POINTS, MIN_FORCE, SensorBank, SensorModel};
 
@@ -295,6 +295,8 @@ pub struct Simulation {
     time: f64,
     step: u64,
     home_height: f64,
+    // Per link: the world pose written into each log row (filled by `record`).
+    link_world: Vec<LinkPose>,
     log: Log,
 }
 
@@ -650,6 +652,7 @@ impl Simulation {
             time: 0.0,
             step: 0,
             home_height,
+            link_world: vec![[0.0; 7]; n_links],
             log,
         };
         sim.read_state()?;
@@ -779,6 +782,12 @@ impl Simulation {
     /// The log recorded so far.
     pub fn log(&self) -> &Log {
         &self.log
+    }
+
+    /// Reserves room in the log for `rows` more rows, so that [`Self::record`] allocates
+    /// nothing for them (the run loop reserves for its own run).
+    pub fn reserve_log(&mut self, rows: usize) {
+        self.log.reserve(rows);
     }
 
     /// Takes the log out, leaving an empty one with the same columns.
@@ -1165,8 +1174,21 @@ impl Simulation {
         Ok(())
     }
 
+    /// The world pose of every link frame (model order): origin x, y, z \[m\] and
+    /// orientation quaternion w, x, y, z, as of the last log row (see [`Log`]).
+    pub fn link_poses(&self) -> &[LinkPose] {
+        &self.link_world
+    }
+
     /// Appends the current state as one row of the log.
     pub fn record(&mut self) {
+        for (out, &h) in self.link_world.iter_mut().zip(&self.bodies) {
+            let rb = &self.world.bodies[h];
+            let (t, r) = (rb.translation(), *rb.rotation());
+            *out = [
+                t.x as f64, t.y as f64, t.z as f64, r.w as f64, r.x as f64, r.y as f64, r.z as f64,
+            ];
+        }
         let (base_p, base_q) = self.base_pose();
         let row = crate::log::Row {
             time: self.time,
@@ -1188,6 +1210,8 @@ impl Simulation {
             com: self.com(),
             margin: self.support_margin(),
             floor: self.floor_angle(),
+            floor_axis: self.config.floor.axis(),
+            links: &self.link_world,
         };
         self.log.push_row(&row);
     }

@@ -154,6 +154,8 @@ impl Controller for Pid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use crate::test_prelude::*;
 
     #[test]
     fn p_pi_pd_are_4_31_to_4_33() {

@@ -190,6 +190,8 @@ pub fn fuzzy_pd_rules_direct(e: f64, r: f64, l: f64) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use crate::test_prelude::*;
     use proptest::prelude::*;
 
     fn region_strategy() -> impl Strategy<Value = (f64, f64, f64)> {

@@ -239,6 +239,8 @@ impl Controller for FuzzyPdActuator {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use crate::test_prelude::*;
 
     fn params() -> FuzzyPdParams {
         FuzzyPdParams {

@@ -182,6 +182,8 @@ impl MembershipFunction {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use crate::test_prelude::*;
 
     #[test]
     fn ramps_are_the_chapter_memberships_4_39() {
