@@ -698,3 +698,12 @@ def test_cli_every_numeric_flag_states_its_unit() -> None:
             if not re.search(r"\[[^\]]+\]", text):
                 missing.append(f"{name} {action.option_strings}")
     assert not missing, missing
+
+
+def test_3d_solver_iterations_range_is_enforced():
+    import pytest
+
+    from dany.sim import Simulation
+
+    with pytest.raises(ValueError, match="solver_iterations"):
+        Simulation(solver_iterations=10**9)

@@ -27,7 +27,7 @@ use crate::error::{Error, Result};
 use crate::log::{LinkPose, Log, Row};
 use crate::model::{JointKind, Robot, Servo};
 use crate::sensing::{self, MIN_FORCE, SensorBank};
-use crate::world::{Floor, Push, RunStats, SimConfig, TiltAxis, steps_per};
+use crate::world::{Floor, Push, RunStats, SimConfig, TiltAxis};
 
 /// The plane of a planar model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -453,14 +453,7 @@ impl PlanarSimulation {
     /// tilting or sloped floor whose axis does not act in the plane; the errors of
     /// [`PlanarModel::from_robot`].
     pub fn new(robot: Robot, plane: Plane, config: SimConfig) -> Result<Self> {
-        dany_core::error::in_range("dt", config.dt, dany_core::Interval::open_closed(0.0, 0.01))?;
-        let steps_per_tick = steps_per("control_period", config.control_period, config.dt)?;
-        let steps_per_log = steps_per(
-            "log_period",
-            config.log_period.unwrap_or(config.control_period),
-            config.dt,
-        )?;
-        config.floor.validate()?;
+        let (steps_per_tick, steps_per_log) = config.validate()?;
         if config.floor != Floor::Flat && config.floor.axis() != plane.tilt_axis() {
             return Err(dany_core::Error::Invalid {
                 parameter: "floor axis",
@@ -468,21 +461,6 @@ impl PlanarSimulation {
             }
             .into());
         }
-        dany_core::error::non_negative("friction", config.friction)?;
-        // The accepted range is enforced, not only named: 10^9 iterations would hang a step.
-        if !(1..=64).contains(&config.solver_iterations) {
-            return Err(dany_core::Error::OutOfRange {
-                parameter: "solver_iterations",
-                value: config.solver_iterations as f64,
-                accepted: dany_core::Interval::closed(1.0, 64.0),
-            }
-            .into());
-        }
-        dany_core::error::in_range(
-            "fall_tilt",
-            config.fall_tilt,
-            dany_core::Interval::open_closed(0.0, core::f64::consts::PI),
-        )?;
         let model = PlanarModel::from_robot(&robot, plane)?;
         let n_s = model.sensors.len();
         let bank = SensorBank::new(config.sensor.clone(), n_s, config.dt, config.seed)?;

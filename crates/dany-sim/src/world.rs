@@ -175,6 +175,37 @@ impl Default for SimConfig {
     }
 }
 
+impl SimConfig {
+    /// Checks every setting (for the 3D and the planar models alike) and returns the
+    /// physics steps per controller tick and per log row.
+    pub fn validate(&self) -> Result<(usize, usize)> {
+        dany_core::error::in_range("dt", self.dt, dany_core::Interval::open_closed(0.0, 0.01))?;
+        let steps_per_tick = steps_per("control_period", self.control_period, self.dt)?;
+        let steps_per_log = steps_per(
+            "log_period",
+            self.log_period.unwrap_or(self.control_period),
+            self.dt,
+        )?;
+        self.floor.validate()?;
+        dany_core::error::non_negative("friction", self.friction)?;
+        // The accepted range is enforced, not only named: 10^9 iterations would hang a step.
+        if !(1..=64).contains(&self.solver_iterations) {
+            return Err(dany_core::Error::OutOfRange {
+                parameter: "solver_iterations",
+                value: self.solver_iterations as f64,
+                accepted: dany_core::Interval::closed(1.0, 64.0),
+            }
+            .into());
+        }
+        dany_core::error::in_range(
+            "fall_tilt",
+            self.fall_tilt,
+            dany_core::Interval::open_closed(0.0, core::f64::consts::PI),
+        )?;
+        Ok((steps_per_tick, steps_per_log))
+    }
+}
+
 /// The number of `dt` steps in `period`, or an error if it is not a whole multiple.
 pub fn steps_per(parameter: &'static str, period: f64, dt: f64) -> Result<usize> {
     dany_core::error::positive(parameter, period)?;
@@ -339,28 +370,7 @@ impl Simulation {
     /// As [`Simulation::new`], with the links joined as `joints` (a multibody or impulse
     /// joints, see [`JointModel`]). Same errors as [`Simulation::new`].
     pub fn with_joint_model(robot: Robot, config: SimConfig, joints: JointModel) -> Result<Self> {
-        dany_core::error::in_range("dt", config.dt, dany_core::Interval::open_closed(0.0, 0.01))?;
-        let steps_per_tick = steps_per("control_period", config.control_period, config.dt)?;
-        let steps_per_log = steps_per(
-            "log_period",
-            config.log_period.unwrap_or(config.control_period),
-            config.dt,
-        )?;
-        config.floor.validate()?;
-        dany_core::error::non_negative("friction", config.friction)?;
-        if config.solver_iterations == 0 {
-            return Err(dany_core::Error::OutOfRange {
-                parameter: "solver_iterations",
-                value: 0.0,
-                accepted: dany_core::Interval::closed(1.0, 64.0),
-            }
-            .into());
-        }
-        dany_core::error::in_range(
-            "fall_tilt",
-            config.fall_tilt,
-            dany_core::Interval::open_closed(0.0, core::f64::consts::PI),
-        )?;
+        let (steps_per_tick, steps_per_log) = config.validate()?;
         let bank = SensorBank::new(
             config.sensor.clone(),
             robot.sensors.len(),
