@@ -702,7 +702,6 @@ def test_cli_every_numeric_flag_states_its_unit() -> None:
 
 def test_3d_solver_iterations_range_is_enforced():
     import pytest
-
     from dany.sim import Simulation
 
     with pytest.raises(ValueError, match="solver_iterations"):
