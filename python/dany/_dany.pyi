@@ -703,7 +703,18 @@ class Simulation:
     ) -> dict[str, Any]:
         """Runs for `duration` [s] with a controller."""
     def log(self) -> dict[str, NDArray[np.float64]]:
-        """The log as a dict of arrays."""
+        """The log as a dict of arrays, one row per log period.
+
+        Columns: ``time`` [s]; the base pose ``base_x|y|z`` [m], ``base_qw|qx|qy|qz``; the
+        IMU ``imu_roll|pitch|yaw`` [rad], ``imu_wx|wy|wz`` [rad/s]; per joint ``q/<joint>``
+        [rad], ``qd/<joint>`` [rad/s], ``target/<joint>`` [rad], ``torque/<joint>`` [N m];
+        per sensor the force [N]; each foot's centre of pressure [4.9], the lateral total
+        [4.10], the combined and the true ZMP, the true COM [m], the support margin [m];
+        the floor angle ``floor_roll``, ``floor_pitch`` [rad]; per link its origin
+        ``link/<link>/x|y|z`` [m] and orientation ``link/<link>/qw|qx|qy|qz``. In the planar
+        models the out-of-plane coordinates are 0, except the link origins, which keep their
+        home out-of-plane coordinate.
+        """
 
 # --- end sim ---
 
