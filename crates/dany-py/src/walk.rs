@@ -18,52 +18,61 @@ const GAIT_KEYS: &str = "step_length, period, t_s, t_p, t1, t_m, z_fm, v_xhs, v_
      hip_x_start, hip_x_mid, hip_x_end, hip_height, lateral_shift, foot_spacing, steps, \
      first_stance, t_start, t_end, t_hold";
 
+/// The `first_stance` override: "left" or "right".
+pub(crate) fn gait_first_stance(v: &Bound<'_, PyAny>) -> PyResult<Side> {
+    let s: String = v.extract()?;
+    match s.as_str() {
+        "left" => Ok(Side::Left),
+        "right" => Ok(Side::Right),
+        other => Err(DanyError::new_err(format!(
+            "first_stance = {other:?}: accepted \"left\" or \"right\""
+        ))),
+    }
+}
+
+/// The real-valued GaitParams field called `key` (`None`: not one).
+pub(crate) fn gait_float_field<'a>(p: &'a mut GaitParams, key: &str) -> Option<&'a mut f64> {
+    Some(match key {
+        "step_length" => &mut p.step_length,
+        "period" => &mut p.period,
+        "t_s" => &mut p.t_s,
+        "t_p" => &mut p.t_p,
+        "t1" => &mut p.t1,
+        "t_m" => &mut p.t_m,
+        "z_fm" => &mut p.z_fm,
+        "v_xhs" => &mut p.v_xhs,
+        "v_xhe" => &mut p.v_xhe,
+        "a0" => &mut p.a0,
+        "hip_x_start" => &mut p.hip_x_start,
+        "hip_x_mid" => &mut p.hip_x_mid,
+        "hip_x_end" => &mut p.hip_x_end,
+        "hip_height" => &mut p.hip_height,
+        "lateral_shift" => &mut p.lateral_shift,
+        "foot_spacing" => &mut p.foot_spacing,
+        "t_start" => &mut p.t_start,
+        "t_end" => &mut p.t_end,
+        "t_hold" => &mut p.t_hold,
+        _ => return None,
+    })
+}
+
+/// The error for a key that is no gait parameter.
+pub(crate) fn unknown_gait_key(key: &str) -> PyErr {
+    DanyError::new_err(format!(
+        "unknown gait parameter {key:?}; known: {GAIT_KEYS}"
+    ))
+}
+
 /// Applies a dict of gait-parameter overrides (GaitParams field names) to `p`.
 fn walk_gait_overrides(p: &mut GaitParams, d: &Bound<'_, PyDict>) -> PyResult<()> {
     for (k, v) in d.iter() {
         let key: String = k.extract()?;
         match key.as_str() {
             "steps" => p.steps = v.extract()?,
-            "first_stance" => {
-                let s: String = v.extract()?;
-                p.first_stance = match s.as_str() {
-                    "left" => Side::Left,
-                    "right" => Side::Right,
-                    other => {
-                        return Err(DanyError::new_err(format!(
-                            "first_stance = {other:?}: accepted \"left\" or \"right\""
-                        )));
-                    }
-                };
-            }
+            "first_stance" => p.first_stance = gait_first_stance(&v)?,
             _ => {
                 let x: f64 = v.extract()?;
-                let slot = match key.as_str() {
-                    "step_length" => &mut p.step_length,
-                    "period" => &mut p.period,
-                    "t_s" => &mut p.t_s,
-                    "t_p" => &mut p.t_p,
-                    "t1" => &mut p.t1,
-                    "t_m" => &mut p.t_m,
-                    "z_fm" => &mut p.z_fm,
-                    "v_xhs" => &mut p.v_xhs,
-                    "v_xhe" => &mut p.v_xhe,
-                    "a0" => &mut p.a0,
-                    "hip_x_start" => &mut p.hip_x_start,
-                    "hip_x_mid" => &mut p.hip_x_mid,
-                    "hip_x_end" => &mut p.hip_x_end,
-                    "hip_height" => &mut p.hip_height,
-                    "lateral_shift" => &mut p.lateral_shift,
-                    "foot_spacing" => &mut p.foot_spacing,
-                    "t_start" => &mut p.t_start,
-                    "t_end" => &mut p.t_end,
-                    "t_hold" => &mut p.t_hold,
-                    _ => {
-                        return Err(DanyError::new_err(format!(
-                            "unknown gait parameter {key:?}; known: {GAIT_KEYS}"
-                        )));
-                    }
-                };
+                let slot = gait_float_field(p, &key).ok_or_else(|| unknown_gait_key(&key))?;
                 *slot = x;
             }
         }

@@ -1,21 +1,18 @@
 //! Bindings of `dany_sim::walk_sagittal`: the default robot walks in the 2D sagittal model
 //! (issue 5). Conversion only.
 
-use dany_core::kinematics::Side;
 use dany_core::trajectory::GaitParams;
 use dany_sim::walk_sagittal::{SagittalWalkParams, SagittalWalkReport, walk_sagittal_dany_walker};
 use dany_sim::{Floor, SimConfig, TiltAxis};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{DanyError, IntoPy};
+use crate::errors::IntoPy;
 use crate::sim::{PyProgress, log_dict};
+use crate::walk::{gait_first_stance, gait_float_field, unknown_gait_key};
 
-const SAGITTAL_GAIT_KEYS: &str = "step_length, period, t_s, t_p, t1, t_m, z_fm, v_xhs, v_xhe, \
-     a0, hip_x_start, hip_x_mid, hip_x_end, hip_height, lateral_shift, foot_spacing, steps, \
-     first_stance, t_start, t_end, t_hold";
-
-/// Applies a dict of gait-parameter overrides (GaitParams field names) to `p`.
+/// Applies a dict of gait-parameter overrides (GaitParams field names) to `p` (the key is
+/// checked before the value, unlike the 3D walk's).
 fn sagittal_gait_overrides(p: &mut GaitParams, d: &Bound<'_, PyDict>) -> PyResult<()> {
     for (k, v) in d.iter() {
         let key: String = k.extract()?;
@@ -24,44 +21,10 @@ fn sagittal_gait_overrides(p: &mut GaitParams, d: &Bound<'_, PyDict>) -> PyResul
             continue;
         }
         if key == "first_stance" {
-            let s: String = v.extract()?;
-            p.first_stance = match s.as_str() {
-                "left" => Side::Left,
-                "right" => Side::Right,
-                other => {
-                    return Err(DanyError::new_err(format!(
-                        "first_stance = {other:?}: accepted \"left\" or \"right\""
-                    )));
-                }
-            };
+            p.first_stance = gait_first_stance(&v)?;
             continue;
         }
-        let slot = match key.as_str() {
-            "step_length" => &mut p.step_length,
-            "period" => &mut p.period,
-            "t_s" => &mut p.t_s,
-            "t_p" => &mut p.t_p,
-            "t1" => &mut p.t1,
-            "t_m" => &mut p.t_m,
-            "z_fm" => &mut p.z_fm,
-            "v_xhs" => &mut p.v_xhs,
-            "v_xhe" => &mut p.v_xhe,
-            "a0" => &mut p.a0,
-            "hip_x_start" => &mut p.hip_x_start,
-            "hip_x_mid" => &mut p.hip_x_mid,
-            "hip_x_end" => &mut p.hip_x_end,
-            "hip_height" => &mut p.hip_height,
-            "lateral_shift" => &mut p.lateral_shift,
-            "foot_spacing" => &mut p.foot_spacing,
-            "t_start" => &mut p.t_start,
-            "t_end" => &mut p.t_end,
-            "t_hold" => &mut p.t_hold,
-            _ => {
-                return Err(DanyError::new_err(format!(
-                    "unknown gait parameter {key:?}; known: {SAGITTAL_GAIT_KEYS}"
-                )));
-            }
-        };
+        let slot = gait_float_field(p, &key).ok_or_else(|| unknown_gait_key(&key))?;
         *slot = v.extract()?;
     }
     Ok(())

@@ -22,12 +22,12 @@
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rapier2d::prelude::*;
 
-use crate::controller::{ControlInput, Controller, Imu, Plant};
+use crate::controller::Imu;
 use crate::error::{Error, Result};
-use crate::log::{LinkPose, Log, Row};
+use crate::log::{LinkPose, Log};
 use crate::model::{JointKind, Robot, Servo};
-use crate::sensing::{self, MIN_FORCE, SensorBank};
-use crate::world::{Floor, Push, RunStats, SimConfig, TiltAxis};
+use crate::sensing::{MIN_FORCE, SensorBank};
+use crate::world::{Floor, Push, SimConfig, TiltAxis};
 
 /// The plane of a planar model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -439,6 +439,8 @@ pub struct PlanarSimulation {
     log: Log,
 }
 
+crate::world::shared_simulation_methods!(PlanarSimulation);
+
 impl PlanarSimulation {
     /// The default robot (the Dany walker) in `plane` with `config`.
     pub fn dany_walker(plane: Plane, config: SimConfig) -> Result<Self> {
@@ -652,16 +654,6 @@ impl PlanarSimulation {
         &self.config
     }
 
-    /// Simulated time \[s\].
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-
-    /// Physics steps taken.
-    pub fn steps(&self) -> u64 {
-        self.step
-    }
-
     /// Names of the kept (actuated) joints, in the order of every joint array.
     pub fn joint_names(&self) -> Vec<&str> {
         self.model.joints.iter().map(|j| j.name.as_str()).collect()
@@ -670,86 +662,6 @@ impl PlanarSimulation {
     /// Names of the planar contacts, in the order of every sensor array.
     pub fn sensor_names(&self) -> Vec<&str> {
         self.model.sensors.iter().map(|s| s.name.as_str()).collect()
-    }
-
-    /// Joint positions \[rad\] (the 3D joint coordinates).
-    pub fn joint_positions(&self) -> &[f64] {
-        &self.q
-    }
-
-    /// Joint velocities \[rad/s\].
-    pub fn joint_velocities(&self) -> &[f64] {
-        &self.qd
-    }
-
-    /// Commanded joint targets \[rad\].
-    pub fn targets(&self) -> &[f64] {
-        &self.targets
-    }
-
-    /// The servos' rate-limited targets \[rad\].
-    pub fn motor_targets(&self) -> &[f64] {
-        &self.motor_targets
-    }
-
-    /// Torque each servo applies, from the servo law \[N·m\].
-    pub fn joint_torques(&self) -> &[f64] {
-        &self.torque
-    }
-
-    /// Contact readings after the sensor model \[N\].
-    pub fn sensor_forces(&self) -> &[f64] {
-        &self.readings
-    }
-
-    /// True normal contact forces: Σ normal impulses / dt \[N\].
-    pub fn true_sensor_forces(&self) -> &[f64] {
-        &self.true_forces
-    }
-
-    /// Contact points in the world frame (out-of-plane coordinate 0) \[m\].
-    pub fn sensor_positions(&self) -> &[[f64; 3]] {
-        &self.sensor_world
-    }
-
-    /// Each foot's centre of pressure in its own frame from the readings \[4.9\] \[m\].
-    pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
-        &self.foot_cop
-    }
-
-    /// The floor's tilt angle \[rad\].
-    pub fn floor_angle(&self) -> f64 {
-        self.config.floor.angle_at(self.time)
-    }
-
-    /// The log recorded so far.
-    pub fn log(&self) -> &Log {
-        &self.log
-    }
-
-    /// Reserves room in the log for `rows` more rows, so that [`Self::record`] allocates
-    /// nothing for them (the run loop reserves for its own run).
-    pub fn reserve_log(&mut self, rows: usize) {
-        self.log.reserve(rows);
-    }
-
-    /// Takes the log out, leaving an empty one with the same columns.
-    pub fn take_log(&mut self) -> Log {
-        let empty = self.log.empty_like();
-        std::mem::replace(&mut self.log, empty)
-    }
-
-    /// Sets all joint targets \[rad\] (finite; clamped to the joint limits).
-    pub fn set_targets(&mut self, targets: &[f64]) -> Result<()> {
-        dany_core::error::same_length("targets", self.targets.len(), targets.len())?;
-        for &t in targets {
-            dany_core::error::finite("targets", t)?;
-        }
-        for (k, &t) in targets.iter().enumerate() {
-            let j = &self.model.joints[k];
-            self.targets[k] = t.clamp(j.lower, j.upper);
-        }
-        Ok(())
     }
 
     /// Sets the target of the joint called `name` \[rad\]; a joint of the robot that is
@@ -768,25 +680,6 @@ impl PlanarSimulation {
             })?;
         let j = &self.model.joints[k];
         self.targets[k] = target.clamp(j.lower, j.upper);
-        Ok(())
-    }
-
-    /// Schedules a push (its force projected onto the plane). Errors: as in 3D.
-    pub fn add_push(&mut self, push: Push) -> Result<()> {
-        if push.link >= self.robot.links.len() {
-            return Err(dany_core::Error::OutOfRange {
-                parameter: "push link",
-                value: push.link as f64,
-                accepted: dany_core::Interval::closed(0.0, self.robot.links.len() as f64 - 1.0),
-            }
-            .into());
-        }
-        for v in push.point.iter().chain(&push.force) {
-            dany_core::error::finite("push", *v)?;
-        }
-        dany_core::error::finite("push start", push.start)?;
-        dany_core::error::positive("push duration", push.duration)?;
-        self.pushes.push(push);
         Ok(())
     }
 
@@ -866,18 +759,6 @@ impl PlanarSimulation {
     /// The combined centre of pressure from the true contact forces \[m\].
     pub fn true_zmp(&self) -> Option<[f64; 2]> {
         self.weighted_u(&self.true_forces).map(|u| self.lift_xy(u))
-    }
-
-    /// The lateral total \[4.10\] from the readings (E5 convention) \[m\] (0 in the sagittal
-    /// plane, where every contact is on the foot's midline).
-    pub fn lateral_total(&self) -> Option<f64> {
-        if self.foot_cop.len() < 2 {
-            return None;
-        }
-        sensing::lateral_total(
-            self.foot_cop[0].map(|c| c[1]),
-            self.foot_cop[1].map(|c| c[1]),
-        )
     }
 
     /// Signed distance of the combined ZMP from the ends of the support interval (the span
@@ -1023,63 +904,14 @@ impl PlanarSimulation {
         Ok(())
     }
 
-    /// The sensor processing of one step (the sensor model, then each foot's centre of
-    /// pressure \[4.9\]); the same code as the 3D model's. Allocates nothing.
-    pub fn process_sensors(&mut self) {
-        self.bank.process(&self.true_forces, &mut self.readings);
-        sensing::foot_cops(
-            &self.foot_of_sensor,
-            &self.sensor_local,
-            &self.readings,
-            &mut self.foot_cop,
-        );
+    /// The lower and upper limits of planar joint `k` \[rad\].
+    fn joint_limits(&self, k: usize) -> (f64, f64) {
+        let j = &self.model.joints[k];
+        (j.lower, j.upper)
     }
 
-    /// One controller tick (as [`crate::Simulation::control_tick`]). Allocates nothing.
-    pub fn control_tick(
-        &mut self,
-        controller: &mut dyn Controller,
-        scratch: &mut [f64],
-    ) -> Result<()> {
-        let n = self.targets.len();
-        let scratch = &mut scratch[..n];
-        scratch.copy_from_slice(&self.targets);
-        let input = ControlInput {
-            time: self.time,
-            period: self.config.control_period,
-            joint_positions: &self.q,
-            joint_velocities: &self.qd,
-            joint_targets: &self.targets,
-            sensor_forces: &self.readings,
-            sensor_points: &self.sensor_local,
-            foot_cop: &self.foot_cop,
-            lateral_total: self.lateral_total(),
-            zmp: self.zmp(),
-            imu: self.imu(),
-        };
-        controller.tick(&input, scratch)?;
-        for (k, &t) in scratch.iter().enumerate() {
-            if !t.is_finite() {
-                return Err(dany_core::Error::NotFinite {
-                    parameter: "controller target",
-                    value: t,
-                }
-                .into());
-            }
-            let j = &self.model.joints[k];
-            self.targets[k] = t.clamp(j.lower, j.upper);
-        }
-        Ok(())
-    }
-
-    /// The world pose of every robot link frame (model order; welded links move with their
-    /// body): origin x, y, z \[m\] with the link's home out-of-plane coordinate, and
-    /// orientation quaternion w, x, y, z, as of the last log row (see [`Log`]).
-    pub fn link_poses(&self) -> &[LinkPose] {
-        &self.link_world
-    }
-
-    /// Appends the current state as one row of the log.
+    /// Appends the current state as one row of the log (the link poses: as 3D's, welded
+    /// links moving with their body at their home out-of-plane coordinate).
     pub fn record(&mut self) {
         let plane = self.model.plane;
         let n = nalgebra::Unit::new_unchecked(plane.normal());
@@ -1103,72 +935,7 @@ impl PlanarSimulation {
             let q = UnitQuaternion::from_axis_angle(&n, a) * home_rot;
             *out = [p[0], p[1], p[2], q.w, q.i, q.j, q.k];
         }
-        let (base_p, base_q) = self.base_pose();
-        let row = Row {
-            time: self.time,
-            base_p,
-            base_q,
-            imu: self.imu(),
-            q: &self.q,
-            qd: &self.qd,
-            targets: &self.targets,
-            torque: &self.torque,
-            readings: &self.readings,
-            true_forces: &self.true_forces,
-            sensor_world: &self.sensor_world,
-            foot_cop: &self.foot_cop,
-            foot_of_sensor: &self.foot_of_sensor,
-            lateral: self.lateral_total(),
-            zmp: self.zmp(),
-            true_zmp: self.true_zmp(),
-            com: self.com(),
-            margin: self.support_margin(),
-            floor: self.floor_angle(),
-            floor_axis: plane.tilt_axis(),
-            links: &self.link_world,
-        };
-        self.log.push_row(&row);
-    }
-
-    /// Runs for `duration` \[s\] with `controller` (as [`crate::Simulation::run`], the same
-    /// loop).
-    pub fn run(
-        &mut self,
-        duration: f64,
-        controller: &mut dyn Controller,
-        progress: Option<&mut dyn FnMut(f64) -> bool>,
-    ) -> Result<RunStats> {
-        crate::controller::run_fixed_step(self, duration, controller, progress)
-    }
-}
-
-impl Plant for PlanarSimulation {
-    fn physics_steps(&self) -> u64 {
-        self.step
-    }
-    fn timing(&self) -> (f64, usize, usize) {
-        (self.config.dt, self.steps_per_tick, self.steps_per_log)
-    }
-    fn settings(&self) -> &SimConfig {
-        &self.config
-    }
-    fn num_joints(&self) -> usize {
-        self.targets.len()
-    }
-    fn physics_step(&mut self) -> Result<()> {
-        self.step()
-    }
-    fn tick(&mut self, controller: &mut dyn Controller, scratch: &mut [f64]) -> Result<()> {
-        self.control_tick(controller, scratch)
-    }
-    fn record_row(&mut self) {
-        self.record()
-    }
-    fn has_fallen(&self) -> bool {
-        self.fallen()
-    }
-    fn log_mut(&mut self) -> &mut Log {
-        &mut self.log
+        self.push_log_row(plane.tilt_axis());
     }
 }
 

@@ -288,7 +288,7 @@ pub struct WalkController {
 }
 
 /// Smooth 0 -> 1 with zero end slopes, for `s` in \[0, 1\].
-fn smoothstep(s: f64) -> f64 {
+pub(crate) fn smoothstep(s: f64) -> f64 {
     let s = s.clamp(0.0, 1.0);
     s * s * (3.0 - 2.0 * s)
 }
@@ -766,6 +766,141 @@ fn feet_centre(sim: &Simulation) -> [f64; 2] {
 /// The inside threshold of the report: 2 mm \[m\].
 pub const INSIDE_MARGIN: f64 = 0.002;
 
+/// The tallies that the 3D and the sagittal walk runs keep tick by tick, written once:
+/// completed steps, the worst margins, the single-support statistics, the fall and the
+/// progress callback.
+#[derive(Debug, Clone)]
+pub(crate) struct WalkTally {
+    /// Completed steps (single support giving way to double support).
+    pub(crate) steps: usize,
+    /// Worst single-support margin so far \[m\] (+∞ before the first).
+    pub(crate) worst_margin: f64,
+    /// Worst margin over all ticks so far \[m\] (+∞ before the first).
+    pub(crate) worst_margin_all: f64,
+    /// Time of the fall \[s\], if the robot fell.
+    pub(crate) fall_time: Option<f64>,
+    ss_ticks: usize,
+    inside: usize,
+    sq: f64,
+    prev: Option<Phase>,
+}
+
+/// What a finished [`WalkTally`] gives the report.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WalkSummary {
+    /// Time in single support \[s\].
+    pub(crate) single_support_time: f64,
+    /// Share of the single-support ticks with the margin ≥ [`INSIDE_MARGIN`].
+    pub(crate) single_support_inside_share: f64,
+    /// RMS of the single-support ZMP error \[m\].
+    pub(crate) zmp_error_rms: f64,
+    /// Worst single-support margin \[m\] (−∞ without single support).
+    pub(crate) worst_margin: f64,
+    /// Simulated time of the run \[s\].
+    pub(crate) sim_time: f64,
+    /// Wall-clock time of the run \[s\].
+    pub(crate) wall_time: f64,
+    /// sim_time / wall_time.
+    pub(crate) real_time_factor: f64,
+}
+
+impl WalkTally {
+    /// Nothing counted yet.
+    pub(crate) fn new() -> Self {
+        Self {
+            steps: 0,
+            worst_margin: f64::INFINITY,
+            worst_margin_all: f64::INFINITY,
+            fall_time: None,
+            ss_ticks: 0,
+            inside: 0,
+            sq: 0.0,
+            prev: None,
+        }
+    }
+
+    /// Any tick: the margin over all ticks \[m\].
+    pub(crate) fn margin_all(&mut self, margin: f64) {
+        self.worst_margin_all = self.worst_margin_all.min(margin);
+    }
+
+    /// A single-support tick: its margin \[m\] and ZMP error (if measured) \[m\].
+    pub(crate) fn single_support(&mut self, margin: f64, zmp_error: Option<f64>) {
+        self.ss_ticks += 1;
+        self.worst_margin = self.worst_margin.min(margin);
+        if margin >= INSIDE_MARGIN {
+            self.inside += 1;
+        }
+        if let Some(e) = zmp_error {
+            self.sq += e.powi(2);
+        }
+    }
+
+    /// The tick's gait phase: a step is complete when single support gives way to double
+    /// support.
+    pub(crate) fn phase(&mut self, phase: Phase) {
+        if let Some(p) = self.prev
+            && p != Phase::DoubleSupport
+            && phase == Phase::DoubleSupport
+        {
+            self.steps += 1;
+        }
+        self.prev = Some(phase);
+    }
+
+    /// After a tick at `time` \[s\]: whether the run stops, because the robot `fell` or
+    /// `progress` (given the fraction of `duration` \[s\] done since `t_begin` \[s\])
+    /// returned false.
+    pub(crate) fn stop(
+        &mut self,
+        fell: bool,
+        time: f64,
+        t_begin: f64,
+        duration: f64,
+        progress: &mut Option<&mut dyn FnMut(f64) -> bool>,
+    ) -> bool {
+        if fell {
+            self.fall_time = Some(time);
+            return true;
+        }
+        if let Some(cb) = progress.as_deref_mut()
+            && !cb(((time - t_begin) / duration).min(1.0))
+        {
+            return true;
+        }
+        false
+    }
+
+    /// The summary of a run from `t_begin` to `t_end` \[s\] at the controller `period`
+    /// \[s\], started on the wall clock at `wall`.
+    pub(crate) fn finish(
+        &self,
+        period: f64,
+        t_begin: f64,
+        t_end: f64,
+        wall: std::time::Instant,
+    ) -> WalkSummary {
+        let (mut share, mut rms, mut worst) = (0.0, 0.0, self.worst_margin);
+        if self.ss_ticks > 0 {
+            share = self.inside as f64 / self.ss_ticks as f64;
+            rms = (self.sq / self.ss_ticks as f64).sqrt();
+        } else {
+            worst = f64::NEG_INFINITY;
+        }
+        let sim_time = t_end - t_begin;
+        let wall_time = wall.elapsed().as_secs_f64();
+        WalkSummary {
+            single_support_time: self.ss_ticks as f64 * period,
+            single_support_inside_share: share,
+            zmp_error_rms: rms,
+            worst_margin: worst,
+            sim_time,
+            wall_time,
+            real_time_factor: sim_time / wall_time.max(1e-9),
+        }
+    }
+}
+
 /// Walks `params` on `sim` (from its current state) to the end of the gait, ticking the
 /// [`WalkController`] at the controller period and reading the true ZMP margin after
 /// every tick. `progress` gets the fraction done after every tick (false stops).
@@ -800,57 +935,36 @@ pub fn run_walk(
         wall_time: 0.0,
         real_time_factor: 0.0,
     };
-    let (mut ss_ticks, mut inside, mut sq) = (0usize, 0usize, 0.0);
-    let mut prev: Option<(Phase, Option<usize>)> = None;
+    let mut tally = WalkTally::new();
     while sim.time() < end - 1e-9 {
         let stats = sim.run(period, &mut c, None)?;
         let tick = *c.last_tick();
         let m = true_margin(sim).unwrap_or(f64::NEG_INFINITY);
-        report.worst_margin_all = report.worst_margin_all.min(m);
+        tally.margin_all(m);
         report.max_phi = report.max_phi.max(tick.phi.abs());
         if tick.phase != Phase::DoubleSupport {
-            ss_ticks += 1;
-            report.worst_margin = report.worst_margin.min(m);
-            if m >= INSIDE_MARGIN {
-                inside += 1;
-            }
-            if let Some(y) = tick.measured {
-                sq += (tick.setpoint - y).powi(2);
-            }
+            tally.single_support(m, tick.measured.map(|y| tick.setpoint - y));
         }
-        // A step is complete when single support gives way to double support.
-        if let Some((p, _)) = prev
-            && p != Phase::DoubleSupport
-            && tick.phase == Phase::DoubleSupport
-        {
-            report.steps += 1;
-        }
-        prev = Some((tick.phase, tick.step));
-        if stats.fell {
-            report.fell = true;
-            report.fall_time = Some(sim.time());
-            break;
-        }
-        if let Some(cb) = progress.as_deref_mut()
-            && !cb(((sim.time() - t_begin) / duration).min(1.0))
-        {
+        tally.phase(tick.phase);
+        if tally.stop(stats.fell, sim.time(), t_begin, duration, &mut progress) {
             break;
         }
     }
     let end_feet = feet_centre(sim);
     report.distance = end_feet[0] - start_feet[0];
     report.lateral_drift = end_feet[1] - start_feet[1];
-    report.single_support_time = ss_ticks as f64 * period;
-    if ss_ticks > 0 {
-        report.single_support_inside_share = inside as f64 / ss_ticks as f64;
-        report.zmp_error_rms = (sq / ss_ticks as f64).sqrt();
-    }
-    if !report.worst_margin.is_finite() && ss_ticks == 0 {
-        report.worst_margin = f64::NEG_INFINITY;
-    }
-    report.sim_time = sim.time() - t_begin;
-    report.wall_time = wall.elapsed().as_secs_f64();
-    report.real_time_factor = report.sim_time / report.wall_time.max(1e-9);
+    let s = tally.finish(period, t_begin, sim.time(), wall);
+    report.steps = tally.steps;
+    report.fell = tally.fall_time.is_some();
+    report.fall_time = tally.fall_time;
+    report.worst_margin_all = tally.worst_margin_all;
+    report.worst_margin = s.worst_margin;
+    report.single_support_time = s.single_support_time;
+    report.single_support_inside_share = s.single_support_inside_share;
+    report.zmp_error_rms = s.zmp_error_rms;
+    report.sim_time = s.sim_time;
+    report.wall_time = s.wall_time;
+    report.real_time_factor = s.real_time_factor;
     Ok(report)
 }
 

@@ -25,7 +25,7 @@ use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
 use crate::planar::{PlanarSimulation, Plane};
 use crate::sensing::MIN_FORCE;
-use crate::walk::{INSIDE_MARGIN, WalkParams};
+use crate::walk::{INSIDE_MARGIN, WalkParams, WalkTally, smoothstep};
 use crate::world::SimConfig;
 
 /// Standard gravity used by the feed-forward \[m/s²\].
@@ -116,12 +116,6 @@ pub struct SagittalTick {
     pub step: Option<usize>,
     /// The gait's forward ZMP reference \[m\] (world x of the plan).
     pub zmp_ref_x: f64,
-}
-
-/// Smooth 0 -> 1 with zero end slopes, for `s` in \[0, 1\].
-fn smoothstep(s: f64) -> f64 {
-    let s = s.clamp(0.0, 1.0);
-    s * s * (3.0 - 2.0 * s)
 }
 
 /// The sagittal walking controller: gait + leg IK on the six pitch joints, with the
@@ -507,65 +501,46 @@ pub fn run_walk_sagittal(
         wall_time: 0.0,
         real_time_factor: 0.0,
     };
-    let (mut ss_ticks, mut inside, mut sq) = (0usize, 0usize, 0.0);
-    let mut prev: Option<Phase> = None;
+    let mut tally = WalkTally::new();
     while sim.time() < end - 1e-9 {
         let stats = sim.run(period, &mut c, None)?;
         let tick = *c.last_tick();
         let all = sagittal_true_margin(sim, None).map_or(f64::NEG_INFINITY, |m| m.1);
-        report.worst_margin_all = report.worst_margin_all.min(all);
+        tally.margin_all(all);
         report.max_torso_pitch = report.max_torso_pitch.max(sim.imu().pitch.abs());
         if let Some(side) = tick.phase.stance() {
             let foot = match side {
                 Side::Left => feet[0],
                 Side::Right => feet[1],
             };
-            ss_ticks += 1;
             let (m, z) = match sagittal_true_margin(sim, Some(foot)) {
                 Some((z, m)) => (m, Some(z)),
                 None => (f64::NEG_INFINITY, None),
             };
-            report.worst_margin = report.worst_margin.min(m);
-            if m >= INSIDE_MARGIN {
-                inside += 1;
-            }
-            if let Some(z) = z {
-                sq += (z - tick.zmp_ref_x).powi(2);
-            }
+            tally.single_support(m, z.map(|z| z - tick.zmp_ref_x));
         }
-        if let Some(p) = prev
-            && p != Phase::DoubleSupport
-            && tick.phase == Phase::DoubleSupport
-        {
-            report.steps += 1;
-        }
-        prev = Some(tick.phase);
-        if stats.fell {
-            report.fell = true;
-            report.fall_time = Some(sim.time());
-            break;
-        }
-        if let Some(cb) = progress.as_deref_mut()
-            && !cb(((sim.time() - t_begin) / duration).min(1.0))
-        {
+        tally.phase(tick.phase);
+        if tally.stop(stats.fell, sim.time(), t_begin, duration, &mut progress) {
             break;
         }
     }
     report.distance = contacts_mean_x(sim) - start_x;
-    report.single_support_time = ss_ticks as f64 * period;
-    if ss_ticks > 0 {
-        report.single_support_inside_share = inside as f64 / ss_ticks as f64;
-        report.zmp_error_rms = (sq / ss_ticks as f64).sqrt();
-    } else {
-        report.worst_margin = f64::NEG_INFINITY;
-    }
+    let s = tally.finish(period, t_begin, sim.time(), wall);
+    report.steps = tally.steps;
+    report.fell = tally.fall_time.is_some();
+    report.fall_time = tally.fall_time;
+    report.worst_margin = s.worst_margin;
+    report.worst_margin_all = tally.worst_margin_all;
     if report.worst_margin_all == f64::INFINITY {
         // No tick was taken: no margin was ever measured.
         report.worst_margin_all = f64::NEG_INFINITY;
     }
-    report.sim_time = sim.time() - t_begin;
-    report.wall_time = wall.elapsed().as_secs_f64();
-    report.real_time_factor = report.sim_time / report.wall_time.max(1e-9);
+    report.single_support_time = s.single_support_time;
+    report.single_support_inside_share = s.single_support_inside_share;
+    report.zmp_error_rms = s.zmp_error_rms;
+    report.sim_time = s.sim_time;
+    report.wall_time = s.wall_time;
+    report.real_time_factor = s.real_time_factor;
     Ok(report)
 }
 

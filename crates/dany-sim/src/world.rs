@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-use crate::controller::{ControlInput, Controller, Imu};
+use crate::controller::Imu;
 use crate::error::{Error, Result};
 use crate::log::{LinkPose, Log};
 use crate::model::{JointKind, Robot};
@@ -345,6 +345,289 @@ fn pose(iso: &Isometry3<f64>) -> Pose {
 
 const GROUP_SENSOR: Group = Group::GROUP_1;
 const GROUP_FLOOR: Group = Group::GROUP_2;
+
+/// The methods that the 3D [`Simulation`] and the [`crate::PlanarSimulation`] share to the
+/// letter (state accessors, the log, targets, pushes, the sensor processing, the controller
+/// tick, the run loop and the [`crate::controller::Plant`] implementation), written once.
+/// Both types have the same state fields (`time`, `step`, `q`, `qd`, `targets`,
+/// `motor_targets`, `torque`, `readings`, `true_forces`, `sensor_local`, `sensor_world`,
+/// `foot_of_sensor`, `bank`, `foot_cop`, `pushes`, `link_world`, `log`, `robot`, `config`,
+/// `steps_per_tick`, `steps_per_log`) and provide `joint_limits(k)`, `imu()`, `zmp()`,
+/// `step()`, `record()` and `fallen()` themselves.
+macro_rules! shared_simulation_methods {
+    ($ty:ty) => {
+        impl $ty {
+            /// Simulated time \[s\].
+            pub fn time(&self) -> f64 {
+                self.time
+            }
+
+            /// Physics steps taken.
+            pub fn steps(&self) -> u64 {
+                self.step
+            }
+
+            /// Joint positions \[rad\], per actuated joint.
+            pub fn joint_positions(&self) -> &[f64] {
+                &self.q
+            }
+
+            /// Joint velocities \[rad/s\].
+            pub fn joint_velocities(&self) -> &[f64] {
+                &self.qd
+            }
+
+            /// Commanded joint targets \[rad\].
+            pub fn targets(&self) -> &[f64] {
+                &self.targets
+            }
+
+            /// The servos' rate-limited targets (what the position loops track now) \[rad\].
+            pub fn motor_targets(&self) -> &[f64] {
+                &self.motor_targets
+            }
+
+            /// Torque each servo applies, from the servo law
+            /// τ = clamp(k·(q* − q) − d·q̇, ±τ_max) at the end of the last step \[N·m\].
+            pub fn joint_torques(&self) -> &[f64] {
+                &self.torque
+            }
+
+            /// Force-sensor (contact) readings after the sensor model \[N\].
+            pub fn sensor_forces(&self) -> &[f64] {
+                &self.readings
+            }
+
+            /// True normal contact force at each sensor: Σ normal impulses / dt \[N\].
+            pub fn true_sensor_forces(&self) -> &[f64] {
+                &self.true_forces
+            }
+
+            /// Each sensor's contact point in the world frame (out-of-plane coordinate 0 in
+            /// a planar model) \[m\].
+            pub fn sensor_positions(&self) -> &[[f64; 3]] {
+                &self.sensor_world
+            }
+
+            /// Each foot's centre of pressure in its own frame from the readings \[4.9\] \[m\].
+            pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
+                &self.foot_cop
+            }
+
+            /// The floor's current tilt angle \[rad\].
+            pub fn floor_angle(&self) -> f64 {
+                self.config.floor.angle_at(self.time)
+            }
+
+            /// The log recorded so far.
+            pub fn log(&self) -> &$crate::log::Log {
+                &self.log
+            }
+
+            /// Reserves room in the log for `rows` more rows, so that [`Self::record`]
+            /// allocates nothing for them (the run loop reserves for its own run).
+            pub fn reserve_log(&mut self, rows: usize) {
+                self.log.reserve(rows);
+            }
+
+            /// Takes the log out, leaving an empty one with the same columns.
+            pub fn take_log(&mut self) -> $crate::log::Log {
+                let empty = self.log.empty_like();
+                std::mem::replace(&mut self.log, empty)
+            }
+
+            /// Sets all joint targets \[rad\] (length = number of actuated joints, finite
+            /// values; clamped to the joint limits).
+            pub fn set_targets(&mut self, targets: &[f64]) -> $crate::error::Result<()> {
+                dany_core::error::same_length("targets", self.targets.len(), targets.len())?;
+                for &t in targets {
+                    dany_core::error::finite("targets", t)?;
+                }
+                for (k, &t) in targets.iter().enumerate() {
+                    let (lower, upper) = self.joint_limits(k);
+                    self.targets[k] = t.clamp(lower, upper);
+                }
+                Ok(())
+            }
+
+            /// Schedules a push: `force` \[N\] at `point` \[m\] in the frame of link `link`
+            /// (projected onto the plane in a planar model). Errors: link out of range,
+            /// non-finite values, duration ≤ 0.
+            pub fn add_push(&mut self, push: $crate::world::Push) -> $crate::error::Result<()> {
+                if push.link >= self.robot.links.len() {
+                    return Err(dany_core::Error::OutOfRange {
+                        parameter: "push link",
+                        value: push.link as f64,
+                        accepted: dany_core::Interval::closed(
+                            0.0,
+                            self.robot.links.len() as f64 - 1.0,
+                        ),
+                    }
+                    .into());
+                }
+                for v in push.point.iter().chain(&push.force) {
+                    dany_core::error::finite("push", *v)?;
+                }
+                dany_core::error::finite("push start", push.start)?;
+                dany_core::error::positive("push duration", push.duration)?;
+                self.pushes.push(push);
+                Ok(())
+            }
+
+            /// The lateral total \[4.10\] from the readings (E5 convention) \[m\] (0 in the
+            /// sagittal plane, where every contact is on the foot's midline).
+            pub fn lateral_total(&self) -> Option<f64> {
+                if self.foot_cop.len() < 2 {
+                    return None;
+                }
+                $crate::sensing::lateral_total(
+                    self.foot_cop[0].map(|c| c[1]),
+                    self.foot_cop[1].map(|c| c[1]),
+                )
+            }
+
+            /// The sensor processing of one step: the sensor model on the true forces, then
+            /// each foot's centre of pressure \[4.9\] in its own frame. Allocates nothing.
+            pub fn process_sensors(&mut self) {
+                self.bank.process(&self.true_forces, &mut self.readings);
+                $crate::sensing::foot_cops(
+                    &self.foot_of_sensor,
+                    &self.sensor_local,
+                    &self.readings,
+                    &mut self.foot_cop,
+                );
+            }
+
+            /// One controller tick: builds the [`crate::ControlInput`] from the current
+            /// state and lets `controller` write the targets (validated: finite, clamped to
+            /// the joint limits). Allocates nothing itself.
+            pub fn control_tick(
+                &mut self,
+                controller: &mut dyn $crate::controller::Controller,
+                scratch: &mut [f64],
+            ) -> $crate::error::Result<()> {
+                let n = self.targets.len();
+                let scratch = &mut scratch[..n];
+                scratch.copy_from_slice(&self.targets);
+                let input = $crate::controller::ControlInput {
+                    time: self.time,
+                    period: self.config.control_period,
+                    joint_positions: &self.q,
+                    joint_velocities: &self.qd,
+                    joint_targets: &self.targets,
+                    sensor_forces: &self.readings,
+                    sensor_points: &self.sensor_local,
+                    foot_cop: &self.foot_cop,
+                    lateral_total: self.lateral_total(),
+                    zmp: self.zmp(),
+                    imu: self.imu(),
+                };
+                controller.tick(&input, scratch)?;
+                for (k, &t) in scratch.iter().enumerate() {
+                    if !t.is_finite() {
+                        return Err(dany_core::Error::NotFinite {
+                            parameter: "controller target",
+                            value: t,
+                        }
+                        .into());
+                    }
+                    let (lower, upper) = self.joint_limits(k);
+                    self.targets[k] = t.clamp(lower, upper);
+                }
+                Ok(())
+            }
+
+            /// The world pose of every link frame (model order): origin x, y, z \[m\] and
+            /// orientation quaternion w, x, y, z, as of the last log row (see
+            /// [`crate::Log`]).
+            pub fn link_poses(&self) -> &[$crate::log::LinkPose] {
+                &self.link_world
+            }
+
+            /// Appends the current state as one row of the log, the link poses already
+            /// updated; `floor_axis` names the floor angle's axis.
+            fn push_log_row(&mut self, floor_axis: $crate::world::TiltAxis) {
+                let (base_p, base_q) = self.base_pose();
+                let row = $crate::log::Row {
+                    time: self.time,
+                    base_p,
+                    base_q,
+                    imu: self.imu(),
+                    q: &self.q,
+                    qd: &self.qd,
+                    targets: &self.targets,
+                    torque: &self.torque,
+                    readings: &self.readings,
+                    true_forces: &self.true_forces,
+                    sensor_world: &self.sensor_world,
+                    foot_cop: &self.foot_cop,
+                    foot_of_sensor: &self.foot_of_sensor,
+                    lateral: self.lateral_total(),
+                    zmp: self.zmp(),
+                    true_zmp: self.true_zmp(),
+                    com: self.com(),
+                    margin: self.support_margin(),
+                    floor: self.floor_angle(),
+                    floor_axis,
+                    links: &self.link_world,
+                };
+                self.log.push_row(&row);
+            }
+
+            /// Runs for `duration` \[s\] with `controller` ticking every controller period
+            /// (the first tick at the current time), recording the log every log period.
+            /// `progress` is called after every tick with the fraction done; returning
+            /// `false` stops the run.
+            ///
+            /// Errors: duration < 0 or not finite; a controller error; numerical blow-up.
+            pub fn run(
+                &mut self,
+                duration: f64,
+                controller: &mut dyn $crate::controller::Controller,
+                progress: Option<&mut dyn FnMut(f64) -> bool>,
+            ) -> $crate::error::Result<$crate::world::RunStats> {
+                $crate::controller::run_fixed_step(self, duration, controller, progress)
+            }
+        }
+
+        impl $crate::controller::Plant for $ty {
+            fn physics_steps(&self) -> u64 {
+                self.step
+            }
+            fn timing(&self) -> (f64, usize, usize) {
+                (self.config.dt, self.steps_per_tick, self.steps_per_log)
+            }
+            fn settings(&self) -> &$crate::world::SimConfig {
+                &self.config
+            }
+            fn num_joints(&self) -> usize {
+                self.targets.len()
+            }
+            fn physics_step(&mut self) -> $crate::error::Result<()> {
+                self.step()
+            }
+            fn tick(
+                &mut self,
+                controller: &mut dyn $crate::controller::Controller,
+                scratch: &mut [f64],
+            ) -> $crate::error::Result<()> {
+                self.control_tick(controller, scratch)
+            }
+            fn record_row(&mut self) {
+                self.record()
+            }
+            fn has_fallen(&self) -> bool {
+                self.fallen()
+            }
+            fn log_mut(&mut self) -> &mut $crate::log::Log {
+                &mut self.log
+            }
+        }
+    };
+}
+pub(crate) use shared_simulation_methods;
+
+shared_simulation_methods!(Simulation);
 
 impl Simulation {
     /// The default robot (the Dany walker) with `config`.
@@ -715,16 +998,6 @@ impl Simulation {
         worst
     }
 
-    /// Simulated time \[s\].
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-
-    /// Physics steps taken.
-    pub fn steps(&self) -> u64 {
-        self.step
-    }
-
     /// Names of the actuated joints, in the order of every joint array.
     pub fn joint_names(&self) -> Vec<&str> {
         self.actuated
@@ -736,88 +1009,6 @@ impl Simulation {
     /// Names of the sensors, in the order of every sensor array.
     pub fn sensor_names(&self) -> Vec<&str> {
         self.robot.sensors.iter().map(|s| s.name.as_str()).collect()
-    }
-
-    /// Joint positions \[rad\].
-    pub fn joint_positions(&self) -> &[f64] {
-        &self.q
-    }
-
-    /// Joint velocities \[rad/s\].
-    pub fn joint_velocities(&self) -> &[f64] {
-        &self.qd
-    }
-
-    /// Commanded joint targets \[rad\].
-    pub fn targets(&self) -> &[f64] {
-        &self.targets
-    }
-
-    /// The servos' rate-limited targets (what the position loops track now) \[rad\].
-    pub fn motor_targets(&self) -> &[f64] {
-        &self.motor_targets
-    }
-
-    /// Torque each servo applies, from the servo law
-    /// τ = clamp(k·(q* − q) − d·q̇, ±τ_max) at the end of the last step \[N·m\].
-    pub fn joint_torques(&self) -> &[f64] {
-        &self.torque
-    }
-
-    /// Force-sensor readings after the sensor model \[N\].
-    pub fn sensor_forces(&self) -> &[f64] {
-        &self.readings
-    }
-
-    /// True normal contact force at each sensor: Σ normal impulses / dt \[N\].
-    pub fn true_sensor_forces(&self) -> &[f64] {
-        &self.true_forces
-    }
-
-    /// Each sensor's contact point in the world frame \[m\].
-    pub fn sensor_positions(&self) -> &[[f64; 3]] {
-        &self.sensor_world
-    }
-
-    /// Each foot's centre of pressure in its own frame from the readings \[4.9\] \[m\].
-    pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
-        &self.foot_cop
-    }
-
-    /// The floor's current tilt angle \[rad\].
-    pub fn floor_angle(&self) -> f64 {
-        self.config.floor.angle_at(self.time)
-    }
-
-    /// The log recorded so far.
-    pub fn log(&self) -> &Log {
-        &self.log
-    }
-
-    /// Reserves room in the log for `rows` more rows, so that [`Self::record`] allocates
-    /// nothing for them (the run loop reserves for its own run).
-    pub fn reserve_log(&mut self, rows: usize) {
-        self.log.reserve(rows);
-    }
-
-    /// Takes the log out, leaving an empty one with the same columns.
-    pub fn take_log(&mut self) -> Log {
-        let empty = self.log.empty_like();
-        std::mem::replace(&mut self.log, empty)
-    }
-
-    /// Sets all joint targets \[rad\] (length = number of actuated joints, finite values;
-    /// clamped to the joint limits).
-    pub fn set_targets(&mut self, targets: &[f64]) -> Result<()> {
-        dany_core::error::same_length("targets", self.targets.len(), targets.len())?;
-        for &t in targets {
-            dany_core::error::finite("targets", t)?;
-        }
-        for (k, &t) in targets.iter().enumerate() {
-            let j = &self.robot.joints[self.actuated[k]];
-            self.targets[k] = t.clamp(j.lower, j.upper);
-        }
-        Ok(())
     }
 
     /// Sets the target of the joint called `name` \[rad\].
@@ -835,25 +1026,6 @@ impl Simulation {
             })?;
         let j = &self.robot.joints[ji];
         self.targets[k] = target.clamp(j.lower, j.upper);
-        Ok(())
-    }
-
-    /// Schedules a push. Errors: unknown link, non-finite values, duration <= 0.
-    pub fn add_push(&mut self, push: Push) -> Result<()> {
-        if push.link >= self.robot.links.len() {
-            return Err(dany_core::Error::OutOfRange {
-                parameter: "push link",
-                value: push.link as f64,
-                accepted: dany_core::Interval::closed(0.0, self.robot.links.len() as f64 - 1.0),
-            }
-            .into());
-        }
-        for v in push.point.iter().chain(&push.force) {
-            dany_core::error::finite("push", *v)?;
-        }
-        dany_core::error::finite("push start", push.start)?;
-        dany_core::error::positive("push duration", push.duration)?;
-        self.pushes.push(push);
         Ok(())
     }
 
@@ -923,17 +1095,6 @@ impl Simulation {
             pts[i] = [points[i][0], points[i][1]];
         }
         sensing::centre_of_pressure(&pts[..n], &forces[..n], MIN_FORCE)
-    }
-
-    /// The lateral total \[4.10\] from the readings (E5 convention) \[m\].
-    pub fn lateral_total(&self) -> Option<f64> {
-        if self.foot_cop.len() < 2 {
-            return None;
-        }
-        sensing::lateral_total(
-            self.foot_cop[0].map(|c| c[1]),
-            self.foot_cop[1].map(|c| c[1]),
-        )
     }
 
     /// Signed distance of the combined ZMP from the edge of the support polygon (the
@@ -1132,62 +1293,10 @@ impl Simulation {
         Ok(())
     }
 
-    /// The sensor processing of one step: the sensor model on the true forces, then each
-    /// foot's centre of pressure \[4.9\] in its own frame. Allocates nothing.
-    pub fn process_sensors(&mut self) {
-        self.bank.process(&self.true_forces, &mut self.readings);
-        sensing::foot_cops(
-            &self.foot_of_sensor,
-            &self.sensor_local,
-            &self.readings,
-            &mut self.foot_cop,
-        );
-    }
-
-    /// One controller tick: builds the [`ControlInput`] from the current state and lets
-    /// `controller` write the targets (validated: finite, clamped to the joint limits).
-    /// Allocates nothing itself.
-    pub fn control_tick(
-        &mut self,
-        controller: &mut dyn Controller,
-        scratch: &mut [f64],
-    ) -> Result<()> {
-        let n = self.targets.len();
-        let scratch = &mut scratch[..n];
-        scratch.copy_from_slice(&self.targets);
-        let imu = self.imu();
-        let input = ControlInput {
-            time: self.time,
-            period: self.config.control_period,
-            joint_positions: &self.q,
-            joint_velocities: &self.qd,
-            joint_targets: &self.targets,
-            sensor_forces: &self.readings,
-            sensor_points: &self.sensor_local,
-            foot_cop: &self.foot_cop,
-            lateral_total: self.lateral_total(),
-            zmp: self.zmp(),
-            imu,
-        };
-        controller.tick(&input, scratch)?;
-        for (k, &t) in scratch.iter().enumerate() {
-            if !t.is_finite() {
-                return Err(dany_core::Error::NotFinite {
-                    parameter: "controller target",
-                    value: t,
-                }
-                .into());
-            }
-            let j = &self.robot.joints[self.actuated[k]];
-            self.targets[k] = t.clamp(j.lower, j.upper);
-        }
-        Ok(())
-    }
-
-    /// The world pose of every link frame (model order): origin x, y, z \[m\] and
-    /// orientation quaternion w, x, y, z, as of the last log row (see [`Log`]).
-    pub fn link_poses(&self) -> &[LinkPose] {
-        &self.link_world
+    /// The lower and upper limits of actuated joint `k` \[rad\].
+    fn joint_limits(&self, k: usize) -> (f64, f64) {
+        let j = &self.robot.joints[self.actuated[k]];
+        (j.lower, j.upper)
     }
 
     /// Appends the current state as one row of the log.
@@ -1199,74 +1308,6 @@ impl Simulation {
                 t.x as f64, t.y as f64, t.z as f64, r.w as f64, r.x as f64, r.y as f64, r.z as f64,
             ];
         }
-        let (base_p, base_q) = self.base_pose();
-        let row = crate::log::Row {
-            time: self.time,
-            base_p,
-            base_q,
-            imu: self.imu(),
-            q: &self.q,
-            qd: &self.qd,
-            targets: &self.targets,
-            torque: &self.torque,
-            readings: &self.readings,
-            true_forces: &self.true_forces,
-            sensor_world: &self.sensor_world,
-            foot_cop: &self.foot_cop,
-            foot_of_sensor: &self.foot_of_sensor,
-            lateral: self.lateral_total(),
-            zmp: self.zmp(),
-            true_zmp: self.true_zmp(),
-            com: self.com(),
-            margin: self.support_margin(),
-            floor: self.floor_angle(),
-            floor_axis: self.config.floor.axis(),
-            links: &self.link_world,
-        };
-        self.log.push_row(&row);
-    }
-
-    /// Runs for `duration` \[s\] with `controller` ticking every controller period (the
-    /// first tick at the current time), recording the log every log period. `progress` is
-    /// called after every tick with the fraction done; returning `false` stops the run.
-    ///
-    /// Errors: duration < 0 or not finite; a controller error; numerical blow-up.
-    pub fn run(
-        &mut self,
-        duration: f64,
-        controller: &mut dyn Controller,
-        progress: Option<&mut dyn FnMut(f64) -> bool>,
-    ) -> Result<RunStats> {
-        crate::controller::run_fixed_step(self, duration, controller, progress)
-    }
-}
-
-impl crate::controller::Plant for Simulation {
-    fn physics_steps(&self) -> u64 {
-        self.step
-    }
-    fn timing(&self) -> (f64, usize, usize) {
-        (self.config.dt, self.steps_per_tick, self.steps_per_log)
-    }
-    fn settings(&self) -> &SimConfig {
-        &self.config
-    }
-    fn num_joints(&self) -> usize {
-        self.targets.len()
-    }
-    fn physics_step(&mut self) -> Result<()> {
-        self.step()
-    }
-    fn tick(&mut self, controller: &mut dyn Controller, scratch: &mut [f64]) -> Result<()> {
-        self.control_tick(controller, scratch)
-    }
-    fn record_row(&mut self) {
-        self.record()
-    }
-    fn has_fallen(&self) -> bool {
-        self.fallen()
-    }
-    fn log_mut(&mut self) -> &mut Log {
-        &mut self.log
+        self.push_log_row(self.config.floor.axis());
     }
 }

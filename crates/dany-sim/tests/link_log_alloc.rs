@@ -1,38 +1,12 @@
 //! Recording a log row (with the per-link world poses) allocates nothing once the log has
 //! room reserved: proven with a counting global allocator, for the 3D and planar models.
-#![allow(unsafe_code)]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod common;
 
 use dany_sim::{PlanarSimulation, Plane, SimConfig, Simulation};
 
-struct Counting;
-// Per thread: the test harness runs tests in parallel threads.
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCS.with(|a| a.get())
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: common::Counting = common::Counting;
 
 #[test]
 fn recording_a_3d_log_row_allocates_nothing() {
@@ -41,11 +15,11 @@ fn recording_a_3d_log_row_allocates_nothing() {
         sim.step().unwrap();
     }
     sim.reserve_log(100);
-    let before = allocations();
+    let before = common::allocations();
     for _ in 0..100 {
         sim.record();
     }
-    let after = allocations();
+    let after = common::allocations();
     assert_eq!(
         after - before,
         0,
@@ -66,11 +40,11 @@ fn recording_a_planar_log_row_allocates_nothing() {
             sim.step().unwrap();
         }
         sim.reserve_log(100);
-        let before = allocations();
+        let before = common::allocations();
         for _ in 0..100 {
             sim.record();
         }
-        let after = allocations();
+        let after = common::allocations();
         assert_eq!(
             after - before,
             0,

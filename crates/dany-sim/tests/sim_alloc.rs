@@ -1,39 +1,12 @@
 //! The controller tick and the sensor processing allocate nothing: proven with a counting
 //! global allocator.
-#![allow(unsafe_code)]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod common;
 
 use dany_sim::{HoldPose, SensorModel, SimConfig, Simulation};
 
-struct Counting;
-// Per thread: the test harness runs tests in parallel threads, and a global counter would
-// count the other test's allocations.
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCS.with(|a| a.get())
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: common::Counting = common::Counting;
 
 #[test]
 fn controller_tick_and_sensor_processing_allocate_nothing() {
@@ -53,7 +26,7 @@ fn controller_tick_and_sensor_processing_allocate_nothing() {
     for _ in 0..50 {
         sim.step().unwrap();
     }
-    let before = allocations();
+    let before = common::allocations();
     for _ in 0..200 {
         sim.process_sensors();
         sim.control_tick(&mut hold, &mut scratch).unwrap();
@@ -65,7 +38,7 @@ fn controller_tick_and_sensor_processing_allocate_nothing() {
             sim.com(),
         );
     }
-    let after = allocations();
+    let after = common::allocations();
     assert_eq!(
         after - before,
         0,
@@ -91,7 +64,7 @@ fn planar_controller_tick_and_sensor_processing_allocate_nothing() {
         for _ in 0..50 {
             sim.step().unwrap();
         }
-        let before = allocations();
+        let before = common::allocations();
         for _ in 0..200 {
             sim.process_sensors();
             sim.control_tick(&mut hold, &mut scratch).unwrap();
@@ -103,7 +76,7 @@ fn planar_controller_tick_and_sensor_processing_allocate_nothing() {
                 sim.com(),
             );
         }
-        let after = allocations();
+        let after = common::allocations();
         assert_eq!(
             after - before,
             0,
@@ -111,4 +84,12 @@ fn planar_controller_tick_and_sensor_processing_allocate_nothing() {
             after - before
         );
     }
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    // The allocator really counts: building a simulation allocates.
+    let before = common::allocations();
+    let _sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    assert!(common::allocations() > before);
 }

@@ -1,32 +1,13 @@
 //! The walk controller's tick allocates nothing (a counting global allocator).
-#![allow(unsafe_code)]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod common;
 
 use dany_sim::controller::{ControlInput, Controller, Imu};
 use dany_sim::walk::{WalkController, WalkParams};
 use dany_sim::{SimConfig, Simulation};
 
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: common::Counting = common::Counting;
 
 #[test]
 fn walk_tick_allocates_nothing() {
@@ -46,7 +27,7 @@ fn walk_tick_allocates_nothing() {
     ];
     let cops = vec![Some([0.025, 0.0]), Some([0.025, 0.0])];
     let mut targets = targets0.clone();
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = common::allocations();
     // 25 s of ticks: settle, every phase of the walk, and after its end.
     for k in 0..2500 {
         let input = ControlInput {
@@ -64,7 +45,7 @@ fn walk_tick_allocates_nothing() {
         };
         c.tick(&input, &mut targets).unwrap();
     }
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = common::allocations();
     assert_eq!(after - before, 0, "allocations in 2500 ticks");
     assert!(targets.iter().all(|t| t.is_finite()));
 }

@@ -1,34 +1,15 @@
 //! The sagittal walk controller's tick allocates nothing (a counting global allocator),
 //! and neither does the margin measure read after every tick.
-#![allow(unsafe_code)]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod common;
 
 use dany_sim::SimConfig;
 use dany_sim::controller::{ControlInput, Controller, Imu};
 use dany_sim::planar::{PlanarSimulation, Plane};
 use dany_sim::walk_sagittal::{SagittalWalkController, SagittalWalkParams, sagittal_true_margin};
 
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: common::Counting = common::Counting;
 
 #[test]
 fn sagittal_walk_tick_allocates_nothing() {
@@ -41,7 +22,7 @@ fn sagittal_walk_tick_allocates_nothing() {
     let points: Vec<[f64; 2]> = vec![[-0.035, 0.0], [0.055, 0.0], [-0.035, 0.0], [0.055, 0.0]];
     let cops = vec![Some([0.01, 0.0]), Some([0.01, 0.0])];
     let mut targets = targets0.clone();
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = common::allocations();
     // 25 s of ticks: the settle, every phase of the walk, and after its end.
     let mut margins = 0.0;
     for k in 0..2500 {
@@ -61,7 +42,7 @@ fn sagittal_walk_tick_allocates_nothing() {
         c.tick(&input, &mut targets).unwrap();
         margins += sagittal_true_margin(&sim, Some(k % 2)).map_or(0.0, |m| m.1);
     }
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = common::allocations();
     assert_eq!(after - before, 0, "allocations in 2500 ticks");
     assert!(targets.iter().all(|t| t.is_finite()) && margins.is_finite());
 }
