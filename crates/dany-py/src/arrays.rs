@@ -103,11 +103,11 @@ pub fn map2<'py, T, F>(
     names: (&str, &str),
     a: &Bound<'py, PyAny>,
     b: &Bound<'py, PyAny>,
-    f: F,
+    mut f: F,
 ) -> PyResult<Bound<'py, PyAny>>
 where
     T: Element + Copy + Default + Send + for<'a> IntoPyObject<'a>,
-    F: Fn(f64, f64) -> T + Send + Sync,
+    F: FnMut(f64, f64) -> T + Send,
 {
     let (ia, ib) = (input(a)?, input(b)?);
     if let (Input::Scalar(x), Input::Scalar(y)) = (&ia, &ib) {
@@ -133,7 +133,8 @@ where
             &owned_b
         }
     };
-    let run = |xa: &[f64], xb: &[f64]| -> Vec<T> {
+    // `f` may carry state (a controller stepping tick by tick): it is called in C order.
+    let mut run = |xa: &[f64], xb: &[f64]| -> Vec<T> {
         let mut out = vec![T::default(); n];
         match (xa.len(), xb.len()) {
             (1, _) if n != 1 => out.iter_mut().zip(xb).for_each(|(o, &y)| *o = f(xa[0], y)),

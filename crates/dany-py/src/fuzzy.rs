@@ -56,16 +56,38 @@ fn fuzzy_pd_rules<'py>(
     r: &Bound<'py, PyAny>,
     l: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let engine = Engine::fuzzy_pd(l).py()?;
-    let engine = std::sync::Mutex::new(engine);
+    let mut engine = Engine::fuzzy_pd(l).py()?;
     map2(py, ("E", "R"), e, r, move |x, y| {
         let mut out = [0.0];
-        let mut eng = engine.lock().unwrap_or_else(|p| p.into_inner());
         // Inputs are checked finite before this runs, the engine has 2 inputs, 1 output.
-        eng.evaluate(&[x, y], &mut out)
+        engine
+            .evaluate(&[x, y], &mut out)
             .map(|_| out[0])
             .unwrap_or(0.0)
     })
+}
+
+/// The controller's parameters from the Python keywords (checked by `FuzzyPd::new`).
+fn fuzzy_params(
+    ge: f64,
+    gr: f64,
+    gu: f64,
+    l: f64,
+    dt: f64,
+    theta: f64,
+    inc: f64,
+    restart: bool,
+) -> FuzzyPdParams {
+    FuzzyPdParams {
+        ge,
+        gr,
+        gu,
+        l,
+        dt,
+        theta,
+        inc,
+        ramp: ramp_mode(restart),
+    }
 }
 
 fn ramp_mode(restart: bool) -> RampMode {
@@ -112,16 +134,7 @@ impl PyFuzzyPd {
         inc: f64,
         restart: bool,
     ) -> PyResult<Self> {
-        let params = FuzzyPdParams {
-            ge,
-            gr,
-            gu,
-            l,
-            dt,
-            theta,
-            inc,
-            ramp: ramp_mode(restart),
-        };
+        let params = fuzzy_params(ge, gr, gu, l, dt, theta, inc, restart);
         Ok(Self {
             inner: FuzzyPd::new(params).py()?,
         })
@@ -140,18 +153,14 @@ impl PyFuzzyPd {
         setpoints: &Bound<'py, PyAny>,
         measured: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let inner = std::sync::Mutex::new(&mut self.inner);
-        let out = map2(
+        let inner = &mut self.inner;
+        map2(
             py,
             ("setpoints", "measured"),
             setpoints,
             measured,
-            |s, m| {
-                let mut c = inner.lock().unwrap_or_else(|p| p.into_inner());
-                c.step_error(s - m)
-            },
-        )?;
-        Ok(out)
+            |s, m| inner.step_error(s - m),
+        )
     }
 
     /// Back to the reset state (no previous error, G_inc = 0).
@@ -215,16 +224,7 @@ impl PyFuzzyPdActuator {
         min: f64,
         max: f64,
     ) -> PyResult<Self> {
-        let params = FuzzyPdParams {
-            ge,
-            gr,
-            gu,
-            l,
-            dt,
-            theta,
-            inc,
-            ramp: ramp_mode(restart),
-        };
+        let params = fuzzy_params(ge, gr, gu, l, dt, theta, inc, restart);
         let (lo, hi) = (
             if min.is_infinite() { f64::MIN } else { min },
             if max.is_infinite() { f64::MAX } else { max },

@@ -76,15 +76,24 @@ impl Region {
 /// evaluates without branches (it vectorises). No checks: see [`fuzzy_pd_checked`].
 #[inline(always)]
 pub fn fuzzy_pd(e: f64, r: f64, l: f64) -> f64 {
-    // Evaluated on the inputs normalised by L, ê = Ê/L and r̂ = R̂/L in [−1, 1]:
-    // u* = L·(ê + r̂) / 2(2 − max(|ê|, |r̂|)), the same expression, but nothing
-    // overflows for L near f64::MAX (2L would): the quotient stays in [−1, 1].
-    let ec = e.clamp(-l, l) / l;
-    let rc = r.clamp(-l, l) / l;
+    let ec = e.clamp(-l, l);
+    let rc = r.clamp(-l, l);
     let m = ec.abs().max(rc.abs());
+    let u = if l <= NO_OVERFLOW_L {
+        // One division; L·(Ê + R̂) <= 2L² cannot overflow below this L.
+        l * (ec + rc) / (2.0 * (2.0 * l - m))
+    } else {
+        // The same expression on inputs normalised by L (in [−1, 1]), so nothing
+        // overflows for L up to f64::MAX (2L would). L is loop-invariant in a batch,
+        // so the branch is taken the same way for every point.
+        l * ((ec / l + rc / l) / (2.0 * (2.0 - m / l)))
+    };
     // The clamp only removes rounding at the corners: |u*| <= L exactly.
-    (l * ((ec + rc) / (2.0 * (2.0 - m)))).clamp(-l, l)
+    u.clamp(-l, l)
 }
+
+/// Below this L the direct form of [`fuzzy_pd`] cannot overflow (2L² < f64::MAX).
+const NO_OVERFLOW_L: f64 = 1e150;
 
 /// [`fuzzy_pd`] with its inputs checked: finite `e`, `r`, and `l > 0`.
 pub fn fuzzy_pd_checked(e: f64, r: f64, l: f64) -> Result<f64> {
