@@ -96,6 +96,17 @@ impl Servo {
             .clamp(-self.torque_limit, self.torque_limit)
     }
 
+    /// The saturated torque \[N·m\] when the servo law at `target`, `q`, `qd` asks for more
+    /// than the torque limit, `None` while the servo is inside it.
+    ///
+    /// The simulators run an unsaturated servo as a joint spring-damper integrated implicitly
+    /// in the multibody's mass matrix (stable at any stiffness, and coupled exactly to the
+    /// contacts within the step); a saturated servo is a constant torque ±τ_max instead.
+    pub fn saturation(&self, target: f64, q: f64, qd: f64) -> Option<f64> {
+        let tau = self.stiffness * (target - q) - self.damping * qd;
+        (tau.abs() > self.torque_limit).then(|| tau.clamp(-self.torque_limit, self.torque_limit))
+    }
+
     /// The motor target after one step of `dt` \[s\]: it moves from `current` toward the
     /// commanded `target` \[rad\] at most `speed_limit · dt` \[rad\].
     pub fn rate_limited(&self, current: f64, target: f64, dt: f64) -> f64 {

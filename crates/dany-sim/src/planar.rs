@@ -394,6 +394,13 @@ struct Slot {
     assembly_id: usize,
 }
 
+/// The spatial axis of a revolute multibody joint's coordinate in rapier2d (the angle).
+const SPRING_AXIS: usize = 2;
+
+/// How close to a joint limit its constraint row is switched on \[rad\] (see the 3D
+/// simulation).
+const LIMIT_MARGIN: f64 = 0.02;
+
 const GROUP_SENSOR: Group = Group::GROUP_1;
 const GROUP_FLOOR: Group = Group::GROUP_2;
 
@@ -526,12 +533,10 @@ impl PlanarSimulation {
         }
         let mut handles = Vec::with_capacity(model.joints.len());
         for j in &model.joints {
+            // No rapier motor: the servo is a joint spring (see `PlanarSimulation::step`).
             let mut b = RevoluteJointBuilder::new()
                 .local_anchor1(v2(j.anchor))
-                .local_anchor2(Vector::ZERO)
-                .motor_model(MotorModel::ForceBased)
-                .motor_position(0.0, j.servo.stiffness as f32, j.servo.damping as f32)
-                .motor_max_force(j.servo.torque_limit as f32);
+                .local_anchor2(Vector::ZERO);
             if j.lower.is_finite() && j.upper.is_finite() {
                 let a = j.sign * (j.lower - j.home);
                 let c = j.sign * (j.upper - j.home);
@@ -795,16 +800,14 @@ impl PlanarSimulation {
         }
         for (bi, &h) in self.bodies.iter().enumerate() {
             let rb = &mut self.world.bodies[h];
-            let mut any = false;
+            // Rapier keeps user forces and torques until they are cleared.
+            rb.reset_forces(false);
+            rb.reset_torques(false);
             for p in &self.pushes {
                 if self.model.body_of_link[p.link] != bi
                     || !(self.time >= p.start && self.time < p.start + p.duration)
                 {
                     continue;
-                }
-                if !any {
-                    rb.reset_forces(false);
-                    any = true;
                 }
                 let w = self.model.link_poses[p.link] * Point3::from(p.point);
                 let q = plane.project(&w.coords);
@@ -815,24 +818,40 @@ impl PlanarSimulation {
                 let f = plane.project(&Vector3::from(p.force));
                 rb.add_force_at_point(v2(f), world_point, true);
             }
-            if !any && rb.user_force() != Vector::ZERO {
-                rb.reset_forces(false);
-            }
         }
+        // Servos as in the 3D simulation: an implicit joint spring-damper, ±τ_max as a torque
+        // pair once saturated; limit rows only at the limits.
         for (k, s) in self.slots.iter().enumerate() {
             let j = &self.model.joints[k];
-            self.motor_targets[k] =
-                j.servo
-                    .rate_limited(self.motor_targets[k], self.targets[k], dt);
-            if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle)
-                && let Some(link) = mb.link_mut(s.link_id)
-            {
-                link.joint.data.set_motor_position(
-                    JointAxis::AngX,
-                    (j.sign * (self.motor_targets[k] - j.home)) as f32,
-                    j.servo.stiffness as f32,
-                    j.servo.damping as f32,
-                );
+            let target = j
+                .servo
+                .rate_limited(self.motor_targets[k], self.targets[k], dt);
+            self.motor_targets[k] = target;
+            let (q, qd) = (self.q[k], self.qd[k]);
+            let saturated = j.servo.saturation(target, q, qd);
+            let at_limit = j.lower.is_finite()
+                && j.upper.is_finite()
+                && (q <= j.lower + LIMIT_MARGIN || q >= j.upper - LIMIT_MARGIN);
+            if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle) {
+                let (k_spring, d_spring) = match saturated {
+                    Some(_) => (0.0, 0.0),
+                    None => (j.servo.stiffness as f32, j.servo.damping as f32),
+                };
+                mb.damping_mut()[s.assembly_id] = d_spring;
+                if let Some(link) = mb.link_mut(s.link_id) {
+                    let rest = j.sign * (target - j.home);
+                    link.joint.set_spring(SPRING_AXIS, k_spring, rest as f32);
+                    link.joint
+                        .data
+                        .limit_axes
+                        .set(JointAxesMask::ANG_X, at_limit);
+                }
+            }
+            if let Some(tau) = saturated {
+                // The planar angle is sign · (q − home): a torque τ on q is sign · τ on it.
+                let torque = (j.sign * tau) as f32;
+                self.world.bodies[self.bodies[j.child]].add_torque(torque, true);
+                self.world.bodies[self.bodies[j.parent]].add_torque(-torque, true);
             }
         }
         self.world.step();

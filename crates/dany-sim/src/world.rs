@@ -278,6 +278,13 @@ struct JointSlot {
     assembly_id: usize,
 }
 
+/// The spatial axis of a revolute multibody joint's coordinate in rapier (angular x).
+const SPRING_AXIS: usize = 3;
+
+/// How close to a joint limit its constraint row is switched on \[rad\] (any margin >= 0
+/// gives the same physics: rapier's limit row acts only past the limit).
+const LIMIT_MARGIN: f64 = 0.02;
+
 /// Natural frequency of the contact softness with impulse joints \[Hz\] (rapier's default
 /// is 30 Hz; see [`JointModel::Impulse`]).
 const IMPULSE_CONTACT_FREQUENCY: f32 = 300.0;
@@ -808,15 +815,19 @@ impl Simulation {
                 );
                 let mut b = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
                     .local_frame1(frame1)
-                    .local_frame2(Pose::from_rotation(align))
-                    .motor_model(JointAxis::AngX, MotorModel::ForceBased)
-                    .motor_position(
-                        JointAxis::AngX,
-                        j.home as f32,
-                        j.servo.stiffness as f32,
-                        j.servo.damping as f32,
-                    )
-                    .motor_max_force(JointAxis::AngX, j.servo.torque_limit as f32);
+                    .local_frame2(Pose::from_rotation(align));
+                if joints == JointModel::Impulse {
+                    // The multibody's servos are joint springs (see `Simulation::step`).
+                    b = b
+                        .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                        .motor_position(
+                            JointAxis::AngX,
+                            j.home as f32,
+                            j.servo.stiffness as f32,
+                            j.servo.damping as f32,
+                        )
+                        .motor_max_force(JointAxis::AngX, j.servo.torque_limit as f32);
+                }
                 if j.kind == JointKind::Revolute {
                     b = b.limits(JointAxis::AngX, [j.lower as f32, j.upper as f32]);
                 }
@@ -1136,13 +1147,12 @@ impl Simulation {
         // Pushes.
         for (i, &h) in self.bodies.iter().enumerate() {
             let rb = &mut self.world.bodies[h];
-            let mut any = false;
+            // Rapier keeps user forces and torques until they are cleared (and `reset_forces`
+            // clears forces only): this step's pushes and servo torques start from zero.
+            rb.reset_forces(false);
+            rb.reset_torques(false);
             for p in &self.pushes {
                 if p.link == i && self.time >= p.start && self.time < p.start + p.duration {
-                    if !any {
-                        rb.reset_forces(false);
-                        any = true;
-                    }
                     let world_point = rb.position().transform_point(Vector::new(
                         p.point[0] as f32,
                         p.point[1] as f32,
@@ -1154,9 +1164,6 @@ impl Simulation {
                         true,
                     );
                 }
-            }
-            if !any && rb.user_force() != Vector::ZERO {
-                rb.reset_forces(false);
             }
         }
         // Servo targets, rate-limited to the speed limit.
@@ -1172,18 +1179,40 @@ impl Simulation {
                 );
             }
         }
+        // Multibody servos: the servo law k·(q* − q) − d·q̇ as a joint spring and damper that
+        // rapier integrates implicitly in the mass matrix (so the contacts see the servo's
+        // stiffness within the step); a servo the law would drive past its torque limit
+        // applies ±τ_max as a torque pair on its two links instead. A joint limit is a
+        // constraint row only while the joint is at or past it: rapier's limit row is inert
+        // inside the range, so this changes nothing but the work.
         for (k, s) in self.slots.iter().enumerate() {
-            let servo = self.robot.joints[self.actuated[k]].servo;
-            self.motor_targets[k] = servo.rate_limited(self.motor_targets[k], self.targets[k], dt);
-            if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle)
-                && let Some(link) = mb.link_mut(s.link_id)
-            {
-                link.joint.data.set_motor_position(
-                    JointAxis::AngX,
-                    self.motor_targets[k] as f32,
-                    servo.stiffness as f32,
-                    servo.damping as f32,
-                );
+            let joint = &self.robot.joints[self.actuated[k]];
+            let servo = joint.servo;
+            let target = servo.rate_limited(self.motor_targets[k], self.targets[k], dt);
+            self.motor_targets[k] = target;
+            let (q, qd) = (self.q[k], self.qd[k]);
+            let saturated = servo.saturation(target, q, qd);
+            let at_limit = joint.kind == JointKind::Revolute
+                && (q <= joint.lower + LIMIT_MARGIN || q >= joint.upper - LIMIT_MARGIN);
+            if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle) {
+                let (k_spring, d_spring) = match saturated {
+                    Some(_) => (0.0, 0.0),
+                    None => (servo.stiffness as f32, servo.damping as f32),
+                };
+                mb.damping_mut()[s.assembly_id] = d_spring;
+                if let Some(link) = mb.link_mut(s.link_id) {
+                    link.joint.set_spring(SPRING_AXIS, k_spring, target as f32);
+                    link.joint
+                        .data
+                        .limit_axes
+                        .set(JointAxesMask::ANG_X, at_limit);
+                }
+            }
+            if let Some(tau) = saturated {
+                let child = &mut self.world.bodies[self.bodies[joint.child]];
+                let torque = child.rotation() * v3(&joint.axis) * tau as f32;
+                child.add_torque(torque, true);
+                self.world.bodies[self.bodies[joint.parent]].add_torque(-torque, true);
             }
         }
         self.world.step();

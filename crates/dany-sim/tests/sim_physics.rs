@@ -167,6 +167,70 @@ fn a_torque_limited_servo_gives_way_under_overload() {
     // The same robot with 1.5 N·m knees holds (see the standing test): the overload made it give way.
 }
 
+/// Knee angle \[rad\] after `seconds` of holding the home pose with both knees limited to
+/// `torque_limit` \[N·m\] (standing needs more: the knees give way).
+fn knee_after(torque_limit: f64, seconds: f64) -> f64 {
+    let mut robot = Robot::dany_walker().unwrap();
+    for name in ["left_knee", "right_knee"] {
+        let i = robot.joint_index(name).unwrap();
+        robot.joints[i].servo.torque_limit = torque_limit;
+    }
+    let config = SimConfig {
+        stop_on_fall: false,
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(robot, config).unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    sim.run(seconds, &mut hold, None).unwrap();
+    sim.joint_positions()[2]
+}
+
+#[test]
+fn a_saturated_servo_resists_with_its_torque_limit() {
+    // A saturated servo applies ±τ_max against the motion: the knees collapse under the
+    // robot's weight more slowly the larger τ_max (a sign error would speed the collapse
+    // up beyond the unresisted one).
+    let free = knee_after(1e-6, 0.12);
+    let weak = knee_after(0.03, 0.12);
+    let weaker_load = knee_after(0.06, 0.12);
+    let home = 0.4;
+    assert!(
+        free > weak + 0.01 && weak > weaker_load + 0.01 && weaker_load > home + 0.01,
+        "knee after 0.12 s: free {free}, 0.03 N·m {weak}, 0.06 N·m {weaker_load}"
+    );
+}
+
+#[test]
+fn a_push_off_the_centre_of_mass_ends_with_the_push() {
+    // A push's force and its moment about the link's COM both stop when the push does: the
+    // robot comes back to the same stance as without the push.
+    let run = |push: bool| {
+        let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+        if push {
+            let pelvis = sim.robot().link_index("pelvis").unwrap();
+            sim.add_push(Push {
+                link: pelvis,
+                // 5 cm above the pelvis COM (0, 0, 0.05).
+                point: [0.0, 0.0, 0.10],
+                force: [0.0, 1.0, 0.0],
+                start: 0.2,
+                duration: 0.05,
+            })
+            .unwrap();
+        }
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        assert!(!sim.run(1.5, &mut hold, None).unwrap().fell);
+        (sim.imu().roll, sim.true_sensor_forces().iter().sum::<f64>())
+    };
+    let (roll_pushed, load_pushed) = run(true);
+    let (roll_still, load_still) = run(false);
+    assert!(
+        (roll_pushed - roll_still).abs() < 0.2f64.to_radians(),
+        "torso roll {roll_pushed} rad after the push, {roll_still} rad without"
+    );
+    assert!((load_pushed - load_still).abs() < 0.01 * load_still);
+}
+
 #[test]
 fn a_sideways_push_shifts_the_load_to_the_far_foot() {
     let mut sim = Simulation::dany_walker(SimConfig {

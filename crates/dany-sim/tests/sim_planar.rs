@@ -220,3 +220,61 @@ fn planar_runs_are_deterministic() {
         assert!(ca.iter().zip(cb).all(|(x, y)| x.to_bits() == y.to_bits()));
     }
 }
+
+#[test]
+fn a_saturated_planar_servo_resists_with_its_torque_limit() {
+    // As in 3D: the knees give way more slowly the larger their torque limit (the torque
+    // pair's sign follows the planar angle's sign convention).
+    let knee_after = |torque_limit: f64| {
+        let mut robot = Robot::dany_walker().unwrap();
+        for name in ["left_knee", "right_knee"] {
+            let i = robot.joint_index(name).unwrap();
+            robot.joints[i].servo.torque_limit = torque_limit;
+        }
+        let config = SimConfig {
+            stop_on_fall: false,
+            ..SimConfig::default()
+        };
+        let mut sim = PlanarSimulation::new(robot, Plane::Sagittal, config).unwrap();
+        let k = sim
+            .joint_names()
+            .iter()
+            .position(|n| *n == "left_knee")
+            .unwrap();
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        sim.run(0.12, &mut hold, None).unwrap();
+        sim.joint_positions()[k]
+    };
+    let (free, weak, stronger) = (knee_after(1e-6), knee_after(0.03), knee_after(0.06));
+    assert!(
+        free > weak + 0.01 && weak > stronger + 0.01 && stronger > 0.4 + 0.01,
+        "knee after 0.12 s: free {free}, 0.03 N·m {weak}, 0.06 N·m {stronger}"
+    );
+}
+
+#[test]
+fn a_planar_push_off_the_centre_of_mass_ends_with_the_push() {
+    let run = |push: bool| {
+        let robot = Robot::dany_walker().unwrap();
+        let mut sim = PlanarSimulation::new(robot, Plane::Frontal, SimConfig::default()).unwrap();
+        if push {
+            let pelvis = sim.robot().link_index("pelvis").unwrap();
+            sim.add_push(dany_sim::Push {
+                link: pelvis,
+                point: [0.0, 0.0, 0.10],
+                force: [0.0, 1.0, 0.0],
+                start: 0.2,
+                duration: 0.05,
+            })
+            .unwrap();
+        }
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        assert!(!sim.run(1.5, &mut hold, None).unwrap().fell);
+        sim.imu().roll
+    };
+    let (pushed, still) = (run(true), run(false));
+    assert!(
+        (pushed - still).abs() < 0.2f64.to_radians(),
+        "torso roll {pushed} rad after the push, {still} rad without"
+    );
+}

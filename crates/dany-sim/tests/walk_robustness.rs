@@ -142,16 +142,17 @@ fn sagittal_slope_both_ways_and_frontal_slope_downhill_right() {
 
 #[test]
 fn slowly_tilting_floor_the_loop_walks_the_open_loop_falls() {
-    // Frontal plane: 0 -> +3 deg -> -3 deg -> 0 at 0.5 deg/s from 1 s after the start.
-    let p = steps(4);
+    // Frontal plane: 0 -> +4 deg -> -4 deg -> 0 at 0.5 deg/s from 1 s after the start (the
+    // open-loop gait still walks a 3 degree tilt, at 96 % inside: `examples/walk.rs tilt`).
+    let p = steps(6);
     let floor = tilting_floor(
         TiltAxis::X,
-        3f64.to_radians(),
+        4f64.to_radians(),
         0.5f64.to_radians(),
         p.settle + 1.0,
     )
     .unwrap();
-    assert!((floor.angle_at(p.settle + 7.0) - 3f64.to_radians()).abs() < 1e-12);
+    assert!((floor.angle_at(p.settle + 9.0) - 4f64.to_radians()).abs() < 1e-12);
     let config = SimConfig {
         floor,
         ..SimConfig::default()
