@@ -243,7 +243,15 @@ pub struct RunStats {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum JointModel {
     /// Reduced coordinates: one rapier multibody on a floating base (the default). Joints
-    /// cannot drift apart; the servo armature enters the joint-space mass matrix exactly.
+    /// cannot drift apart; the servo armature enters the joint-space mass matrix exactly,
+    /// and so does the servo law: rapier's implicit joint spring and damper (backward
+    /// Euler, the contacts solved against the servo-stiffened mass matrix), with the
+    /// saturated ±τ_max applied as a torque pair instead when the law exceeds it.
+    ///
+    /// That formulation replaced rapier's force-based joint motors, which are constraint
+    /// rows solved by the same single PGS sweep as the contacts: 15 % faster per step
+    /// (42 against 50 µs), the motor and inert limit rows gone, and the open-loop gait
+    /// tracks its targets closely enough to walk a 3° frontal slope it fell on before.
     #[default]
     Multibody,
     /// Maximal coordinates: every link a free rigid body, joined by rapier impulse joints
@@ -251,8 +259,8 @@ pub enum JointModel {
     /// stabilisation, so they separate slightly under load; the servo armature is added to
     /// the child link's inertia about the joint axis (a rotor turning with the child link).
     ///
-    /// Measured (`cargo bench -p dany-sim --bench sim`): 2.7x faster than the multibody
-    /// (18 µs against 50 µs per 1 ms standing step), standing forces within 1 % of m·g and
+    /// Measured (`cargo bench -p dany-sim --bench sim`): 2.3x faster than the multibody
+    /// (18 µs against 42 µs per 1 ms standing step), standing forces within 1 % of m·g and
     /// the feet flat, joint separation about 0.16 mm; but the balance and walking
     /// controllers tuned on the multibody fall with it (the first single support topples),
     /// so it is not the default.
@@ -264,7 +272,8 @@ pub enum JointModel {
     /// joint axes tilt by 1° (`joint_misalignment` 0.018 rad), the torso rolls off at
     /// 1.53 s. Warm-starting joints, 4 stabilisation iterations, 30–1000 Hz contacts change
     /// nothing; 4 substeps × 4 PGS sweeps walk the 10 steps (ZMP inside for only 61 % of
-    /// single support, 9 cm lateral drift) but cost 2.1 s against 1.2 s for the multibody.
+    /// single support, 9 cm lateral drift) but cost 2.1 s against 1.2 s for the multibody
+    /// (figures from before the multibody's servos became joint springs).
     /// The armature as child-link inertia is not the servo's joint-space inertia (0.001
     /// kg·m², up to 130 times the small links'), yet the exact joint-space form (a
     /// backward-Euler inertial term folded into the motor's damping and target velocity)
