@@ -96,15 +96,34 @@ impl Servo {
             .clamp(-self.torque_limit, self.torque_limit)
     }
 
-    /// The saturated torque \[N·m\] when the servo law at `target`, `q`, `qd` asks for more
-    /// than the torque limit, `None` while the servo is inside it.
+    /// How a simulator drives this servo over the next step, at motor target `target`
+    /// \[rad\], position `q` \[rad\], velocity `qd` \[rad/s\] and joint limits `lower`,
+    /// `upper` \[rad\] (infinite for none).
     ///
     /// The simulators run an unsaturated servo as a joint spring-damper integrated implicitly
     /// in the multibody's mass matrix (stable at any stiffness, and coupled exactly to the
-    /// contacts within the step); a saturated servo is a constant torque ±τ_max instead.
-    pub fn saturation(&self, target: f64, q: f64, qd: f64) -> Option<f64> {
+    /// contacts within the step); a servo the law would drive past its torque limit applies
+    /// ±τ_max instead. A joint-limit constraint row is only needed at the limit: rapier's
+    /// row is inert inside the range, so switching it on within [`LIMIT_MARGIN`] of a limit
+    /// changes nothing but the work.
+    pub fn drive(&self, target: f64, q: f64, qd: f64, lower: f64, upper: f64) -> ServoDrive {
         let tau = self.stiffness * (target - q) - self.damping * qd;
-        (tau.abs() > self.torque_limit).then(|| tau.clamp(-self.torque_limit, self.torque_limit))
+        let at_limit = q <= lower + LIMIT_MARGIN || q >= upper - LIMIT_MARGIN;
+        if tau.abs() > self.torque_limit {
+            ServoDrive {
+                stiffness: 0.0,
+                damping: 0.0,
+                saturated: Some(tau.clamp(-self.torque_limit, self.torque_limit)),
+                at_limit,
+            }
+        } else {
+            ServoDrive {
+                stiffness: self.stiffness,
+                damping: self.damping,
+                saturated: None,
+                at_limit,
+            }
+        }
     }
 
     /// The motor target after one step of `dt` \[s\]: it moves from `current` toward the
@@ -113,6 +132,26 @@ impl Servo {
         let max_step = self.speed_limit * dt;
         current + (target - current).clamp(-max_step, max_step)
     }
+}
+
+/// How close to a joint limit its constraint row is switched on \[rad\] (any margin >= 0
+/// gives the same physics; see [`Servo::drive`]).
+pub const LIMIT_MARGIN: f64 = 0.02;
+
+/// What a simulator applies for one servo over the next step ([`Servo::drive`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoDrive {
+    /// Stiffness of the implicit joint spring, whose rest position is the motor target
+    /// \[N·m/rad\] (0 when saturated).
+    pub stiffness: f64,
+    /// Damping of the implicit joint damper \[N·m·s/rad\] (0 when saturated).
+    pub damping: f64,
+    /// The saturated torque ±τ_max to apply as a torque pair on the joint's two links
+    /// \[N·m\], `None` inside the limit.
+    pub saturated: Option<f64>,
+    /// Whether the joint is at (or within [`LIMIT_MARGIN`] of) a limit: its limit row is
+    /// needed.
+    pub at_limit: bool,
 }
 
 /// One joint between a parent and a child link.
@@ -935,6 +974,32 @@ impl Robot {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn servo_drive_is_a_spring_inside_the_torque_limit_and_a_constant_torque_outside() {
+        let servo = Servo {
+            stiffness: 30.0,
+            damping: 0.1,
+            armature: 0.001,
+            torque_limit: 1.5,
+            speed_limit: 6.0,
+        };
+        // 30 · 0.04 − 0.1 · 1 = 1.1 N·m: inside.
+        let d = servo.drive(0.04, 0.0, 1.0, -1.0, 1.0);
+        assert_eq!((d.stiffness, d.damping, d.saturated), (30.0, 0.1, None));
+        assert!(!d.at_limit);
+        // 30 · 0.1 = 3 N·m: saturated at +1.5, and at −1.5 the other way.
+        let d = servo.drive(0.1, 0.0, 0.0, -1.0, 1.0);
+        assert_eq!((d.stiffness, d.damping, d.saturated), (0.0, 0.0, Some(1.5)));
+        assert_eq!(servo.drive(-0.1, 0.0, 0.0, -1.0, 1.0).saturated, Some(-1.5));
+        // The servo law's torque is the same, clamped.
+        assert_eq!(servo.torque(0.1, 0.0, 0.0), 1.5);
+        // Limit rows: within LIMIT_MARGIN of a limit or past it; never without limits.
+        assert!(servo.drive(0.0, 1.0 - LIMIT_MARGIN, 0.0, -1.0, 1.0).at_limit);
+        assert!(servo.drive(0.0, -1.2, 0.0, -1.0, 1.0).at_limit);
+        assert!(!servo.drive(0.0, 0.97, 0.0, -1.0, 1.0).at_limit);
+        assert!(!servo.drive(0.0, 1e9, 0.0, f64::NEG_INFINITY, f64::INFINITY).at_limit);
+    }
 
     #[test]
     fn default_model_matches_design_figures() {

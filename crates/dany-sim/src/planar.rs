@@ -397,10 +397,6 @@ struct Slot {
 /// The spatial axis of a revolute multibody joint's coordinate in rapier2d (the angle).
 const SPRING_AXIS: usize = 2;
 
-/// How close to a joint limit its constraint row is switched on \[rad\] (see the 3D
-/// simulation).
-const LIMIT_MARGIN: f64 = 0.02;
-
 const GROUP_SENSOR: Group = Group::GROUP_1;
 const GROUP_FLOOR: Group = Group::GROUP_2;
 
@@ -819,35 +815,29 @@ impl PlanarSimulation {
                 rb.add_force_at_point(v2(f), world_point, true);
             }
         }
-        // Servos as in the 3D simulation: an implicit joint spring-damper, ±τ_max as a torque
-        // pair once saturated; limit rows only at the limits.
+        // Servos as in the 3D simulation (`Servo::drive`).
         for (k, s) in self.slots.iter().enumerate() {
             let j = &self.model.joints[k];
             let target = j
                 .servo
                 .rate_limited(self.motor_targets[k], self.targets[k], dt);
             self.motor_targets[k] = target;
-            let (q, qd) = (self.q[k], self.qd[k]);
-            let saturated = j.servo.saturation(target, q, qd);
-            let at_limit = j.lower.is_finite()
-                && j.upper.is_finite()
-                && (q <= j.lower + LIMIT_MARGIN || q >= j.upper - LIMIT_MARGIN);
+            let drive = j
+                .servo
+                .drive(target, self.q[k], self.qd[k], j.lower, j.upper);
             if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle) {
-                let (k_spring, d_spring) = match saturated {
-                    Some(_) => (0.0, 0.0),
-                    None => (j.servo.stiffness as f32, j.servo.damping as f32),
-                };
-                mb.damping_mut()[s.assembly_id] = d_spring;
+                mb.damping_mut()[s.assembly_id] = drive.damping as f32;
                 if let Some(link) = mb.link_mut(s.link_id) {
                     let rest = j.sign * (target - j.home);
-                    link.joint.set_spring(SPRING_AXIS, k_spring, rest as f32);
+                    link.joint
+                        .set_spring(SPRING_AXIS, drive.stiffness as f32, rest as f32);
                     link.joint
                         .data
                         .limit_axes
-                        .set(JointAxesMask::ANG_X, at_limit);
+                        .set(JointAxesMask::ANG_X, drive.at_limit);
                 }
             }
-            if let Some(tau) = saturated {
+            if let Some(tau) = drive.saturated {
                 // The planar angle is sign · (q − home): a torque τ on q is sign · τ on it.
                 let torque = (j.sign * tau) as f32;
                 self.world.bodies[self.bodies[j.child]].add_torque(torque, true);

@@ -290,10 +290,6 @@ struct JointSlot {
 /// The spatial axis of a revolute multibody joint's coordinate in rapier (angular x).
 const SPRING_AXIS: usize = 3;
 
-/// How close to a joint limit its constraint row is switched on \[rad\] (any margin >= 0
-/// gives the same physics: rapier's limit row acts only past the limit).
-const LIMIT_MARGIN: f64 = 0.02;
-
 /// Natural frequency of the contact softness with impulse joints \[Hz\] (rapier's default
 /// is 30 Hz; see [`JointModel::Impulse`]).
 const IMPULSE_CONTACT_FREQUENCY: f32 = 300.0;
@@ -1188,36 +1184,34 @@ impl Simulation {
                 );
             }
         }
-        // Multibody servos: the servo law k·(q* − q) − d·q̇ as a joint spring and damper that
-        // rapier integrates implicitly in the mass matrix (so the contacts see the servo's
-        // stiffness within the step); a servo the law would drive past its torque limit
-        // applies ±τ_max as a torque pair on its two links instead. A joint limit is a
-        // constraint row only while the joint is at or past it: rapier's limit row is inert
-        // inside the range, so this changes nothing but the work.
+        // Multibody servos: the servo law k·(q* − q) − d·q̇ as rapier's implicit joint spring
+        // and damper, ±τ_max as a torque pair once saturated, limit rows only at the limits
+        // (`Servo::drive`).
         for (k, s) in self.slots.iter().enumerate() {
             let joint = &self.robot.joints[self.actuated[k]];
-            let servo = joint.servo;
-            let target = servo.rate_limited(self.motor_targets[k], self.targets[k], dt);
+            let target = joint
+                .servo
+                .rate_limited(self.motor_targets[k], self.targets[k], dt);
             self.motor_targets[k] = target;
-            let (q, qd) = (self.q[k], self.qd[k]);
-            let saturated = servo.saturation(target, q, qd);
-            let at_limit = joint.kind == JointKind::Revolute
-                && (q <= joint.lower + LIMIT_MARGIN || q >= joint.upper - LIMIT_MARGIN);
+            let (lower, upper) = match joint.kind {
+                JointKind::Revolute => (joint.lower, joint.upper),
+                _ => (f64::NEG_INFINITY, f64::INFINITY),
+            };
+            let drive = joint
+                .servo
+                .drive(target, self.q[k], self.qd[k], lower, upper);
             if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle) {
-                let (k_spring, d_spring) = match saturated {
-                    Some(_) => (0.0, 0.0),
-                    None => (servo.stiffness as f32, servo.damping as f32),
-                };
-                mb.damping_mut()[s.assembly_id] = d_spring;
+                mb.damping_mut()[s.assembly_id] = drive.damping as f32;
                 if let Some(link) = mb.link_mut(s.link_id) {
-                    link.joint.set_spring(SPRING_AXIS, k_spring, target as f32);
+                    link.joint
+                        .set_spring(SPRING_AXIS, drive.stiffness as f32, target as f32);
                     link.joint
                         .data
                         .limit_axes
-                        .set(JointAxesMask::ANG_X, at_limit);
+                        .set(JointAxesMask::ANG_X, drive.at_limit);
                 }
             }
-            if let Some(tau) = saturated {
+            if let Some(tau) = drive.saturated {
                 let child = &mut self.world.bodies[self.bodies[joint.child]];
                 let torque = child.rotation() * v3(&joint.axis) * tau as f32;
                 child.add_torque(torque, true);
