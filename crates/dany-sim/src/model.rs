@@ -995,10 +995,18 @@ mod tests {
         // The servo law's torque is the same, clamped.
         assert_eq!(servo.torque(0.1, 0.0, 0.0), 1.5);
         // Limit rows: within LIMIT_MARGIN of a limit or past it; never without limits.
-        assert!(servo.drive(0.0, 1.0 - LIMIT_MARGIN, 0.0, -1.0, 1.0).at_limit);
+        assert!(
+            servo
+                .drive(0.0, 1.0 - LIMIT_MARGIN, 0.0, -1.0, 1.0)
+                .at_limit
+        );
         assert!(servo.drive(0.0, -1.2, 0.0, -1.0, 1.0).at_limit);
         assert!(!servo.drive(0.0, 0.97, 0.0, -1.0, 1.0).at_limit);
-        assert!(!servo.drive(0.0, 1e9, 0.0, f64::NEG_INFINITY, f64::INFINITY).at_limit);
+        assert!(
+            !servo
+                .drive(0.0, 1e9, 0.0, f64::NEG_INFINITY, f64::INFINITY)
+                .at_limit
+        );
     }
 
     #[test]
