@@ -240,7 +240,7 @@ impl BalanceController {
     /// One update from a lateral ZMP measurement [m] (None: no load, hold φ), without
     /// the IMU term. Returns φ [rad]. Allocates nothing.
     pub fn update(&mut self, measured: Option<f64>) -> Result<f64> {
-        self.update_law(measured)?;
+        self.update_law(measured, 0.0)?;
         self.phi = self.phi_law;
         Ok(self.phi)
     }
@@ -253,22 +253,39 @@ impl BalanceController {
         measured: Option<f64>,
         imu: &crate::controller::Imu,
     ) -> Result<f64> {
-        self.update_law(measured)?;
         let extra = self.imu.correction(imu);
         let extra = if extra.is_finite() { extra } else { 0.0 };
+        self.update_law(measured, extra)?;
         self.phi = (self.phi_law + extra).clamp(-self.phi_limit, self.phi_limit);
         Ok(self.phi)
     }
 
-    fn update_law(&mut self, measured: Option<f64>) -> Result<()> {
+    /// The law's update, with its limits moved so that φ_law + `extra` stays within
+    /// ±phi_limit (tracking anti-windup: the law never accumulates what cannot be applied).
+    fn update_law(&mut self, measured: Option<f64>, extra: f64) -> Result<()> {
         let Some(y) = measured else {
+            // No load: hold, and let the next rate start afresh.
+            match &mut self.state {
+                LawState::Off => {}
+                LawState::Fuzzy(c) => c.forget_previous_error(),
+                LawState::Pid(c) => c.forget_previous_error(),
+            }
             return Ok(());
         };
+        // φ_law = −u, in [−L − extra, L − extra] ∩ [−L, L]: u in the mirror range.
+        let l = self.phi_limit;
+        let (lo, hi) = ((extra - l).clamp(-l, l), (extra + l).clamp(-l, l));
         // error = set point − y; a positive φ lowers y, so φ follows −(controller output).
         self.phi_law = match &mut self.state {
             LawState::Off => 0.0,
-            LawState::Fuzzy(c) => -c.step(self.setpoint, y)?,
-            LawState::Pid(c) => -c.step(self.setpoint, y)?,
+            LawState::Fuzzy(c) => {
+                c.set_limits(lo, hi)?;
+                -c.step(self.setpoint, y)?
+            }
+            LawState::Pid(c) => {
+                c.set_output_limits(lo, hi)?;
+                -c.step(self.setpoint, y)?
+            }
         };
         Ok(())
     }
@@ -372,6 +389,7 @@ struct Observed<'a> {
     inner: &'a mut BalanceController,
     report: BalanceReport,
     sum_sq: f64,
+    measured: usize,
     ticks: usize,
     inside: usize,
 }
@@ -384,6 +402,7 @@ impl Controller for Observed<'_> {
         self.inner.tick(input, targets)?;
         if let Some(y) = self.inner.signal.measure(input) {
             self.sum_sq += (y - self.inner.setpoint).powi(2);
+            self.measured += 1;
         }
         self.ticks += 1;
         let imu = input.imu;
@@ -411,6 +430,7 @@ pub fn run_balance(
             ..Default::default()
         },
         sum_sq: 0.0,
+        measured: 0,
         ticks: 0,
         inside: 0,
     };
@@ -419,7 +439,7 @@ pub fn run_balance(
     let mut fell = false;
     while sim.time() < end - 1e-9 {
         let stats = sim.run(period, &mut obs, None)?;
-        match sim.support_margin() {
+        match sim.true_support_margin(None) {
             Some(m) => {
                 obs.report.min_margin = obs.report.min_margin.min(m);
                 if m > 0.0 {
@@ -436,8 +456,8 @@ pub fn run_balance(
     let mut report = obs.report;
     report.fell = fell;
     report.time = sim.time();
-    report.zmp_error_rms = if obs.ticks > 0 {
-        (obs.sum_sq / obs.ticks as f64).sqrt()
+    report.zmp_error_rms = if obs.measured > 0 {
+        (obs.sum_sq / obs.measured as f64).sqrt()
     } else {
         0.0
     };
@@ -521,7 +541,14 @@ impl BalanceSpec {
         let joints = RollJoints::find(&sim.joint_names())?;
         let home = sim.targets().to_vec();
         let signal = LateralSignal::combined_for(sim);
-        let c = BalanceController::new(self.law, joints, signal, &home, self.phi_limit)?;
+        // The law's sampling period is the simulation's controller period.
+        let dt = sim.config().control_period;
+        let law = match self.law {
+            BalanceLaw::Off => BalanceLaw::Off,
+            BalanceLaw::FuzzyPd(p) => BalanceLaw::FuzzyPd(FuzzyPdParams { dt, ..p }),
+            BalanceLaw::Pid(p) => BalanceLaw::Pid(PidParams { dt, ..p }),
+        };
+        let c = BalanceController::new(law, joints, signal, &home, self.phi_limit)?;
         match self.law {
             BalanceLaw::Off => Ok(c),
             _ => c.with_imu(self.imu),
@@ -772,6 +799,45 @@ pub fn largest_push(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_law_does_not_wind_up_behind_a_saturating_imu_term() {
+        // The IMU term alone takes φ to its limit; a ZMP error asking for more must not
+        // pile up in the law, so φ leaves the limit at once when the error turns.
+        for spec in [BalanceSpec::FUZZY, BalanceSpec::PID] {
+            let joints = RollJoints {
+                hip: [0, 1],
+                ankle: [2, 3],
+            };
+            let signal = LateralSignal::LateralTotal;
+            let mut c = BalanceController::new(spec.law, joints, signal, &[0.0; 4], 0.5)
+                .unwrap()
+                .with_imu(ImuFeedback {
+                    roll_gain: 1.0,
+                    rate_gain: 0.0,
+                })
+                .unwrap();
+            let imu = crate::controller::Imu {
+                orientation: [1.0, 0.0, 0.0, 0.0],
+                roll: -0.45,
+                pitch: 0.0,
+                yaw: 0.0,
+                angular_velocity: [0.0; 3],
+            };
+            // The IMU term is +0.45 rad; the measured ZMP 3 cm above the set point makes
+            // the law raise φ too (φ > 0 lowers y): φ saturates at +0.5.
+            for _ in 0..500 {
+                c.update_with_imu(Some(0.03), &imu).unwrap();
+            }
+            assert_eq!(c.phi(), 0.5);
+            // The error turns: φ must come off the limit within a few ticks.
+            let mut ticks = 0;
+            while c.update_with_imu(Some(-0.03), &imu).unwrap() >= 0.5 && ticks < 1000 {
+                ticks += 1;
+            }
+            assert!(ticks <= 3, "{:?}: {ticks} ticks at the limit", spec.law);
+        }
+    }
 
     #[test]
     fn a_tilt_profile_without_settle_starts_level_and_its_times_increase() {

@@ -397,6 +397,13 @@ struct Slot {
 /// The spatial axis of a revolute multibody joint's coordinate in rapier2d (the angle).
 const SPRING_AXIS: usize = 2;
 
+/// The floor line's unit normal in the plane (u, v) at time `t` \[s\]: the floor body is
+/// turned by `tilt_sign · angle`.
+fn floor_normal(floor: &Floor, plane: Plane, t: f64) -> [f64; 2] {
+    let (s, c) = (plane.tilt_sign() * floor.angle_at(t)).sin_cos();
+    [-s, c]
+}
+
 const GROUP_SENSOR: Group = Group::GROUP_1;
 const GROUP_FLOOR: Group = Group::GROUP_2;
 
@@ -470,12 +477,21 @@ impl PlanarSimulation {
         let n_s = model.sensors.len();
         let bank = SensorBank::new(config.sensor.clone(), n_s, config.dt, config.seed)?;
 
+        // As in 3D: heights above the floor line (normal n), the lowest sensor lifted to
+        // a tenth of a millimetre above it.
+        let n0 = floor_normal(&config.floor, plane, 0.0);
+        let height = |p: [f64; 2]| n0[0] * p[0] + n0[1] * p[1];
         let lowest = model
             .sensors
             .iter()
-            .map(|s| model.bodies[model.feet[s.foot].body].origin[1] + s.point[1])
+            .map(|s| {
+                let o = model.bodies[model.feet[s.foot].body].origin;
+                height([o[0] + s.point[0], o[1] + s.point[1]])
+            })
             .fold(f64::INFINITY, f64::min);
-        let lift = -lowest + 1e-4;
+        let lift = (1e-4 - lowest) / n0[1];
+        let root = model.bodies[0].origin;
+        let home_height = height([root[0], root[1] + lift]);
 
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, -9.81);
@@ -626,7 +642,7 @@ impl PlanarSimulation {
             pushes: Vec::new(),
             time: 0.0,
             step: 0,
-            home_height: lift,
+            home_height,
             link_local,
             link_world: vec![[0.0; 7]; n_links],
             log,
@@ -686,7 +702,14 @@ impl PlanarSimulation {
 
     fn root_angle(&self) -> (f64, f64) {
         let rb = &self.world.bodies[self.bodies[0]];
-        (rb.rotation().angle() as f64, rb.angvel() as f64)
+        // A multibody link's `angvel` is one step old (see `Simulation::imu`): the free
+        // root's generalized velocity 2 is its rate now.
+        let w = self
+            .slots
+            .first()
+            .and_then(|s| self.world.multibody_joints.get(s.handle))
+            .map_or(rb.angvel(), |(mb, _)| mb.generalized_velocity()[2]);
+        (rb.rotation().angle() as f64, w as f64)
     }
 
     /// The torso IMU: the root body's orientation (a rotation about the plane's normal) and
@@ -782,13 +805,18 @@ impl PlanarSimulation {
     pub fn fallen(&self) -> bool {
         let (a, _) = self.root_angle();
         let t = self.world.bodies[self.bodies[0]].translation();
-        a.abs() > self.config.fall_tilt || (t.y as f64) < 0.5 * self.home_height
+        let n = floor_normal(&self.config.floor, self.model.plane, self.time);
+        let height = n[0] * t.x as f64 + n[1] * t.y as f64;
+        a.abs() > self.config.fall_tilt || height < 0.5 * self.home_height
     }
 
     /// One physics step of `dt` (as [`crate::Simulation::step`]).
     pub fn step(&mut self) -> Result<()> {
         let dt = self.config.dt;
-        let t_next = self.time + dt;
+        // Time in steps, pushes on the steps whose midpoint is in their window (see
+        // `Simulation::step`).
+        let t_next = (self.step + 1) as f64 * dt;
+        let t_mid = self.time + 0.5 * dt;
         let plane = self.model.plane;
         if matches!(self.config.floor, Floor::Tilt { .. }) {
             let a = plane.tilt_sign() * self.config.floor.angle_at(t_next);
@@ -801,7 +829,7 @@ impl PlanarSimulation {
             rb.reset_torques(false);
             for p in &self.pushes {
                 if self.model.body_of_link[p.link] != bi
-                    || !(self.time >= p.start && self.time < p.start + p.duration)
+                    || !(t_mid >= p.start && t_mid < p.start + p.duration)
                 {
                     continue;
                 }

@@ -188,7 +188,9 @@ impl SensorBank {
             }
             r = r.clamp(0.0, m.full_scale);
             if m.adc_step > 0.0 {
-                r = (r / m.adc_step).round() * m.adc_step;
+                // The nearest code at or below full scale (rounding could step past it).
+                let top = (m.full_scale / m.adc_step).floor();
+                r = (r / m.adc_step).round().min(top) * m.adc_step;
             }
             if self.dead[i] {
                 r = 0.0;
@@ -299,6 +301,20 @@ mod tests {
         let mut out = [0.0; 3];
         bank.process(&[1.0, 10.0, 2.0], &mut out);
         assert_eq!(out, [1.5, 4.0, 0.0]);
+    }
+
+    #[test]
+    fn adc_codes_stay_at_or_below_full_scale() {
+        // 4.3 N full scale in 0.5 N codes: a saturated sensor reads 4.0 N, not 4.5 N.
+        let model = SensorModel {
+            adc_step: 0.5,
+            full_scale: 4.3,
+            ..SensorModel::default()
+        };
+        let mut bank = SensorBank::new(model, 2, 1e-3, 1).unwrap();
+        let mut out = [0.0; 2];
+        bank.process(&[10.0, 4.26], &mut out);
+        assert_eq!(out, [4.0, 4.0]);
     }
 
     #[test]

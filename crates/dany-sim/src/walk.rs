@@ -34,7 +34,7 @@ use nalgebra::Vector3;
 
 use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
-use crate::sensing::{MAX_SUPPORT_POINTS, MIN_FORCE};
+use crate::sensing::MIN_FORCE;
 use crate::world::{Floor, SimConfig, Simulation};
 
 /// Standard gravity used by the feed-forward \[m/s²\].
@@ -348,8 +348,10 @@ impl WalkController {
         dany_core::error::non_negative("settle", params.settle)?;
         dany_core::error::non_negative("dead_sensor_time", params.sensing.dead_sensor_time)?;
         dany_core::error::non_negative("zmp_filter", params.sensing.zmp_filter)?;
+        // The fuzzy PD's sampling period is the simulation's controller period.
+        let dt = sim.config().control_period;
         let fuzzy = match params.balance {
-            Some(p) => Some(FuzzyPd::new(p)?),
+            Some(p) => Some(FuzzyPd::new(FuzzyPdParams { dt, ..p })?),
             None => None,
         };
         let stiffness: Vec<f64> = robot.actuated().map(|j| j.servo.stiffness).collect();
@@ -657,13 +659,18 @@ impl Controller for WalkController {
         }
         let setpoint = s.zmp_ref.y;
         let w = self.support_weights(&s);
-        if let (Some(a), Some(y)) = (&mut self.fuzzy, measured) {
-            // error = set point − y; φ > 0 lowers y, so φ follows −(the increment).
-            let du = -a.step(setpoint, y)?;
-            let lim = self.params.phi_limit;
-            for i in 0..3 {
-                self.phis[i] = (self.phis[i] + w[i] * du).clamp(-lim, lim);
+        match (&mut self.fuzzy, measured) {
+            (Some(a), Some(y)) => {
+                // error = set point − y; φ > 0 lowers y, so φ follows −(the increment).
+                let du = -a.step(setpoint, y)?;
+                let lim = self.params.phi_limit;
+                for i in 0..3 {
+                    self.phis[i] = (self.phis[i] + w[i] * du).clamp(-lim, lim);
+                }
             }
+            // No measurement (the sensors gated off): the next rate starts afresh.
+            (Some(a), None) => a.forget_previous_error(),
+            (None, _) => {}
         }
         self.phi = (0..3).map(|i| w[i] * self.phis[i]).sum::<f64>();
         for q in [&mut l, &mut r] {
@@ -739,19 +746,29 @@ pub struct WalkReport {
     pub real_time_factor: f64,
 }
 
-/// The true-ZMP support margin of the simulation now \[m\] (`None` without load).
-/// Allocation-free.
-pub fn true_margin(sim: &Simulation) -> Option<f64> {
-    let zmp = sim.true_zmp()?;
-    let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
-    let mut n = 0;
-    for (p, &f) in sim.sensor_positions().iter().zip(sim.true_sensor_forces()) {
-        if f > MIN_FORCE && n < MAX_SUPPORT_POINTS {
-            pts[n] = [p[0], p[1]];
-            n += 1;
-        }
+/// The plan's phase of the controller tick that ended at gait time `t` \[s\] (the state
+/// read after a tick is judged by the phase the tick ran in: a tick ending exactly on a
+/// phase boundary belongs to the phase before it); double support while settling.
+pub(crate) fn plan_phase(gait: &Gait, t: f64) -> Phase {
+    let t = t - 1e-9;
+    if t < 0.0 {
+        Phase::DoubleSupport
+    } else {
+        gait.sample(t).phase
     }
-    crate::sensing::support_margin(&pts[..n], zmp)
+}
+
+/// The index of the `side` foot among feet named `names` (the first whose name starts
+/// with "left" or "right"; else 0 for the left and 1 for the right).
+pub(crate) fn foot_by_side<'a>(names: impl IntoIterator<Item = &'a str>, side: Side) -> usize {
+    let (prefix, fallback) = match side {
+        Side::Left => ("left", 0),
+        Side::Right => ("right", 1),
+    };
+    names
+        .into_iter()
+        .position(|n| n.starts_with(prefix))
+        .unwrap_or(fallback)
 }
 
 fn feet_centre(sim: &Simulation) -> [f64; 2] {
@@ -783,6 +800,7 @@ pub(crate) struct WalkTally {
     inside: usize,
     sq: f64,
     prev: Option<Phase>,
+    swing_lifted: bool,
 }
 
 /// What a finished [`WalkTally`] gives the report.
@@ -816,6 +834,7 @@ impl WalkTally {
             inside: 0,
             sq: 0.0,
             prev: None,
+            swing_lifted: false,
         }
     }
 
@@ -836,14 +855,25 @@ impl WalkTally {
         }
     }
 
-    /// The tick's gait phase: a step is complete when single support gives way to double
-    /// support.
+    /// A single-support tick: the true load on the swing foot \[N\]. A step counts only
+    /// if its swing foot left the ground (carried at most [`MIN_FORCE`]) at some tick.
+    pub(crate) fn swing_load(&mut self, load: f64) {
+        if load <= MIN_FORCE {
+            self.swing_lifted = true;
+        }
+    }
+
+    /// The gait phase at the end of a tick (call it first, and not on the tick of a
+    /// fall): a step is complete when single support, in which the swing foot left the
+    /// ground, gives way to double support.
     pub(crate) fn phase(&mut self, phase: Phase) {
-        if let Some(p) = self.prev
-            && p != Phase::DoubleSupport
-            && phase == Phase::DoubleSupport
-        {
+        let was_single = self.prev.is_some_and(|p| p != Phase::DoubleSupport);
+        let single = phase != Phase::DoubleSupport;
+        if was_single && !single && self.swing_lifted {
             self.steps += 1;
+        }
+        if single && !was_single {
+            self.swing_lifted = false;
         }
         self.prev = Some(phase);
     }
@@ -935,17 +965,35 @@ pub fn run_walk(
         wall_time: 0.0,
         real_time_factor: 0.0,
     };
+    let r = sim.robot();
+    let foot_names = || r.feet.iter().map(|f| r.links[f.link].name.as_str());
+    let feet = [
+        foot_by_side(foot_names(), Side::Left),
+        foot_by_side(foot_names(), Side::Right),
+    ];
     let mut tally = WalkTally::new();
     while sim.time() < end - 1e-9 {
         let stats = sim.run(period, &mut c, None)?;
         let tick = *c.last_tick();
-        let m = true_margin(sim).unwrap_or(f64::NEG_INFINITY);
+        // The state is read at the end of the tick: so is the phase it is judged by.
+        let phase = plan_phase(c.gait(), c.gait_time(sim.time()));
+        if !stats.fell {
+            tally.phase(phase);
+        }
+        // The support polygon is the hull of the contacts that carry load (DESIGN.md,
+        // [4.8]): a swing foot still on the ground is part of it, but then its step does
+        // not count (`WalkTally::swing_load`).
+        let m = sim.true_support_margin(None).unwrap_or(f64::NEG_INFINITY);
         tally.margin_all(m);
         report.max_phi = report.max_phi.max(tick.phi.abs());
-        if tick.phase != Phase::DoubleSupport {
+        if let Some(side) = phase.stance() {
+            let swing = match side {
+                Side::Left => feet[1],
+                Side::Right => feet[0],
+            };
             tally.single_support(m, tick.measured.map(|y| tick.setpoint - y));
+            tally.swing_load(sim.true_foot_load(swing));
         }
-        tally.phase(tick.phase);
         if tally.stop(stats.fell, sim.time(), t_begin, duration, &mut progress) {
             break;
         }
@@ -966,6 +1014,50 @@ pub fn run_walk(
     report.wall_time = s.wall_time;
     report.real_time_factor = s.real_time_factor;
     Ok(report)
+}
+
+/// Share of single support the ZMP criterion asks of a gait chosen in the loop (the
+/// issue's 95 %), with the true ZMP at least [`INSIDE_MARGIN`] inside.
+pub const CHOICE_INSIDE_SHARE: f64 = 0.95;
+
+/// Largest shortfall of the distance walked a gait chosen in the loop may have, as a
+/// fraction of the plan (15 %).
+pub const CHOICE_DISTANCE_TOLERANCE: f64 = 0.15;
+
+/// Why a candidate gait's walk disqualifies it from the choice, if it does: a fall,
+/// missing steps, a distance off the plan by more than [`CHOICE_DISTANCE_TOLERANCE`], or
+/// the ZMP criterion kept for less than [`CHOICE_INSIDE_SHARE`] of single support.
+fn candidate_failure(r: &WalkReport) -> Option<String> {
+    if r.fell {
+        return Some(format!(
+            "fell at t = {:.2} s after {} steps (worst margin {:.1} mm)",
+            r.fall_time.unwrap_or(r.sim_time),
+            r.steps,
+            r.worst_margin * 1e3
+        ));
+    }
+    if r.steps < r.planned_steps {
+        return Some(format!(
+            "took {} of {} steps (a swing foot stayed on the ground)",
+            r.steps, r.planned_steps
+        ));
+    }
+    if (r.distance - r.planned_distance).abs() > CHOICE_DISTANCE_TOLERANCE * r.planned_distance {
+        return Some(format!(
+            "walked {:.1} mm of {:.1} mm planned",
+            r.distance * 1e3,
+            r.planned_distance * 1e3
+        ));
+    }
+    if r.single_support_inside_share < CHOICE_INSIDE_SHARE {
+        return Some(format!(
+            "ZMP criterion kept for {:.1} % of single support (< {:.0} %), worst margin {:.2} mm",
+            r.single_support_inside_share * 100.0,
+            CHOICE_INSIDE_SHARE * 100.0,
+            r.worst_margin * 1e3
+        ));
+    }
+    None
 }
 
 /// Builds the default robot with `config` and walks `params` on it; returns the report
@@ -1193,17 +1285,19 @@ pub struct WalkCandidateResult {
 /// The outcome of [`choose_walk`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct WalkChoice {
-    /// Index of the chosen candidate (`None` if every candidate fell or was invalid).
+    /// Index of the chosen candidate (`None` if every candidate failed or was invalid).
     pub chosen: Option<usize>,
     /// Every candidate, in order.
     pub results: Vec<WalkCandidateResult>,
 }
 
 /// Chooses the gait in the loop (chapter section 5.6, implementation step 3): each
-/// candidate (overrides of `base.gait`) is walked in a fresh simulation with `config`,
-/// and among those that did not fall the one with the largest worst-case true-ZMP margin
-/// in single support is kept (ties: the larger inside share). The others are reported
-/// with why they were rejected.
+/// candidate (overrides of `base.gait`) is walked in a fresh simulation with `config`;
+/// a candidate that fell, missed steps, walked more than 15 % off the planned distance
+/// or kept the ZMP criterion for less than 95 % of single support is rejected, and among
+/// the others the one with the largest worst-case true-ZMP margin in single support is
+/// kept (ties: the larger inside share). The others are reported with why they were
+/// rejected.
 pub fn choose_walk(
     config: &SimConfig,
     base: &WalkParams,
@@ -1223,14 +1317,7 @@ pub fn choose_walk(
         };
         let (report, rejected) = match walk_dany_walker(config.clone(), &params, None) {
             Ok((r, _)) => {
-                let why = r.fell.then(|| {
-                    format!(
-                        "fell at t = {:.2} s after {} steps (worst margin {:.1} mm)",
-                        r.fall_time.unwrap_or(r.sim_time),
-                        r.steps,
-                        r.worst_margin * 1e3
-                    )
-                });
+                let why = candidate_failure(&r);
                 (Some(r), why)
             }
             Err(e) => (None, Some(format!("could not walk: {e}"))),
@@ -1283,6 +1370,84 @@ pub fn choose_walk(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_candidate_gait_is_disqualified_by_a_fall_missing_steps_distance_or_the_zmp() {
+        let good = WalkReport {
+            steps: 10,
+            planned_steps: 10,
+            distance: 0.26,
+            planned_distance: 0.27,
+            lateral_drift: 0.0,
+            fell: false,
+            fall_time: None,
+            single_support_time: 8.0,
+            single_support_inside_share: 0.99,
+            min_margin: INSIDE_MARGIN,
+            worst_margin: 0.004,
+            worst_margin_all: 0.004,
+            max_phi: 0.0,
+            zmp_error_rms: 0.0,
+            sim_time: 20.0,
+            wall_time: 1.0,
+            real_time_factor: 20.0,
+        };
+        assert_eq!(candidate_failure(&good), None);
+        let why = |r: WalkReport| candidate_failure(&r).unwrap();
+        let fell = WalkReport {
+            fell: true,
+            fall_time: Some(3.0),
+            ..good
+        };
+        assert!(why(fell).starts_with("fell at t = 3.00 s"));
+        assert!(why(WalkReport { steps: 7, ..good }).starts_with("took 7 of 10 steps"));
+        // 15 % of 270 mm is 40.5 mm: 229 mm is out, 230 mm in.
+        assert!(
+            why(WalkReport {
+                distance: 0.229,
+                ..good
+            })
+            .starts_with("walked 229.0 mm")
+        );
+        assert_eq!(
+            candidate_failure(&WalkReport {
+                distance: 0.230,
+                ..good
+            }),
+            None
+        );
+        let zmp = WalkReport {
+            single_support_inside_share: 0.94,
+            ..good
+        };
+        assert!(why(zmp).starts_with("ZMP criterion kept for 94.0 %"));
+    }
+
+    #[test]
+    fn a_step_counts_only_if_its_swing_foot_left_the_ground() {
+        let mut t = WalkTally::new();
+        let ds = Phase::DoubleSupport;
+        // Settle, then a single support whose swing foot drags (1 N) all along.
+        t.phase(ds);
+        t.phase(Phase::LeftSupport);
+        t.swing_load(1.0);
+        t.swing_load(0.5);
+        t.phase(ds);
+        assert_eq!(t.steps, 0);
+        // The next one lifts at one tick.
+        t.phase(Phase::RightSupport);
+        t.swing_load(1.0);
+        t.swing_load(0.0);
+        t.phase(Phase::RightSupport);
+        t.swing_load(2.0);
+        t.phase(ds);
+        assert_eq!(t.steps, 1);
+        // A lift in one single support does not carry over to the next.
+        t.phase(Phase::LeftSupport);
+        t.swing_load(3.0);
+        t.phase(ds);
+        assert_eq!(t.steps, 1);
+    }
 
     #[test]
     fn smoothstep_ends_and_middle() {

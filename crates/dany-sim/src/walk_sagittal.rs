@@ -25,7 +25,7 @@ use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
 use crate::planar::{PlanarSimulation, Plane};
 use crate::sensing::MIN_FORCE;
-use crate::walk::{INSIDE_MARGIN, WalkParams, WalkTally, smoothstep};
+use crate::walk::{INSIDE_MARGIN, WalkParams, WalkTally, foot_by_side, plan_phase, smoothstep};
 use crate::world::SimConfig;
 
 /// Standard gravity used by the feed-forward \[m/s²\].
@@ -450,18 +450,7 @@ fn contacts_mean_x(sim: &PlanarSimulation) -> f64 {
 /// Index of the foot of `side` in the model's feet (by the foot link's name starting with
 /// `left`/`right`; [`crate::model::Robot::feet`] order left, right otherwise).
 fn foot_index(sim: &PlanarSimulation, side: Side) -> usize {
-    let prefix = match side {
-        Side::Left => "left",
-        Side::Right => "right",
-    };
-    sim.model()
-        .feet
-        .iter()
-        .position(|f| f.name.starts_with(prefix))
-        .unwrap_or(match side {
-            Side::Left => 0,
-            Side::Right => 1,
-        })
+    foot_by_side(sim.model().feet.iter().map(|f| f.name.as_str()), side)
 }
 
 /// Walks `params` on the sagittal `sim` (from its current state) to the end of the gait,
@@ -505,21 +494,26 @@ pub fn run_walk_sagittal(
     while sim.time() < end - 1e-9 {
         let stats = sim.run(period, &mut c, None)?;
         let tick = *c.last_tick();
+        // The state is read at the end of the tick: so is the phase it is judged by.
+        let phase = plan_phase(c.gait(), c.gait_time(sim.time()));
+        if !stats.fell {
+            tally.phase(phase);
+        }
         let all = sagittal_true_margin(sim, None).map_or(f64::NEG_INFINITY, |m| m.1);
         tally.margin_all(all);
         report.max_torso_pitch = report.max_torso_pitch.max(sim.imu().pitch.abs());
-        if let Some(side) = tick.phase.stance() {
-            let foot = match side {
-                Side::Left => feet[0],
-                Side::Right => feet[1],
+        if let Some(side) = phase.stance() {
+            let (foot, swing) = match side {
+                Side::Left => (feet[0], feet[1]),
+                Side::Right => (feet[1], feet[0]),
             };
+            tally.swing_load(sim.true_foot_load(swing));
             let (m, z) = match sagittal_true_margin(sim, Some(foot)) {
                 Some((z, m)) => (m, Some(z)),
                 None => (f64::NEG_INFINITY, None),
             };
             tally.single_support(m, z.map(|z| z - tick.zmp_ref_x));
         }
-        tally.phase(tick.phase);
         if tally.stop(stats.fell, sim.time(), t_begin, duration, &mut progress) {
             break;
         }

@@ -64,6 +64,15 @@ impl Floor {
         }
     }
 
+    /// The floor's unit normal at time `t` \[s\], in the world frame.
+    pub fn normal(&self, t: f64) -> Vector3<f64> {
+        let (s, c) = self.angle_at(t).sin_cos();
+        match self.axis() {
+            TiltAxis::X => Vector3::new(0.0, -s, c),
+            TiltAxis::Y => Vector3::new(s, 0.0, c),
+        }
+    }
+
     pub(crate) fn axis(&self) -> TiltAxis {
         match self {
             Floor::Flat => TiltAxis::X,
@@ -415,6 +424,17 @@ macro_rules! shared_simulation_methods {
                 &self.true_forces
             }
 
+            /// Total true contact force under foot `foot` (an index into the model's
+            /// feet) \[N\]; 0 for no such foot.
+            pub fn true_foot_load(&self, foot: usize) -> f64 {
+                self.true_forces
+                    .iter()
+                    .zip(&self.foot_of_sensor)
+                    .filter(|&(_, &k)| k == foot)
+                    .map(|(f, _)| f)
+                    .sum()
+            }
+
             /// Each sensor's contact point in the world frame (out-of-plane coordinate 0 in
             /// a planar model) \[m\].
             pub fn sensor_positions(&self) -> &[[f64; 3]] {
@@ -688,13 +708,16 @@ impl Simulation {
             );
             link_pose[j.child] = link_pose[j.parent] * local;
         }
+        // Heights above the floor plane (through the origin, normal n), sloped or not.
+        let n0 = config.floor.normal(0.0);
         let lowest = robot
             .sensors
             .iter()
-            .map(|s| (link_pose[s.link] * nalgebra::Point3::from(s.point)).z)
+            .map(|s| n0.dot(&(link_pose[s.link] * nalgebra::Point3::from(s.point)).coords))
             .fold(f64::INFINITY, f64::min);
-        // A tenth of a millimetre of clearance: the robot settles onto the floor.
-        let lift = Vector3::new(0.0, 0.0, -lowest + 1e-4);
+        // Straight up until the lowest sensor is a tenth of a millimetre above the floor:
+        // the robot settles onto it.
+        let lift = Vector3::new(0.0, 0.0, (1e-4 - lowest) / n0.z);
         for p in &mut link_pose {
             p.translation.vector += lift;
         }
@@ -928,7 +951,7 @@ impl Simulation {
             .map(|s| [s.point.x, s.point.y])
             .collect();
         let log = Log::for_robot(&robot);
-        let home_height = link_pose[robot.root].translation.vector.z;
+        let home_height = n0.dot(&link_pose[robot.root].translation.vector);
         let n_feet = robot.feet.len();
         let mut sim = Self {
             robot,
@@ -1052,8 +1075,23 @@ impl Simulation {
         let (w, x, y, z) = (r.w as f64, r.x as f64, r.y as f64, r.z as f64);
         let uq = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
         let (roll, pitch, yaw) = uq.euler_angles();
-        let wv = rb.angvel();
-        let body = uq.inverse() * Vector3::new(wv.x as f64, wv.y as f64, wv.z as f64);
+        // Rapier writes a multibody's velocities back to its links' bodies only at the start
+        // of the next step (a link's `angvel` is one step old): read the floating base's
+        // generalized velocity (its angular part, world frame) instead.
+        let world_w = match self.slots.first() {
+            Some(s) => match self.world.multibody_joints.get(s.handle) {
+                Some((mb, _)) => {
+                    let v = mb.generalized_velocity();
+                    Vector3::new(v[3] as f64, v[4] as f64, v[5] as f64)
+                }
+                None => Vector3::zeros(),
+            },
+            None => {
+                let wv = rb.angvel();
+                Vector3::new(wv.x as f64, wv.y as f64, wv.z as f64)
+            }
+        };
+        let body = uq.inverse() * world_w;
         Imu {
             orientation: [w, x, y, z],
             roll,
@@ -1128,14 +1166,39 @@ impl Simulation {
         sensing::support_margin(&pts[..n], zmp)
     }
 
+    /// Signed distance of the true ZMP (the centre of pressure of the true contact
+    /// forces) from the edge of the true support polygon, positive inside \[m\]: the
+    /// convex hull of the loaded contact points of every foot (`foot` None), or of foot
+    /// `foot` (an index into [`Robot::feet`]) alone, the polygon of single support, in
+    /// which a swing foot still carrying load pulls the ZMP off the stance foot. `None`
+    /// without load. Allocation-free.
+    pub fn true_support_margin(&self, foot: Option<usize>) -> Option<f64> {
+        let zmp = self.true_zmp()?;
+        let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
+        let mut n = 0;
+        for ((p, &f), &k) in self
+            .sensor_world
+            .iter()
+            .zip(&self.true_forces)
+            .zip(&self.foot_of_sensor)
+        {
+            if f > MIN_FORCE && foot.is_none_or(|foot| foot == k) && n < MAX_SUPPORT_POINTS {
+                pts[n] = [p[0], p[1]];
+                n += 1;
+            }
+        }
+        sensing::support_margin(&pts[..n], zmp)
+    }
+
     /// Whether the robot has fallen: torso tilt beyond `fall_tilt`, or the pelvis below
-    /// half its home height.
+    /// half its home height above the floor plane.
     pub fn fallen(&self) -> bool {
         let (p, r) = self.base_pose();
+        let height = self.config.floor.normal(self.time).dot(&Vector3::from(p));
         // Tilt of the body z axis from the world z axis.
         let cz = 1.0 - 2.0 * (r[1] * r[1] + r[2] * r[2]);
         let tilt = cz.clamp(-1.0, 1.0).acos();
-        tilt > self.config.fall_tilt || p[2] < 0.5 * self.home_height
+        tilt > self.config.fall_tilt || height < 0.5 * self.home_height
     }
 
     /// One physics step of `dt`: floor motion, pushes, servo targets, rapier, then the state,
@@ -1143,7 +1206,10 @@ impl Simulation {
     /// [`Error::Unstable`].
     pub fn step(&mut self) -> Result<()> {
         let dt = self.config.dt;
-        let t_next = self.time + dt;
+        // Time is counted in steps (a running sum of dt drifts: after 1000 steps of 1 ms it
+        // is 1.0000000000000007 s, and a push window would catch one step too many).
+        let t_next = (self.step + 1) as f64 * dt;
+        let t_mid = self.time + 0.5 * dt;
         // Floor.
         if matches!(self.config.floor, Floor::Tilt { .. }) {
             let rot = self.config.floor.rotation(t_next);
@@ -1157,7 +1223,8 @@ impl Simulation {
             rb.reset_forces(false);
             rb.reset_torques(false);
             for p in &self.pushes {
-                if p.link == i && self.time >= p.start && self.time < p.start + p.duration {
+                // A push acts on the steps whose midpoint lies in its window.
+                if p.link == i && t_mid >= p.start && t_mid < p.start + p.duration {
                     let world_point = rb.position().transform_point(Vector::new(
                         p.point[0] as f32,
                         p.point[1] as f32,

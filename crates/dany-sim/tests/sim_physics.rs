@@ -1,6 +1,8 @@
 //! Physical outcomes of the 3D simulation: statics of standing, a load offset, servo
 //! limits, a torque-limited servo giving way, pushes, a tilting floor, determinism.
 
+mod gyro;
+
 use dany_sim::model::Robot;
 use dany_sim::{Floor, HoldPose, Push, SensorModel, SimConfig, Simulation, TiltAxis};
 
@@ -423,4 +425,69 @@ fn realtime_mode_paces_to_the_wall_clock_and_reports_tick_times() {
             && stats.tick_median <= stats.tick_p99
             && stats.tick_p99 <= stats.tick_max
     );
+}
+
+#[test]
+fn the_gyro_reads_the_rate_of_this_step() {
+    // Rapier writes a multibody's velocities to its link bodies only at the next step; the
+    // IMU must not lag: its rate is the one that took the torso to where it is now.
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let pelvis = sim.robot().link_index("pelvis").unwrap();
+    sim.add_push(Push {
+        link: pelvis,
+        point: [0.0, 0.0, 0.10],
+        force: [0.0, 2.0, 0.0],
+        start: 0.05,
+        duration: 0.05,
+    })
+    .unwrap();
+    for _ in 0..40 {
+        sim.step().unwrap();
+    }
+    let (start, dt) = (sim.imu(), sim.config().dt);
+    // After 40 steps of settling, the push starts 10 steps later (at 50 ms): the torso's
+    // turn rate jumps there, and so must the
+    // gyro (one step old, it jumped a step later).
+    let (gyro, turn) = gyro::first_rate_jumps(start, dt, 100, 0.005, || {
+        sim.step().unwrap();
+        sim.imu()
+    });
+    assert_eq!(turn, Some(10));
+    assert_eq!(gyro, turn);
+}
+
+#[test]
+fn on_a_slope_the_robot_starts_just_above_the_floor() {
+    // The start pose is lifted above the sloped floor plane, not above z = 0: no sensor
+    // starts inside the floor (on 5 degrees one did, by 5.6 mm).
+    for axis in [TiltAxis::X, TiltAxis::Y] {
+        let floor = Floor::Slope {
+            axis,
+            angle: 5f64.to_radians(),
+        };
+        let n = floor.normal(0.0);
+        let sim = Simulation::dany_walker(SimConfig {
+            floor,
+            ..SimConfig::default()
+        })
+        .unwrap();
+        let lowest = sim
+            .sensor_positions()
+            .iter()
+            .map(|p| n.dot(&nalgebra::Vector3::from(*p)))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (lowest - 1e-4).abs() < 1e-6,
+            "{axis:?}: lowest sensor {lowest} m"
+        );
+    }
+}
+
+#[test]
+fn time_counts_steps_exactly() {
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    for _ in 0..1000 {
+        sim.step().unwrap();
+    }
+    assert_eq!(sim.time(), 1.0);
 }

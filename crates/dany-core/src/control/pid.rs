@@ -135,6 +135,22 @@ impl Pid {
         Ok(u)
     }
 
+    /// Moves the output limits to `[min, max]` (not NaN, min <= max): the anti-windup
+    /// then holds the integral against the new limits (tracking anti-windup when
+    /// something added to the output downstream saturates first).
+    pub fn set_output_limits(&mut self, min: f64, max: f64) -> Result<()> {
+        let params = self.params.with_limits(min, max);
+        params.validate()?;
+        self.params = params;
+        Ok(())
+    }
+
+    /// Drops the previous error: after ticks without a measurement, the next derivative
+    /// starts afresh at 0 instead of spanning the gap as one period.
+    pub fn forget_previous_error(&mut self) {
+        self.previous_error = None;
+    }
+
     /// Back to the state after construction.
     pub fn reset(&mut self) {
         self.integral = 0.0;

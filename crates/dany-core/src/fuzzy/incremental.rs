@@ -156,6 +156,12 @@ impl FuzzyPd {
         self.previous_error = None;
         self.g_inc = 0.0;
     }
+
+    /// Drops the previous error (keeping G_inc): after ticks without a measurement, the
+    /// next rate \[4.38\] starts afresh at 0 instead of spanning the gap as one period.
+    pub fn forget_previous_error(&mut self) {
+        self.previous_error = None;
+    }
 }
 
 impl Controller for FuzzyPd {
@@ -213,6 +219,31 @@ impl FuzzyPdActuator {
     /// The current command.
     pub fn command(&self) -> f64 {
         self.command
+    }
+
+    /// Moves the command limits to `[min, max]` (finite, min <= max), clamping the
+    /// command into them: tracking anti-windup when something added to the command
+    /// downstream saturates first (the command then never accumulates past what can be
+    /// applied).
+    pub fn set_limits(&mut self, min: f64, max: f64) -> Result<()> {
+        finite("min", min)?;
+        finite("max", max)?;
+        if min > max {
+            return Err(crate::Error::Invalid {
+                parameter: "min, max",
+                message: "min must not exceed max",
+            });
+        }
+        self.min = min;
+        self.max = max;
+        self.command = self.command.clamp(min, max);
+        Ok(())
+    }
+
+    /// Drops the inner controller's previous error (see
+    /// [`FuzzyPd::forget_previous_error`]); the command stays.
+    pub fn forget_previous_error(&mut self) {
+        self.controller.forget_previous_error();
     }
 
     /// The inner incremental controller.
