@@ -210,6 +210,19 @@ mod tests {
     }
 
     #[test]
+    fn moved_output_limits_hold_the_integral_and_bad_ones_are_refused() {
+        let mut pid = Pid::new(PidParams::new(0.0, 1.0, 0.0, 0.1).with_limits(-1.0, 1.0)).unwrap();
+        pid.set_output_limits(-1.0, 0.2).unwrap();
+        for _ in 0..100 {
+            assert!(pid.step(1.0, 0.0).unwrap() <= 0.2);
+        }
+        // The integral stopped at the new limit (Ki·I = 0.2), not at the old one.
+        assert!(pid.integral() <= 0.2 + 0.1 + 1e-12, "{}", pid.integral());
+        assert!(pid.set_output_limits(1.0, -1.0).is_err());
+        assert!(pid.set_output_limits(f64::NAN, 1.0).is_err());
+    }
+
+    #[test]
     fn anti_windup_keeps_the_integral_bounded() {
         let params = PidParams::new(0.0, 1.0, 0.0, 0.1).with_limits(-1.0, 1.0);
         let mut pid = Pid::new(params).unwrap();

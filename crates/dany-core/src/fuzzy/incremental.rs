@@ -186,18 +186,24 @@ pub struct FuzzyPdActuator {
     max: f64,
 }
 
+/// Command limits: finite, min <= max.
+fn check_limits(min: f64, max: f64) -> Result<()> {
+    finite("min", min)?;
+    finite("max", max)?;
+    if min > max {
+        return Err(crate::Error::Invalid {
+            parameter: "min, max",
+            message: "min must not exceed max",
+        });
+    }
+    Ok(())
+}
+
 impl FuzzyPdActuator {
     /// An accumulating controller starting at `initial`, kept in `[min, max]`.
     pub fn new(params: FuzzyPdParams, initial: f64, min: f64, max: f64) -> Result<Self> {
         let controller = FuzzyPd::new(params)?;
-        finite("min", min)?;
-        finite("max", max)?;
-        if min > max {
-            return Err(crate::Error::Invalid {
-                parameter: "min, max",
-                message: "min must not exceed max",
-            });
-        }
+        check_limits(min, max)?;
         crate::error::in_range("initial", initial, crate::Interval::closed(min, max))?;
         Ok(Self {
             controller,
@@ -226,14 +232,7 @@ impl FuzzyPdActuator {
     /// downstream saturates first (the command then never accumulates past what can be
     /// applied).
     pub fn set_limits(&mut self, min: f64, max: f64) -> Result<()> {
-        finite("min", min)?;
-        finite("max", max)?;
-        if min > max {
-            return Err(crate::Error::Invalid {
-                parameter: "min, max",
-                message: "min must not exceed max",
-            });
-        }
+        check_limits(min, max)?;
         self.min = min;
         self.max = max;
         self.command = self.command.clamp(min, max);
@@ -272,6 +271,36 @@ mod tests {
     use super::*;
     #[allow(unused_imports)]
     use crate::test_prelude::*;
+
+    #[test]
+    fn moved_limits_clamp_the_command_and_bad_limits_are_refused() {
+        let mut a = FuzzyPdActuator::new(params(), 0.4, -0.5, 0.5).unwrap();
+        a.set_limits(-0.5, 0.1).unwrap();
+        assert_eq!(a.command(), 0.1);
+        assert!(a.set_limits(0.2, 0.1).is_err());
+        assert!(a.set_limits(f64::NAN, 0.1).is_err());
+        // Refused limits leave the state as it was.
+        assert_eq!(a.command(), 0.1);
+    }
+
+    #[test]
+    fn forgetting_the_previous_error_restarts_the_rate_at_zero() {
+        // After a gap the rate term starts at 0: the step equals a fresh controller's.
+        let mut a = FuzzyPd::new(params()).unwrap();
+        a.step(0.0, 0.01).unwrap();
+        a.forget_previous_error();
+        let after_gap = a.step(0.0, -0.02).unwrap();
+        let mut fresh = FuzzyPd::new(params()).unwrap();
+        fresh.step(0.0, 0.01).unwrap();
+        let mut no_rate = FuzzyPd::new(FuzzyPdParams {
+            gr: 0.0,
+            ..params()
+        })
+        .unwrap();
+        no_rate.step(0.0, 0.01).unwrap();
+        assert_eq!(after_gap, no_rate.step(0.0, -0.02).unwrap());
+        assert_ne!(after_gap, fresh.step(0.0, -0.02).unwrap());
+    }
 
     fn params() -> FuzzyPdParams {
         FuzzyPdParams {
