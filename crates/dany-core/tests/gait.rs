@@ -256,7 +256,8 @@ fn choose_gait_ranks_and_explains() {
             t_m: Some(5.0),
             ..Default::default()
         }, // invalid
-        // Violent: the hip lunges 0.2 m forward in 0.1 s: the ZMP leaves the foot.
+        // Violent: the hip's 1.5 cm shift in 0.1 s (peak acceleration near 11 m/s²):
+        // the ZMP leaves the foot.
         GaitCandidate {
             t1: Some(0.05),
             t_p: Some(0.1),
@@ -290,7 +291,10 @@ fn choose_gait_ranks_and_explains() {
             ..
         }))
     ));
-    let _ = reason(4);
+    assert!(
+        matches!(reason(4), Some(Rejection::ZmpOutside { .. })),
+        "{c:#?}"
+    );
     // The slow walk's ZMP is close to the COM's ground projection: a static check.
     let g = Gait::new(base).unwrap();
     let tr = gait_zmp(&g, &geo, &m, &o).unwrap();

@@ -109,10 +109,8 @@ fn com_moves_with_the_legs() {
     let q = [th, 0.0, 0.0, 0.0, -th];
     let c = m.com(&G, &pelvis, &q, &q);
     let leg = 0.2 * 0.0475 + 0.15 * (0.095 + 0.0475) + 0.15 * 0.19; // Σ m·(distance along the leg)
-    let leg_down = 0.15 * 0.02; // foot COM 2 cm under the ankle, foot frame stays flat
     let want_y = 2.0 * leg * th.sin() / 1.5;
     assert!((c.y - want_y).abs() < 1e-12, "{} vs {want_y}", c.y);
-    let _ = leg_down;
     assert!((c.x - 0.1).abs() < 1e-12);
     assert!(m.validate().is_ok());
     let bad = BipedMassModel {

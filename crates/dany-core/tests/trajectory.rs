@@ -28,7 +28,7 @@ fn interpolation_is_stable_where_vandermonde_is_ill_conditioned() {
     let a = interpolate_vec(&x, &y).unwrap();
     for (&xi, &yi) in x.iter().zip(&y) {
         assert!(
-            (evaluate(&a, xi) - yi).abs() < 1e-3,
+            (evaluate(&a, xi) - yi).abs() < 1e-9,
             "{}",
             evaluate(&a, xi) - yi
         );

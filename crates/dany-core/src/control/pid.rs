@@ -116,15 +116,18 @@ impl Pid {
     /// One tick: the output for this set point and measurement.
     #[inline]
     pub fn step(&mut self, setpoint: f64, measured: f64) -> Result<f64> {
-        let error = finite("setpoint", setpoint)? - finite("measured", measured)?;
+        // Two finite inputs can differ by more than f64::MAX: every quantity saturates
+        // at ±f64::MAX (as in the fuzzy PD), so that nothing becomes inf − inf = NaN.
+        let big = |v: f64| v.clamp(-f64::MAX, f64::MAX);
+        let error = big(finite("setpoint", setpoint)? - finite("measured", measured)?);
         let p = &self.params;
         let derivative = match self.previous_error {
-            Some(previous) => (error - previous) / p.dt,
+            Some(previous) => big((error - previous) / p.dt),
             None => 0.0,
         };
         self.previous_error = Some(error);
-        let candidate = self.integral + error * p.dt;
-        let unsaturated = p.kp * error + p.ki * candidate + p.kd * derivative;
+        let candidate = big(self.integral + error * p.dt);
+        let unsaturated = big(big(p.kp * error) + big(p.ki * candidate) + big(p.kd * derivative));
         let u = unsaturated.clamp(p.output_min, p.output_max);
         // Integrate unless saturated with the error pushing further out.
         let winding_up = (unsaturated > p.output_max && error > 0.0)
@@ -207,6 +210,17 @@ mod tests {
             x = a * x + (1.0 - a) * u;
         }
         assert!((x - 0.5).abs() < 1e-6, "x = {x}");
+    }
+
+    #[test]
+    fn inputs_at_the_ends_of_f64_give_a_finite_output() {
+        // 1e308 − (−1e308) overflows: the error saturates, 0 · error is not NaN.
+        let mut pid = Pid::new(PidParams::new(0.0, 2.0, 3.0, 0.01)).unwrap();
+        for (r, y) in [(1e308, -1e308), (-1e308, 1e308), (1e308, -1e308)] {
+            let u = pid.step(r, y).unwrap();
+            assert!(u.is_finite(), "{u}");
+        }
+        assert!(pid.integral().is_finite());
     }
 
     #[test]

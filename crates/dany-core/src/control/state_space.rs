@@ -44,6 +44,12 @@ impl DiscreteStateSpace {
             return Err(Error::Empty { parameter: "A" });
         }
         let (p, m) = (b.ncols(), c.nrows());
+        if p == 0 {
+            return Err(Error::Empty { parameter: "B" });
+        }
+        if m == 0 {
+            return Err(Error::Empty { parameter: "C" });
+        }
         check_matrix("A", &a, n, n)?;
         check_matrix("B", &b, n, p)?;
         check_matrix("C", &c, m, n)?;
@@ -71,6 +77,9 @@ impl DiscreteStateSpace {
         positive("dt", dt)?;
         let n = a.nrows();
         let p = b.ncols();
+        if p == 0 {
+            return Err(Error::Empty { parameter: "B" });
+        }
         check_matrix("A", &a, n, n)?;
         check_matrix("B", &b, n, p)?;
         let mut m = DMatrix::zeros(n + p, n + p);
@@ -232,6 +241,23 @@ impl StateFeedback {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_plant_without_inputs_or_outputs_is_refused() {
+        let a = DMatrix::from_row_slice(1, 1, &[0.5]);
+        let none = DMatrix::<f64>::zeros(1, 0);
+        let c = DMatrix::from_row_slice(1, 1, &[1.0]);
+        assert!(DiscreteStateSpace::new(a.clone(), none.clone(), c, DMatrix::zeros(1, 0)).is_err());
+        let b = DMatrix::from_row_slice(1, 1, &[1.0]);
+        assert!(
+            DiscreteStateSpace::new(a.clone(), b, DMatrix::zeros(0, 1), DMatrix::zeros(0, 1))
+                .is_err()
+        );
+        let c = DMatrix::from_row_slice(1, 1, &[1.0]);
+        assert!(
+            DiscreteStateSpace::from_continuous(a, none, c, DMatrix::zeros(1, 0), 0.1).is_err()
+        );
+    }
 
     #[test]
     fn zoh_of_a_double_integrator_is_exact() {

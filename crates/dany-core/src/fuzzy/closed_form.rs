@@ -114,7 +114,8 @@ pub fn fuzzy_pd_region(e: f64, r: f64, l: f64) -> Result<Region> {
     Ok(match (inside_e, inside_r) {
         (true, true) => {
             if r.abs() <= e.abs() && e != 0.0 {
-                match (e > 0.0, r >= 0.0) {
+                // E > 0: R = 0 is IC1's; E < 0: R = 0 is IC5's (first in the table).
+                match (e > 0.0, if e > 0.0 { r >= 0.0 } else { r > 0.0 }) {
                     (true, true) => IC1,
                     (true, false) => IC2,
                     (false, false) => IC5,
@@ -123,7 +124,8 @@ pub fn fuzzy_pd_region(e: f64, r: f64, l: f64) -> Result<Region> {
             } else if e == 0.0 && r == 0.0 {
                 IC1
             } else {
-                match (r > 0.0, e >= 0.0) {
+                // R > 0: E = 0 is IC3's; R < 0: E = 0 is IC7's (first in the table).
+                match (r > 0.0, if r > 0.0 { e >= 0.0 } else { e > 0.0 }) {
                     (true, true) => IC3,
                     (true, false) => IC4,
                     (false, false) => IC7,
@@ -219,6 +221,11 @@ mod tests {
             (-0.5, 0.2, Region::IC6),
             (-0.2, -0.5, Region::IC7),
             (0.2, -0.5, Region::IC8),
+            // Boundaries: the first region of the table that holds the point.
+            (0.5, 0.0, Region::IC1),
+            (-0.5, 0.0, Region::IC5),
+            (0.0, 0.5, Region::IC3),
+            (0.0, -0.5, Region::IC7),
             (2.0, 0.5, Region::IC9),
             (2.0, -0.5, Region::IC10),
             (0.5, 2.0, Region::IC11),

@@ -622,6 +622,7 @@ struct Parser<'a> {
     ops: Vec<Op>,
     depth: usize,
     max_depth: usize,
+    parens: usize,
 }
 
 impl<'a> Parser<'a> {
@@ -653,6 +654,7 @@ impl<'a> Parser<'a> {
             ops: Vec::new(),
             depth: 0,
             max_depth: 0,
+            parens: 0,
         }
     }
 
@@ -793,8 +795,15 @@ impl<'a> Parser<'a> {
 
     fn atom(&mut self) -> Result<()> {
         if self.peek() == Some("(") {
+            // Bounded recursion: parentheses nest at most MAX_DEPTH deep (deeper text
+            // would overflow the stack before the evaluation depth is checked).
+            self.parens += 1;
+            if self.parens > MAX_DEPTH {
+                return Err(self.error(format!("parentheses nest deeper than {MAX_DEPTH}")));
+            }
             self.pos += 1;
             self.or_expr()?;
+            self.parens -= 1;
             return if self.peek() == Some(")") {
                 self.pos += 1;
                 Ok(())
@@ -949,6 +958,21 @@ mod tests {
             .unwrap();
         let ex = e.explain(&[1.0, 1.0]).unwrap();
         assert_eq!(ex.firing_strengths[4], 0.5);
+    }
+
+    #[test]
+    fn deeply_nested_parentheses_are_an_error_not_a_stack_overflow() {
+        let mut e = Engine::fuzzy_pd(1.0).unwrap();
+        let open = "(".repeat(100_000);
+        let rule = format!("if {open}error is ep then output is op");
+        assert!(e.add_rule(&rule).is_err());
+        // Within the limit it parses.
+        let ok = format!(
+            "if {}error is ep{} then output is op",
+            "(".repeat(8),
+            ")".repeat(8)
+        );
+        assert!(e.add_rule(&ok).is_ok());
     }
 
     #[test]

@@ -242,7 +242,9 @@ impl ControlSurface {
 fn locate(axis: &[f64], x: f64) -> (usize, f64) {
     let n = axis.len();
     let (lo, hi) = (axis[0], axis[n - 1]);
-    let f = ((x - lo) / (hi - lo) * (n - 1) as f64).clamp(0.0, (n - 1) as f64);
+    // Halved first: a span wider than f64::MAX (−1e308..1e308) stays finite.
+    let f =
+        ((0.5 * x - 0.5 * lo) / (0.5 * hi - 0.5 * lo) * (n - 1) as f64).clamp(0.0, (n - 1) as f64);
     let i = (f as usize).min(n - 2);
     (i, f - i as f64)
 }
@@ -332,5 +334,8 @@ mod tests {
         let s = ControlSurface::new(1.0, 3, 3, f64::MAX, f64::MAX).unwrap();
         assert_eq!(s.e_axis(), &[-f64::MAX, 0.0, f64::MAX]);
         assert!(s.table().iter().all(|v| v.is_finite()));
+        // Evaluation too: the node at the centre, finite at the edge.
+        assert_eq!(s.eval(0.0, 0.0).unwrap(), s.table()[4]);
+        assert!(s.eval(1e308, 0.0).unwrap().is_finite());
     }
 }

@@ -102,6 +102,10 @@ fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 /// into `out` (counter-clockwise), returning its size. `out` and `scratch` hold at
 /// least `pts.len()` points each: each chain is a subsequence of the distinct points.
 fn monotone_chain(pts: &mut [[f64; 2]], out: &mut [[f64; 2]], scratch: &mut [[f64; 2]]) -> usize {
+    // −0.0 would sort before +0.0 (`total_cmp`) and break the lexicographic order.
+    for p in pts.iter_mut() {
+        *p = [p[0] + 0.0, p[1] + 0.0];
+    }
     pts.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
     // Remove exact duplicates (adjacent once sorted).
     let mut n = 0;
@@ -329,6 +333,17 @@ mod tests {
         assert!((sq.margin([2.0, 2.0]) + 2f64.sqrt()).abs() < 1e-15);
         assert_eq!(sq.margin([1.0, 0.3]), 0.0);
         assert!(sq.contains([1.0, 0.3]) && !sq.contains([1.0 + 1e-12, 0.3]));
+    }
+
+    #[test]
+    fn negative_zero_coordinates_keep_the_hull() {
+        // −0.0 sorted before +0.0 broke the monotone chain and dropped the vertex (0, 0).
+        let poly =
+            SupportPolygon::<8>::new(&[[-0.0, 1.0], [0.0, 0.0], [0.0, 2.0], [1.0, 1.0]]).unwrap();
+        // The hull is the triangle (0, 0), (1, 1), (0, 2) ((0, 1) lies on its edge).
+        assert_eq!(poly.vertices().len(), 3);
+        assert!(poly.vertices().contains(&[0.0, 0.0]));
+        assert!(poly.contains([0.05, 0.5]));
     }
 
     #[test]
