@@ -160,6 +160,42 @@ def test_an_exception_in_progress_propagates() -> None:
     assert sim.time < 0.05
 
 
+def test_an_exception_in_a_controller_propagates_as_it_is() -> None:
+    # Before: it came back as a DanyError (a ValueError), a KeyboardInterrupt too.
+    def controller(tick: dict[str, Any]) -> None:
+        raise ZeroDivisionError("in the controller")
+
+    sim = d.Simulation()
+    with pytest.raises(ZeroDivisionError, match="in the controller"):
+        sim.run(0.05, controller)
+
+
+def test_a_hull_of_points_whose_differences_overflow_does_not_panic() -> None:
+    # Before: a NaN turn kept too many points and a slice panicked.
+    d.SupportPolygon([[1e308, 1e308], [-1e308, -1e308], [1e308, -1e308]])
+
+
+def test_limits_that_make_every_output_infinite_are_refused() -> None:
+    # Before: PID(output_min=inf) returned inf; FuzzyPDActuator(min=inf) had no limit.
+    with pytest.raises(ValueError, match="output_min"):
+        d.PID(1.0, dt=0.01, output_min=INF)
+    with pytest.raises(ValueError, match="min"):
+        d.FuzzyPDActuator(min=INF)
+
+
+def test_a_push_step_beyond_the_walk_is_a_range_error() -> None:
+    # Before: silently moved to the last step.
+    with pytest.raises(ValueError, match="push_step"):
+        d.walk(steps=2, push_step=99, push_impulse=0.1)
+
+
+def test_an_endless_push_scenario_or_bisection_is_a_range_error() -> None:
+    with pytest.raises(ValueError, match="after"):
+        d.balance_push("off", impulse=0.1, after=1e9)
+    with pytest.raises(ValueError, match="tol"):
+        d.balance_limit("off", "push", low=0.0, high=1.0, tol=1e-300)
+
+
 # --- the sweep ---
 
 

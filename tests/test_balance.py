@@ -90,3 +90,10 @@ def test_cli_fuzzy(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["fuzzy_final_zmp_error_mm"] < out["fuzzy_peak_zmp_error_mm"]
     assert (tmp_path / "fuzzy_surface.png").exists() and (tmp_path / "dany_surface.h").exists()
+
+
+def test_cli_balance_axis_y_is_refused_where_it_would_be_ignored(capsys) -> None:
+    # Before: --find-limits and --push-ns ran about x whatever --axis said.
+    assert cli.main(["balance", "--find-limits", "--axis", "y", "--json"]) == 2
+    assert cli.main(["balance", "--push-ns", "0.2", "--axis", "y", "--json"]) == 2
+    assert "--axis y" in capsys.readouterr().err

@@ -181,11 +181,11 @@ def test_bad_model_file_names_file_and_element(tmp_path: Path) -> None:
     assert Simulation(str(good)).total_mass == pytest.approx(1.5)
 
 
-def test_controller_exception_becomes_an_error() -> None:
+def test_controller_exception_propagates_as_it_is() -> None:
     def broken(inp: dict) -> None:
         raise RuntimeError("boom")
 
-    with pytest.raises(ValueError, match="boom"):
+    with pytest.raises(RuntimeError, match="boom"):
         Simulation().run(0.05, broken)
 
 

@@ -126,6 +126,26 @@ def test_cli_walk_json(tmp_path, capsys) -> None:
     assert (tmp_path / "walk.png").exists()
 
 
+def test_cli_json_is_strict_json_when_a_figure_is_infinite(capsys) -> None:
+    # A fall on a 55 degree slope leaves the worst margin at -inf: JSON null, not -Infinity.
+    rc = cli.main(["walk", "--steps", "1", "--slope-deg", "55", "--no-plots", "--json"])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "Infinity" not in text and "NaN" not in text
+    out = json.loads(text)
+    assert out["fell"] is True
+
+
+@pytest.mark.parametrize(
+    "flags",
+    [["--noise-n", "1"], ["--dead-sensor", "left_heel"], ["--push-ns", "0.3"], ["--tilt-deg", "5"], ["--choose"]],
+)
+def test_cli_sagittal_walk_refuses_3d_only_flags(flags: list[str], capsys) -> None:
+    # Before: accepted and ignored (exit 0).
+    assert cli.main(["walk", "--dim", "sagittal", "--no-plots", *flags]) == 2
+    assert "3D only" in capsys.readouterr().err
+
+
 def test_cli_walk_help_has_units(capsys) -> None:
     with pytest.raises(SystemExit):
         cli.main(["walk", "--help"])

@@ -693,7 +693,7 @@ class Simulation:
         Parameters
         ----------
         n : int
-            Number of physics steps of `dt` [s] each, >= 1.
+            Number of physics steps of `dt` [s] each, >= 0 (0 does nothing).
         """
     def run(
         self,
@@ -1175,22 +1175,22 @@ class BipedMassModel:
     Parameters
     ----------
     torso_mass : float
-        Torso and pelvis mass in [kg], >= 0; default 0.5.
+        Torso and pelvis mass in [kg], > 0; default 0.5.
     torso_com : tuple of float
         Torso/pelvis centre of mass (x, y, z) in the pelvis frame in [m]; default
         (0, 0, 0.06).
     thigh_mass : float
-        Mass of each thigh in [kg], >= 0; default 0.2.
+        Mass of each thigh in [kg], > 0; default 0.2.
     thigh_com : float
         Thigh centre of mass as a fraction of the thigh length from the hip, in [0, 1];
         default 0.5.
     shank_mass : float
-        Mass of each shank in [kg], >= 0; default 0.15.
+        Mass of each shank in [kg], > 0; default 0.15.
     shank_com : float
         Shank centre of mass as a fraction of the shank length from the knee, in [0, 1];
         default 0.5.
     foot_mass : float
-        Mass of each foot (with its ankle servos) in [kg], >= 0; default 0.15.
+        Mass of each foot (with its ankle servos) in [kg], > 0; default 0.15.
     foot_com : tuple of float
         Foot centre of mass (x, y, z) in the foot frame, from the ankle point, in [m];
         default (0, 0, -0.02).
@@ -1621,7 +1621,7 @@ def walk(
     raw_sensing: bool = False,
     push_impulse: float = 0.0,
     push_time: float | None = None,
-    push_step: int = 2,
+    push_step: int | None = None,
     push_direction: str = "left",
     push_duration: float = 0.05,
 ) -> tuple[dict[str, Any], dict[str, NDArray[np.float64]]]:
@@ -1686,8 +1686,9 @@ def walk(
         Impulse of a horizontal push at the torso's centre of mass in [N s] (0: none).
     push_time : float, optional
         Start of the push in gait time in [s] (default: mid single support of ``push_step``).
-    push_step : int
-        Step whose mid single support is pushed when ``push_time`` is None.
+    push_step : int, optional
+        Step whose mid single support is pushed when ``push_time`` is None, in
+        [0, steps - 1] (default: step 2, or the last step of a shorter walk).
     push_direction : str
         "left" (+y), "right" (-y), "forward" (+x) or "backward" (-x).
     push_duration : float

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import pathlib
 import sys
 from collections.abc import Callable, Sequence
@@ -56,7 +57,6 @@ def _fuzzy(args: argparse.Namespace) -> dict[str, Any]:
     import matplotlib
 
     matplotlib.use("Agg")
-    import math
 
     import matplotlib.pyplot as plt
 
@@ -185,11 +185,15 @@ def _plot_balance(log: dict[str, Any], title: str, path: pathlib.Path) -> None:
 
 
 def _balance(args: argparse.Namespace) -> dict[str, Any]:
-    import math
 
     from dany._dany import balance_limit, balance_push, balance_tilt
 
     laws = ["off", "fuzzy_pd", "pid"] if args.law == "all" else [args.law]
+    if args.axis != "x" and (args.find_limits or args.push_ns is not None):
+        raise ValueError(
+            "--axis y applies to the tilting-floor run only: --find-limits searches the "
+            "frontal (x) tilt and --push-ns pushes sideways"
+        )
     common = _balance_common(args)
     rows: dict[str, Any] = {}
     if args.find_limits:
@@ -282,9 +286,27 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _walk(args: argparse.Namespace) -> dict[str, Any]:
-    import math
 
     from dany.walk import summary_lines, walk, walk_choose, walk_push_limit
+
+    if args.dim == "sagittal":
+        # The sagittal model has no lateral loop, sensor model or pushes: say so instead
+        # of ignoring the flags.
+        ignored = [
+            flag
+            for flag, used in (
+                ("--no-balance", not args.balance),
+                ("--tilt-deg", args.tilt_deg != 0.0),
+                ("--noise-n", args.noise_n != 0.0),
+                ("--dead-sensor", bool(args.dead_sensor)),
+                ("--push-ns", args.push_ns != 0.0),
+                ("--push-limit", args.push_limit),
+                ("--choose", args.choose),
+            )
+            if used
+        ]
+        if ignored:
+            raise ValueError(f"--dim sagittal does not take {', '.join(ignored)} (3D only)")
 
     gait: dict[str, Any] = {}
     for key in ("period", "hip_height", "lateral_shift"):
@@ -418,9 +440,20 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
     return report
 
 
+def _jsonable(value: Any) -> Any:
+    """`value` with every non-finite float as None (JSON has no NaN or infinity)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    return value
+
+
 def _print(summary: dict[str, Any], as_json: bool) -> None:
     if as_json:
-        print(json.dumps(summary))
+        print(json.dumps(_jsonable(summary), allow_nan=False))
         return
     if all(isinstance(v, dict) for v in summary.values()):
         keys = list(next(iter(summary.values())).keys())
@@ -450,7 +483,13 @@ def build_parser() -> argparse.ArgumentParser:
         "C header), and runs the incremental fuzzy PD and a PI on a lag plant of the lateral "
         "ZMP with a step disturbance. Writes PNG plots and the header to --out.",
     )
-    f.add_argument("--l", type=float, default=1.0, help="membership constant L = H [-] (> 0, unitless) [default 1]")
+    f.add_argument(
+        "--l",
+        type=float,
+        default=1.0,
+        help="membership constant L = H [-] (> 0, unitless) of the surface and its table; "
+        "the step response keeps L = 1 [default 1]",
+    )
     f.add_argument(
         "--table-points",
         type=_int_in(2, 4096),

@@ -171,7 +171,9 @@ class Simulation(_Simulation):
             ``targets`` [rad], ``forces`` [N], ``foot_cop`` [m], ``lateral_total`` [m],
             ``zmp`` [m], ``imu_orientation``, ``imu_rpy`` [rad],
             ``imu_angular_velocity`` [rad/s]) every controller period and returns the
-            new targets (an array, a dict joint name -> target, or None to keep them).
+            new targets (an array, a dict joint name -> target, or None to keep them);
+            an exception it raises stops the run and propagates as it is. It must not
+            call this simulation (the run holds it).
         progress : bool or callable, optional
             True draws a text bar on stderr; a callable gets the fraction done (0..1)
             about 100 times and may return False to stop; an exception it raises stops

@@ -225,9 +225,15 @@ impl PyFuzzyPdActuator {
         max: f64,
     ) -> PyResult<Self> {
         let params = fuzzy_params(ge, gr, gu, l, dt, theta, inc, restart);
+        // ±inf in the right place means no limit; +inf as the lower limit (or −inf as
+        // the upper) is refused by the actuator as it stands.
         let (lo, hi) = (
-            if min.is_infinite() { f64::MIN } else { min },
-            if max.is_infinite() { f64::MAX } else { max },
+            if min == f64::NEG_INFINITY {
+                f64::MIN
+            } else {
+                min
+            },
+            if max == f64::INFINITY { f64::MAX } else { max },
         );
         Ok(Self {
             inner: FuzzyPdActuator::new(params, initial, lo, hi).py()?,

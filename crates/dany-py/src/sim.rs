@@ -34,6 +34,9 @@ fn arr<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
 struct PyController {
     callable: Py<PyAny>,
     names: Vec<String>,
+    /// The exception the callable raised, re-raised as it is after the run (the run
+    /// itself stops with a controller error).
+    raised: std::sync::Arc<std::sync::Mutex<Option<PyErr>>>,
 }
 
 impl Controller for PyController {
@@ -87,9 +90,15 @@ impl Controller for PyController {
             targets.copy_from_slice(&v);
             Ok(())
         })
-        .map_err(|e| dany_sim::Error::Controller {
-            time: input.time,
-            message: e.to_string(),
+        .map_err(|e| {
+            let message = e.to_string();
+            if let Ok(mut slot) = self.raised.lock() {
+                slot.get_or_insert(e);
+            }
+            dany_sim::Error::Controller {
+                time: input.time,
+                message,
+            }
         })
     }
 }
@@ -528,6 +537,7 @@ impl PySimulation {
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let names = self.joint_names();
+        let raised = std::sync::Arc::new(std::sync::Mutex::new(None));
         let mut boxed: Box<dyn Controller + Send> = match &controller {
             None => Box::new(dany_sim::HoldPose::new(
                 each!(&self.sim, s => s.targets()).to_vec(),
@@ -538,6 +548,7 @@ impl PySimulation {
             Some(c) if c.is_callable() => Box::new(PyController {
                 callable: c.clone().unbind(),
                 names,
+                raised: raised.clone(),
             }),
             Some(_) => {
                 return Err(PyTypeError::new_err(
@@ -552,6 +563,10 @@ impl PySimulation {
             each!(&mut *sim, s => s.run(duration, boxed.as_mut(), Some(&mut cb)))
         });
         progress.finish()?;
+        // The controller's own exception (a KeyboardInterrupt, a bug in it) as it was.
+        if let Some(e) = raised.lock().ok().and_then(|mut slot| slot.take()) {
+            return Err(e);
+        }
         let stats = stats.py()?;
         let d = PyDict::new(py);
         d.set_item("ticks", stats.ticks)?;

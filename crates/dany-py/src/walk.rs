@@ -312,7 +312,7 @@ fn walk_setup(
     gr=0.5, phi_limit=0.3, gravity_feedforward=1.0, settle=0.5, memory="per_support",
     zmp_frame="feet", slope=0.0, seed=0, log_period=None, progress=None, slope_axis="x",
     tilt=0.0, tilt_rate=0.008726646259971648, noise_std=0.0, sensor_cutoff_hz=None,
-    dead_sensors=None, raw_sensing=false, push_impulse=0.0, push_time=None, push_step=2,
+    dead_sensors=None, raw_sensing=false, push_impulse=0.0, push_time=None, push_step=None,
     push_direction="left", push_duration=0.05))]
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
@@ -342,7 +342,7 @@ fn walk<'py>(
     raw_sensing: bool,
     push_impulse: f64,
     push_time: Option<f64>,
-    push_step: usize,
+    push_step: Option<usize>,
     push_direction: &str,
     push_duration: f64,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
@@ -375,11 +375,22 @@ fn walk<'py>(
     )?;
     let push = if push_impulse != 0.0 {
         let steps = params.gait.steps;
+        // Default: step 2, or the last one of a shorter walk; a step asked for must exist.
+        let push_step = match push_step {
+            None => 2.min(steps.saturating_sub(1)),
+            Some(k) if push_time.is_none() && k >= steps => {
+                return Err(DanyError::new_err(format!(
+                    "push_step = {k}: accepted [0, {}] (a step of the walk)",
+                    steps.saturating_sub(1)
+                )));
+            }
+            Some(k) => k,
+        };
         walk_push(
             &params,
             push_impulse,
             push_time,
-            push_step.min(steps.saturating_sub(1)),
+            push_step,
             push_direction,
             push_duration,
         )?

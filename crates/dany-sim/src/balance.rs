@@ -622,12 +622,14 @@ impl PushScenario {
         }
     }
 
-    /// Checks the scenario (finite impulse, duration and after > 0, settle >= 0).
+    /// Checks the scenario: finite impulse, duration and after in (0, 10^5\] \[s\], settle
+    /// in \[0, 10^5\] \[s\] (as the tilt scenario: longer runs would not end in a session).
     pub fn validate(&self) -> Result<()> {
         dany_core::error::finite("impulse", self.impulse)?;
-        dany_core::error::positive("push duration", self.duration)?;
-        dany_core::error::non_negative("settle", self.settle)?;
-        dany_core::error::positive("after", self.after)?;
+        let long = dany_core::Interval::open_closed(0.0, 1e5);
+        dany_core::error::in_range("push duration", self.duration, long)?;
+        dany_core::error::in_range("settle", self.settle, dany_core::Interval::closed(0.0, 1e5))?;
+        dany_core::error::in_range("after", self.after, long)?;
         Ok(())
     }
 }
@@ -689,6 +691,13 @@ pub fn bisect_limit(
         return Err(dany_core::Error::Invalid {
             parameter: "low, high",
             message: "high must exceed low",
+        }
+        .into());
+    }
+    if tol < 1e-6 * (high - low) {
+        return Err(dany_core::Error::Invalid {
+            parameter: "tol",
+            message: "must be at least 1e-6 of high - low (at most 22 runs)",
         }
         .into());
     }

@@ -52,11 +52,17 @@ impl PidParams {
         non_negative("ki", self.ki)?;
         non_negative("kd", self.kd)?;
         positive("dt", self.dt)?;
-        if self.output_min.is_nan() || self.output_max.is_nan() || self.output_min > self.output_max
+        // +inf as a lower limit (or −inf as an upper one) would make every output infinite.
+        if self.output_min.is_nan()
+            || self.output_max.is_nan()
+            || self.output_min > self.output_max
+            || self.output_min == f64::INFINITY
+            || self.output_max == f64::NEG_INFINITY
         {
             return Err(Error::Invalid {
                 parameter: "output_min, output_max",
-                message: "limits must be numbers with output_min <= output_max",
+                message: "limits must be numbers with output_min <= output_max, \
+                          output_min < +inf and output_max > -inf",
             });
         }
         Ok(())

@@ -132,7 +132,12 @@ fn monotone_chain(pts: &mut [[f64; 2]], out: &mut [[f64; 2]], scratch: &mut [[f6
 fn half_hull(points: impl Iterator<Item = [f64; 2]>, buf: &mut [[f64; 2]]) -> usize {
     let mut k = 0;
     for p in points {
-        while k >= 2 && cross(buf[k - 2], buf[k - 1], p) <= 0.0 {
+        // Kept only on a strict left turn; a NaN turn (coordinates whose differences
+        // overflow) is not one.
+        while k >= 2
+            && cross(buf[k - 2], buf[k - 1], p).partial_cmp(&0.0)
+                != Some(core::cmp::Ordering::Greater)
+        {
             k -= 1;
         }
         buf[k] = p;
@@ -333,6 +338,13 @@ mod tests {
         assert!((sq.margin([2.0, 2.0]) + 2f64.sqrt()).abs() < 1e-15);
         assert_eq!(sq.margin([1.0, 0.3]), 0.0);
         assert!(sq.contains([1.0, 0.3]) && !sq.contains([1.0 + 1e-12, 0.3]));
+    }
+
+    #[test]
+    fn coordinates_whose_differences_overflow_do_not_panic() {
+        let pts = [[1e308, 1e308], [-1e308, -1e308], [1e308, -1e308]];
+        let poly = SupportPolygon::<4>::new(&pts).unwrap();
+        assert!(poly.vertices().len() <= 3);
     }
 
     #[test]
