@@ -196,6 +196,30 @@ def test_an_endless_push_scenario_or_bisection_is_a_range_error() -> None:
         d.balance_limit("off", "push", low=0.0, high=1.0, tol=1e-300)
 
 
+def test_binding_errors_are_dany_errors() -> None:
+    # One error type, mapped once: shape, name and spec errors too (they were plain
+    # ValueError, and an empty membership tuple an IndexError).
+    with pytest.raises(d.DanyError, match="broadcast"):
+        d.fuzzy_pd(np.zeros(2), np.zeros(3), 1.0)
+    with pytest.raises(d.DanyError):
+        d.balance_tilt("foo", angle=0.1)
+    spec = {"x": {"range": (0, 1), "terms": {"lo": ()}}}
+    out = {"y": {"range": (0, 1), "terms": {"s": ("singleton", 0.5)}}}
+    with pytest.raises(d.DanyError, match="empty tuple"):
+        d.Engine(spec, out, ["if x is lo then y is s"])
+
+
+def test_targets_of_any_stride_and_only_1d() -> None:
+    sim = d.Simulation()
+    home = np.asarray(sim.targets)
+    strided = np.repeat(home, 2)[::2]
+    assert not strided.flags["C_CONTIGUOUS"]
+    sim.set_targets(strided)
+    np.testing.assert_array_equal(sim.targets, home)
+    with pytest.raises(d.DanyError, match="1-D"):
+        sim.set_targets(np.zeros((2, 5)))
+
+
 # --- the sweep ---
 
 

@@ -3,9 +3,10 @@
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{Element, PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::IntoPyObjectExt;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt};
+
+use crate::errors::DanyError;
 
 /// Above this many elements the GIL is released while Rust computes.
 pub const DETACH_ABOVE: usize = 16_384;
@@ -75,7 +76,7 @@ pub fn broadcast_shape(
             (1, y) => y,
             (x, 1) => x,
             _ => {
-                return Err(PyValueError::new_err(format!(
+                return Err(DanyError::new_err(format!(
                     "{a_name} with shape {a:?} and {b_name} with shape {b:?} do not broadcast together"
                 )));
             }
@@ -91,7 +92,7 @@ pub fn to_numpy<'py, T: Element>(
     shape: &[usize],
 ) -> PyResult<Bound<'py, PyAny>> {
     let arr = ArrayD::from_shape_vec(IxDyn(shape), data)
-        .map_err(|e| PyValueError::new_err(format!("internal shape error: {e}")))?;
+        .map_err(|e| DanyError::new_err(format!("internal shape error: {e}")))?;
     Ok(PyArrayDyn::from_owned_array(py, arr).into_any())
 }
 

@@ -8,11 +8,10 @@ use dany_sim::balance::{
     largest_push, largest_tilt, largest_tilt_rate, run_push, run_tilt,
 };
 use dany_sim::{SensorModel, SimConfig, Simulation, TiltAxis};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::IntoPy;
+use crate::errors::{DanyError, IntoPy};
 
 /// The options shared by every balance function (a plain struct: no Python inside).
 struct Options {
@@ -46,7 +45,7 @@ fn options(
         }),
         "pid" => BalanceLaw::Pid(PidParams::new(0.0, ki, 0.0, 0.01)),
         other => {
-            return Err(PyValueError::new_err(format!(
+            return Err(DanyError::new_err(format!(
                 "law = `{other}` is unknown; known: off, fuzzy_pd, pid"
             )));
         }
@@ -83,7 +82,7 @@ fn axis_of(axis: &str) -> PyResult<TiltAxis> {
     match axis {
         "x" => Ok(TiltAxis::X),
         "y" => Ok(TiltAxis::Y),
-        other => Err(PyValueError::new_err(format!(
+        other => Err(DanyError::new_err(format!(
             "axis = `{other}` is unknown; known: x, y"
         ))),
     }
@@ -268,7 +267,7 @@ fn balance_limit<'py>(
             })
             .py()?,
         other => {
-            return Err(PyValueError::new_err(format!(
+            return Err(DanyError::new_err(format!(
                 "what = `{other}` is unknown; known: angle, rate, push"
             )));
         }

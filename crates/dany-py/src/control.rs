@@ -3,11 +3,10 @@
 use dany_core::control::{DiscreteStateSpace, Pid, PidParams, StateFeedback};
 use dany_core::nalgebra::DMatrix;
 use numpy::PyUntypedArrayMethods;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::arrays;
-use crate::errors::IntoPy;
+use crate::errors::{DanyError, IntoPy};
 
 /// A discrete PID controller [4.31]-[4.34] with output limits and anti-windup.
 #[pyclass(name = "PID", module = "dany._dany")]
@@ -86,7 +85,7 @@ fn matrix(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
         [n] => (*n, 1),
         [] => (1, 1),
         _ => {
-            return Err(PyValueError::new_err(format!(
+            return Err(DanyError::new_err(format!(
                 "{name} must be a 2-D array, got shape {shape:?}"
             )));
         }
@@ -175,7 +174,7 @@ impl PyDiscreteStateSpace {
             [t] if p == 1 => *t,
             [t, q] if *q == p => *t,
             _ => {
-                return Err(PyValueError::new_err(format!(
+                return Err(DanyError::new_err(format!(
                     "u must have shape (T, {p}), got {shape:?}"
                 )));
             }

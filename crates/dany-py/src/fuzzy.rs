@@ -6,12 +6,11 @@ use dany_core::fuzzy::{
     FuzzyPdParams, Implication, MembershipFunction, RampMode, SNorm, TNorm, Term, Variable,
 };
 use numpy::PyUntypedArrayMethods;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::{self, map2};
-use crate::errors::IntoPy;
+use crate::errors::{DanyError, IntoPy};
 
 fn check_l(l: f64) -> PyResult<()> {
     dany_core::error::positive("l", l).map(|_| ()).py()
@@ -265,10 +264,15 @@ impl PyFuzzyPdActuator {
 
 fn membership(spec: &Bound<'_, PyAny>, term: &str) -> PyResult<MembershipFunction> {
     let tuple = spec.cast::<PyTuple>().map_err(|_| {
-        PyValueError::new_err(format!(
+        DanyError::new_err(format!(
             "term `{term}`: expected a tuple like (\"triangle\", a, b, c), got {spec}"
         ))
     })?;
+    if tuple.is_empty() {
+        return Err(DanyError::new_err(format!(
+            "term `{term}`: empty tuple; expected a kind and its numbers, like (\"triangle\", a, b, c)"
+        )));
+    }
     let kind: String = tuple.get_item(0)?.extract()?;
     let nums: Vec<f64> = tuple
         .iter()
@@ -279,7 +283,7 @@ fn membership(spec: &Bound<'_, PyAny>, term: &str) -> PyResult<MembershipFunctio
         if nums.len() == n {
             Ok(())
         } else {
-            Err(PyValueError::new_err(format!(
+            Err(DanyError::new_err(format!(
                 "term `{term}`: {kind} takes {n} numbers, got {}",
                 nums.len()
             )))
@@ -329,7 +333,7 @@ fn membership(spec: &Bound<'_, PyAny>, term: &str) -> PyResult<MembershipFunctio
             MembershipFunction::Singleton { x: nums[0] }
         }
         other => {
-            return Err(PyValueError::new_err(format!(
+            return Err(DanyError::new_err(format!(
                 "term `{term}`: unknown membership `{other}`; known: ramp_up, ramp_down, triangle, trapezoid, gaussian, singleton"
             )));
         }
@@ -342,19 +346,19 @@ fn variables(spec: &Bound<'_, PyDict>) -> PyResult<Vec<Variable>> {
     for (name, v) in spec.iter() {
         let name: String = name.extract()?;
         let v = v.cast::<PyDict>().map_err(|_| {
-            PyValueError::new_err(format!(
+            DanyError::new_err(format!(
                 "variable `{name}`: expected a dict with `range` and `terms`"
             ))
         })?;
         let range: (f64, f64) = v
             .get_item("range")?
-            .ok_or_else(|| PyValueError::new_err(format!("variable `{name}`: missing `range`")))?
+            .ok_or_else(|| DanyError::new_err(format!("variable `{name}`: missing `range`")))?
             .extract()?;
         let terms_obj = v
             .get_item("terms")?
-            .ok_or_else(|| PyValueError::new_err(format!("variable `{name}`: missing `terms`")))?;
+            .ok_or_else(|| DanyError::new_err(format!("variable `{name}`: missing `terms`")))?;
         let terms_dict = terms_obj.cast::<PyDict>().map_err(|_| {
-            PyValueError::new_err(format!("variable `{name}`: `terms` must be a dict"))
+            DanyError::new_err(format!("variable `{name}`: `terms` must be a dict"))
         })?;
         let mut terms = Vec::new();
         for (tname, tspec) in terms_dict.iter() {
@@ -377,7 +381,7 @@ fn choose<T: Copy>(parameter: &str, value: &str, options: &[(&str, T)]) -> PyRes
         .map(|(_, v)| *v)
         .ok_or_else(|| {
             let known: Vec<&str> = options.iter().map(|(n, _)| *n).collect();
-            PyValueError::new_err(format!(
+            DanyError::new_err(format!(
                 "{parameter} = `{value}` is unknown; known: {}",
                 known.join(", ")
             ))
@@ -506,7 +510,7 @@ impl PyEngine {
         let (ni, no) = (self.inner.inputs().len(), self.inner.outputs().len());
         let shape = arr.shape().to_vec();
         if shape.len() != 2 || shape[1] != ni {
-            return Err(PyValueError::new_err(format!(
+            return Err(DanyError::new_err(format!(
                 "inputs must have shape (n, {ni}), got {shape:?}"
             )));
         }
@@ -584,7 +588,7 @@ impl PyEngine {
         for key in inputs.keys() {
             let k: String = key.extract()?;
             if !names.contains(&k) {
-                return Err(PyValueError::new_err(format!(
+                return Err(DanyError::new_err(format!(
                     "unknown input variable `{k}`; known: {}",
                     names.join(", ")
                 )));
@@ -596,7 +600,7 @@ impl PyEngine {
                 inputs
                     .get_item(n)?
                     .ok_or_else(|| {
-                        PyValueError::new_err(format!(
+                        DanyError::new_err(format!(
                             "missing input `{n}`; needed: {}",
                             names.join(", ")
                         ))

@@ -1,7 +1,7 @@
 //! Bindings of the simulator: `dany._dany.Simulation` (conversion only; the physics is
 //! dany-sim's).
 
-use numpy::PyArray1;
+use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -483,7 +483,15 @@ impl PySimulation {
             }
             return Ok(());
         }
-        let v: Vec<f64> = crate::arrays::as_f64_array(targets)?.as_slice()?.to_vec();
+        let a = crate::arrays::as_f64_array(targets)?;
+        if a.ndim() != 1 {
+            return Err(DanyError::new_err(format!(
+                "targets: expected a 1-D array of joint targets [rad], got shape {:?}",
+                a.shape()
+            )));
+        }
+        // Any strides: iterate rather than require a contiguous buffer.
+        let v: Vec<f64> = a.as_array().iter().copied().collect();
         each!(&mut self.sim, s => s.set_targets(&v)).py()
     }
 

@@ -230,9 +230,11 @@ impl StateFeedback {
     /// The control u = −k·x \[4.35\]. Allocates nothing.
     pub fn control(&self, x: &[f64]) -> Result<f64> {
         same_length("x", self.gains.len(), x.len())?;
+        // Each product and the sum saturate at ±f64::MAX: inf − inf would be NaN.
+        let big = |v: f64| v.clamp(-f64::MAX, f64::MAX);
         let mut u = 0.0;
         for (&k, &xi) in self.gains.iter().zip(x) {
-            u -= k * finite("x", xi)?;
+            u = big(u - big(k * finite("x", xi)?));
         }
         Ok(u)
     }
@@ -355,5 +357,11 @@ mod tests {
                 .is_err()
         );
         assert!(DiscreteStateSpace::from_difference_equation(&[], 1.0).is_err());
+        // Products of opposite sign beyond f64::MAX: saturated, not inf − inf = NaN.
+        let u = StateFeedback::new(&[1e308, 1e308])
+            .unwrap()
+            .control(&[1e308, -1e308])
+            .unwrap();
+        assert!(u.is_finite(), "{u}");
     }
 }

@@ -126,6 +126,17 @@ pub fn centre_of_pressure<P: Coordinates>(
             min_force,
         });
     }
+    if total == f64::INFINITY {
+        // Forces near f64::MAX overflow their sum: the centre is the same for forces
+        // scaled down by the largest.
+        let largest = forces.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+        total = 0.0;
+        moment = P::zero();
+        for (&f, p) in forces.iter().zip(positions) {
+            total += f / largest;
+            moment = moment.add_scaled(f / largest, *p);
+        }
+    }
     let cop = moment.divided(total);
     cop.check_finite("forces")?;
     Ok(cop)
@@ -221,6 +232,13 @@ mod tests {
                 ..
             }
         ));
+    }
+
+    #[test]
+    fn forces_whose_sum_overflows_keep_their_centre() {
+        // Before: 1e308 + 1e308 = inf, and the centre came out 0 instead of 0.5.
+        let c = centre_of_pressure(&[1e308, 1e308], &[0.0, 1.0], DEFAULT_MIN_FORCE).unwrap();
+        assert!((c - 0.5).abs() < 1e-15, "{c}");
     }
 
     #[test]
