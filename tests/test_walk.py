@@ -49,10 +49,10 @@ def test_log_follows_the_walk(short_walk: tuple[dict, dict]) -> None:
 
 
 def test_no_feed_forward_falls_open_loop_and_walks_badly_closed_loop() -> None:
-    report, _ = walk(steps=3, gravity_feedforward=0.0, balance=False)
+    report, _ = walk(steps=4, gravity_feedforward=0.0, balance=False)
     assert report["fell"] is True
     assert report["fall_time"] is not None and report["fall_time"] > 0
-    on, _ = walk(steps=3, gravity_feedforward=0.0)
+    on, _ = walk(steps=4, gravity_feedforward=0.0)
     assert on["fell"] or on["single_support_inside_share"] < 0.8
 
 

@@ -439,6 +439,8 @@ pub struct PlanarSimulation {
     bank: SensorBank,
     foot_cop: Vec<Option<[f64; 2]>>,
     pushes: Vec<Push>,
+    /// Whether the last step applied user forces or torques (see `Simulation`).
+    forces_applied: bool,
     time: f64,
     step: u64,
     home_height: f64,
@@ -640,6 +642,7 @@ impl PlanarSimulation {
             bank,
             foot_cop: vec![None; n_feet],
             pushes: Vec::new(),
+            forces_applied: false,
             time: 0.0,
             step: 0,
             home_height,
@@ -822,7 +825,16 @@ impl PlanarSimulation {
             let a = plane.tilt_sign() * self.config.floor.angle_at(t_next);
             self.world.bodies[self.floor_body].set_next_kinematic_rotation(Rotation::new(a as f32));
         }
+        // Bodies are touched (and so marked modified for rapier) only when a force is to
+        // be applied or cleared.
+        let pushing = self
+            .pushes
+            .iter()
+            .any(|p| t_mid >= p.start && t_mid < p.start + p.duration);
         for (bi, &h) in self.bodies.iter().enumerate() {
+            if !pushing && !self.forces_applied {
+                break;
+            }
             let rb = &mut self.world.bodies[h];
             // Rapier keeps user forces and torques until they are cleared.
             rb.reset_forces(false);
@@ -843,6 +855,7 @@ impl PlanarSimulation {
                 rb.add_force_at_point(v2(f), world_point, true);
             }
         }
+        let mut saturated_any = false;
         // Servos as in the 3D simulation (`Servo::drive`).
         for (k, s) in self.slots.iter().enumerate() {
             let j = &self.model.joints[k];
@@ -866,12 +879,14 @@ impl PlanarSimulation {
                 }
             }
             if let Some(tau) = drive.saturated {
+                saturated_any = true;
                 // The planar angle is sign · (q − home): a torque τ on q is sign · τ on it.
                 let torque = (j.sign * tau) as f32;
                 self.world.bodies[self.bodies[j.child]].add_torque(torque, true);
                 self.world.bodies[self.bodies[j.parent]].add_torque(-torque, true);
             }
         }
+        self.forces_applied = pushing || saturated_any;
         self.world.step();
         self.time = t_next;
         self.step += 1;

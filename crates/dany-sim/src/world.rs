@@ -344,6 +344,9 @@ pub struct Simulation {
     // Per foot.
     foot_cop: Vec<Option<[f64; 2]>>,
     pushes: Vec<Push>,
+    /// Whether the last step applied user forces or torques (pushes, saturated servos):
+    /// they must be cleared before this one.
+    forces_applied: bool,
     time: f64,
     step: u64,
     home_height: f64,
@@ -981,6 +984,7 @@ impl Simulation {
             bank,
             foot_cop: vec![None; n_feet],
             pushes: Vec::new(),
+            forces_applied: false,
             time: 0.0,
             step: 0,
             home_height,
@@ -1216,7 +1220,14 @@ impl Simulation {
             self.world.bodies[self.floor_body].set_next_kinematic_rotation(rot);
         }
         // Pushes.
+        let pushing = self
+            .pushes
+            .iter()
+            .any(|p| t_mid >= p.start && t_mid < p.start + p.duration);
         for (i, &h) in self.bodies.iter().enumerate() {
+            if !pushing && !self.forces_applied {
+                break;
+            }
             let rb = &mut self.world.bodies[h];
             // Rapier keeps user forces and torques until they are cleared (and `reset_forces`
             // clears forces only): this step's pushes and servo torques start from zero.
@@ -1251,6 +1262,7 @@ impl Simulation {
                 );
             }
         }
+        let mut saturated_any = false;
         // Multibody servos: the servo law k·(q* − q) − d·q̇ as rapier's implicit joint spring
         // and damper, ±τ_max as a torque pair once saturated, limit rows only at the limits
         // (`Servo::drive`).
@@ -1279,12 +1291,14 @@ impl Simulation {
                 }
             }
             if let Some(tau) = drive.saturated {
+                saturated_any = true;
                 let child = &mut self.world.bodies[self.bodies[joint.child]];
                 let torque = child.rotation() * v3(&joint.axis) * tau as f32;
                 child.add_torque(torque, true);
                 self.world.bodies[self.bodies[joint.parent]].add_torque(-torque, true);
             }
         }
+        self.forces_applied = pushing || saturated_any;
         self.world.step();
         self.time = t_next;
         self.step += 1;

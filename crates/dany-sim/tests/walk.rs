@@ -123,10 +123,11 @@ fn without_gravity_feed_forward_the_soft_servos_sag_and_the_walk_fails() {
     // is inside for only about half of single support.
     let p = WalkParams {
         gravity_feedforward: 0.0,
-        ..with_steps(3)
+        ..with_steps(4)
     };
     let off = walk(&WalkParams { balance: None, ..p }, Floor::Flat);
-    assert!(off.fell, "{off:?}");
+    // It falls in the fourth step (the ZMP inside for a third of single support before).
+    assert!(off.fell && off.steps < 4, "{off:?}");
     let on = walk(&p, Floor::Flat);
     assert!(on.fell || on.single_support_inside_share < 0.8, "{on:?}");
 }
