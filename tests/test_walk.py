@@ -146,6 +146,14 @@ def test_cli_sagittal_walk_refuses_3d_only_flags(flags: list[str], capsys) -> No
     assert "3D only" in capsys.readouterr().err
 
 
+def test_cli_short_walk_with_a_push_uses_its_last_step(capsys) -> None:
+    # The default --push-step is step 2, or the last step of a shorter walk.
+    assert cli.main(["walk", "--steps", "2", "--push-ns", "0.1", "--no-plots", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["push_impulse"] == 0.1 and out["steps"] == 2
+    assert cli.main(["walk", "--steps", "2", "--push-ns", "0.1", "--push-step", "5", "--no-plots"]) == 2
+
+
 def test_cli_walk_help_has_units(capsys) -> None:
     with pytest.raises(SystemExit):
         cli.main(["walk", "--help"])

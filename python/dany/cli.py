@@ -344,10 +344,11 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
                     file=sys.stderr,
                     flush=True,
                 )
+            push_step = 2 if args.push_step is None else args.push_step
             rows["balance_on" if on else "balance_off"] = walk_push_limit(
-                steps=min(args.steps, args.push_step + 3),
+                steps=min(args.steps, push_step + 3),
                 balance=on,
-                push_step=args.push_step,
+                push_step=push_step,
                 push_time=args.push_time_s,
                 push_direction=args.push_direction,
                 noise_std=args.noise_n,
@@ -669,8 +670,9 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument(
         "--push-step",
         type=_int_in(0),
-        default=2,
-        help="step pushed in its mid single support [-] (0-based) [default 2]",
+        default=None,
+        help="step pushed in its mid single support [-] (0-based, below --steps) "
+        "[default 2, or the last step of a shorter walk]",
     )
     w.add_argument(
         "--push-direction",

@@ -375,13 +375,15 @@ fn walk<'py>(
     )?;
     let push = if push_impulse != 0.0 {
         let steps = params.gait.steps;
-        // Default: step 2, or the last one of a shorter walk; a step asked for must exist.
+        // Default: step 2, or the last one of a shorter walk; a step asked for must exist
+        // (with `push_time` given the step is not used).
+        let last = steps.saturating_sub(1);
         let push_step = match push_step {
-            None => 2.min(steps.saturating_sub(1)),
-            Some(k) if push_time.is_none() && k >= steps => {
+            None => 2.min(last),
+            Some(_) if push_time.is_some() => 0,
+            Some(k) if k > last => {
                 return Err(DanyError::new_err(format!(
-                    "push_step = {k}: accepted [0, {}] (a step of the walk)",
-                    steps.saturating_sub(1)
+                    "push_step = {k}: accepted [0, {last}] (a step of the walk)"
                 )));
             }
             Some(k) => k,

@@ -809,30 +809,45 @@ pub fn largest_push(
 mod tests {
     use super::*;
 
+    /// `spec`'s law on four roll joints with φ in ±0.5 rad and an IMU term −1·roll.
+    fn roll_controller(spec: &BalanceSpec) -> BalanceController {
+        let joints = RollJoints {
+            hip: [0, 1],
+            ankle: [2, 3],
+        };
+        BalanceController::new(
+            spec.law,
+            joints,
+            LateralSignal::LateralTotal,
+            &[0.0; 4],
+            0.5,
+        )
+        .unwrap()
+        .with_imu(ImuFeedback {
+            roll_gain: 1.0,
+            rate_gain: 0.0,
+        })
+        .unwrap()
+    }
+
+    /// An IMU reading of a torso rolled by `roll` \[rad\], at rest.
+    fn imu_rolled(roll: f64) -> crate::controller::Imu {
+        crate::controller::Imu {
+            orientation: [1.0, 0.0, 0.0, 0.0],
+            roll,
+            pitch: 0.0,
+            yaw: 0.0,
+            angular_velocity: [0.0; 3],
+        }
+    }
+
     #[test]
     fn the_law_does_not_wind_up_behind_a_saturating_imu_term() {
         // The IMU term alone takes φ to its limit; a ZMP error asking for more must not
         // pile up in the law, so φ leaves the limit at once when the error turns.
         for spec in [BalanceSpec::FUZZY, BalanceSpec::PID] {
-            let joints = RollJoints {
-                hip: [0, 1],
-                ankle: [2, 3],
-            };
-            let signal = LateralSignal::LateralTotal;
-            let mut c = BalanceController::new(spec.law, joints, signal, &[0.0; 4], 0.5)
-                .unwrap()
-                .with_imu(ImuFeedback {
-                    roll_gain: 1.0,
-                    rate_gain: 0.0,
-                })
-                .unwrap();
-            let imu = crate::controller::Imu {
-                orientation: [1.0, 0.0, 0.0, 0.0],
-                roll: -0.45,
-                pitch: 0.0,
-                yaw: 0.0,
-                angular_velocity: [0.0; 3],
-            };
+            let mut c = roll_controller(&spec);
+            let imu = imu_rolled(-0.45);
             // The IMU term is +0.45 rad; the measured ZMP 3 cm above the set point makes
             // the law raise φ too (φ > 0 lowers y): φ saturates at +0.5.
             for _ in 0..500 {
@@ -845,6 +860,27 @@ mod tests {
                 ticks += 1;
             }
             assert!(ticks <= 3, "{:?}: {ticks} ticks at the limit", spec.law);
+        }
+        // The IMU term rises only after the law saturated on its own: what the law holds
+        // beyond the new range is dropped too.
+        for spec in [BalanceSpec::FUZZY, BalanceSpec::PID] {
+            let mut c = roll_controller(&spec);
+            let (level, rolled) = (imu_rolled(0.0), imu_rolled(-0.45));
+            // The law alone drives φ to −0.5 (measured ZMP below the set point).
+            for _ in 0..2000 {
+                c.update_with_imu(Some(-0.03), &level).unwrap();
+            }
+            assert_eq!(c.phi(), -0.5, "{:?}", spec.law);
+            // The IMU term jumps to +0.45: φ = φ_law + 0.45 >= −0.05 at once.
+            let phi = c.update_with_imu(Some(-0.03), &rolled).unwrap();
+            assert!(phi >= -0.05 - 1e-9, "{:?}: φ = {phi}", spec.law);
+            // The error turns: φ rises within a few ticks.
+            let start = c.update_with_imu(Some(0.03), &rolled).unwrap();
+            let mut later = start;
+            for _ in 0..3 {
+                later = c.update_with_imu(Some(0.03), &rolled).unwrap();
+            }
+            assert!(later > start, "{:?}: φ {start} -> {later}", spec.law);
         }
     }
 

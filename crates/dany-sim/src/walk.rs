@@ -1042,7 +1042,10 @@ fn candidate_failure(r: &WalkReport) -> Option<String> {
             r.steps, r.planned_steps
         ));
     }
-    if (r.distance - r.planned_distance).abs() > CHOICE_DISTANCE_TOLERANCE * r.planned_distance {
+    // (A one-step walk plans no distance: nothing to compare.)
+    if r.planned_distance > 0.0
+        && (r.distance - r.planned_distance).abs() > CHOICE_DISTANCE_TOLERANCE * r.planned_distance
+    {
         return Some(format!(
             "walked {:.1} mm of {:.1} mm planned",
             r.distance * 1e3,
@@ -1421,6 +1424,15 @@ mod tests {
             ..good
         };
         assert!(why(zmp).starts_with("ZMP criterion kept for 94.0 %"));
+        // One step plans no distance: a little drift is no failure.
+        let one = WalkReport {
+            steps: 1,
+            planned_steps: 1,
+            distance: 0.004,
+            planned_distance: 0.0,
+            ..good
+        };
+        assert_eq!(candidate_failure(&one), None);
     }
 
     #[test]

@@ -259,17 +259,18 @@ pub enum JointModel {
     ///
     /// That formulation replaced rapier's force-based joint motors, which are constraint
     /// rows solved by the same single PGS sweep as the contacts: 15 % faster per step
-    /// (42 against 50 µs), the motor and inert limit rows gone, and the open-loop gait
+    /// (42 against 49 µs), the motor and inert limit rows gone, and the open-loop gait
     /// tracks its targets closely enough to walk a 3° frontal slope it fell on before.
     #[default]
     Multibody,
     /// Maximal coordinates: every link a free rigid body, joined by rapier impulse joints
-    /// (the same frames, limits and force-based motors). Joints hold by constraint
+    /// (the multibody's frames and limits, with rapier's force-based motors as the servos).
+    /// Joints hold by constraint
     /// stabilisation, so they separate slightly under load; the servo armature is added to
     /// the child link's inertia about the joint axis (a rotor turning with the child link).
     ///
-    /// Measured (`cargo bench -p dany-sim --bench sim`): 2.3x faster than the multibody
-    /// (18 µs against 42 µs per 1 ms standing step), standing forces within 1 % of m·g and
+    /// Measured (`cargo bench -p dany-sim --bench sim`): 2.4x faster than the multibody
+    /// (17.3 µs against 40.9 µs per 1 ms standing step), standing forces within 1 % of m·g and
     /// the feet flat, joint separation about 0.16 mm; but the balance and walking
     /// controllers tuned on the multibody fall with it (the first single support topples),
     /// so it is not the default.

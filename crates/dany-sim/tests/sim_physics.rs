@@ -465,7 +465,13 @@ fn on_a_slope_the_robot_starts_just_above_the_floor() {
             axis,
             angle: 5f64.to_radians(),
         };
-        let n = floor.normal(0.0);
+        // The floor's normal from its rotation, not from `Floor::normal`.
+        let axis = match axis {
+            TiltAxis::X => nalgebra::Vector3::x_axis(),
+            TiltAxis::Y => nalgebra::Vector3::y_axis(),
+        };
+        let n =
+            nalgebra::Rotation3::from_axis_angle(&axis, 5f64.to_radians()) * nalgebra::Vector3::z();
         let sim = Simulation::dany_walker(SimConfig {
             floor,
             ..SimConfig::default()

@@ -144,13 +144,17 @@ impl Pid {
         Ok(u)
     }
 
-    /// Moves the output limits to `[min, max]` (not NaN, min <= max): the anti-windup
-    /// then holds the integral against the new limits (tracking anti-windup when
-    /// something added to the output downstream saturates first).
+    /// Moves the output limits to `[min, max]` (not NaN, min <= max), and brings the
+    /// integral term Ki·∫e back inside them: tracking anti-windup when something added
+    /// to the output downstream saturates first (nothing stays accumulated beyond what
+    /// the new range can apply).
     pub fn set_output_limits(&mut self, min: f64, max: f64) -> Result<()> {
         let params = self.params.with_limits(min, max);
         params.validate()?;
         self.params = params;
+        if params.ki > 0.0 {
+            self.integral = self.integral.clamp(min / params.ki, max / params.ki);
+        }
         Ok(())
     }
 
@@ -238,6 +242,18 @@ mod tests {
         }
         // The integral stopped at the new limit (Ki·I = 0.2), not at the old one.
         assert!(pid.integral() <= 0.2 + 0.1 + 1e-12, "{}", pid.integral());
+        // An integral built up before the range narrowed is brought inside it.
+        let mut pid = Pid::new(PidParams::new(0.0, 2.0, 0.0, 0.1).with_limits(-1.0, 1.0)).unwrap();
+        for _ in 0..100 {
+            pid.step(0.0, 1.0).unwrap();
+        }
+        assert!(
+            (pid.integral() + 0.5).abs() < 0.1 + 1e-12,
+            "{}",
+            pid.integral()
+        );
+        pid.set_output_limits(-0.05, 1.0).unwrap();
+        assert_eq!(pid.integral(), -0.025);
         assert!(pid.set_output_limits(1.0, -1.0).is_err());
         assert!(pid.set_output_limits(f64::NAN, 1.0).is_err());
     }
