@@ -433,27 +433,13 @@ fn the_gyro_reads_the_rate_of_this_step() {
     // IMU must not lag: its rate is the one that took the torso to where it is now.
     let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
     let pelvis = sim.robot().link_index("pelvis").unwrap();
-    sim.add_push(Push {
-        link: pelvis,
-        point: [0.0, 0.0, 0.10],
-        force: [0.0, 2.0, 0.0],
-        start: 0.05,
-        duration: 0.05,
-    })
-    .unwrap();
-    for _ in 0..40 {
-        sim.step().unwrap();
-    }
-    let (start, dt) = (sim.imu(), sim.config().dt);
-    // After 40 steps of settling, the push starts 10 steps later (at 50 ms): the torso's
-    // turn rate jumps there, and so must the
-    // gyro (one step old, it jumped a step later).
-    let (gyro, turn) = gyro::first_rate_jumps(start, dt, 100, 0.005, || {
+    sim.add_push(gyro::pelvis_push(pelvis, [0.0, 2.0, 0.0]))
+        .unwrap();
+    let dt = sim.config().dt;
+    gyro::assert_gyro_sees_the_push_at_once(dt, "3D", || {
         sim.step().unwrap();
         sim.imu()
     });
-    assert_eq!(turn, Some(10));
-    assert_eq!(gyro, turn);
 }
 
 #[test]

@@ -287,26 +287,12 @@ fn the_planar_gyro_reads_the_rate_of_this_step() {
         let robot = Robot::dany_walker().unwrap();
         let mut sim = PlanarSimulation::new(robot, plane, SimConfig::default()).unwrap();
         let pelvis = sim.robot().link_index("pelvis").unwrap();
-        sim.add_push(dany_sim::Push {
-            link: pelvis,
-            point: [0.0, 0.0, 0.10],
-            force: [8.0, 8.0, 0.0],
-            start: 0.05,
-            duration: 0.05,
-        })
-        .unwrap();
-        for _ in 0..40 {
-            sim.step().unwrap();
-        }
-        let (start, dt) = (sim.imu(), sim.config().dt);
-        // After 40 steps of settling, the push starts 10 steps later (at 50 ms): the torso's
-        // turn rate jumps there, and so must the
-        // gyro (one step old, it jumped a step later).
-        let (gyro, turn) = gyro::first_rate_jumps(start, dt, 100, 0.005, || {
+        sim.add_push(gyro::pelvis_push(pelvis, [8.0, 8.0, 0.0]))
+            .unwrap();
+        let dt = sim.config().dt;
+        gyro::assert_gyro_sees_the_push_at_once(dt, &format!("{plane:?}"), || {
             sim.step().unwrap();
             sim.imu()
         });
-        assert_eq!(turn, Some(10), "{plane:?}");
-        assert_eq!(gyro, turn, "{plane:?}");
     }
 }
