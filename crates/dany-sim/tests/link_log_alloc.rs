@@ -15,17 +15,8 @@ fn recording_a_3d_log_row_allocates_nothing() {
         sim.step().unwrap();
     }
     sim.reserve_log(100);
-    let before = common::allocations();
-    for _ in 0..100 {
-        sim.record();
-    }
-    let after = common::allocations();
-    assert_eq!(
-        after - before,
-        0,
-        "{} allocations in 100 rows",
-        after - before
-    );
+    let n = common::allocations_in(|| (0..100).for_each(|_| sim.record()));
+    assert_eq!(n, 0, "{n} allocations in 100 rows");
     assert_eq!(sim.log().rows(), 100);
     let n = sim.robot().links.len();
     assert_eq!(sim.link_poses().len(), n);
@@ -40,17 +31,8 @@ fn recording_a_planar_log_row_allocates_nothing() {
             sim.step().unwrap();
         }
         sim.reserve_log(100);
-        let before = common::allocations();
-        for _ in 0..100 {
-            sim.record();
-        }
-        let after = common::allocations();
-        assert_eq!(
-            after - before,
-            0,
-            "{} allocations in 100 rows",
-            after - before
-        );
+        let n = common::allocations_in(|| (0..100).for_each(|_| sim.record()));
+        assert_eq!(n, 0, "{plane:?}: {n} allocations in 100 rows");
         assert_eq!(sim.log().rows(), 100);
         assert_eq!(sim.link_poses().len(), sim.robot().links.len());
     }

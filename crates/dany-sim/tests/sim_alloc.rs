@@ -8,6 +8,33 @@ use dany_sim::{HoldPose, SensorModel, SimConfig, Simulation};
 #[global_allocator]
 static GLOBAL: common::Counting = common::Counting;
 
+/// Allocations in 200 controller ticks of `$sim` (after 50 physics steps), with every
+/// per-tick reading: sensor processing, the controller, ZMP, margins, IMU, COM, loads.
+macro_rules! tick_allocations {
+    ($sim:expr) => {{
+        let sim = &mut $sim;
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        let mut scratch = vec![0.0; 10];
+        for _ in 0..50 {
+            sim.step().unwrap();
+        }
+        common::allocations_in(|| {
+            for _ in 0..200 {
+                sim.process_sensors();
+                sim.control_tick(&mut hold, &mut scratch).unwrap();
+                let _ = (
+                    sim.zmp(),
+                    sim.support_margin(),
+                    sim.lateral_total(),
+                    sim.imu(),
+                    sim.com(),
+                    sim.true_foot_load(0),
+                );
+            }
+        })
+    }};
+}
+
 #[test]
 fn controller_tick_and_sensor_processing_allocate_nothing() {
     let config = SimConfig {
@@ -21,30 +48,18 @@ fn controller_tick_and_sensor_processing_allocate_nothing() {
         ..SimConfig::default()
     };
     let mut sim = Simulation::dany_walker(config).unwrap();
-    let mut hold = HoldPose::new(sim.targets().to_vec());
-    let mut scratch = vec![0.0; 10];
-    for _ in 0..50 {
-        sim.step().unwrap();
-    }
-    let before = common::allocations();
-    for _ in 0..200 {
-        sim.process_sensors();
-        sim.control_tick(&mut hold, &mut scratch).unwrap();
-        let _ = (
-            sim.zmp(),
-            sim.support_margin(),
-            sim.lateral_total(),
-            sim.imu(),
-            sim.com(),
-        );
-    }
-    let after = common::allocations();
-    assert_eq!(
-        after - before,
-        0,
-        "{} allocations in 200 ticks",
-        after - before
-    );
+    let n = tick_allocations!(sim);
+    assert_eq!(n, 0, "{n} allocations in 200 ticks");
+    // The walk's per-tick true-ZMP margins too.
+    let n = common::allocations_in(|| {
+        for k in 0..200 {
+            let _ = (
+                sim.true_support_margin(None),
+                sim.true_support_margin(Some(k % 2)),
+            );
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 200 true margins");
 }
 
 #[test]
@@ -59,37 +74,16 @@ fn planar_controller_tick_and_sensor_processing_allocate_nothing() {
     };
     for plane in [dany_sim::Plane::Sagittal, dany_sim::Plane::Frontal] {
         let mut sim = dany_sim::PlanarSimulation::dany_walker(plane, config.clone()).unwrap();
-        let mut hold = HoldPose::new(sim.targets().to_vec());
-        let mut scratch = vec![0.0; 10];
-        for _ in 0..50 {
-            sim.step().unwrap();
-        }
-        let before = common::allocations();
-        for _ in 0..200 {
-            sim.process_sensors();
-            sim.control_tick(&mut hold, &mut scratch).unwrap();
-            let _ = (
-                sim.zmp(),
-                sim.support_margin(),
-                sim.lateral_total(),
-                sim.imu(),
-                sim.com(),
-            );
-        }
-        let after = common::allocations();
-        assert_eq!(
-            after - before,
-            0,
-            "{plane:?}: {} allocations",
-            after - before
-        );
+        let n = tick_allocations!(sim);
+        assert_eq!(n, 0, "{plane:?}: {n} allocations");
     }
 }
 
 #[test]
 fn the_counter_sees_allocations() {
-    // The allocator really counts: building a simulation allocates.
-    let before = common::allocations();
-    let _sim = Simulation::dany_walker(SimConfig::default()).unwrap();
-    assert!(common::allocations() > before);
+    // The allocator and `allocations_in` really count: building a simulation allocates.
+    let n = common::allocations_in(|| {
+        let _sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    });
+    assert!(n > 0);
 }

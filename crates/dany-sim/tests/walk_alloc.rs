@@ -27,25 +27,25 @@ fn walk_tick_allocates_nothing() {
     ];
     let cops = vec![Some([0.025, 0.0]), Some([0.025, 0.0])];
     let mut targets = targets0.clone();
-    let before = common::allocations();
-    // 25 s of ticks: settle, every phase of the walk, and after its end.
-    for k in 0..2500 {
-        let input = ControlInput {
-            time: k as f64 * 0.01,
-            period: 0.01,
-            joint_positions: &q,
-            joint_velocities: &qd,
-            joint_targets: &targets0,
-            sensor_forces: &forces,
-            sensor_points: &points,
-            foot_cop: &cops,
-            lateral_total: Some(0.0),
-            zmp: Some([0.025, 0.0]),
-            imu: Imu::default(),
-        };
-        c.tick(&input, &mut targets).unwrap();
-    }
-    let after = common::allocations();
-    assert_eq!(after - before, 0, "allocations in 2500 ticks");
+    let n = common::allocations_in(|| {
+        // 25 s of ticks: settle, every phase of the walk, and after its end.
+        for k in 0..2500 {
+            let input = ControlInput {
+                time: k as f64 * 0.01,
+                period: 0.01,
+                joint_positions: &q,
+                joint_velocities: &qd,
+                joint_targets: &targets0,
+                sensor_forces: &forces,
+                sensor_points: &points,
+                foot_cop: &cops,
+                lateral_total: Some(0.0),
+                zmp: Some([0.025, 0.0]),
+                imu: Imu::default(),
+            };
+            c.tick(&input, &mut targets).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 2500 ticks");
     assert!(targets.iter().all(|t| t.is_finite()));
 }

@@ -33,3 +33,10 @@ unsafe impl GlobalAlloc for Counting {
 pub fn allocations() -> usize {
     ALLOCS.with(|a| a.get())
 }
+
+/// Allocations (and reallocations) made by the current thread while running `f`.
+pub fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = allocations();
+    f();
+    allocations() - before
+}
