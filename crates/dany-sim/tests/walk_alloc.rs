@@ -1,51 +1,97 @@
-//! The walk controller's tick allocates nothing (a counting global allocator).
+//! The 3D and sagittal walk controllers' ticks allocate nothing (a counting global
+//! allocator), and neither does the sagittal margin read after every tick.
 
 mod common;
 
 use dany_sim::controller::{ControlInput, Controller, Imu};
+use dany_sim::planar::{PlanarSimulation, Plane};
 use dany_sim::walk::{WalkController, WalkParams};
+use dany_sim::walk_sagittal::{SagittalWalkController, SagittalWalkParams, sagittal_true_margin};
 use dany_sim::{SimConfig, Simulation};
 
 #[global_allocator]
 static GLOBAL: common::Counting = common::Counting;
 
+/// A robot standing still on its sensors, as a controller sees it.
+struct Standing {
+    q: Vec<f64>,
+    targets: Vec<f64>,
+    forces: Vec<f64>,
+    points: Vec<[f64; 2]>,
+    cop: [f64; 2],
+}
+
+impl Standing {
+    /// Allocations in 2500 ticks of 10 ms (25 s: the settle, every phase of the walk, and
+    /// after its end) of `tick`, given the input, the targets to write and the tick index.
+    fn allocations_in_ticks(
+        &self,
+        mut tick: impl FnMut(&ControlInput<'_>, &mut [f64], usize),
+    ) -> usize {
+        let qd = vec![0.0; self.q.len()];
+        let cops = vec![Some(self.cop), Some(self.cop)];
+        let mut targets = self.targets.clone();
+        let n = common::allocations_in(|| {
+            for k in 0..2500 {
+                let input = ControlInput {
+                    time: k as f64 * 0.01,
+                    period: 0.01,
+                    joint_positions: &self.q,
+                    joint_velocities: &qd,
+                    joint_targets: &self.targets,
+                    sensor_forces: &self.forces,
+                    sensor_points: &self.points,
+                    foot_cop: &cops,
+                    lateral_total: Some(0.0),
+                    zmp: Some(self.cop),
+                    imu: Imu::default(),
+                };
+                tick(&input, &mut targets, k);
+            }
+        });
+        assert!(targets.iter().all(|t| t.is_finite()));
+        n
+    }
+}
+
 #[test]
 fn walk_tick_allocates_nothing() {
     let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
     let mut c = WalkController::new(WalkParams::DANY_WALKER, &sim).unwrap();
-    let q = sim.joint_positions().to_vec();
-    let qd = vec![0.0; q.len()];
-    let targets0 = sim.targets().to_vec();
-    let forces = vec![2.45; 6];
-    let points: Vec<[f64; 2]> = vec![
-        [-0.035, 0.0],
-        [0.055, 0.025],
-        [0.055, -0.025],
-        [-0.035, 0.0],
-        [0.055, -0.025],
-        [0.055, 0.025],
-    ];
-    let cops = vec![Some([0.025, 0.0]), Some([0.025, 0.0])];
-    let mut targets = targets0.clone();
-    let n = common::allocations_in(|| {
-        // 25 s of ticks: settle, every phase of the walk, and after its end.
-        for k in 0..2500 {
-            let input = ControlInput {
-                time: k as f64 * 0.01,
-                period: 0.01,
-                joint_positions: &q,
-                joint_velocities: &qd,
-                joint_targets: &targets0,
-                sensor_forces: &forces,
-                sensor_points: &points,
-                foot_cop: &cops,
-                lateral_total: Some(0.0),
-                zmp: Some([0.025, 0.0]),
-                imu: Imu::default(),
-            };
-            c.tick(&input, &mut targets).unwrap();
-        }
+    let standing = Standing {
+        q: sim.joint_positions().to_vec(),
+        targets: sim.targets().to_vec(),
+        forces: vec![2.45; 6],
+        points: vec![
+            [-0.035, 0.0],
+            [0.055, 0.025],
+            [0.055, -0.025],
+            [-0.035, 0.0],
+            [0.055, -0.025],
+            [0.055, 0.025],
+        ],
+        cop: [0.025, 0.0],
+    };
+    let n = standing.allocations_in_ticks(|input, targets, _| c.tick(input, targets).unwrap());
+    assert_eq!(n, 0, "{n} allocations in 2500 ticks");
+}
+
+#[test]
+fn sagittal_walk_tick_allocates_nothing() {
+    let sim = PlanarSimulation::dany_walker(Plane::Sagittal, SimConfig::default()).unwrap();
+    let mut c = SagittalWalkController::new(SagittalWalkParams::DANY_WALKER, &sim).unwrap();
+    let standing = Standing {
+        q: sim.joint_positions().to_vec(),
+        targets: sim.targets().to_vec(),
+        forces: vec![3.7; 4],
+        points: vec![[-0.035, 0.0], [0.055, 0.0], [-0.035, 0.0], [0.055, 0.0]],
+        cop: [0.01, 0.0],
+    };
+    let mut margins = 0.0;
+    let n = standing.allocations_in_ticks(|input, targets, k| {
+        c.tick(input, targets).unwrap();
+        margins += sagittal_true_margin(&sim, Some(k % 2)).map_or(0.0, |m| m.1);
     });
     assert_eq!(n, 0, "{n} allocations in 2500 ticks");
-    assert!(targets.iter().all(|t| t.is_finite()));
+    assert!(margins.is_finite());
 }
