@@ -479,8 +479,12 @@ impl PlanarSimulation {
         let n_s = model.sensors.len();
         let bank = SensorBank::new(config.sensor.clone(), n_s, config.dt, config.seed)?;
 
-        // As in 3D: heights above the floor line (normal n), the lowest sensor lifted to
-        // a tenth of a millimetre above it.
+        // As in 3D: the home pose turned with the floor as it is at t = 0 (feet flat on a
+        // slope), heights above the floor line (normal n), the lowest sensor lifted to a
+        // tenth of a millimetre above it.
+        let start_angle = plane.tilt_sign() * config.floor.angle_at(0.0);
+        let (sa, ca) = start_angle.sin_cos();
+        let turn = |p: [f64; 2]| [ca * p[0] - sa * p[1], sa * p[0] + ca * p[1]];
         let n0 = floor_normal(&config.floor, plane, 0.0);
         let height = |p: [f64; 2]| n0[0] * p[0] + n0[1] * p[1];
         let lowest = model
@@ -488,11 +492,11 @@ impl PlanarSimulation {
             .iter()
             .map(|s| {
                 let o = model.bodies[model.feet[s.foot].body].origin;
-                height([o[0] + s.point[0], o[1] + s.point[1]])
+                height(turn([o[0] + s.point[0], o[1] + s.point[1]]))
             })
             .fold(f64::INFINITY, f64::min);
         let lift = (1e-4 - lowest) / n0[1];
-        let root = model.bodies[0].origin;
+        let root = turn(model.bodies[0].origin);
         let home_height = height([root[0], root[1] + lift]);
 
         let mut world = PhysicsWorld::new();
@@ -502,14 +506,15 @@ impl PlanarSimulation {
         // As in 3D: recompute contacts every step (a tilting floor moves the normals).
         world.integration_parameters.contact_recycling = false;
 
+        // As in 3D: a massless half-plane through the body origin, no edges.
         let floor_body = world.insert_body(
             RigidBodyBuilder::kinematic_position_based()
                 .rotation((plane.tilt_sign() * config.floor.angle_at(0.0)) as f32)
                 .can_sleep(false),
         );
         let floor_collider = world.insert_collider(
-            ColliderBuilder::cuboid(2.0, 0.05)
-                .translation(Vector::new(0.0, -0.05))
+            ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
+                .density(0.0)
                 .friction(config.friction as f32)
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .restitution(0.0)
@@ -524,8 +529,10 @@ impl PlanarSimulation {
         let mut bodies = Vec::with_capacity(model.bodies.len());
         for b in &model.bodies {
             let mprops = MassProperties::new(v2(b.com), b.mass as f32, b.inertia as f32);
+            let o = turn(b.origin);
             let rb = RigidBodyBuilder::dynamic()
-                .translation(Vector::new(b.origin[0] as f32, (b.origin[1] + lift) as f32))
+                .translation(Vector::new(o[0] as f32, (o[1] + lift) as f32))
+                .rotation(start_angle as f32)
                 .additional_mass_properties(mprops)
                 .can_sleep(false);
             bodies.push(world.insert_body(rb));

@@ -113,6 +113,15 @@ impl Floor {
         }
     }
 
+    /// The floor's rotation at time `t` \[s\] (identity for a flat floor).
+    pub(crate) fn rotation_f64(&self, t: f64) -> UnitQuaternion<f64> {
+        let axis = match self.axis() {
+            TiltAxis::X => Vector3::x_axis(),
+            TiltAxis::Y => Vector3::y_axis(),
+        };
+        UnitQuaternion::from_axis_angle(&axis, self.angle_at(t))
+    }
+
     fn rotation(&self, t: f64) -> Rotation {
         let a = self.angle_at(t) as f32;
         match self.axis() {
@@ -712,6 +721,14 @@ impl Simulation {
             );
             link_pose[j.child] = link_pose[j.parent] * local;
         }
+        // The robot stands aligned with the floor as it is at t = 0: on a slope (or a tilt
+        // profile that starts tilted) the home pose is turned with the floor about its axis,
+        // feet flat on it, as held joints stand on a floor ramped to that angle. (An upright
+        // start dropped the downhill foot onto its edge: 10 degrees fell in 0.5 s.)
+        let floor_rot = config.floor.rotation_f64(0.0);
+        for p in &mut link_pose {
+            *p = floor_rot * *p;
+        }
         // Heights above the floor plane (through the origin, normal n), sloped or not.
         let n0 = config.floor.normal(0.0);
         let lowest = robot
@@ -750,15 +767,20 @@ impl Simulation {
                 .natural_frequency = f;
         }
 
-        // Floor: a kinematic slab whose top face passes through the body origin.
+        // Floor: a kinematic half-space whose boundary plane passes through the body origin,
+        // the point the floor turns about. It has no edges, and no mass: its centre of mass
+        // is the body origin, so the contacts see a surface point move as the floor's
+        // rotation about its axis says. (A 10 cm slab of density 1 put the centre of mass
+        // 5 cm below the surface: the contacts turned about it, and the feet slid across a
+        // tilting floor by 50 mm per radian.)
         let floor_body = world.insert_body(
             RigidBodyBuilder::kinematic_position_based()
                 .rotation(Vector::ZERO)
                 .can_sleep(false),
         );
         let floor_collider = world.insert_collider(
-            ColliderBuilder::cuboid(2.0, 2.0, 0.05)
-                .translation(Vector::new(0.0, 0.0, -0.05))
+            ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vector::Z))
+                .density(0.0)
                 .friction(config.friction as f32)
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .restitution(0.0)

@@ -463,15 +463,43 @@ fn on_a_slope_the_robot_starts_just_above_the_floor() {
             ..SimConfig::default()
         })
         .unwrap();
-        let lowest = sim
-            .sensor_positions()
-            .iter()
-            .map(|p| n.dot(&nalgebra::Vector3::from(*p)))
-            .fold(f64::INFINITY, f64::min);
-        assert!(
-            (lowest - 1e-4).abs() < 1e-6,
-            "{axis:?}: lowest sensor {lowest} m"
-        );
+        // Feet flat on the slope: every sensor a tenth of a millimetre above it.
+        for p in sim.sensor_positions() {
+            let h = n.dot(&nalgebra::Vector3::from(*p));
+            assert!((h - 1e-4).abs() < 1e-6, "{axis:?}: a sensor at {h} m");
+        }
+    }
+}
+
+#[test]
+fn the_robot_stands_on_a_fixed_slope_it_starts_aligned_with() {
+    // Held joints on a 10 degree slope, started with the feet flat on it (as a floor ramped
+    // to 10 degrees leaves them), stand; started upright, the downhill foot landed on its
+    // edge and the robot fell in 0.49 s.
+    for axis in [TiltAxis::X, TiltAxis::Y] {
+        for sign in [1.0, -1.0] {
+            let floor = Floor::Slope {
+                axis,
+                angle: sign * 10f64.to_radians(),
+            };
+            let mut sim = Simulation::dany_walker(SimConfig {
+                floor,
+                ..SimConfig::default()
+            })
+            .unwrap();
+            let before = feet_on_floor(&sim, axis);
+            let mut hold = HoldPose::new(sim.targets().to_vec());
+            let stats = sim.run(2.0, &mut hold, None).unwrap();
+            assert!(!stats.fell, "{axis:?} {sign}");
+            let slide = feet_on_floor(&sim, axis) - before;
+            assert!(
+                slide.x.hypot(slide.y) < 1e-3,
+                "{axis:?} {sign}: slid {slide:?} m"
+            );
+            let total: f64 = sim.true_sensor_forces().iter().sum();
+            let expect = 1.5 * G * 10f64.to_radians().cos();
+            assert!((total - expect).abs() < 0.02 * expect, "{total} N");
+        }
     }
 }
 
@@ -482,4 +510,54 @@ fn time_counts_steps_exactly() {
         sim.step().unwrap();
     }
     assert_eq!(sim.time(), 1.0);
+}
+
+/// The mean sensor position in the floor's own frame (the floor turns about its tilt axis
+/// through the world origin, on its surface) \[m\].
+fn feet_on_floor(sim: &Simulation, axis: TiltAxis) -> nalgebra::Vector3<f64> {
+    let unit = match axis {
+        TiltAxis::X => nalgebra::Vector3::x_axis(),
+        TiltAxis::Y => nalgebra::Vector3::y_axis(),
+    };
+    let r = nalgebra::Rotation3::from_axis_angle(&unit, sim.floor_angle());
+    let p = sim.sensor_positions();
+    let sum = p.iter().fold(nalgebra::Vector3::zeros(), |a, q| {
+        a + nalgebra::Vector3::from(*q)
+    });
+    r.inverse() * (sum / p.len() as f64)
+}
+
+#[test]
+fn feet_do_not_slide_across_a_tilting_floor() {
+    // The floor ramps 0 -> 5 degrees over 1 s, about each axis and with either sign. A point
+    // of its surface moves with the floor's rotation about the tilt axis: held joints on a
+    // friction of 1 (tan 5 degrees = 0.09) do not slide. (The floor's contacts once turned
+    // about the centre of its 10 cm slab: 50 mm of slide per radian of tilt, 4.4 mm here.)
+    for axis in [TiltAxis::X, TiltAxis::Y] {
+        for sign in [1.0, -1.0] {
+            let floor = Floor::Tilt {
+                axis,
+                times: vec![0.3, 1.3],
+                angles: vec![0.0, sign * 5f64.to_radians()],
+            };
+            let mut sim = Simulation::dany_walker(SimConfig {
+                floor,
+                ..SimConfig::default()
+            })
+            .unwrap();
+            let mut hold = HoldPose::new(sim.targets().to_vec());
+            sim.run(0.3, &mut hold, None).unwrap();
+            let before = feet_on_floor(&sim, axis);
+            let stats = sim.run(1.3, &mut hold, None).unwrap();
+            assert!(!stats.fell);
+            let slide = feet_on_floor(&sim, axis) - before;
+            let across = (slide.x.powi(2) + slide.y.powi(2)).sqrt();
+            println!("{axis:?} {sign:+}: slide {:.4} mm", across * 1e3);
+            assert!(
+                across < 0.3e-3,
+                "{axis:?} {sign}: feet slid {:.3} mm across the floor",
+                across * 1e3
+            );
+        }
+    }
 }

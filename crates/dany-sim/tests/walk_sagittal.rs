@@ -242,3 +242,15 @@ fn controller_reset_starts_the_settle_over() {
     c.reset();
     assert_eq!(c.gait_time(7.0), -0.5);
 }
+
+#[test]
+fn a_hundred_steps_walk_on_a_floor_without_edges() {
+    // The floor is a half-plane: 100 steps of 3 cm (about 3 m) do not walk off it (the
+    // 4 m floor box of before ended 2 m from the start).
+    let mut p = SagittalWalkParams::DANY_WALKER;
+    p.gait.steps = 100;
+    let (r, _) = walk_sagittal_dany_walker(SimConfig::default(), &p, None).unwrap();
+    assert!(!r.fell, "{r:#?}");
+    assert_eq!(r.steps, 100, "{r:#?}");
+    assert!(r.distance > 2.5, "{r:#?}");
+}
