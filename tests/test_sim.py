@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import dany
@@ -189,15 +190,39 @@ def test_controller_exception_propagates_as_it_is() -> None:
         Simulation().run(0.05, broken)
 
 
-def _mujoco_standing(sim: Simulation, seconds: float) -> tuple[np.ndarray, np.ndarray]:
-    """The same model file standing in MuJoCo: per-sensor normal forces [N] and positions."""
-    mujoco = pytest.importorskip("mujoco", reason="the MuJoCo cross-check needs `pip install dany[mujoco]`")
+def _mujoco():  # noqa: ANN202 (the module)
+    """MuJoCo, the independent engine of the cross-checks: required where the test setup
+    installed it (scripts/test.sh sets DANY_REQUIRE_MUJOCO), else the test is skipped."""
+    if os.environ.get("DANY_REQUIRE_MUJOCO"):
+        import mujoco
+
+        return mujoco
+    return pytest.importorskip("mujoco", reason="the MuJoCo cross-check needs `pip install dany[mujoco]`")
+
+
+def _mujoco_standing(
+    sim: Simulation, seconds: float, tilt: tuple[float, float] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The same model file standing in MuJoCo: per-sensor normal forces [N] and positions.
+
+    `tilt` = (ramp end [s], angle [rad]): the floor turns about the world x axis through the
+    origin from 0 at t = 0 to `angle` at the ramp's end, then holds (a hinged floor body
+    whose angle and rate are prescribed every step, so contacts see its velocity).
+    """
+    mujoco = _mujoco()
     src = (Path(__file__).parents[1] / "crates/dany-sim/models/dany_walker.urdf").read_text()
     spec = mujoco.MjSpec.from_string(src)
     spec.body("pelvis").add_freejoint()
-    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1, 1, 0.1])
+    floor = spec.worldbody.add_body(name="floor")
+    floor.add_joint(name="floor_tilt", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
+    floor.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[1, 1, 0.05], pos=[0, 0, -0.05], mass=100.0)
     spec.option.timestep = sim.dt
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    # MuJoCo's soft friction creeps under a steady tangential load (1.3 mm/s on a 5 degree
+    # floor with the defaults): elliptic cones and a high impratio make it stick, as
+    # Coulomb friction with mu = 1 does.
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = 100.0
     for j in sim.joint_names:
         # The servo of the model's dany:servo element and <limit effort>.
         spec.joint(j).armature = 0.001
@@ -215,14 +240,20 @@ def _mujoco_standing(sim: Simulation, seconds: float) -> tuple[np.ndarray, np.nd
     d.ctrl[:] = home
     d.qpos[:3] = sim.base_pose[0]
     d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+    hinge_q, hinge_v = m.joint("floor_tilt").qposadr[0], m.joint("floor_tilt").dofadr[0]
     for _ in range(round(seconds / sim.dt)):
+        if tilt is not None:
+            end, angle = tilt
+            t = d.time + sim.dt
+            d.qpos[hinge_q] = angle * min(t / end, 1.0)
+            d.qvel[hinge_v] = angle / end if t < end else 0.0
         mujoco.mj_step(m, d)
     forces = np.zeros(len(sim.sensor_names))
     points = np.zeros((len(sim.sensor_names), 2))
     out = np.zeros(6)
     for i in range(d.ncon):
         c = d.contact[i]
-        g = c.geom2 if m.geom(c.geom1).type == mujoco.mjtGeom.mjGEOM_PLANE else c.geom1
+        g = c.geom2 if m.geom(c.geom1).bodyid[0] == m.body("floor").id else c.geom1
         name = m.geom(g).name.removesuffix("_sensor")
         k = sim.sensor_names.index(name)
         mujoco.mj_contactForce(m, d, i, out)
@@ -231,20 +262,40 @@ def _mujoco_standing(sim: Simulation, seconds: float) -> tuple[np.ndarray, np.nd
     return forces, points
 
 
+def _our_forces_and_cop(sim: Simulation) -> tuple[np.ndarray, np.ndarray]:
+    log = sim.log()
+    ours = np.array([log[f"force/{s}"][-1] for s in sim.sensor_names])
+    return ours, np.array([log["zmp_x"][-1], log["zmp_y"][-1]])
+
+
 def test_mujoco_cross_check_standing() -> None:
     sim = Simulation()
     mj_forces, mj_points = _mujoco_standing(sim, 1.5)
     sim.run(1.5)
-    log = sim.log()
-    ours = np.array([log[f"force/{s}"][-1] for s in sim.sensor_names])
+    ours, our_cop = _our_forces_and_cop(sim)
     mg = sim.total_mass * G
     assert abs(mj_forces.sum() - mg) < 0.01 * mg
     assert abs(ours.sum() - mj_forces.sum()) < 0.01 * mg
     mj_cop = (mj_forces[:, None] * mj_points).sum(axis=0) / mj_forces.sum()
-    our_cop = np.array([log["zmp_x"][-1], log["zmp_y"][-1]])
     assert np.hypot(*(mj_cop - our_cop)) < 1e-3, (mj_cop, our_cop)
     left = [s.startswith("left") for s in sim.sensor_names]
     assert abs(ours[left].sum() / ours.sum() - mj_forces[left].sum() / mj_forces.sum()) < 0.02
+
+
+def test_mujoco_cross_check_on_a_tilting_floor() -> None:
+    # The floor ramps 0 -> 5 degrees about x over 1 s and holds for 0.5 s. The CoP in the
+    # world agrees with MuJoCo's to 1 mm (before the floor fix the feet slid 4.5 mm
+    # downhill across the floor and the CoPs were 4.3 mm apart).
+    angle = math.radians(5.0)
+    sim = Simulation(floor="tilt", floor_axis="x", floor_times=[0.0, 1.0], floor_angles=[0.0, angle])
+    mj_forces, mj_points = _mujoco_standing(sim, 1.5, tilt=(1.0, angle))
+    sim.run(1.5)
+    ours, our_cop = _our_forces_and_cop(sim)
+    mg = sim.total_mass * G
+    assert abs(mj_forces.sum() - mg * math.cos(angle)) < 0.02 * mg
+    assert abs(ours.sum() - mj_forces.sum()) < 0.02 * mg
+    mj_cop = (mj_forces[:, None] * mj_points).sum(axis=0) / mj_forces.sum()
+    assert np.hypot(*(mj_cop - our_cop)) < 1e-3, (mj_cop, our_cop)
 
 
 @pytest.mark.parametrize("dim", ["sagittal", "frontal"])

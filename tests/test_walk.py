@@ -59,12 +59,12 @@ def test_no_feed_forward_falls_open_loop_and_walks_badly_closed_loop() -> None:
 def test_balance_on_beats_off_on_a_slope() -> None:
     on, _ = walk(steps=4, slope=math.radians(3.0))
     off, _ = walk(steps=4, slope=math.radians(3.0), balance=False)
-    # The open-loop gait walks the 3 degree frontal slope on the edge of its stance foot
-    # (64 % inside); the loop learns the slope over the first steps (81 % in 4 steps, 92 %
-    # in 10).
-    assert not on["fell"] and on["single_support_inside_share"] >= 0.75
-    assert off["fell"] or off["single_support_inside_share"] < 0.7
-    assert on["single_support_inside_share"] > off["single_support_inside_share"] + 0.1
+    # Started with the feet flat on the 3 degree frontal slope, the open-loop gait walks on
+    # the edge of its stance foot (71 % inside in 4 steps, 62 % in 10); the loop keeps the
+    # ZMP inside for 97 % in 4 steps (99 % in 10).
+    assert not on["fell"] and on["single_support_inside_share"] >= 0.95
+    assert off["fell"] or off["single_support_inside_share"] < 0.8
+    assert on["single_support_inside_share"] > off["single_support_inside_share"] + 0.2
     assert off["max_phi"] == 0.0
 
 

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  The Dany walker: the default robot of the Dany simulator (DESIGN.md section 4).
+  The Dany walker: the default robot of the Dany simulator (docs/robot.md).
 
   A small hobby-servo biped of 1.5 kg and about 0.34 m: a pelvis/torso of 0.5 kg and two legs
   of five revolute joints each, top to bottom hip roll (about +x), hip pitch (+y), knee (+y),

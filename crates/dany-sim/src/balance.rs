@@ -7,8 +7,8 @@
 //! leaning left gives a positive total), which is undefined as soon as one foot unloads;
 //! set point 0 when standing. The correction φ [rad] is applied to both
 //! legs as a parallelogram, hip_roll = home + φ and ankle_roll = home − φ, which keeps the
-//! feet flat and the pelvis parallel to the floor (DESIGN.md section 8: correcting hips or
-//! ankles alone failed in the prototype). φ > 0 rolls the legs so the pelvis, and with it
+//! feet flat and the pelvis parallel to the floor (correcting hips or ankles alone failed in
+//! a soft-servo prototype of this loop). φ > 0 rolls the legs so the pelvis, and with it
 //! the centre of mass, moves to the right (−y): it lowers the lateral total.
 //!
 //! The laws: the incremental fuzzy PD accumulated into φ within ±`phi_limit` (erratum E7:
@@ -120,8 +120,7 @@ impl LateralSignal {
     }
 }
 
-/// A torso (IMU) term added to the ZMP law's correction (not in the chapter; DESIGN.md
-/// section 8 and issue 5): φ = φ_zmp − (`roll_gain`·roll + `rate_gain`·ω_x), with roll the
+/// A torso (IMU) term added to the ZMP law's correction (not in the chapter): φ = φ_zmp − (`roll_gain`·roll + `rate_gain`·ω_x), with roll the
 /// torso's roll from vertical \[rad\] and ω_x the gyroscope's roll rate \[rad/s\].
 ///
 /// Why it helps: with both feet flat the parallelogram keeps the pelvis parallel to the
@@ -485,7 +484,7 @@ pub const IMU_TUNED: ImuFeedback = ImuFeedback {
     rate_gain: 0.03,
 };
 
-/// The PID baseline \[4.34\], integral-dominant with anti-windup (DESIGN.md section 8):
+/// The PID baseline \[4.34\], integral-dominant with anti-windup:
 /// Kp [rad/m], Ki [rad/(m·s)], Kd [rad·s/m] at 100 Hz.
 pub const PID_TUNED: PidParams = PidParams::new(0.0, 2.0, 0.0, 0.01);
 

@@ -1,6 +1,6 @@
 //! The robot model: a URDF file with a small Dany extension, read into [`Robot`].
 //!
-//! The default robot (the Dany walker, DESIGN.md section 4) is
+//! The default robot (the Dany walker, described in `docs/robot.md`) is
 //! `crates/dany-sim/models/dany_walker.urdf`, embedded in the library with `include_str!`
 //! so that it ships inside the Python wheel. The file's header comment documents the
 //! `dany:` extension elements (servo parameters, force-sensor points, home pose).

@@ -1,7 +1,7 @@
 //! Walking (chapter section 5.6, Figure 5.21): the gait's cubic trajectories
 //! \[4.55\]–\[4.61\] through the leg inverse kinematics drive the pitch joints, and the
 //! incremental fuzzy PD (section 5.5.4) tracks a lateral ZMP set point that follows the
-//! gait phase on the roll joints, on the same controller tick (DESIGN.md section 5).
+//! gait phase on the roll joints, on the same controller tick.
 //!
 //! - [`WalkController`]: the per-tick controller (allocation-free);
 //! - [`run_walk`]: a whole walk in the simulator, measured as a [`WalkReport`] (steps,
@@ -16,7 +16,7 @@
 //! 2. [`LegGeometry::ik_world`] turns them into the five angles of each leg: hip pitch,
 //!    knee and ankle pitch from the sagittal geometry, hip and ankle roll from the lateral
 //!    geometry (the pelvis shifted over the stance foot; sole flat);
-//! 3. gravity feed-forward (DESIGN.md section 8): each joint target is offset by the
+//! 3. gravity feed-forward: each joint target is offset by the
 //!    static torque of the planned pose divided by that servo's stiffness, so that a
 //!    position servo of finite stiffness ends at the planned angle under load;
 //! 4. balance: φ from the fuzzy PD on the lateral ZMP error (set point: the gait's
@@ -165,7 +165,7 @@ impl Default for WalkSensing {
 /// How the balance loop's accumulated correction φ is kept over the walk.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BalanceMemory {
-    /// One φ for the whole walk (the prototype of DESIGN.md section 8): what was learnt
+    /// One φ for the whole walk (as in a soft-servo prototype of this loop): what was learnt
     /// over the left foot is carried over to the right foot, where it is wrong, and the
     /// loop has to unlearn it at every step.
     Single,
@@ -209,7 +209,7 @@ impl WalkParams {
         t_hold: 0.2,
     };
 
-    /// Fuzzy PD gains of the walk (DESIGN.md section 8: Gu = 0.004 rad per tick).
+    /// Fuzzy PD gains of the walk (Gu = 0.004 rad per tick).
     pub const DANY_WALKER_BALANCE: FuzzyPdParams = FuzzyPdParams {
         gu: 0.004,
         inc: 0.0004,
@@ -980,8 +980,7 @@ pub fn run_walk(
         if !stats.fell {
             tally.phase(phase);
         }
-        // The support polygon is the hull of the contacts that carry load (DESIGN.md,
-        // [4.8]): a swing foot still on the ground is part of it, but then its step does
+        // The support polygon is the hull of the contacts that carry load ([4.8]): a swing foot still on the ground is part of it, but then its step does
         // not count (`WalkTally::swing_load`).
         let m = sim.true_support_margin(None).unwrap_or(f64::NEG_INFINITY);
         tally.margin_all(m);
@@ -1127,7 +1126,7 @@ pub struct WalkPush {
     pub impulse: f64,
     /// Direction of the force.
     pub direction: PushDirection,
-    /// Duration of the push \[s\] (> 0; 0.05 as in the prototype of DESIGN.md section 8).
+    /// Duration of the push \[s\] (> 0; 0.05 by default).
     pub duration: f64,
     /// Start of the push in gait time \[s\] (>= 0: after the settle, 0 is the walk's start).
     pub at: f64,

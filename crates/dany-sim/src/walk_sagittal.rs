@@ -2,7 +2,7 @@
 //! the same gait as the 3D walk ([`crate::walk::WalkParams::DANY_WALKER_GAIT`]), its cubic
 //! hip and swing-foot trajectories \[4.55\]–\[4.61\] through the leg inverse kinematics,
 //! driving the pitch joints (hip pitch, knee, ankle pitch) of the sagittal
-//! [`PlanarSimulation`], with the gravity feed-forward of DESIGN.md section 8.
+//! [`PlanarSimulation`], with the gravity feed-forward of `crate::walk` (step 3 there).
 //!
 //! There is no lateral loop: in the sagittal plane the robot cannot fall sideways, so the
 //! gait's lateral pelvis shift and the fuzzy PD on the roll joints (frozen in this model)

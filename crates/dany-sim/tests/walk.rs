@@ -78,9 +78,9 @@ fn balance_loop_keeps_the_zmp_inside_on_a_frontal_slope() {
         frontal_slope(3.0),
     );
     assert!(!on.fell && on.steps == 6, "{on:?}");
-    // 87.5 % over 6 steps, 92.5 % over 10: the loop learns the slope over the first steps
-    // (from a start standing on the downhill foot's edge, not pushed out of the floor).
-    assert!(on.single_support_inside_share >= 0.85, "{on:?}");
+    // 98.1 % over 6 steps (98.9 % over 10), started with the feet flat on the slope; the
+    // open loop 66 %.
+    assert!(on.single_support_inside_share >= 0.95, "{on:?}");
     assert!(off.single_support_inside_share < 0.75, "{off:?}");
     assert!(off.worst_margin < 0.0, "{off:?}");
 }
@@ -118,7 +118,7 @@ fn balance_loop_corrects_a_short_lateral_shift() {
 
 #[test]
 fn without_gravity_feed_forward_the_soft_servos_sag_and_the_walk_fails() {
-    // DESIGN.md section 8: the stance leg sags under load without the feed-forward. The
+    // The stance leg sags under load without the feed-forward. The
     // open-loop gait falls; the balance loop (gated sensors) keeps it up, but the true ZMP
     // is inside for only about half of single support.
     let p = WalkParams {

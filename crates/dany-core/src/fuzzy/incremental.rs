@@ -39,8 +39,7 @@ pub struct FuzzyPdParams {
 }
 
 impl FuzzyPdParams {
-    /// The gains that balance the default robot on a tilting floor in simulation
-    /// (DESIGN.md section 8): Ge = 50 /m, Gr = 0.5 s/m, Gu = 0.006 rad, L = 1,
+    /// The gains that balance the default robot on a tilting floor in simulation: Ge = 50 /m, Gr = 0.5 s/m, Gu = 0.006 rad, L = 1,
     /// θ = 0.3, inc = 0.0005, at 100 Hz.
     pub const DANY_WALKER: Self = Self {
         ge: 50.0,

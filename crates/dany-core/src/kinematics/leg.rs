@@ -112,7 +112,7 @@ pub struct LegPoints {
 }
 
 impl LegGeometry {
-    /// The Dany walker (DESIGN.md s4): hips 0.08 m apart, thigh and shank 0.095 m,
+    /// The Dany walker: hips 0.08 m apart, thigh and shank 0.095 m,
     /// ankle 0.03 m above the sole; leg length 0.22 m.
     pub const DANY_WALKER: LegGeometry = LegGeometry {
         hip_y: 0.04,

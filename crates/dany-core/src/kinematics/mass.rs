@@ -32,7 +32,7 @@ pub struct BipedMassModel {
 }
 
 impl BipedMassModel {
-    /// The Dany walker's approximate masses (DESIGN.md s4): 1.5 kg in all, torso and
+    /// The Dany walker's approximate masses: 1.5 kg in all, torso and
     /// pelvis 0.5 kg with its COM 6 cm above the hip line, per leg 0.2 kg thigh,
     /// 0.15 kg shank (COMs mid-link), 0.15 kg foot (COM 2 cm under the ankle point).
     pub const DANY_WALKER: BipedMassModel = BipedMassModel {

@@ -1,6 +1,6 @@
 //! A whole walk: the chapter's single-support cubics \[4.55\]–\[4.61\] chained over N
 //! steps with alternating legs, joined by double-support phases, with a lateral weight
-//! shift and the planned ZMP set point (section 5.6, DESIGN.md sections 5 and 8).
+//! shift and the planned ZMP set point (section 5.6).
 
 use nalgebra::{Vector2, Vector3};
 
@@ -88,7 +88,7 @@ pub struct GaitParams {
     /// z_hs = z_he and zero end velocities, i.e. constant.
     pub hip_height: f64,
     /// Lateral weight shift: in single support the pelvis is at this multiple of the
-    /// stance foot's y [-], in [0, 3] (DESIGN.md s8: about 1.3).
+    /// stance foot's y [-], in [0, 3] (about 1.3 for the Dany walker).
     pub lateral_shift: f64,
     /// Distance between the feet's centre lines in y [m] > 0.
     pub foot_spacing: f64,
@@ -106,7 +106,7 @@ pub struct GaitParams {
 }
 
 impl GaitParams {
-    /// A slow, quasi-static walk of the Dany walker (DESIGN.md s8): 4 steps of 3 cm,
+    /// A slow, quasi-static walk of the Dany walker: 4 steps of 3 cm,
     /// T = 1.8 s, T_s = 0.8 s, apex 12 mm at T_m = 0.4 s, pelvis at 1.3x the stance
     /// foot's y, hip 0.2 m high.
     pub const DANY_WALKER: GaitParams = GaitParams {

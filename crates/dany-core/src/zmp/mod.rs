@@ -17,7 +17,7 @@
 //! | \[4.9\] one foot's centre of pressure from its sensors | [`centre_of_pressure`] |
 //! | \[4.10\] the lateral total of two feet | [`lateral_total`]; the physical two-foot ZMP: [`combined`] |
 //!
-//! Where the code departs from the printed formulas (DESIGN.md errata E1–E5), the
+//! Where the code departs from the printed formulas (errata E1–E5, listed in the README), the
 //! function's documentation says so.
 //!
 //! **Types.** Points are plain arrays, `[f64; 3]` (x, y, z) or `[f64; 2]` (x, y) in
