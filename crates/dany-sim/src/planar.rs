@@ -407,6 +407,22 @@ fn floor_normal(floor: &Floor, plane: Plane, t: f64) -> [f64; 2] {
 const GROUP_SENSOR: Group = Group::GROUP_1;
 const GROUP_FLOOR: Group = Group::GROUP_2;
 
+/// As the 3D `contact_force_on`: the force of a contact pair on collider `on` over the
+/// last step, in the plane (u, v) \[N\]; the friction impulse is along the solver's
+/// tangent, the normal direction turned by +90 degrees.
+fn contact_force_on(pair: &ContactPair, on: ColliderHandle, dt: f64) -> [f64; 2] {
+    let sign = if pair.collider1 == on { 1.0 } else { -1.0 };
+    let mut f = Vector::ZERO;
+    for m in pair.solver_manifolds() {
+        let dir = -m.data.normal;
+        let tangent = Vector::new(-dir.y, dir.x);
+        for p in &m.points {
+            f += dir * p.data.impulse + tangent * p.data.tangent_impulse[0];
+        }
+    }
+    [f.x, f.y].map(|c| sign * c as f64 / dt)
+}
+
 fn v2(p: [f64; 2]) -> Vector {
     Vector::new(p[0] as f32, p[1] as f32)
 }
@@ -434,6 +450,8 @@ pub struct PlanarSimulation {
     readings: Vec<f64>,
     sensor_local: Vec<[f64; 2]>,
     sensor_world: Vec<[f64; 3]>,
+    /// The floor's force on each sensor ball, world frame (see `Simulation`) \[N\].
+    contact_force: Vec<[f64; 3]>,
     sensor_u: Vec<f64>,
     foot_of_sensor: Vec<usize>,
     bank: SensorBank,
@@ -644,6 +662,7 @@ impl PlanarSimulation {
             readings: vec![0.0; n_s],
             sensor_local,
             sensor_world: vec![[0.0; 3]; n_s],
+            contact_force: vec![[0.0; 3]; n_s],
             sensor_u: vec![0.0; n_s],
             foot_of_sensor,
             bank,
@@ -942,10 +961,14 @@ impl PlanarSimulation {
         }
         let plane = self.model.plane;
         for (i, &c) in self.sensor_colliders.iter().enumerate() {
-            let f = match self.world.narrow_phase.contact_pair(c, self.floor_collider) {
-                Some(pair) => pair.total_impulse_magnitude() as f64 / dt,
-                None => 0.0,
+            let (f, force) = match self.world.narrow_phase.contact_pair(c, self.floor_collider) {
+                Some(pair) => {
+                    let [u, v] = contact_force_on(pair, c, dt);
+                    (pair.total_impulse_magnitude() as f64 / dt, plane.lift(u, v))
+                }
+                None => (0.0, [0.0; 3]),
             };
+            self.contact_force[i] = force;
             if !f.is_finite() || f > 1e5 {
                 return Err(self.unstable(
                     format!("sensor \"{}\"", self.model.sensors[i].name),

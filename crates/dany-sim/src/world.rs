@@ -349,6 +349,8 @@ pub struct Simulation {
     readings: Vec<f64>,
     sensor_local: Vec<[f64; 2]>,
     sensor_world: Vec<[f64; 3]>,
+    /// The floor's force on each sensor ball, world frame (normal and friction) \[N\].
+    contact_force: Vec<[f64; 3]>,
     foot_of_sensor: Vec<usize>,
     bank: SensorBank,
     // Per foot.
@@ -380,12 +382,35 @@ fn pose(iso: &Isometry3<f64>) -> Pose {
 const GROUP_SENSOR: Group = Group::GROUP_1;
 const GROUP_FLOOR: Group = Group::GROUP_2;
 
+/// The force of a contact pair on collider `on` over the last step, world frame \[N\]:
+/// the normal impulses along the manifold normal and the friction impulses, divided by
+/// `dt`. rapier keeps each contact's step total of the friction impulse in its tangent
+/// basis (not stored) and the last solver substep's friction impulse as a world vector:
+/// the force takes its direction from the latter and its size from the former (exact with
+/// one substep, the default).
+fn contact_force_on(pair: &ContactPair, on: ColliderHandle, dt: f64) -> [f64; 3] {
+    // The impulses act on collider1's body along −normal (normal: from 1 to 2).
+    let sign = if pair.collider1 == on { 1.0 } else { -1.0 };
+    let mut f = Vector::ZERO;
+    for m in pair.solver_manifolds() {
+        for p in &m.points {
+            f -= m.data.normal * p.data.impulse;
+            let w = p.data.warmstart_tangent_world;
+            let size = p.data.tangent_impulse.norm();
+            if size > 0.0 && w.length() > 0.0 {
+                f += w.normalize() * size;
+            }
+        }
+    }
+    [f.x, f.y, f.z].map(|c| sign * c as f64 / dt)
+}
+
 /// The methods that the 3D [`Simulation`] and the [`crate::PlanarSimulation`] share to the
 /// letter (state accessors, the log, targets, pushes, the sensor processing, the controller
 /// tick, the run loop and the [`crate::controller::Plant`] implementation), written once.
 /// Both types have the same state fields (`time`, `step`, `q`, `qd`, `targets`,
 /// `motor_targets`, `torque`, `readings`, `true_forces`, `sensor_local`, `sensor_world`,
-/// `foot_of_sensor`, `bank`, `foot_cop`, `pushes`, `link_world`, `log`, `robot`, `config`,
+/// `contact_force`, `foot_of_sensor`, `bank`, `foot_cop`, `pushes`, `link_world`, `log`, `robot`, `config`,
 /// `steps_per_tick`, `steps_per_log`) and provide `joint_limits(k)`, `imu()`, `zmp()`,
 /// `step()`, `record()` and `fallen()` themselves.
 macro_rules! shared_simulation_methods {
@@ -457,6 +482,56 @@ macro_rules! shared_simulation_methods {
             /// Each foot's centre of pressure in its own frame from the readings \[4.9\] \[m\].
             pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
                 &self.foot_cop
+            }
+
+            /// The foot (an index into the model's feet) that each sensor belongs to.
+            pub fn sensor_feet(&self) -> &[usize] {
+                &self.foot_of_sensor
+            }
+
+            /// The floor's force on each sensor over the last step, world frame: the
+            /// normal force ([`Self::true_sensor_forces`] is its size) plus friction \[N\].
+            pub fn contact_forces(&self) -> &[[f64; 3]] {
+                &self.contact_force
+            }
+
+            /// The ground-reaction wrench on foot `foot` (an index into the model's feet)
+            /// from its sensors' contact forces at their contact points: the force \[N\]
+            /// and the moment about the world origin \[N·m\], world frame. Zero for no
+            /// such foot.
+            pub fn foot_wrench(&self, foot: usize) -> ([f64; 3], [f64; 3]) {
+                let (mut f, mut m) = ([0.0; 3], [0.0; 3]);
+                for ((c, p), &k) in self
+                    .contact_force
+                    .iter()
+                    .zip(&self.sensor_world)
+                    .zip(&self.foot_of_sensor)
+                {
+                    if k != foot {
+                        continue;
+                    }
+                    for a in 0..3 {
+                        f[a] += c[a];
+                    }
+                    m[0] += p[1] * c[2] - p[2] * c[1];
+                    m[1] += p[2] * c[0] - p[0] * c[2];
+                    m[2] += p[0] * c[1] - p[1] * c[0];
+                }
+                (f, m)
+            }
+
+            /// The ZMP on the plane z = 0 of the true contact forces (normal and friction)
+            /// at the sensors' contact points, \[4.1\]–\[4.4\] (`dany_core::zmp::from_wrenches`)
+            /// \[m\]; `None` below 1 N of vertical load. On a flat floor it is the true
+            /// centre of pressure ([`Self::true_zmp`]).
+            pub fn wrench_zmp(&self) -> Option<[f64; 2]> {
+                dany_core::zmp::from_wrenches(
+                    &self.sensor_world,
+                    &self.contact_force,
+                    None,
+                    $crate::sensing::MIN_FORCE,
+                )
+                .ok()
             }
 
             /// The floor's current tilt angle \[rad\].
@@ -1003,6 +1078,7 @@ impl Simulation {
             readings: vec![0.0; n_s],
             sensor_local,
             sensor_world: vec![[0.0; 3]; n_s],
+            contact_force: vec![[0.0; 3]; n_s],
             foot_of_sensor,
             bank,
             foot_cop: vec![None; n_feet],
@@ -1374,10 +1450,14 @@ impl Simulation {
         }
         // Sensors.
         for (i, &c) in self.sensor_colliders.iter().enumerate() {
-            let f = match self.world.narrow_phase.contact_pair(c, self.floor_collider) {
-                Some(pair) => pair.total_impulse_magnitude() as f64 / dt,
-                None => 0.0,
+            let (f, force) = match self.world.narrow_phase.contact_pair(c, self.floor_collider) {
+                Some(pair) => (
+                    pair.total_impulse_magnitude() as f64 / dt,
+                    contact_force_on(pair, c, dt),
+                ),
+                None => (0.0, [0.0; 3]),
             };
+            self.contact_force[i] = force;
             if !f.is_finite() || f > 1e5 {
                 let name = self.robot.sensors[i].name.clone();
                 return Err(self.unstable(&format!("sensor \"{name}\""), &format!("force {f} N")));

@@ -561,3 +561,73 @@ fn feet_do_not_slide_across_a_tilting_floor() {
         }
     }
 }
+
+#[test]
+fn contact_forces_with_friction_hold_the_weight_on_a_slope() {
+    // Standing still on a 5 degree slope, the floor's forces on the sensors (normal and
+    // friction) add up to the weight, straight up; the normal parts are the sensor forces
+    // and carry m g cos(5°), friction the rest (m g sin(5°), uphill).
+    for axis in [TiltAxis::X, TiltAxis::Y] {
+        let angle = 5f64.to_radians();
+        let floor = Floor::Slope { axis, angle };
+        let n = floor.normal(0.0);
+        let sim = settle(
+            Robot::dany_walker().unwrap(),
+            SimConfig {
+                floor,
+                ..SimConfig::default()
+            },
+            1.0,
+        );
+        let mg = 1.5 * G;
+        let mut total = nalgebra::Vector3::zeros();
+        let mut friction = nalgebra::Vector3::zeros();
+        for (c, &fn_) in sim.contact_forces().iter().zip(sim.true_sensor_forces()) {
+            let c = nalgebra::Vector3::from(*c);
+            assert!(
+                (c.dot(&n) - fn_).abs() < 1e-3 * mg,
+                "{axis:?}: {c:?} vs {fn_} N"
+            );
+            total += c;
+            friction += c - n * c.dot(&n);
+        }
+        assert!(
+            (total - nalgebra::Vector3::new(0.0, 0.0, mg)).norm() < 0.01 * mg,
+            "{axis:?}: {total:?}"
+        );
+        // (The sensors' friction forces also pull against each other: only their sum is
+        // fixed by statics.)
+        let uphill = nalgebra::Vector3::new(0.0, 0.0, 1.0) - n * n.z;
+        assert!(
+            (friction.dot(&uphill.normalize()) - mg * angle.sin()).abs() < 0.02 * mg,
+            "{axis:?}: friction {friction:?} N"
+        );
+        // The feet's wrenches add up to the same force.
+        let feet: Vec<_> = (0..2).map(|k| sim.foot_wrench(k).0).collect();
+        for a in 0..3 {
+            assert!((feet[0][a] + feet[1][a] - total[a]).abs() < 1e-9);
+        }
+        // The ZMP of the whole contact wrench [4.1]–[4.4]: moment balance about it.
+        let z = sim.wrench_zmp().unwrap();
+        let (mut mx, mut my) = (0.0, 0.0);
+        for (c, p) in sim.contact_forces().iter().zip(sim.sensor_positions()) {
+            let r = [p[0] - z[0], p[1] - z[1], p[2]];
+            mx += r[1] * c[2] - r[2] * c[1];
+            my += r[2] * c[0] - r[0] * c[2];
+        }
+        assert!(mx.abs() < 1e-9 && my.abs() < 1e-9, "{axis:?}: {mx} {my}");
+    }
+}
+
+#[test]
+fn on_a_flat_floor_the_wrench_zmp_is_the_centre_of_pressure() {
+    let robot = Robot::dany_walker().unwrap();
+    let sim = settle(robot, SimConfig::default(), 1.0);
+    let (w, c) = (sim.wrench_zmp().unwrap(), sim.true_zmp().unwrap());
+    assert!((w[0] - c[0]).hypot(w[1] - c[1]) < 1e-4, "{w:?} vs {c:?}");
+    let names = sim.sensor_names();
+    for (i, &foot) in sim.sensor_feet().iter().enumerate() {
+        let side = if foot == 0 { "left" } else { "right" };
+        assert!(names[i].starts_with(side), "{} on foot {foot}", names[i]);
+    }
+}

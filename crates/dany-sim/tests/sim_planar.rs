@@ -296,3 +296,38 @@ fn the_planar_gyro_reads_the_rate_of_this_step() {
         });
     }
 }
+
+#[test]
+fn planar_contact_forces_with_friction_hold_the_weight_on_a_slope() {
+    // As in 3D: on a 5 degree slope in its plane, the floor's forces on the sensors (normal
+    // and friction) add up to m g straight up, and their normal parts are the sensor forces.
+    for (plane, axis) in [
+        (Plane::Sagittal, TiltAxis::Y),
+        (Plane::Frontal, TiltAxis::X),
+    ] {
+        let floor = Floor::Slope {
+            axis,
+            angle: 5f64.to_radians(),
+        };
+        let n = floor.normal(0.0);
+        let config = SimConfig {
+            floor,
+            ..SimConfig::default()
+        };
+        let mut sim = PlanarSimulation::dany_walker(plane, config).unwrap();
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        assert!(!sim.run(1.0, &mut hold, None).unwrap().fell);
+        let mg = 1.5 * 9.81;
+        let mut total = nalgebra::Vector3::zeros();
+        for (c, &fn_) in sim.contact_forces().iter().zip(sim.true_sensor_forces()) {
+            let c = nalgebra::Vector3::from(*c);
+            assert!(
+                (c.dot(&n) - fn_).abs() < 1e-3 * mg,
+                "{plane:?}: {c:?} vs {fn_} N"
+            );
+            total += c;
+        }
+        let up = nalgebra::Vector3::new(0.0, 0.0, mg);
+        assert!((total - up).norm() < 0.01 * mg, "{plane:?}: {total:?}");
+    }
+}
