@@ -388,6 +388,7 @@ impl PlanarModel {
     }
 }
 
+#[derive(Clone)]
 struct Slot {
     handle: MultibodyJointHandle,
     link_id: usize,
@@ -427,13 +428,16 @@ fn v2(p: [f64; 2]) -> Vector {
     Vector::new(p[0] as f32, p[1] as f32)
 }
 
+crate::world::copyable_physics_world!();
+
 /// A planar (rapier2d) simulation of a robot standing on a floor (see the module
 /// documentation). Its methods mirror [`crate::Simulation`]'s, with the same units.
+#[derive(Clone)]
 pub struct PlanarSimulation {
     robot: Robot,
     model: PlanarModel,
     config: SimConfig,
-    world: PhysicsWorld,
+    world: World,
     bodies: Vec<RigidBodyHandle>,
     slots: Vec<Slot>,
     sensor_colliders: Vec<ColliderHandle>,
@@ -645,7 +649,7 @@ impl PlanarSimulation {
             robot,
             model,
             config,
-            world,
+            world: World(world),
             bodies,
             slots,
             sensor_colliders,

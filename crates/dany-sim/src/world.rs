@@ -300,6 +300,7 @@ pub enum JointModel {
     Impulse,
 }
 
+#[derive(Clone)]
 struct JointSlot {
     handle: MultibodyJointHandle,
     link_id: usize,
@@ -314,6 +315,7 @@ const SPRING_AXIS: usize = 3;
 const IMPULSE_CONTACT_FREQUENCY: f32 = 300.0;
 
 /// One actuated impulse joint: its handle, its two bodies and its frames on them.
+#[derive(Clone)]
 struct ImpulseSlot {
     handle: ImpulseJointHandle,
     body1: RigidBodyHandle,
@@ -322,11 +324,67 @@ struct ImpulseSlot {
     frame2: Pose,
 }
 
+/// A rapier world that can be copied: its state (bodies, colliders, joints and
+/// multibodies, contacts with their warm-start impulses, islands, the broad phase) is
+/// cloned; the pipelines and the CCD solver are workspaces and start anew. Used as the
+/// `PhysicsWorld` it derefs to.
+macro_rules! copyable_physics_world {
+    () => {
+        struct World(PhysicsWorld);
+
+        impl Clone for World {
+            fn clone(&self) -> Self {
+                let w = &self.0;
+                World(PhysicsWorld {
+                    gravity: w.gravity,
+                    integration_parameters: w.integration_parameters,
+                    physics_pipeline: PhysicsPipeline::new(),
+                    collision_pipeline: CollisionPipeline::new(),
+                    islands: w.islands.clone(),
+                    broad_phase: w.broad_phase.clone(),
+                    narrow_phase: w.narrow_phase.clone(),
+                    bodies: w.bodies.clone(),
+                    colliders: w.colliders.clone(),
+                    impulse_joints: w.impulse_joints.clone(),
+                    multibody_joints: w.multibody_joints.clone(),
+                    soft_bodies: w.soft_bodies.clone(),
+                    ccd_solver: CCDSolver::new(),
+                })
+            }
+        }
+
+        impl std::ops::Deref for World {
+            type Target = PhysicsWorld;
+            fn deref(&self) -> &PhysicsWorld {
+                &self.0
+            }
+        }
+
+        impl std::ops::DerefMut for World {
+            fn deref_mut(&mut self) -> &mut PhysicsWorld {
+                &mut self.0
+            }
+        }
+    };
+}
+pub(crate) use copyable_physics_world;
+
+copyable_physics_world!();
+
+/// A saved state of a simulation ([`Simulation::snapshot`],
+/// [`crate::PlanarSimulation::snapshot`]): everything that evolves, the rapier world with
+/// its contacts and warm-start impulses, the sensor filters and noise generator, the
+/// servos' targets, pushes and the log. Restoring it and running on repeats the run bit
+/// for bit.
+#[derive(Clone)]
+pub struct Snapshot<S>(pub(crate) Box<S>);
+
 /// The 3D simulation of a robot standing on a floor.
+#[derive(Clone)]
 pub struct Simulation {
     robot: Robot,
     config: SimConfig,
-    world: PhysicsWorld,
+    world: World,
     bodies: Vec<RigidBodyHandle>,
     slots: Vec<JointSlot>,
     impulse_slots: Vec<ImpulseSlot>,
@@ -482,6 +540,17 @@ macro_rules! shared_simulation_methods {
             /// Each foot's centre of pressure in its own frame from the readings \[4.9\] \[m\].
             pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
                 &self.foot_cop
+            }
+
+            /// Saves the current state: see [`$crate::world::Snapshot`].
+            pub fn snapshot(&self) -> $crate::world::Snapshot<Self> {
+                $crate::world::Snapshot(Box::new(self.clone()))
+            }
+
+            /// Goes back to a saved state (of this simulation or of one built with the same
+            /// robot and settings): running on from it repeats the saved run bit for bit.
+            pub fn restore(&mut self, snapshot: &$crate::world::Snapshot<Self>) {
+                self.clone_from(&snapshot.0);
             }
 
             /// The foot (an index into the model's feet) that each sensor belongs to.
@@ -1057,7 +1126,7 @@ impl Simulation {
         let mut sim = Self {
             robot,
             config,
-            world,
+            world: World(world),
             bodies,
             slots,
             impulse_slots,

@@ -631,3 +631,54 @@ fn on_a_flat_floor_the_wrench_zmp_is_the_centre_of_pressure() {
         assert!(names[i].starts_with(side), "{} on foot {foot}", names[i]);
     }
 }
+
+/// Every log column bit for bit.
+fn same_bits(a: &dany_sim::Log, b: &dany_sim::Log) -> bool {
+    a.names() == b.names()
+        && a.columns().iter().zip(b.columns()).all(|(ca, cb)| {
+            ca.len() == cb.len() && ca.iter().zip(cb).all(|(x, y)| x.to_bits() == y.to_bits())
+        })
+}
+
+#[test]
+fn a_snapshot_restores_a_run_bit_for_bit() {
+    // A tilting floor, sensor noise through a filter and a push during the second part: a
+    // restored snapshot repeats the run exactly (contacts, warm starts, filters and noise).
+    let config = SimConfig {
+        seed: 3,
+        sensor: SensorModel {
+            noise_std: 0.1,
+            cutoff_hz: Some(30.0),
+            ..SensorModel::default()
+        },
+        floor: Floor::Tilt {
+            axis: TiltAxis::X,
+            times: vec![0.0, 1.0],
+            angles: vec![0.0, 0.1],
+        },
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::dany_walker(config.clone()).unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    sim.run(0.4, &mut hold, None).unwrap();
+    sim.add_push(Push {
+        link: 0,
+        point: [0.0, 0.0, 0.1],
+        force: [0.0, 3.0, 0.0],
+        start: 0.5,
+        duration: 0.05,
+    })
+    .unwrap();
+    let saved = sim.snapshot();
+    sim.run(0.4, &mut hold, None).unwrap();
+    let first = sim.log().clone();
+    // Into another simulation built alike, and into this one.
+    let mut other = Simulation::dany_walker(config).unwrap();
+    other.restore(&saved);
+    other.run(0.4, &mut hold, None).unwrap();
+    assert!(same_bits(&first, other.log()));
+    sim.restore(&saved);
+    assert_eq!(sim.time(), 0.4);
+    sim.run(0.4, &mut hold, None).unwrap();
+    assert!(same_bits(&first, sim.log()));
+}

@@ -331,3 +331,20 @@ fn planar_contact_forces_with_friction_hold_the_weight_on_a_slope() {
         assert!((total - up).norm() < 0.01 * mg, "{plane:?}: {total:?}");
     }
 }
+
+#[test]
+fn a_planar_snapshot_restores_a_run_bit_for_bit() {
+    let mut sim = PlanarSimulation::dany_walker(Plane::Sagittal, SimConfig::default()).unwrap();
+    let mut hold = HoldPose::new(sim.targets().to_vec());
+    sim.run(0.3, &mut hold, None).unwrap();
+    let saved = sim.snapshot();
+    sim.run(0.3, &mut hold, None).unwrap();
+    let first = sim.log().clone();
+    sim.restore(&saved);
+    sim.run(0.3, &mut hold, None).unwrap();
+    let second = sim.log();
+    assert_eq!(first.names(), second.names());
+    for (a, b) in first.columns().iter().zip(second.columns()) {
+        assert!(a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+}
