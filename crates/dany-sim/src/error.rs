@@ -47,6 +47,16 @@ pub enum Error {
         /// The controller's message.
         message: String,
     },
+    /// A value given for a named part of the state or the model is out of its range.
+    #[error("{parameter} = {value}: accepted {accepted}")]
+    Value {
+        /// What was given, e.g. `joint_positions["left_knee"]`.
+        parameter: String,
+        /// The value given, with its unit.
+        value: String,
+        /// The accepted range or form.
+        accepted: String,
+    },
     /// Reading a file failed.
     #[error("{path}: {message}")]
     Io {

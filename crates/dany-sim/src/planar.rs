@@ -772,6 +772,143 @@ impl PlanarSimulation {
         )
     }
 
+    /// The robot's physical state now, in world coordinates (see
+    /// [`crate::world::RobotState`]; the out-of-plane components are 0).
+    pub fn state(&self) -> crate::world::RobotState {
+        let (base_position, base_orientation) = self.base_pose();
+        let n = self.model.plane.normal();
+        let (a, w) = self.root_angle();
+        let v = match self.slots.first() {
+            Some(s) => {
+                let (mb, _) = self
+                    .world
+                    .multibody_joints
+                    .get(s.handle)
+                    .expect("the multibody exists");
+                let v = mb.generalized_velocity();
+                [v[0] as f64, v[1] as f64]
+            }
+            None => {
+                let l = self.world.bodies[self.bodies[0]].linvel();
+                [l.x as f64, l.y as f64]
+            }
+        };
+        // The root's generalized velocity is its centre of mass's: back to its origin.
+        let c = self.root_com_offset(a);
+        let origin = [v[0] + w * c[1], v[1] - w * c[0]];
+        crate::world::RobotState {
+            base_position,
+            base_orientation,
+            base_linear_velocity: self.model.plane.lift(origin[0], origin[1]),
+            base_angular_velocity: (n * w).into(),
+            joint_positions: self.q.clone(),
+            joint_velocities: self.qd.clone(),
+        }
+    }
+
+    /// The root body's centre of mass relative to its origin at angle `a`, plane (u, v) \[m\].
+    fn root_com_offset(&self, a: f64) -> [f64; 2] {
+        let c = self.model.bodies[0].com;
+        let (s, co) = a.sin_cos();
+        [co * c[0] - s * c[1], s * c[0] + co * c[1]]
+    }
+
+    /// Places the robot in `state`, as [`crate::Simulation::set_state`]: the base position
+    /// and velocities must lie in the plane (out-of-plane components 0) and the base
+    /// orientation and angular velocity must turn about the plane's normal.
+    pub fn set_state(&mut self, state: &crate::world::RobotState, hold: bool) -> Result<()> {
+        let rot = state.check(self.q.len())?;
+        let plane = self.model.plane;
+        let n = plane.normal();
+        let out_of_plane = |name: &str, v: [f64; 3]| -> Result<()> {
+            if Vector3::from(v).dot(&n).abs() > 1e-9 {
+                return Err(Error::Value {
+                    parameter: name.into(),
+                    value: format!("{v:?}"),
+                    accepted: format!(
+                        "a vector in the {} plane (0 along its normal)",
+                        plane.name()
+                    ),
+                });
+            }
+            Ok(())
+        };
+        out_of_plane("base_position", state.base_position)?;
+        out_of_plane("base_linear_velocity", state.base_linear_velocity)?;
+        let wv = Vector3::from(state.base_angular_velocity);
+        if (wv - n * wv.dot(&n)).norm() > 1e-9 {
+            return Err(Error::Value {
+                parameter: "base_angular_velocity".into(),
+                value: format!("{wv:?}"),
+                accepted: format!("a rotation rate about the {} plane's normal", plane.name()),
+            });
+        }
+        let axis = rot.axis().map_or(n, |a| a.into_inner());
+        let a = rot.angle() * axis.dot(&n).signum();
+        if rot.angle() > 1e-12 && axis.cross(&n).norm() > 1e-6 {
+            return Err(Error::Value {
+                parameter: "base_orientation".into(),
+                value: format!("{:?}", state.base_orientation),
+                accepted: format!("a rotation about the {} plane's normal", plane.name()),
+            });
+        }
+        for (k, &q) in state.joint_positions.iter().enumerate() {
+            let (lo, hi) = self.joint_limits(k);
+            if !(lo..=hi).contains(&q) {
+                return Err(Error::Value {
+                    parameter: format!("joint_positions[\"{}\"]", self.model.joints[k].name),
+                    value: format!("{q} rad"),
+                    accepted: format!("[{lo}, {hi}] rad (the joint's limits)"),
+                });
+            }
+        }
+        let [u, v] = plane.project(&Vector3::from(state.base_position));
+        let root_com = self.root_com_offset(a);
+        let w = &mut *self.world;
+        w.bodies[self.bodies[0]]
+            .set_position(Pose::new(Vector::new(u as f32, v as f32), a as f32), true);
+        let Some(first) = self.slots.first() else {
+            return self.read_state();
+        };
+        let (mb, _) = w
+            .multibody_joints
+            .get_mut(first.handle)
+            .expect("the multibody exists");
+        let mut disp = vec![0.0f32; mb.ndofs()];
+        for ((s, j), &q) in self
+            .slots
+            .iter()
+            .zip(&self.model.joints)
+            .zip(&state.joint_positions)
+        {
+            let now = mb.link(s.link_id).expect("link exists").joint.coords()[2];
+            disp[s.assembly_id] = (j.sign * (q - j.home)) as f32 - now;
+        }
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(&w.bodies, true);
+        mb.update_rigid_bodies(&mut w.bodies, true);
+        let omega = wv.dot(&n);
+        let c = root_com;
+        let vo = plane.project(&Vector3::from(state.base_linear_velocity));
+        let mut gv = mb.generalized_velocity_mut();
+        gv[0] = (vo[0] - omega * c[1]) as f32;
+        gv[1] = (vo[1] + omega * c[0]) as f32;
+        gv[2] = omega as f32;
+        for ((s, j), &qd) in self
+            .slots
+            .iter()
+            .zip(&self.model.joints)
+            .zip(&state.joint_velocities)
+        {
+            gv[s.assembly_id] = (j.sign * qd) as f32;
+        }
+        if hold {
+            self.targets.copy_from_slice(&state.joint_positions);
+            self.motor_targets.copy_from_slice(&state.joint_positions);
+        }
+        self.read_state()
+    }
+
     /// The true centre of mass in the world frame (out-of-plane coordinate 0) \[m\].
     pub fn com(&self) -> [f64; 3] {
         let mut c = [0.0; 2];
@@ -990,6 +1127,29 @@ impl PlanarSimulation {
         Ok(())
     }
 
+    /// The pose now of robot link `link` (an index into the robot's links, see
+    /// [`Robot::link_index`]): position \[m\] and orientation quaternion (w, x, y, z) in
+    /// the world frame, welded links moving with their planar body at their home
+    /// out-of-plane coordinate. Panics for no such link.
+    pub fn link_pose(&self, link: usize) -> LinkPose {
+        let plane = self.model.plane;
+        let n = nalgebra::Unit::new_unchecked(plane.normal());
+        let (rel, off, home_rot) = &self.link_local[link];
+        let rb = &self.world.bodies[self.bodies[self.model.body_of_link[link]]];
+        let t = rb.translation();
+        let a = rb.rotation().angle() as f64;
+        let (s, c) = (a.sin(), a.cos());
+        let u = t.x as f64 + c * rel[0] - s * rel[1];
+        let v = t.y as f64 + s * rel[0] + c * rel[1];
+        let mut p = plane.lift(u, v);
+        match plane {
+            Plane::Sagittal => p[1] = *off,
+            Plane::Frontal => p[0] = *off,
+        }
+        let q = UnitQuaternion::from_axis_angle(&n, a) * home_rot;
+        [p[0], p[1], p[2], q.w, q.i, q.j, q.k]
+    }
+
     /// The lower and upper limits of planar joint `k` \[rad\].
     fn joint_limits(&self, k: usize) -> (f64, f64) {
         let j = &self.model.joints[k];
@@ -999,28 +1159,10 @@ impl PlanarSimulation {
     /// Appends the current state as one row of the log (the link poses: as 3D's, welded
     /// links moving with their body at their home out-of-plane coordinate).
     pub fn record(&mut self) {
-        let plane = self.model.plane;
-        let n = nalgebra::Unit::new_unchecked(plane.normal());
-        for ((out, (rel, off, home_rot)), &b) in self
-            .link_world
-            .iter_mut()
-            .zip(&self.link_local)
-            .zip(&self.model.body_of_link)
-        {
-            let rb = &self.world.bodies[self.bodies[b]];
-            let t = rb.translation();
-            let a = rb.rotation().angle() as f64;
-            let (s, c) = (a.sin(), a.cos());
-            let u = t.x as f64 + c * rel[0] - s * rel[1];
-            let v = t.y as f64 + s * rel[0] + c * rel[1];
-            let mut p = plane.lift(u, v);
-            match plane {
-                Plane::Sagittal => p[1] = *off,
-                Plane::Frontal => p[0] = *off,
-            }
-            let q = UnitQuaternion::from_axis_angle(&n, a) * home_rot;
-            *out = [p[0], p[1], p[2], q.w, q.i, q.j, q.k];
+        for i in 0..self.link_world.len() {
+            self.link_world[i] = self.link_pose(i);
         }
+        let plane = self.model.plane;
         self.push_log_row(plane.tilt_axis());
     }
 }

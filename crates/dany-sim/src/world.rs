@@ -371,6 +371,59 @@ pub(crate) use copyable_physics_world;
 
 copyable_physics_world!();
 
+/// The physical state of the simulated robot: the floating base's pose and twist and the
+/// actuated joints' positions and velocities ([`Simulation::state`],
+/// [`Simulation::set_state`]). Values pass through rapier's single precision.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotState {
+    /// Position of the base (root link) frame's origin, world frame \[m\].
+    pub base_position: [f64; 3],
+    /// Orientation of the base, a unit quaternion (w, x, y, z).
+    pub base_orientation: [f64; 4],
+    /// Velocity of the base frame's origin, world frame \[m/s\].
+    pub base_linear_velocity: [f64; 3],
+    /// Angular velocity of the base, world frame \[rad/s\].
+    pub base_angular_velocity: [f64; 3],
+    /// Position of each actuated joint \[rad\].
+    pub joint_positions: Vec<f64>,
+    /// Velocity of each actuated joint \[rad/s\].
+    pub joint_velocities: Vec<f64>,
+}
+
+impl RobotState {
+    /// Checks the lengths, that every value is finite and the quaternion's norm; returns the
+    /// normalised orientation.
+    pub(crate) fn check(&self, joints: usize) -> Result<UnitQuaternion<f64>> {
+        use dany_core::error::{finite, same_length};
+        same_length("joint_positions", joints, self.joint_positions.len())?;
+        same_length("joint_velocities", joints, self.joint_velocities.len())?;
+        for &v in &self.base_position {
+            finite("base_position", v)?;
+        }
+        for &v in &self.base_linear_velocity {
+            finite("base_linear_velocity", v)?;
+        }
+        for &v in &self.base_angular_velocity {
+            finite("base_angular_velocity", v)?;
+        }
+        for (&q, &qd) in self.joint_positions.iter().zip(&self.joint_velocities) {
+            finite("joint_positions", q)?;
+            finite("joint_velocities", qd)?;
+        }
+        let [w, x, y, z] = self.base_orientation;
+        let q = nalgebra::Quaternion::new(w, x, y, z);
+        let norm = q.norm();
+        if !(norm.is_finite() && (norm - 1.0).abs() < 1e-3) {
+            return Err(Error::Value {
+                parameter: "base_orientation".into(),
+                value: format!("{:?} (norm {norm})", self.base_orientation),
+                accepted: "a unit quaternion (w, x, y, z), norm within 1e-3 of 1".into(),
+            });
+        }
+        Ok(UnitQuaternion::from_quaternion(q))
+    }
+}
+
 /// A saved state of a simulation ([`Simulation::snapshot`],
 /// [`crate::PlanarSimulation::snapshot`]): everything that evolves, the rapier world with
 /// its contacts and warm-start impulses, the sensor filters and noise generator, the
@@ -1284,6 +1337,115 @@ impl Simulation {
         )
     }
 
+    /// The robot's physical state now (see [`RobotState`]).
+    pub fn state(&self) -> RobotState {
+        let (base_position, base_orientation) = self.base_pose();
+        let root = &self.world.bodies[self.bodies[self.robot.root]];
+        // rapier's linear velocity of a body is its centre of mass's: the multibody's
+        // generalized velocity (the link velocities are written back only by the next step).
+        let (v_com, w) = match self.slots.first() {
+            Some(s) => {
+                let (mb, _) = self
+                    .world
+                    .multibody_joints
+                    .get(s.handle)
+                    .expect("the multibody exists");
+                let v = mb.generalized_velocity();
+                (
+                    Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64),
+                    Vector3::new(v[3] as f64, v[4] as f64, v[5] as f64),
+                )
+            }
+            None => {
+                let (l, a) = (root.linvel(), root.angvel());
+                (
+                    Vector3::new(l.x as f64, l.y as f64, l.z as f64),
+                    Vector3::new(a.x as f64, a.y as f64, a.z as f64),
+                )
+            }
+        };
+        let v_origin = v_com - w.cross(&self.root_com_offset(&base_orientation));
+        RobotState {
+            base_position,
+            base_orientation,
+            base_linear_velocity: v_origin.into(),
+            base_angular_velocity: w.into(),
+            joint_positions: self.q.clone(),
+            joint_velocities: self.qd.clone(),
+        }
+    }
+
+    /// The base's centre of mass relative to its frame origin, world frame, for the
+    /// orientation (w, x, y, z) \[m\].
+    fn root_com_offset(&self, orientation: &[f64; 4]) -> Vector3<f64> {
+        let [w, x, y, z] = *orientation;
+        let r = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
+        r * self.robot.links[self.robot.root].inertial.com
+    }
+
+    /// Places the robot in `state` (base pose and twist, joint positions and velocities);
+    /// with `hold`, the servos' targets (commanded and rate-limited) become the joint
+    /// positions, otherwise they are left as they are. Time, the log, pushes and the sensor
+    /// filters go on. Errors: a joint position outside its limits, bad lengths, a value
+    /// that is not finite, a quaternion that is not unit, and the impulse joint model
+    /// (only the multibody's state can be set).
+    pub fn set_state(&mut self, state: &RobotState, hold: bool) -> Result<()> {
+        let rot = state.check(self.actuated.len())?;
+        if self.joint_model != JointModel::Multibody {
+            return Err(Error::Value {
+                parameter: "joints".into(),
+                value: "\"impulse\"".into(),
+                accepted: "\"multibody\" (the state of impulse joints cannot be set)".into(),
+            });
+        }
+        for (k, &q) in state.joint_positions.iter().enumerate() {
+            let (lo, hi) = self.joint_limits(k);
+            if !(lo..=hi).contains(&q) {
+                let j = &self.robot.joints[self.actuated[k]];
+                return Err(Error::Value {
+                    parameter: format!("joint_positions[\"{}\"]", j.name),
+                    value: format!("{q} rad"),
+                    accepted: format!("[{lo}, {hi}] rad (the joint's limits)"),
+                });
+            }
+        }
+        let w = &mut *self.world;
+        let root = self.bodies[self.robot.root];
+        let p = Vector3::from(state.base_position);
+        w.bodies[root].set_position(Pose::from_parts(v3(&p), quat(&rot)), true);
+        let Some(first) = self.slots.first() else {
+            return self.read_state();
+        };
+        let (mb, _) = w
+            .multibody_joints
+            .get_mut(first.handle)
+            .expect("the multibody exists");
+        let mut disp = vec![0.0f32; mb.ndofs()];
+        for (s, &q) in self.slots.iter().zip(&state.joint_positions) {
+            let now = mb.link(s.link_id).expect("link exists").joint.coords()[3];
+            disp[s.assembly_id] = q as f32 - now;
+        }
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(&w.bodies, true);
+        mb.update_rigid_bodies(&mut w.bodies, true);
+        let wv = Vector3::from(state.base_angular_velocity);
+        let v_com = Vector3::from(state.base_linear_velocity)
+            + wv.cross(&(rot * self.robot.links[self.robot.root].inertial.com));
+        let mut v = mb.generalized_velocity_mut();
+        for a in 0..3 {
+            v[a] = v_com[a] as f32;
+            v[3 + a] = wv[a] as f32;
+        }
+        for (s, &qd) in self.slots.iter().zip(&state.joint_velocities) {
+            v[s.assembly_id] = qd as f32;
+        }
+        if hold {
+            self.targets.copy_from_slice(&state.joint_positions);
+            self.motor_targets.copy_from_slice(&state.joint_positions);
+        }
+        self.read_state()
+    }
+
     /// The true centre of mass of the robot in the world frame \[m\].
     pub fn com(&self) -> [f64; 3] {
         let mut c = [0.0; 3];
@@ -1586,13 +1748,20 @@ impl Simulation {
 
     /// Appends the current state as one row of the log.
     pub fn record(&mut self) {
-        for (out, &h) in self.link_world.iter_mut().zip(&self.bodies) {
-            let rb = &self.world.bodies[h];
-            let (t, r) = (rb.translation(), *rb.rotation());
-            *out = [
-                t.x as f64, t.y as f64, t.z as f64, r.w as f64, r.x as f64, r.y as f64, r.z as f64,
-            ];
+        for i in 0..self.link_world.len() {
+            self.link_world[i] = self.link_pose(i);
         }
         self.push_log_row(self.config.floor.axis());
+    }
+
+    /// The pose now of link `link` (an index into the robot's links, see
+    /// [`Robot::link_index`]): position \[m\] and orientation quaternion (w, x, y, z) in
+    /// the world frame. Panics for no such link.
+    pub fn link_pose(&self, link: usize) -> LinkPose {
+        let rb = &self.world.bodies[self.bodies[link]];
+        let (t, r) = (rb.translation(), *rb.rotation());
+        [
+            t.x as f64, t.y as f64, t.z as f64, r.w as f64, r.x as f64, r.y as f64, r.z as f64,
+        ]
     }
 }

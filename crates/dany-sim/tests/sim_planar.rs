@@ -348,3 +348,59 @@ fn a_planar_snapshot_restores_a_run_bit_for_bit() {
         assert!(a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
     }
 }
+
+#[test]
+fn a_planar_robot_placed_in_the_air_falls_with_its_momentum_and_reads_back_its_state() {
+    for plane in [Plane::Sagittal, Plane::Frontal] {
+        let mut sim = PlanarSimulation::dany_walker(plane, SimConfig::default()).unwrap();
+        let mut s = sim.state();
+        s.base_position[2] += 0.2;
+        let u = plane.lift(1.0, 0.0);
+        s.base_linear_velocity = [0.5 * u[0], 0.5 * u[1], 0.0];
+        let n = plane.normal();
+        s.base_angular_velocity = [0.3 * n.x, 0.3 * n.y, 0.3 * n.z];
+        s.joint_velocities[0] = 0.2;
+        sim.set_state(&s, true).unwrap();
+        let back = sim.state();
+        for (a, b) in [
+            (&back.base_position[..], &s.base_position[..]),
+            (&back.base_linear_velocity[..], &s.base_linear_velocity[..]),
+            (
+                &back.base_angular_velocity[..],
+                &s.base_angular_velocity[..],
+            ),
+            (&back.joint_positions[..], &s.joint_positions[..]),
+            (&back.joint_velocities[..], &s.joint_velocities[..]),
+        ] {
+            assert!(
+                a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-5),
+                "{plane:?}: {a:?} vs {b:?}"
+            );
+        }
+        // Free fall: the centre of mass moves as its momentum and gravity say.
+        s.base_angular_velocity = [0.0; 3];
+        s.joint_velocities[0] = 0.0;
+        sim.set_state(&s, true).unwrap();
+        let c0 = sim.com();
+        let mut hold = HoldPose::new(sim.targets().to_vec());
+        sim.run(0.15, &mut hold, None).unwrap();
+        let c1 = sim.com();
+        let moved = [c1[0] - c0[0], c1[1] - c0[1], c1[2] - c0[2]];
+        let expect = [
+            0.5 * 0.15 * u[0],
+            0.5 * 0.15 * u[1],
+            -0.5 * 9.81 * 0.15 * 0.15,
+        ];
+        for a in 0..3 {
+            assert!(
+                (moved[a] - expect[a]).abs() < 1e-3,
+                "{plane:?}: {moved:?} vs {expect:?}"
+            );
+        }
+        // Out of the plane: refused by name.
+        let mut bad = sim.state();
+        bad.base_position = [0.1, 0.1, 0.3];
+        let e = sim.set_state(&bad, true).unwrap_err().to_string();
+        assert!(e.contains("base_position") && e.contains("plane"), "{e}");
+    }
+}
