@@ -318,3 +318,113 @@ def test_planar_models_stand_on_their_weight(dim: str) -> None:
         assert "left_knee" in sim.joint_names and "left_hip_roll" not in sim.joint_names
     else:
         assert sim.joint_names == ["left_hip_roll", "left_ankle_roll", "right_hip_roll", "right_ankle_roll"]
+
+
+def test_state_set_and_read_back_and_free_fall() -> None:
+    sim = Simulation()
+    s = sim.state
+    assert set(s) == {
+        "base_position",
+        "base_orientation",
+        "base_linear_velocity",
+        "base_angular_velocity",
+        "joint_positions",
+        "joint_velocities",
+    }
+    # Lifted 0.2 m, moving forward at 0.5 m/s: the centre of mass falls freely.
+    sim.set_state({"base_position": s["base_position"] + [0.0, 0.0, 0.2], "base_linear_velocity": [0.5, 0, 0]})
+    back = sim.state
+    np.testing.assert_allclose(back["base_position"], s["base_position"] + [0.0, 0.0, 0.2], atol=1e-6)
+    np.testing.assert_allclose(back["base_linear_velocity"], [0.5, 0, 0], atol=1e-6)
+    c0 = np.array(sim.com)
+    sim.run(0.15)
+    c1 = np.array(sim.com)
+    np.testing.assert_allclose(c1 - c0, [0.075, 0.0, -0.5 * G * 0.15**2], atol=1e-3)
+
+
+def test_reset_starts_over_from_home_or_from_a_state() -> None:
+    sim = Simulation(seed=2, noise_std=0.1)
+    sim.run(0.3)
+    first = sim.log()
+    sim.reset()
+    assert sim.time == 0.0 and len(sim.log()["time"]) == 0
+    sim.run(0.3)
+    second = sim.log()
+    for k in first:
+        np.testing.assert_array_equal(first[k], second[k])
+    knee = sim.joint_names.index("left_knee")
+    q = sim.state["joint_positions"]
+    q[knee] += 0.1
+    sim.reset(state={"joint_positions": q})
+    assert sim.targets[knee] == pytest.approx(q[knee])
+    held = sim.targets[knee]
+    q[knee] = 5.0
+    with pytest.raises(dany.DanyError, match=r"left_knee.*limits"):
+        sim.reset(state={"joint_positions": q})
+    # A refused reset keeps the simulation as it was.
+    assert sim.targets[knee] == held
+
+
+def test_bad_states_are_refused_by_name() -> None:
+    sim = Simulation()
+    with pytest.raises(dany.DanyError, match='unknown key "base_pos"'):
+        sim.set_state({"base_pos": [0, 0, 0]})
+    with pytest.raises(dany.DanyError, match=r"base_position.*3 values"):
+        sim.set_state({"base_position": [0, 0]})
+    with pytest.raises(dany.DanyError, match="base_orientation.*unit"):
+        sim.set_state({"base_orientation": [2, 0, 0, 0]})
+    with pytest.raises(dany.DanyError, match="joint_positions"):
+        sim.set_state({"joint_positions": [0.0]})
+    with pytest.raises(dany.DanyError, match="base_angular_velocity"):
+        sim.set_state({"base_angular_velocity": [float("nan"), 0, 0]})
+    with pytest.raises(dany.DanyError, match="multibody"):
+        Simulation(joints="impulse").set_state({})
+    planar = Simulation(dim="sagittal")
+    with pytest.raises(dany.DanyError, match="base_position.*sagittal plane"):
+        planar.set_state({"base_position": [0.0, 0.1, 0.3]})
+
+
+@pytest.mark.parametrize("dim", ["3d", "sagittal"])
+def test_snapshot_restores_a_run_bit_for_bit(dim: str) -> None:
+    sim = Simulation(dim=dim, noise_std=0.1, cutoff_hz=30.0, seed=4)
+    sim.run(0.3)
+    saved = sim.snapshot()
+    sim.run(0.3)
+    first = sim.log()
+    sim.restore(saved)
+    assert sim.time == pytest.approx(0.3)
+    sim.run(0.3)
+    second = sim.log()
+    for k in first:
+        np.testing.assert_array_equal(first[k], second[k])
+    other = Simulation(dim="frontal" if dim == "sagittal" else "sagittal")
+    with pytest.raises(dany.DanyError, match="snapshot"):
+        (other if dim == "3d" else Simulation()).restore(saved)
+
+
+def test_contact_forces_feet_wrenches_and_link_poses_on_a_slope() -> None:
+    angle = math.radians(5.0)
+    sim = Simulation(floor="slope", floor_axis="x", floor_angle=angle)
+    sim.run(1.0)
+    mg = sim.total_mass * G
+    f = sim.contact_forces
+    assert f.shape == (len(sim.sensor_names), 3)
+    # With friction the floor's forces add up to the weight, straight up.
+    np.testing.assert_allclose(f.sum(axis=0), [0.0, 0.0, mg], atol=0.01 * mg)
+    n = np.array([0.0, -math.sin(angle), math.cos(angle)])
+    np.testing.assert_allclose(f @ n, sim.true_sensor_forces, atol=1e-3 * mg)
+    assert sim.sensor_feet == ["left_foot"] * 3 + ["right_foot"] * 3
+    wrenches = sim.foot_wrenches()
+    np.testing.assert_allclose(sum(w[0] for w in wrenches.values()), f.sum(axis=0), atol=1e-9)
+    assert sim.wrench_zmp is not None
+    log = sim.log()
+    assert log["wrench_zmp_x"][-1] == pytest.approx(sim.wrench_zmp[0])
+    for s in sim.sensor_names:
+        assert f"sensor_z/{s}" in log
+    pos, quat = sim.link_pose("left_foot")
+    assert pos == pytest.approx([log[f"link/left_foot/{c}"][-1] for c in "xyz"])
+    assert quat == pytest.approx([log[f"link/left_foot/q{c}"][-1] for c in "wxyz"])
+    # Feet flat on the slope: every sensor within half a millimetre of it.
+    assert np.all(np.abs(sim.sensor_positions @ n) < 5e-4)
+    with pytest.raises(dany.DanyError, match="unknown link"):
+        sim.link_pose("tail")

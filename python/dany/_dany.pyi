@@ -1,6 +1,6 @@
 """Type stubs of the extension module ``dany._dany`` (hand-written, checked by stubtest)."""
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, final, overload
 
 import numpy as np
@@ -46,6 +46,7 @@ __all__ = [
     "BipedMassModel",
     "gait_joint_angles",
     "Simulation",
+    "Snapshot",
     "balance_tilt",
     "balance_push",
     "balance_limit",
@@ -713,8 +714,123 @@ class Simulation:
         the floor angle ``floor_roll``, ``floor_pitch`` [rad]; per link its origin
         ``link/<link>/x|y|z`` [m] and orientation ``link/<link>/qw|qx|qy|qz``. In the planar
         models the out-of-plane coordinates are 0, except the link origins, which keep their
-        home out-of-plane coordinate.
+        home out-of-plane coordinate. Also per sensor ``sensor_x|y|z/<sensor>`` (contact
+        point, world) [m], and ``wrench_zmp_x|y`` (the ZMP [4.1]-[4.4] of the true contact
+        forces with friction) [m].
         """
+    @property
+    def state(self) -> dict[str, NDArray[np.float64]]:
+        """The robot's physical state.
+
+        Returns
+        -------
+        dict of str to ndarray
+            ``base_position`` (3,) [m] and ``base_orientation`` (4,) quaternion (w, x, y, z)
+            of the base link's frame; ``base_linear_velocity`` (3,) [m/s], the velocity of
+            that frame's origin, and ``base_angular_velocity`` (3,) [rad/s], world frame;
+            ``joint_positions`` [rad] and ``joint_velocities`` [rad/s] in the order of
+            `joint_names`. In a planar model the out-of-plane components are 0.
+        """
+    def set_state(self, state: Mapping[str, ArrayLike], hold: bool = True) -> None:
+        """Places the robot in a state.
+
+        Parameters
+        ----------
+        state : dict of str to array_like
+            Keys of `state`, values in [m], [m/s], [rad], [rad/s] (missing keys keep their
+            current values). The quaternion must be
+            of unit norm (within 1e-3), the joint positions within the joints' limits; in a
+            planar model the position and velocities must lie in the plane and the rotation
+            turn about its normal.
+        hold : bool
+            The servos' targets become the joint positions (otherwise they stay as set).
+
+        Raises
+        ------
+        dany.DanyError
+            Naming the key (and the joint) and the accepted range; the 3D model with
+            ``joints="impulse"`` refuses to have its state set.
+        """
+    def reset(self, state: Mapping[str, ArrayLike] | None = None, hold: bool = True) -> None:
+        """Starts over with the same model and settings.
+
+        Time 0, an empty log, no pushes, the sensor filters and noise from the seed, the
+        robot at home, or in `state` (see `set_state`).
+
+        Parameters
+        ----------
+        state : dict of str to array_like, optional
+            The start state, as `set_state` takes it (values in [m], [m/s], [rad],
+            [rad/s]); the home pose when omitted.
+        hold : bool
+            As in `set_state`.
+        """
+    def snapshot(self) -> Snapshot:
+        """Saves everything that evolves, to go back to with `restore`.
+
+        Returns
+        -------
+        Snapshot
+            The rapier world with its contacts, the sensor filters and noise generator, the
+            servos' targets, pushes and the log (not a Python controller's own state).
+        """
+    def restore(self, snapshot: Snapshot) -> None:
+        """Goes back to a snapshot: running on repeats the saved run bit for bit.
+
+        Parameters
+        ----------
+        snapshot : Snapshot
+            From `snapshot` of a simulation of the same model kind (3D or planar).
+        """
+    @property
+    def sensor_positions(self) -> NDArray[np.float64]:
+        """Each sensor's contact point, world frame, shape (n_sensors, 3) [m]."""
+    @property
+    def contact_forces(self) -> NDArray[np.float64]:
+        """The floor's force on each sensor over the last step, shape (n_sensors, 3) [N].
+
+        World frame: the normal force (`true_sensor_forces` is its size) plus friction.
+        """
+    @property
+    def sensor_feet(self) -> list[str]:
+        """The foot (a name of `foot_names`) of each sensor, in the order of `sensor_names`."""
+    def foot_wrenches(self) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]]:
+        """Each foot's ground-reaction wrench from its sensors' contact forces.
+
+        Returns
+        -------
+        dict of str to (ndarray, ndarray)
+            Foot name -> (force (3,) [N], moment about the world origin (3,) [N m]), world
+            frame.
+        """
+    @property
+    def wrench_zmp(self) -> list[float] | None:
+        """The ZMP [4.1]-[4.4] on the plane z = 0 of the true contact forces with friction.
+
+        (x, y) [m], or None without load; on a flat floor the true centre of pressure.
+        """
+    def link_pose(self, name: str) -> tuple[list[float], list[float]]:
+        """The pose of a link now.
+
+        Parameters
+        ----------
+        name : str
+            A name of `link_names`.
+
+        Returns
+        -------
+        (list of float, list of float)
+            Position (x, y, z) [m] and quaternion (w, x, y, z), world frame.
+        """
+
+@final
+class Snapshot:
+    """A saved state of a `Simulation` (`Simulation.snapshot`, `Simulation.restore`).
+
+    Not built directly: calling ``Snapshot()`` raises TypeError.
+    """
+
+    def __new__(cls) -> Snapshot: ...
 
 # --- end sim ---
 

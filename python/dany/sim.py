@@ -25,8 +25,9 @@ from typing import Any
 import numpy as np
 
 from dany._dany import Simulation as _Simulation
+from dany._dany import Snapshot
 
-__all__ = ["Simulation", "save_log", "load_log", "text_progress"]
+__all__ = ["Simulation", "Snapshot", "save_log", "load_log", "text_progress"]
 
 
 def text_progress(width: int = 40) -> Callable[[float], bool]:

@@ -591,6 +591,186 @@ impl PySimulation {
     fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         log_dict(py, each!(&self.sim, s => s.log()))
     }
+
+    /// The robot's physical state: dict of base_position [m], base_orientation (w, x, y, z),
+    /// base_linear_velocity [m/s] (of the base frame's origin), base_angular_velocity
+    /// [rad/s] (world frame), joint_positions [rad], joint_velocities [rad/s].
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let st = each!(&self.sim, s => s.state());
+        let d = PyDict::new(py);
+        d.set_item("base_position", arr(py, &st.base_position))?;
+        d.set_item("base_orientation", arr(py, &st.base_orientation))?;
+        d.set_item("base_linear_velocity", arr(py, &st.base_linear_velocity))?;
+        d.set_item("base_angular_velocity", arr(py, &st.base_angular_velocity))?;
+        d.set_item("joint_positions", arr(py, &st.joint_positions))?;
+        d.set_item("joint_velocities", arr(py, &st.joint_velocities))?;
+        Ok(d)
+    }
+
+    /// Places the robot in `state` (a dict as `state` gives; missing keys keep their
+    /// current values); `hold`: the servos' targets become the joint positions.
+    #[pyo3(signature = (state, hold=true))]
+    fn set_state(&mut self, state: &Bound<'_, PyDict>, hold: bool) -> PyResult<()> {
+        let st = self.state_from(state)?;
+        each!(&mut self.sim, s => s.set_state(&st, hold)).py()
+    }
+
+    /// Starts over: time 0, an empty log, no pushes, the sensor filters and noise from the
+    /// seed, the robot at home (or in `state`, with `hold` as in `set_state`).
+    #[pyo3(signature = (state=None, hold=true))]
+    fn reset(&mut self, state: Option<&Bound<'_, PyDict>>, hold: bool) -> PyResult<()> {
+        let fresh = match &self.sim {
+            Inner::D3(s) => Inner::D3(Box::new(
+                Simulation::with_joint_model(s.robot().clone(), s.config().clone(), s.joint_model())
+                    .py()?,
+            )),
+            Inner::D2(s) => Inner::D2(Box::new(
+                PlanarSimulation::new(s.robot().clone(), s.plane(), s.config().clone()).py()?,
+            )),
+        };
+        let old = std::mem::replace(&mut self.sim, fresh);
+        if let Some(state) = state
+            && let Err(e) = self.set_state(state, hold)
+        {
+            self.sim = old;
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Saves everything that evolves (see `restore`): a `Snapshot`.
+    fn snapshot(&self) -> PySnapshot {
+        PySnapshot(match &self.sim {
+            Inner::D3(s) => SnapshotInner::D3(s.snapshot()),
+            Inner::D2(s) => SnapshotInner::D2(s.snapshot()),
+        })
+    }
+
+    /// Goes back to `snapshot` (taken from a simulation of the same model kind): running on
+    /// repeats the saved run bit for bit.
+    fn restore(&mut self, snapshot: &PySnapshot) -> PyResult<()> {
+        match (&mut self.sim, &snapshot.0) {
+            (Inner::D3(s), SnapshotInner::D3(snap)) => s.restore(snap),
+            (Inner::D2(s), SnapshotInner::D2(snap)) => s.restore(snap),
+            _ => {
+                return Err(DanyError::new_err(
+                    "snapshot: taken from a 3D simulation and restored into a planar one, or the reverse",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Each sensor's contact point, world frame, shape (n_sensors, 3) [m].
+    #[getter]
+    fn sensor_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = each!(&self.sim, s => s.sensor_positions()).iter().flatten().copied().collect();
+        let n = v.len() / 3;
+        crate::arrays::to_numpy(py, v, &[n, 3])
+    }
+
+    /// The floor's force on each sensor over the last step (normal and friction), world
+    /// frame, shape (n_sensors, 3) [N].
+    #[getter]
+    fn contact_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = each!(&self.sim, s => s.contact_forces()).iter().flatten().copied().collect();
+        let n = v.len() / 3;
+        crate::arrays::to_numpy(py, v, &[n, 3])
+    }
+
+    /// The foot of each sensor (names from `foot_names`), in the order of `sensor_names`.
+    #[getter]
+    fn sensor_feet(&self) -> Vec<String> {
+        let feet = self.foot_names();
+        each!(&self.sim, s => s.sensor_feet()).iter().map(|&k| feet[k].clone()).collect()
+    }
+
+    /// Each foot's ground-reaction wrench from its sensors' contact forces: dict foot name
+    /// -> (force [N], moment about the world origin [N m]), world frame.
+    fn foot_wrenches<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, name) in self.foot_names().iter().enumerate() {
+            let (f, m) = each!(&self.sim, s => s.foot_wrench(k));
+            d.set_item(name, (arr(py, &f), arr(py, &m)))?;
+        }
+        Ok(d)
+    }
+
+    /// The ZMP [4.1]-[4.4] of the true contact forces (with friction) on the plane z = 0,
+    /// (x, y) [m], or None without load.
+    #[getter]
+    fn wrench_zmp(&self) -> Option<[f64; 2]> {
+        each!(&self.sim, s => s.wrench_zmp())
+    }
+
+    /// The pose now of link `name`: position [m] and quaternion (w, x, y, z), world frame.
+    fn link_pose(&self, name: &str) -> PyResult<([f64; 3], [f64; 4])> {
+        let i = self.robot().link_index(name).py()?;
+        let p = each!(&self.sim, s => s.link_pose(i));
+        Ok(([p[0], p[1], p[2]], [p[3], p[4], p[5], p[6]]))
+    }
+}
+
+/// A saved state of a `Simulation` (`Simulation.snapshot()`, `Simulation.restore()`).
+#[pyclass(name = "Snapshot", module = "dany._dany", frozen)]
+pub struct PySnapshot(SnapshotInner);
+
+#[pymethods]
+impl PySnapshot {
+    /// Snapshots come from `Simulation.snapshot()`.
+    #[new]
+    fn new() -> PyResult<Self> {
+        Err(PyTypeError::new_err(
+            "a Snapshot comes from Simulation.snapshot(), it is not built directly",
+        ))
+    }
+}
+
+enum SnapshotInner {
+    D3(dany_sim::world::Snapshot<Simulation>),
+    D2(dany_sim::world::Snapshot<PlanarSimulation>),
+}
+
+impl PySimulation {
+    /// A `RobotState` from a dict; missing keys keep the current values.
+    fn state_from(&self, d: &Bound<'_, PyDict>) -> PyResult<dany_sim::world::RobotState> {
+        let mut st = each!(&self.sim, s => s.state());
+        for (k, v) in d.iter() {
+            let key: String = k.extract()?;
+            let vec = |n: Option<usize>| -> PyResult<Vec<f64>> {
+                let a = crate::arrays::as_f64_array(&v)?;
+                let v: Vec<f64> = a.as_array().iter().copied().collect();
+                if a.ndim() != 1 || n.is_some_and(|n| v.len() != n) {
+                    return Err(DanyError::new_err(format!(
+                        "state[{key:?}]: expected a 1-D array{}, got shape {:?}",
+                        n.map_or(String::new(), |n| format!(" of {n} values")),
+                        a.shape()
+                    )));
+                }
+                Ok(v)
+            };
+            let three = |v: Vec<f64>| [v[0], v[1], v[2]];
+            match key.as_str() {
+                "base_position" => st.base_position = three(vec(Some(3))?),
+                "base_orientation" => {
+                    let q = vec(Some(4))?;
+                    st.base_orientation = [q[0], q[1], q[2], q[3]];
+                }
+                "base_linear_velocity" => st.base_linear_velocity = three(vec(Some(3))?),
+                "base_angular_velocity" => st.base_angular_velocity = three(vec(Some(3))?),
+                "joint_positions" => st.joint_positions = vec(None)?,
+                "joint_velocities" => st.joint_velocities = vec(None)?,
+                other => {
+                    return Err(DanyError::new_err(format!(
+                        "state: unknown key {other:?}; accepted base_position, base_orientation, \
+                         base_linear_velocity, base_angular_velocity, joint_positions, joint_velocities"
+                    )));
+                }
+            }
+        }
+        Ok(st)
+    }
 }
 
 /// A log as a dict of 1-D numpy arrays (column name -> values); shared by the simulator,
@@ -658,5 +838,6 @@ impl PySimulation {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimulation>()?;
+    m.add_class::<PySnapshot>()?;
     Ok(())
 }

@@ -6,10 +6,12 @@
 //! `imu_wx`, `imu_wy`, `imu_wz` (body-frame angular velocity) \[rad/s\];
 //! `q/<joint>` \[rad\], `qd/<joint>` \[rad/s\], `target/<joint>` \[rad\], `torque/<joint>` \[N·m\];
 //! `force/<sensor>` (reading) and `true_force/<sensor>` \[N\]; `sensor_x/<sensor>`,
-//! `sensor_y/<sensor>` (contact point, world) \[m\]; `cop_x/<foot>`, `cop_y/<foot>` (the
+//! `sensor_y/<sensor>`, `sensor_z/<sensor>` (contact point, world) \[m\]; `cop_x/<foot>`, `cop_y/<foot>` (the
 //! foot's centre of pressure \[4.9\] in its own frame, NaN without load) \[m\];
 //! `contact/<foot>` (1 when loaded); `lateral_total` \[4.10\] \[m\]; `zmp_x`, `zmp_y`
-//! (combined ZMP from the readings, world) and `true_zmp_x`, `true_zmp_y` \[m\];
+//! (combined ZMP from the readings, world), `true_zmp_x`, `true_zmp_y` (from the true
+//! normal forces) and `wrench_zmp_x`, `wrench_zmp_y` (\[4.1\]–\[4.4\] from the true contact
+//! forces with friction) \[m\];
 //! `com_x`, `com_y`, `com_z` (true COM) \[m\]; `margin` (signed distance of the ZMP from the
 //! support polygon's edge, positive inside) \[m\]; `floor_angle` \[rad\];
 //! `floor_roll`, `floor_pitch` (the floor's tilt about world x and world y: `floor_angle`
@@ -84,6 +86,7 @@ impl Log {
         for s in sensors {
             n.push(format!("sensor_x/{s}"));
             n.push(format!("sensor_y/{s}"));
+            n.push(format!("sensor_z/{s}"));
         }
         for f in feet {
             n.push(format!("cop_x/{f}"));
@@ -99,6 +102,8 @@ impl Log {
                 "zmp_y",
                 "true_zmp_x",
                 "true_zmp_y",
+                "wrench_zmp_x",
+                "wrench_zmp_y",
                 "com_x",
                 "com_y",
                 "com_z",
@@ -198,6 +203,7 @@ pub(crate) struct Row<'a> {
     pub lateral: Option<f64>,
     pub zmp: Option<[f64; 2]>,
     pub true_zmp: Option<[f64; 2]>,
+    pub wrench_zmp: Option<[f64; 2]>,
     pub com: [f64; 3],
     pub margin: Option<f64>,
     pub floor: f64,
@@ -227,6 +233,7 @@ impl Log {
         for p in r.sensor_world {
             self.push(p[0]);
             self.push(p[1]);
+            self.push(p[2]);
         }
         for c in r.foot_cop {
             let c = c.unwrap_or([f64::NAN, f64::NAN]);
@@ -248,7 +255,7 @@ impl Log {
             });
         }
         self.push(r.lateral.unwrap_or(f64::NAN));
-        for z in [r.zmp, r.true_zmp] {
+        for z in [r.zmp, r.true_zmp, r.wrench_zmp] {
             let z = z.unwrap_or([f64::NAN, f64::NAN]);
             self.push(z[0]);
             self.push(z[1]);

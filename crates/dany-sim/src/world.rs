@@ -807,6 +807,7 @@ macro_rules! shared_simulation_methods {
                     lateral: self.lateral_total(),
                     zmp: self.zmp(),
                     true_zmp: self.true_zmp(),
+                    wrench_zmp: self.wrench_zmp(),
                     com: self.com(),
                     margin: self.support_margin(),
                     floor: self.floor_angle(),
