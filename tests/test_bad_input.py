@@ -754,6 +754,8 @@ def test_cli_every_numeric_flag_states_its_unit() -> None:
         for action in parser._actions:
             if action.nargs == 0 or action.choices is not None or action.dest == "out":
                 continue  # switches, choices and the output folder carry no unit
+            if (action.metavar or "").endswith(".toml"):
+                continue  # a settings file: its keys carry their units
             text = re.sub(r"\[default[^\]]*\]", "", action.help or "")
             if not re.search(r"\[[^\]]+\]", text):
                 missing.append(f"{name} {action.option_strings}")

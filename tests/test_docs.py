@@ -35,6 +35,7 @@ import dany._dany as ext
 import pytest
 
 MODULES = [
+    "dany.config",
     "dany.fuzzy",
     "dany.control",
     "dany.zmp",
@@ -248,12 +249,12 @@ def test_stub_defaults_are_the_runtime_defaults():
     assert ext.FuzzyPD().params == {
         "ge": 50.0, "gr": 0.5, "gu": 0.006, "l": 1.0, "dt": 0.01, "theta": 0.3, "inc": 0.0005, "restart": False,
     }  # fmt: skip
-    assert ext.Gait().params == {
-        "step_length": 0.03, "period": 1.8, "t_s": 0.8, "t_p": 0.8, "t1": 0.4, "t_m": 0.4, "z_fm": 0.012,
-        "v_xhs": 0.01, "v_xhe": 0.01, "a0": 0.0, "hip_x_start": 0.005, "hip_x_mid": 0.01, "hip_x_end": 0.015,
-        "hip_height": 0.2, "lateral_shift": 1.3, "foot_spacing": 0.08, "steps": 4, "first_stance": "left",
-        "t_start": 1.0, "t_end": 0.5, "t_hold": 0.2,
-    }  # fmt: skip
+    # One source of defaults: Gait() is the walk's gait, FuzzyPD() the [fuzzy_pd] gains.
+    gait = dany.config.defaults()["gait"]
+    assert ext.Gait().params == gait
+    assert gait["hip_height"] == 0.19 and gait["lateral_shift"] == 1.5 and gait["steps"] == 10
+    fuzzy = dany.config.defaults()["fuzzy_pd"]
+    assert {k: ext.FuzzyPD().params[k] for k in fuzzy} == fuzzy
     g = ext.LegGeometry()
     assert (g.hip_y, g.thigh, g.shank, g.ankle_height) == (0.04, 0.095, 0.095, 0.03)
     assert list(ext.BipedMassModel().masses) == [0.5, 0.2, 0.15, 0.15, 0.2, 0.15, 0.15]

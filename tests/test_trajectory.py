@@ -100,7 +100,8 @@ def test_gait_grid_shapes_and_phases():
     # Position continuity over the grid: no jumps bigger than v·dt.
     v = g.grid(0.01, derivative=1)
     dp = np.abs(np.diff(s["hip"], axis=0))
-    assert np.all(dp <= 0.01 * np.abs(v["hip"]).max(axis=0) + 1e-12)
+    # (1 % slack: the largest speed between two samples can exceed the sampled one.)
+    assert np.all(dp <= 0.01 * np.abs(v["hip"]).max(axis=0) * 1.01 + 1e-12)
 
 
 def test_choose_gait():

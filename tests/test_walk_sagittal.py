@@ -53,8 +53,12 @@ def test_same_gait_as_the_3d_walk_and_same_report_keys(full_walk: tuple[dict, di
     r, _ = full_walk
     sig3 = inspect.signature(dany.walk.walk).parameters
     sig2 = inspect.signature(walk_sagittal).parameters
-    for k in ("steps", "step_length", "gait", "gravity_feedforward", "settle", "seed"):
+    for k in ("steps", "step_length", "gait", "seed"):
         assert sig2[k].default == sig3[k].default, k
+    # The 3D walk takes the rest from the one source of defaults: the same values.
+    walk_defaults = dany.config.defaults()["walk"]
+    for k in ("gravity_feedforward", "settle"):
+        assert sig3[k].default is None and sig2[k].default == walk_defaults[k], k
     for key in ("steps", "distance", "planned_distance", "fell", "single_support_inside_share", "worst_margin"):
         assert key in r
     assert r["step_length"] == 0.03 and r["period"] == 1.8

@@ -2,6 +2,7 @@
 
 The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 
+- :mod:`dany.config` -- the default robot's settings, one source, as TOML;
 - :mod:`dany.fuzzy` -- the incremental fuzzy PD balance controller [4.36]-[4.44]
   and a general fuzzy inference engine;
 - :mod:`dany.control` -- P/PI/PD/PID and state-feedback baselines [4.31]-[4.35],
@@ -17,12 +18,13 @@ Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, 
 ``ValueError`` that names the parameter and the accepted range.
 """
 
-from dany import control, fuzzy, kinematics, plot, sim, trajectory, walk, walk_sagittal, zmp
+from dany import config, control, fuzzy, kinematics, plot, sim, trajectory, walk, walk_sagittal, zmp
 from dany._dany import DanyError, __version__
 
 __all__ = [
     "DanyError",
     "__version__",
+    "config",
     "control",
     "fuzzy",
     "kinematics",

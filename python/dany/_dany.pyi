@@ -47,6 +47,7 @@ __all__ = [
     "gait_joint_angles",
     "Simulation",
     "Snapshot",
+    "config_toml",
     "balance_tilt",
     "balance_push",
     "balance_limit",
@@ -834,6 +835,15 @@ class Snapshot:
 
 # --- end sim ---
 
+def config_toml(path: str | None = None) -> str:
+    """The default robot's settings as commented TOML (see `dany.config`).
+
+    Parameters
+    ----------
+    path : str, optional
+        A settings file read over the defaults (checked); the defaults when omitted.
+    """
+
 # --- trajectory ---
 def interpolate(x: Sequence[float] | ArrayLike, y: Sequence[float] | ArrayLike) -> NDArray[np.float64]:
     """Coefficients a_0..a_n of the polynomial through the points (x[i], y[i]) [4.45]-[4.51].
@@ -1006,7 +1016,8 @@ class Gait:
 
     Each step is a single support of T_s with the chapter's cubics ([4.55]-[4.61]) and a
     double support of T - T_s that shifts the weight sideways onto the next stance foot
-    and holds. The defaults are a slow walk of the Dany walker (4 steps of 3 cm).
+    and holds. The defaults are the default walk of the Dany walker (10 steps of 3 cm), the
+    ``[gait]`` of ``dany config`` (`dany.config.defaults()`).
 
     Parameters
     ----------
@@ -1026,27 +1037,27 @@ class Gait:
     z_fm : float
         Apex height of the swing foot in [m], > 0; default 0.012.
     v_xhs : float
-        Hip forward velocity at lift-off in [m/s]; default 0.01.
+        Hip forward velocity at lift-off in [m/s]; default 0.02.
     v_xhe : float
-        Hip forward velocity at T_p in [m/s]; default 0.01.
+        Hip forward velocity at T_p in [m/s]; default 0.02.
     a0 : float
         Hip forward acceleration at lift-off in [m/s^2]; default 0.
     hip_x_start : float
-        Hip x ahead of the stance foot at lift-off (x_hs - x_stance) in [m]; default 0.005.
+        Hip x ahead of the stance foot at lift-off (x_hs - x_stance) in [m]; default 0.015.
     hip_x_mid : float
-        Hip x ahead of the stance foot at T_1 (x_hl - x_stance) in [m]; default 0.01.
+        Hip x ahead of the stance foot at T_1 (x_hl - x_stance) in [m]; default 0.02.
     hip_x_end : float
-        Hip x ahead of the stance foot at T_p (x_he - x_stance) in [m]; default 0.015.
+        Hip x ahead of the stance foot at T_p (x_he - x_stance) in [m]; default 0.025.
     hip_height : float
         Hip (pelvis origin) height above the ground in [m], > 0, constant ([4.55] with
-        z_hs = z_he and zero end velocities); default 0.2.
+        z_hs = z_he and zero end velocities); default 0.19.
     lateral_shift : float
         In single support the pelvis is at this multiple of the stance foot's y [-], in
-        [0, 3]; default 1.3.
+        [0, 3]; default 1.5.
     foot_spacing : float
         Distance between the feet's centre lines in y in [m], > 0; default 0.08.
     steps : int
-        Number of steps N >= 1; default 4.
+        Number of steps N >= 1; default 10.
     first_stance : {"left", "right"}
         The foot that stands during the first step; default "left".
     t_start : float
@@ -1540,14 +1551,15 @@ def balance_tilt(
     hold: float = 1.0,
     settle: float = 0.5,
     axis: str = "x",
-    gu: float = 0.003,
-    ge: float = 50.0,
-    gr: float = 0.5,
-    ki: float = 2.0,
-    phi_limit: float = 0.5,
+    gu: float | None = None,
+    ge: float | None = None,
+    gr: float | None = None,
+    ki: float | None = None,
+    phi_limit: float | None = None,
+    gains: str | None = None,
     imu: bool = True,
-    roll_gain: float = 0.8,
-    rate_gain: float = 0.03,
+    roll_gain: float | None = None,
+    rate_gain: float | None = None,
     noise_n: float = 0.0,
     dead: Sequence[int] = ...,
     seed: int = 0,
@@ -1569,18 +1581,22 @@ def balance_tilt(
         Standing time before the floor moves in [s].
     axis : str
         "x" (frontal plane) or "y" (sagittal).
-    gu, ge, gr : float
-        Fuzzy PD gains: Gu [rad] per tick (inc = Gu / 12), Ge in [1/m], Gr in [s/m].
-    ki : float
-        PID integral gain in [rad/(m s)] (Kp = Kd = 0).
-    phi_limit : float
-        Limit of the roll correction in [rad].
+    gu, ge, gr : float, optional
+        Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+        [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+    ki : float, optional
+        PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+    phi_limit : float, optional
+        Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+    gains : str, optional
+        A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+        ``[sensor]`` replace the defaults; the keywords above override it.
     imu : bool
         Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
-    roll_gain : float
-        IMU roll gain in [rad/rad].
-    rate_gain : float
-        IMU roll-rate gain in [rad s/rad].
+    roll_gain : float, optional
+        IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+    rate_gain : float, optional
+        IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
     noise_n : float
         Force-sensor noise standard deviation in [N].
     dead : sequence of int
@@ -1598,14 +1614,15 @@ def balance_push(
     duration: float = 0.05,
     settle: float = 0.5,
     after: float = 2.0,
-    gu: float = 0.003,
-    ge: float = 50.0,
-    gr: float = 0.5,
-    ki: float = 2.0,
-    phi_limit: float = 0.5,
+    gu: float | None = None,
+    ge: float | None = None,
+    gr: float | None = None,
+    ki: float | None = None,
+    phi_limit: float | None = None,
+    gains: str | None = None,
     imu: bool = True,
-    roll_gain: float = 0.8,
-    rate_gain: float = 0.03,
+    roll_gain: float | None = None,
+    rate_gain: float | None = None,
     noise_n: float = 0.0,
     dead: Sequence[int] = ...,
     seed: int = 0,
@@ -1625,18 +1642,22 @@ def balance_push(
         Standing time before the push in [s].
     after : float
         Time watched after the push in [s].
-    gu, ge, gr : float
-        Fuzzy PD gains: Gu [rad] per tick (inc = Gu / 12), Ge in [1/m], Gr in [s/m].
-    ki : float
-        PID integral gain in [rad/(m s)] (Kp = Kd = 0).
-    phi_limit : float
-        Limit of the roll correction in [rad].
+    gu, ge, gr : float, optional
+        Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+        [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+    ki : float, optional
+        PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+    phi_limit : float, optional
+        Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+    gains : str, optional
+        A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+        ``[sensor]`` replace the defaults; the keywords above override it.
     imu : bool
         Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
-    roll_gain : float
-        IMU roll gain in [rad/rad].
-    rate_gain : float
-        IMU roll-rate gain in [rad s/rad].
+    roll_gain : float, optional
+        IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+    rate_gain : float, optional
+        IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
     noise_n : float
         Force-sensor noise standard deviation in [N].
     dead : sequence of int
@@ -1659,14 +1680,15 @@ def balance_limit(
     hold: float = 1.0,
     settle: float = 0.5,
     duration: float = 0.05,
-    gu: float = 0.003,
-    ge: float = 50.0,
-    gr: float = 0.5,
-    ki: float = 2.0,
-    phi_limit: float = 0.5,
+    gu: float | None = None,
+    ge: float | None = None,
+    gr: float | None = None,
+    ki: float | None = None,
+    phi_limit: float | None = None,
+    gains: str | None = None,
     imu: bool = True,
-    roll_gain: float = 0.8,
-    rate_gain: float = 0.03,
+    roll_gain: float | None = None,
+    rate_gain: float | None = None,
     noise_n: float = 0.0,
     dead: Sequence[int] = ...,
     seed: int = 0,
@@ -1688,18 +1710,22 @@ def balance_limit(
         Tilt profile times in [s].
     duration : float
         Push duration in [s].
-    gu, ge, gr : float
-        Fuzzy PD gains: Gu [rad] per tick (inc = Gu / 12), Ge in [1/m], Gr in [s/m].
-    ki : float
-        PID integral gain in [rad/(m s)] (Kp = Kd = 0).
-    phi_limit : float
-        Limit of the roll correction in [rad].
+    gu, ge, gr : float, optional
+        Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+        [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+    ki : float, optional
+        PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+    phi_limit : float, optional
+        Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+    gains : str, optional
+        A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+        ``[sensor]`` replace the defaults; the keywords above override it.
     imu : bool
         Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
-    roll_gain : float
-        IMU roll gain in [rad/rad].
-    rate_gain : float
-        IMU roll-rate gain in [rad s/rad].
+    roll_gain : float, optional
+        IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+    rate_gain : float, optional
+        IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
     noise_n : float
         Force-sensor noise standard deviation in [N].
     dead : sequence of int
@@ -1714,14 +1740,15 @@ def walk(
     *,
     steps: int | None = None,
     step_length: float | None = None,
-    balance: bool = True,
+    balance: bool | None = None,
     gait: dict[str, Any] | None = None,
-    gu: float = 0.004,
-    ge: float = 50.0,
-    gr: float = 0.5,
-    phi_limit: float = 0.3,
-    gravity_feedforward: float = 1.0,
-    settle: float = 0.5,
+    gu: float | None = None,
+    ge: float | None = None,
+    gr: float | None = None,
+    phi_limit: float | None = None,
+    gravity_feedforward: float | None = None,
+    settle: float | None = None,
+    config: str | None = None,
     memory: str = "per_support",
     zmp_frame: str = "feet",
     slope: float = 0.0,
@@ -1753,23 +1780,30 @@ def walk(
         Number of steps (default 10).
     step_length : float, optional
         Step length in [m] (default 0.03).
-    balance : bool
-        Run the balance loop (False: roll joints from the lateral geometry alone).
+    balance : bool, optional
+        Run the balance loop (False: roll joints from the lateral geometry alone); default
+        from ``[walk]`` (on).
     gait : dict, optional
         Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
-        ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``).
-    gu : float
-        Fuzzy PD output gain Gu in [rad] per tick.
-    ge : float
-        Fuzzy PD error gain Ge in [1/m].
-    gr : float
-        Fuzzy PD rate gain Gr in [s/m].
-    phi_limit : float
-        Limit of the roll correction in [rad].
-    gravity_feedforward : float
-        Gain of the gravity feed-forward in [-] (0 off, 1 full static torque / stiffness).
-    settle : float
-        Time to move from the home pose to the gait's first pose in [s].
+        ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``) over ``[gait]``.
+    gu : float, optional
+        Fuzzy PD output gain Gu in [rad] per tick (given, inc = Gu / 10); default from
+        ``[walk.fuzzy_pd]`` (0.004; see ``dany config``).
+    ge : float, optional
+        Fuzzy PD error gain Ge in [1/m]; default from ``[walk.fuzzy_pd]`` (50).
+    gr : float, optional
+        Fuzzy PD rate gain Gr in [s/m]; default from ``[walk.fuzzy_pd]`` (0.5).
+    phi_limit : float, optional
+        Limit of the roll correction in [rad]; default from ``[walk]`` (0.3).
+    gravity_feedforward : float, optional
+        Gain of the gravity feed-forward in [-] (0 off, 1 full static torque / stiffness);
+        default from ``[walk]`` (1).
+    settle : float, optional
+        Time to move from the home pose to the gait's first pose in [s]; default from
+        ``[walk]`` (0.5).
+    config : str, optional
+        A settings file (TOML, see `dany.config`) whose ``[gait]``, ``[walk]``, ``[sim]``
+        and ``[sensor]`` replace the defaults; the keywords above override it.
     memory : str
         "per_support" (one correction per stance foot, default) or "single".
     zmp_frame : str
@@ -1823,14 +1857,15 @@ def walk_choose(
     *,
     steps: int | None = None,
     step_length: float | None = None,
-    balance: bool = True,
+    balance: bool | None = None,
     gait: dict[str, Any] | None = None,
-    gu: float = 0.004,
-    ge: float = 50.0,
-    gr: float = 0.5,
-    phi_limit: float = 0.3,
-    gravity_feedforward: float = 1.0,
-    settle: float = 0.5,
+    gu: float | None = None,
+    ge: float | None = None,
+    gr: float | None = None,
+    phi_limit: float | None = None,
+    gravity_feedforward: float | None = None,
+    settle: float | None = None,
+    config: str | None = None,
     memory: str = "per_support",
     zmp_frame: str = "feet",
     slope: float = 0.0,
@@ -1850,22 +1885,24 @@ def walk_choose(
         Number of steps of each trial walk (default 10).
     step_length : float, optional
         Base step length in [m].
-    balance : bool
-        Run the balance loop.
+    balance : bool, optional
+        Run the balance loop; default from ``[walk]``.
     gait : dict, optional
         Overrides of the base gait parameters by name.
-    gu : float
-        Fuzzy PD output gain Gu in [rad] per tick.
-    ge : float
-        Fuzzy PD error gain Ge in [1/m].
-    gr : float
-        Fuzzy PD rate gain Gr in [s/m].
-    phi_limit : float
-        Limit of the roll correction in [rad].
-    gravity_feedforward : float
-        Gain of the gravity feed-forward in [-].
-    settle : float
-        Settle time before each walk in [s].
+    gu : float, optional
+        Fuzzy PD output gain Gu in [rad] per tick; default from ``[walk.fuzzy_pd]``.
+    ge : float, optional
+        Fuzzy PD error gain Ge in [1/m]; default from ``[walk.fuzzy_pd]``.
+    gr : float, optional
+        Fuzzy PD rate gain Gr in [s/m]; default from ``[walk.fuzzy_pd]``.
+    phi_limit : float, optional
+        Limit of the roll correction in [rad]; default from ``[walk]``.
+    gravity_feedforward : float, optional
+        Gain of the gravity feed-forward in [-]; default from ``[walk]``.
+    settle : float, optional
+        Settle time before each walk in [s]; default from ``[walk]``.
+    config : str, optional
+        A settings file (TOML, see `dany.config`) replacing the defaults.
     memory : str
         "per_support" or "single".
     zmp_frame : str

@@ -1,7 +1,8 @@
 """The ``dany`` command line.
 
 ``dany fuzzy`` prints and plots the fuzzy PD control surface and a closed-loop step
-response; ``dany walk`` and ``dany balance`` run the simulator (when available).
+response; ``dany walk`` and ``dany balance`` run the simulator; ``dany config`` prints the
+default robot's settings as TOML, the format that ``--gait`` and ``--gains`` read.
 Every flag is explained by ``--help``, with units.
 """
 
@@ -14,6 +15,8 @@ import pathlib
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
+
+from dany import config
 
 
 def _int_in(lo: int, hi: int | None = None) -> Callable[[str], int]:
@@ -135,6 +138,7 @@ def _balance_common(args: argparse.Namespace) -> dict[str, Any]:
         imu=not args.no_imu,
         roll_gain=args.roll_gain,
         rate_gain=args.rate_gain,
+        gains=args.gains,
         noise_n=args.noise_n,
         dead=dead,
         seed=args.seed,
@@ -295,7 +299,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         ignored = [
             flag
             for flag, used in (
-                ("--no-balance", not args.balance),
+                ("--no-balance", args.balance is False),
                 ("--tilt-deg", args.tilt_deg != 0.0),
                 ("--noise-n", args.noise_n != 0.0),
                 ("--dead-sensor", bool(args.dead_sensor)),
@@ -308,7 +312,17 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         if ignored:
             raise ValueError(f"--dim sagittal does not take {', '.join(ignored)} (3D only)")
 
-    gait: dict[str, Any] = {}
+    # The settings file (or the defaults) under the flags given.
+    cfg = config.load(args.gait) if args.gait else config.defaults()
+    if args.steps is None:
+        args.steps = cfg["gait"]["steps"]
+    if args.step_length_mm is None:
+        args.step_length_mm = 1e3 * cfg["gait"]["step_length"]
+    if args.balance is None:
+        args.balance = cfg["walk"]["balance"]
+    if args.feedforward is None:
+        args.feedforward = cfg["walk"]["gravity_feedforward"]
+    gait: dict[str, Any] = dict(cfg["gait"]) if args.gait else {}
     for key in ("period", "hip_height", "lateral_shift"):
         v = getattr(args, key)
         if v is not None:
@@ -322,6 +336,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         gravity_feedforward=args.feedforward,
         slope=math.radians(args.slope_deg),
         seed=args.seed,
+        config=args.gait,
     )
     disturbances: dict[str, Any] = dict(
         slope_axis=args.slope_axis,
@@ -441,6 +456,15 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
     return report
 
 
+def _config(args: argparse.Namespace) -> None:
+    text = config.to_toml(args.file)
+    if args.out is None:
+        sys.stdout.write(text)
+    else:
+        pathlib.Path(args.out).write_text(text)
+        print(f"wrote {args.out}", file=sys.stderr)
+
+
 def _jsonable(value: Any) -> Any:
     """`value` with every non-finite float as None (JSON has no NaN or infinity)."""
     if isinstance(value, float) and not math.isfinite(value):
@@ -476,6 +500,23 @@ def build_parser() -> argparse.ArgumentParser:
         description="Dany: balance and walking of small biped robots (the Dany walker).",
     )
     sub = p.add_subparsers(dest="command", required=True)
+    # Every default below comes from the one source, dany.config (printed by `dany config`).
+    defaults = config.defaults()
+    gait = defaults["gait"]
+
+    c = sub.add_parser(
+        "config",
+        help="print the default robot's settings as TOML (the format of --gait and --gains files)",
+        description="Prints every default of the package (physics, sensors, the walk's gait and loop, "
+        "the balance gains, the fuzzy PD), each key with its unit and meaning, as TOML. With FILE, "
+        "prints that settings file read over the defaults (and checks it: unknown keys and values "
+        "out of range are refused).",
+    )
+    c.add_argument(
+        "file", nargs="?", default=None, metavar="FILE.toml", help="a settings file to read over the defaults"
+    )
+    c.add_argument("--out", default=None, help="write the TOML to this file instead of printing it")
+    c.set_defaults(run=_config)
 
     f = sub.add_parser(
         "fuzzy",
@@ -497,17 +538,23 @@ def build_parser() -> argparse.ArgumentParser:
         default=33,
         help="look-up table points per axis [-] (2 to 4096) [default 33]",
     )
-    f.add_argument("--ge", type=float, default=50.0, help="error gain Ge in [1/m] [default 50]")
-    f.add_argument("--gr", type=float, default=0.5, help="rate gain Gr in [s/m] [default 0.5]")
-    f.add_argument("--gu", type=float, default=0.006, help="output gain Gu in [rad] per tick [default 0.006]")
+    fz = defaults["fuzzy_pd"]
+    f.add_argument("--ge", type=float, default=fz["ge"], help=f"error gain Ge in [1/m] [default {fz['ge']:g}]")
+    f.add_argument("--gr", type=float, default=fz["gr"], help=f"rate gain Gr in [s/m] [default {fz['gr']:g}]")
     f.add_argument(
-        "--theta", type=float, default=0.3, help="error boundary theta on |Ge*error| [-] (unitless) [default 0.3]"
+        "--gu", type=float, default=fz["gu"], help=f"output gain Gu in [rad] per tick [default {fz['gu']:g}]"
+    )
+    f.add_argument(
+        "--theta",
+        type=float,
+        default=fz["theta"],
+        help=f"error boundary theta on |Ge*error| [-] (unitless) [default {fz['theta']:g}]",
     )
     f.add_argument(
         "--inc",
         type=float,
-        default=0.0005,
-        help="increment of the incremental gain Gu in [rad] per tick [default 0.0005]",
+        default=fz["inc"],
+        help=f"increment of the incremental gain Gu in [rad] per tick [default {fz['inc']:g}]",
     )
     f.add_argument("--dt", type=float, default=0.01, help="controller period in [s] (0 to 1] [default 0.01]")
     f.add_argument(
@@ -542,18 +589,46 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument(
         "--law", choices=["all", "off", "fuzzy_pd", "pid"], default="all", help="controller(s) to run [default all]"
     )
-    b.add_argument("--gu", type=float, default=0.003, help="fuzzy PD output gain Gu in [rad] per tick [default 0.003]")
-    b.add_argument("--ge", type=float, default=50.0, help="fuzzy PD error gain Ge in [1/m] [default 50]")
-    b.add_argument("--gr", type=float, default=0.5, help="fuzzy PD rate gain Gr in [s/m] [default 0.5]")
-    b.add_argument("--ki", type=float, default=2.0, help="PID baseline integral gain in [rad/(m s)] [default 2]")
+    bal = defaults["balance"]
+    b.add_argument(
+        "--gains",
+        metavar="FILE.toml",
+        default=None,
+        help="a settings file (the format of `dany config`) whose [balance], [sim] and [sensor] replace "
+        "the defaults; the flags below override it",
+    )
+    b.add_argument(
+        "--gu",
+        type=float,
+        default=None,
+        help=f"fuzzy PD output gain Gu in [rad] per tick (given: inc = Gu / 12) [default {bal['fuzzy_pd']['gu']:g}]",
+    )
+    b.add_argument(
+        "--ge", type=float, default=None, help=f"fuzzy PD error gain Ge in [1/m] [default {bal['fuzzy_pd']['ge']:g}]"
+    )
+    b.add_argument(
+        "--gr", type=float, default=None, help=f"fuzzy PD rate gain Gr in [s/m] [default {bal['fuzzy_pd']['gr']:g}]"
+    )
+    b.add_argument(
+        "--ki",
+        type=float,
+        default=None,
+        help=f"PID baseline integral gain in [rad/(m s)] [default {bal['pid']['ki']:g}]",
+    )
     b.add_argument(
         "--no-imu", action="store_true", help="drive phi from the centre of pressure alone (no torso IMU term)"
     )
     b.add_argument(
-        "--roll-gain", type=float, default=0.8, help="IMU term: gain on the torso roll in [rad/rad] [default 0.8]"
+        "--roll-gain",
+        type=float,
+        default=None,
+        help=f"IMU term: gain on the torso roll in [rad/rad] [default {bal['imu']['roll_gain']:g}]",
     )
     b.add_argument(
-        "--rate-gain", type=float, default=0.03, help="IMU term: gain on the roll rate in [rad s/rad] [default 0.03]"
+        "--rate-gain",
+        type=float,
+        default=None,
+        help=f"IMU term: gain on the roll rate in [rad s/rad] [default {bal['imu']['rate_gain']:g}]",
     )
     b.add_argument(
         "--push-ns",
@@ -598,7 +673,19 @@ def build_parser() -> argparse.ArgumentParser:
         "the true ZMP at least 2 mm inside the support polygon, the worst margin [m] and the "
         "real-time factor; writes walk.png and walk.gif to --out.",
     )
-    w.add_argument("--steps", type=_int_in(1, 10_000), default=10, help="number of steps [-] (1 to 10000) [default 10]")
+    w.add_argument(
+        "--gait",
+        metavar="FILE.toml",
+        default=None,
+        help="a settings file (the format of `dany config`) whose [gait], [walk], [sim] and [sensor] "
+        "replace the defaults; the flags below override it",
+    )
+    w.add_argument(
+        "--steps",
+        type=_int_in(1, 10_000),
+        default=None,
+        help=f"number of steps [-] (1 to 10000) [default {gait['steps']}]",
+    )
     w.add_argument(
         "--dim",
         choices=["3d", "sagittal"],
@@ -606,28 +693,42 @@ def build_parser() -> argparse.ArgumentParser:
         help="model: the 3D robot, or the 2D sagittal model (x-z plane, no lateral loop; "
         "--slope-deg then tilts about y) [default 3d]",
     )
-    w.add_argument("--step-length-mm", type=float, default=30.0, help="step length in [mm] [default 30]")
+    w.add_argument(
+        "--step-length-mm",
+        type=float,
+        default=None,
+        help=f"step length in [mm] [default {1e3 * gait['step_length']:g}]",
+    )
     w.add_argument(
         "--balance",
         action=argparse.BooleanOptionalAction,
-        default=True,
+        default=None,
         help="run the fuzzy PD balance loop on the roll joints (--no-balance: roll joints from the "
         "lateral geometry alone) [default on]",
     )
-    w.add_argument("--period", type=float, default=None, help="step period T in [s] [default 1.8]")
-    w.add_argument("--hip-height", type=float, default=None, help="pelvis height in [m] [default 0.19]")
+    w.add_argument("--period", type=float, default=None, help=f"step period T in [s] [default {gait['period']:g}]")
+    w.add_argument(
+        "--hip-height", type=float, default=None, help=f"pelvis height in [m] [default {gait['hip_height']:g}]"
+    )
     w.add_argument(
         "--lateral-shift",
         type=float,
         default=None,
-        help="pelvis y in single support as a multiple of the stance foot's y [-] [default 1.5]",
+        help=f"pelvis y in single support as a multiple of the stance foot's y [-] "
+        f"[default {gait['lateral_shift']:g}]",
     )
-    w.add_argument("--gu", type=float, default=0.004, help="fuzzy PD output gain Gu in [rad] per tick [default 0.004]")
+    w.add_argument(
+        "--gu",
+        type=float,
+        default=None,
+        help=f"fuzzy PD output gain Gu in [rad] per tick [default {defaults['walk']['fuzzy_pd']['gu']:g}]",
+    )
     w.add_argument(
         "--feedforward",
         type=float,
-        default=1.0,
-        help="gravity feed-forward gain [-] (0 off, 1 static torque / servo stiffness) [default 1]",
+        default=None,
+        help="gravity feed-forward gain [-] (0 off, 1 static torque / servo stiffness) "
+        f"[default {defaults['walk']['gravity_feedforward']:g}]",
     )
     w.add_argument(
         "--slope-deg", type=float, default=0.0, help="floor slope about --slope-axis in [deg] [default 0: flat]"
@@ -720,7 +821,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"dany {args.command}: interrupted", file=sys.stderr)
         return 130
-    _print(summary, args.json)
+    if summary is not None:
+        _print(summary, args.json)
     return 0
 
 

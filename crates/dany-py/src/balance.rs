@@ -1,8 +1,6 @@
 //! Bindings of `dany_sim::balance`: the tilting-floor and push scenarios for a balance
 //! law, and the searches for the largest tilt, tilt rate and push survived.
 
-use dany_core::control::PidParams;
-use dany_core::fuzzy::FuzzyPdParams;
 use dany_sim::balance::{
     BalanceLaw, BalanceReport, BalanceSpec, ImuFeedback, Limit, PushScenario, TiltScenario,
     largest_push, largest_tilt, largest_tilt_rate, run_push, run_tilt,
@@ -19,37 +17,57 @@ struct Options {
     base: SimConfig,
 }
 
-#[allow(clippy::too_many_arguments)]
+/// The balance gains: a gains file (or the defaults) under the keyword overrides.
+struct Gains {
+    file: Option<std::path::PathBuf>,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    ki: Option<f64>,
+    phi_limit: Option<f64>,
+    roll_gain: Option<f64>,
+    rate_gain: Option<f64>,
+}
+
 fn options(
     law: &str,
-    gu: f64,
-    ge: f64,
-    gr: f64,
-    ki: f64,
-    phi_limit: f64,
+    gains: Gains,
     imu: bool,
-    roll_gain: f64,
-    rate_gain: f64,
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
 ) -> PyResult<Options> {
+    let config = crate::config::load(gains.file.as_deref())?;
+    let dt = config.sim.control_period;
     let law = match law {
         "off" => BalanceLaw::Off,
-        "fuzzy_pd" => BalanceLaw::FuzzyPd(FuzzyPdParams {
-            gu,
-            ge,
-            gr,
-            inc: gu / 12.0,
-            ..FuzzyPdParams::DANY_WALKER
-        }),
-        "pid" => BalanceLaw::Pid(PidParams::new(0.0, ki, 0.0, 0.01)),
+        "fuzzy_pd" => {
+            let mut p = config.balance.fuzzy_pd.params(dt);
+            // An explicit Gu brings its own ramp (inc = Gu / 12, the tuned ratio).
+            if let Some(gu) = gains.gu {
+                p.gu = gu;
+                p.inc = gu / 12.0;
+            }
+            p.ge = gains.ge.unwrap_or(p.ge);
+            p.gr = gains.gr.unwrap_or(p.gr);
+            BalanceLaw::FuzzyPd(p)
+        }
+        "pid" => {
+            let mut p = config.pid_params();
+            p.ki = gains.ki.unwrap_or(p.ki);
+            BalanceLaw::Pid(p)
+        }
         other => {
             return Err(DanyError::new_err(format!(
                 "law = `{other}` is unknown; known: off, fuzzy_pd, pid"
             )));
         }
     };
+    let (roll_gain, rate_gain) = (
+        gains.roll_gain.unwrap_or(config.balance.imu.roll_gain),
+        gains.rate_gain.unwrap_or(config.balance.imu.rate_gain),
+    );
+    let phi_limit = gains.phi_limit.unwrap_or(config.balance.phi_limit);
     let imu = if imu {
         ImuFeedback {
             roll_gain,
@@ -68,12 +86,16 @@ fn options(
         },
         base: SimConfig {
             sensor: SensorModel {
-                noise_std: noise_n,
+                noise_std: if noise_n != 0.0 {
+                    noise_n
+                } else {
+                    config.sensor.noise_std
+                },
                 dead,
-                ..SensorModel::default()
+                ..config.sensor_model()
             },
             seed,
-            ..SimConfig::default()
+            ..config.sim_config().py()?
         },
     })
 }
@@ -115,7 +137,7 @@ fn report_dict<'py>(
 /// Runs the tilting-floor scenario (Figure 5.15) with one balance law and returns the
 /// report as a dict (with the run's log as numpy arrays under "log" if `log`).
 #[pyfunction]
-#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=0.003, ge=50.0, gr=0.5, ki=2.0, phi_limit=0.5, imu=true, roll_gain=0.8, rate_gain=0.03, noise_n=0.0, dead=Vec::new(), seed=0, log=false))]
+#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, log=false))]
 #[allow(clippy::too_many_arguments)]
 fn balance_tilt<'py>(
     py: Python<'py>,
@@ -125,22 +147,31 @@ fn balance_tilt<'py>(
     hold: f64,
     settle: f64,
     axis: &str,
-    gu: f64,
-    ge: f64,
-    gr: f64,
-    ki: f64,
-    phi_limit: f64,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    ki: Option<f64>,
+    phi_limit: Option<f64>,
+    gains: Option<std::path::PathBuf>,
     imu: bool,
-    roll_gain: f64,
-    rate_gain: f64,
+    roll_gain: Option<f64>,
+    rate_gain: Option<f64>,
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
     log: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let o = options(
-        law, gu, ge, gr, ki, phi_limit, imu, roll_gain, rate_gain, noise_n, dead, seed,
-    )?;
+    let gains = Gains {
+        file: gains,
+        gu,
+        ge,
+        gr,
+        ki,
+        phi_limit,
+        roll_gain,
+        rate_gain,
+    };
+    let o = options(law, gains, imu, noise_n, dead, seed)?;
     let axis = axis_of(axis)?;
     let scenario = TiltScenario {
         angle,
@@ -165,7 +196,7 @@ fn balance_tilt<'py>(
 /// A lateral push on the torso while standing: `impulse` [N·s] over `duration` [s]
 /// (positive toward +y). Returns the report as a dict.
 #[pyfunction]
-#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=0.003, ge=50.0, gr=0.5, ki=2.0, phi_limit=0.5, imu=true, roll_gain=0.8, rate_gain=0.03, noise_n=0.0, dead=Vec::new(), seed=0, log=false))]
+#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, log=false))]
 #[allow(clippy::too_many_arguments)]
 fn balance_push<'py>(
     py: Python<'py>,
@@ -174,22 +205,31 @@ fn balance_push<'py>(
     duration: f64,
     settle: f64,
     after: f64,
-    gu: f64,
-    ge: f64,
-    gr: f64,
-    ki: f64,
-    phi_limit: f64,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    ki: Option<f64>,
+    phi_limit: Option<f64>,
+    gains: Option<std::path::PathBuf>,
     imu: bool,
-    roll_gain: f64,
-    rate_gain: f64,
+    roll_gain: Option<f64>,
+    rate_gain: Option<f64>,
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
     log: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let o = options(
-        law, gu, ge, gr, ki, phi_limit, imu, roll_gain, rate_gain, noise_n, dead, seed,
-    )?;
+    let gains = Gains {
+        file: gains,
+        gu,
+        ge,
+        gr,
+        ki,
+        phi_limit,
+        roll_gain,
+        rate_gain,
+    };
+    let o = options(law, gains, imu, noise_n, dead, seed)?;
     let push = PushScenario {
         impulse,
         duration,
@@ -212,7 +252,7 @@ fn balance_push<'py>(
 /// ("rate", to ±`angle`) or lateral push [N·s] ("push", both directions, the smaller)
 /// survived, by bisection between `low` and `high` to `tol`. Returns a dict.
 #[pyfunction]
-#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=0.003, ge=50.0, gr=0.5, ki=2.0, phi_limit=0.5, imu=true, roll_gain=0.8, rate_gain=0.03, noise_n=0.0, dead=Vec::new(), seed=0))]
+#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0))]
 #[allow(clippy::too_many_arguments)]
 fn balance_limit<'py>(
     py: Python<'py>,
@@ -226,21 +266,30 @@ fn balance_limit<'py>(
     hold: f64,
     settle: f64,
     duration: f64,
-    gu: f64,
-    ge: f64,
-    gr: f64,
-    ki: f64,
-    phi_limit: f64,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    ki: Option<f64>,
+    phi_limit: Option<f64>,
+    gains: Option<std::path::PathBuf>,
     imu: bool,
-    roll_gain: f64,
-    rate_gain: f64,
+    roll_gain: Option<f64>,
+    rate_gain: Option<f64>,
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let o = options(
-        law, gu, ge, gr, ki, phi_limit, imu, roll_gain, rate_gain, noise_n, dead, seed,
-    )?;
+    let gains = Gains {
+        file: gains,
+        gu,
+        ge,
+        gr,
+        ki,
+        phi_limit,
+        roll_gain,
+        rate_gain,
+    };
+    let o = options(law, gains, imu, noise_n, dead, seed)?;
     let bounds = (low, high, tol);
     let l: Limit = match what {
         "angle" => py

@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod balance;
+mod config;
 mod control;
 mod errors;
 mod fuzzy;
@@ -32,6 +33,7 @@ fn _dany(m: &Bound<'_, PyModule>) -> PyResult<()> {
     trajectory::register(m)?;
     kinematics::register(m)?;
     sim::register(m)?;
+    config::register(m)?;
     balance::register(m)?;
     walk::register(m)?;
     walk_sagittal::register(m)?;

@@ -622,8 +622,12 @@ impl PySimulation {
     fn reset(&mut self, state: Option<&Bound<'_, PyDict>>, hold: bool) -> PyResult<()> {
         let fresh = match &self.sim {
             Inner::D3(s) => Inner::D3(Box::new(
-                Simulation::with_joint_model(s.robot().clone(), s.config().clone(), s.joint_model())
-                    .py()?,
+                Simulation::with_joint_model(
+                    s.robot().clone(),
+                    s.config().clone(),
+                    s.joint_model(),
+                )
+                .py()?,
             )),
             Inner::D2(s) => Inner::D2(Box::new(
                 PlanarSimulation::new(s.robot().clone(), s.plane(), s.config().clone()).py()?,
@@ -665,7 +669,11 @@ impl PySimulation {
     /// Each sensor's contact point, world frame, shape (n_sensors, 3) [m].
     #[getter]
     fn sensor_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v: Vec<f64> = each!(&self.sim, s => s.sensor_positions()).iter().flatten().copied().collect();
+        let v: Vec<f64> = each!(&self.sim, s => s.sensor_positions())
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
         let n = v.len() / 3;
         crate::arrays::to_numpy(py, v, &[n, 3])
     }
@@ -674,7 +682,11 @@ impl PySimulation {
     /// frame, shape (n_sensors, 3) [N].
     #[getter]
     fn contact_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v: Vec<f64> = each!(&self.sim, s => s.contact_forces()).iter().flatten().copied().collect();
+        let v: Vec<f64> = each!(&self.sim, s => s.contact_forces())
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
         let n = v.len() / 3;
         crate::arrays::to_numpy(py, v, &[n, 3])
     }
@@ -683,7 +695,10 @@ impl PySimulation {
     #[getter]
     fn sensor_feet(&self) -> Vec<String> {
         let feet = self.foot_names();
-        each!(&self.sim, s => s.sensor_feet()).iter().map(|&k| feet[k].clone()).collect()
+        each!(&self.sim, s => s.sensor_feet())
+            .iter()
+            .map(|&k| feet[k].clone())
+            .collect()
     }
 
     /// Each foot's ground-reaction wrench from its sensors' contact forces: dict foot name

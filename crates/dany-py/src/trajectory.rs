@@ -182,7 +182,8 @@ fn foot_z<'py>(
     map_t(py, t, move |x| c.eval(x, d))
 }
 
-const G: GaitParams = GaitParams::DANY_WALKER;
+/// The default gait of `Gait()`: the walk's (the `[gait]` of `dany config`), one source for both.
+const G: GaitParams = dany_sim::walk::WalkParams::DANY_WALKER_GAIT;
 
 /// A planned walk (see dany_core::trajectory::Gait).
 #[pyclass(name = "Gait", module = "dany._dany", frozen)]

@@ -205,17 +205,23 @@ fn walk_push(
 }
 
 /// Builds the walk settings and the simulation settings from the keyword arguments.
+/// The walk's loop: the settings file (or the defaults) and the keyword overrides.
+struct WalkLoop {
+    config: dany_sim::config::Config,
+    balance: Option<bool>,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    phi_limit: Option<f64>,
+    gravity_feedforward: Option<f64>,
+    settle: Option<f64>,
+}
+
 fn walk_setup(
     steps: Option<usize>,
     step_length: Option<f64>,
-    balance: bool,
+    lp: &WalkLoop,
     gait: Option<&Bound<'_, PyDict>>,
-    gu: f64,
-    ge: f64,
-    gr: f64,
-    phi_limit: f64,
-    gravity_feedforward: f64,
-    settle: f64,
     memory: &str,
     zmp_frame: &str,
     slope: f64,
@@ -223,7 +229,7 @@ fn walk_setup(
     log_period: Option<f64>,
     dist: &WalkDisturbances<'_>,
 ) -> PyResult<(WalkParams, SimConfig)> {
-    let mut p = WalkParams::DANY_WALKER;
+    let mut p = lp.config.walk_params().py()?;
     if let Some(g) = gait {
         walk_gait_overrides(&mut p.gait, g)?;
     }
@@ -233,16 +239,21 @@ fn walk_setup(
     if let Some(l) = step_length {
         p.gait.step_length = l;
     }
-    p.balance = balance.then_some(dany_core::fuzzy::FuzzyPdParams {
-        gu,
-        ge,
-        gr,
-        inc: gu / 10.0,
-        ..WalkParams::DANY_WALKER_BALANCE
-    });
-    p.phi_limit = phi_limit;
-    p.gravity_feedforward = gravity_feedforward;
-    p.settle = settle;
+    // An explicit Gu brings its own ramp (inc = Gu / 10, the default walk's ratio).
+    let mut gains = lp.config.walk.fuzzy_pd.params(lp.config.sim.control_period);
+    if let Some(gu) = lp.gu {
+        gains.gu = gu;
+        gains.inc = gu / 10.0;
+    }
+    gains.ge = lp.ge.unwrap_or(gains.ge);
+    gains.gr = lp.gr.unwrap_or(gains.gr);
+    p.balance = lp
+        .balance
+        .unwrap_or(lp.config.walk.balance)
+        .then_some(gains);
+    p.phi_limit = lp.phi_limit.unwrap_or(p.phi_limit);
+    p.gravity_feedforward = lp.gravity_feedforward.unwrap_or(p.gravity_feedforward);
+    p.settle = lp.settle.unwrap_or(p.settle);
     p.memory = match memory {
         "per_support" => BalanceMemory::PerSupport,
         "single" => BalanceMemory::Single,
@@ -291,25 +302,31 @@ fn walk_setup(
             }
         }
     }
+    // The settings file's physics and sensor model; the keywords add noise and a filter.
+    let base = lp.config.sim_config().py()?;
     let config = SimConfig {
         floor,
         seed,
         log_period,
         sensor: SensorModel {
-            noise_std: dist.noise_std,
-            cutoff_hz: dist.sensor_cutoff_hz,
+            noise_std: if dist.noise_std != 0.0 {
+                dist.noise_std
+            } else {
+                base.sensor.noise_std
+            },
+            cutoff_hz: dist.sensor_cutoff_hz.or(base.sensor.cutoff_hz),
             dead,
-            ..SensorModel::default()
+            ..base.sensor.clone()
         },
-        ..SimConfig::default()
+        ..base
     };
     Ok((p, config))
 }
 
 /// Walks the default robot (Figure 5.21); returns (report dict, log dict of arrays).
 #[pyfunction]
-#[pyo3(signature = (*, steps=None, step_length=None, balance=true, gait=None, gu=0.004, ge=50.0,
-    gr=0.5, phi_limit=0.3, gravity_feedforward=1.0, settle=0.5, memory="per_support",
+#[pyo3(signature = (*, steps=None, step_length=None, balance=None, gait=None, gu=None, ge=None,
+    gr=None, phi_limit=None, gravity_feedforward=None, settle=None, config=None, memory="per_support",
     zmp_frame="feet", slope=0.0, seed=0, log_period=None, progress=None, slope_axis="x",
     tilt=0.0, tilt_rate=0.008726646259971648, noise_std=0.0, sensor_cutoff_hz=None,
     dead_sensors=None, raw_sensing=false, push_impulse=0.0, push_time=None, push_step=None,
@@ -319,14 +336,15 @@ fn walk<'py>(
     py: Python<'py>,
     steps: Option<usize>,
     step_length: Option<f64>,
-    balance: bool,
+    balance: Option<bool>,
     gait: Option<Bound<'py, PyDict>>,
-    gu: f64,
-    ge: f64,
-    gr: f64,
-    phi_limit: f64,
-    gravity_feedforward: f64,
-    settle: f64,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    phi_limit: Option<f64>,
+    gravity_feedforward: Option<f64>,
+    settle: Option<f64>,
+    config: Option<std::path::PathBuf>,
     memory: &str,
     zmp_frame: &str,
     slope: f64,
@@ -358,14 +376,17 @@ fn walk<'py>(
     let (params, config) = walk_setup(
         steps,
         step_length,
-        balance,
+        &WalkLoop {
+            config: crate::config::load(config.as_deref())?,
+            balance,
+            gu,
+            ge,
+            gr,
+            phi_limit,
+            gravity_feedforward,
+            settle,
+        },
         gait.as_ref(),
-        gu,
-        ge,
-        gr,
-        phi_limit,
-        gravity_feedforward,
-        settle,
         memory,
         zmp_frame,
         slope,
@@ -419,22 +440,23 @@ fn walk<'py>(
 /// t_s, t_p, t1, t_m, z_fm, v_xhs, v_xhe, step_length) and keeps the best worst-case
 /// true-ZMP margin in single support.
 #[pyfunction]
-#[pyo3(signature = (candidates, *, steps=None, step_length=None, balance=true, gait=None,
-    gu=0.004, ge=50.0, gr=0.5, phi_limit=0.3, gravity_feedforward=1.0, settle=0.5,
+#[pyo3(signature = (candidates, *, steps=None, step_length=None, balance=None, gait=None,
+    gu=None, ge=None, gr=None, phi_limit=None, gravity_feedforward=None, settle=None, config=None,
     memory="per_support", zmp_frame="feet", slope=0.0, seed=0))]
 fn walk_choose<'py>(
     py: Python<'py>,
     candidates: &Bound<'py, PyList>,
     steps: Option<usize>,
     step_length: Option<f64>,
-    balance: bool,
+    balance: Option<bool>,
     gait: Option<Bound<'py, PyDict>>,
-    gu: f64,
-    ge: f64,
-    gr: f64,
-    phi_limit: f64,
-    gravity_feedforward: f64,
-    settle: f64,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    phi_limit: Option<f64>,
+    gravity_feedforward: Option<f64>,
+    settle: Option<f64>,
+    config: Option<std::path::PathBuf>,
     memory: &str,
     zmp_frame: &str,
     slope: f64,
@@ -443,14 +465,17 @@ fn walk_choose<'py>(
     let (params, config) = walk_setup(
         steps,
         step_length,
-        balance,
+        &WalkLoop {
+            config: crate::config::load(config.as_deref())?,
+            balance,
+            gu,
+            ge,
+            gr,
+            phi_limit,
+            gravity_feedforward,
+            settle,
+        },
         gait.as_ref(),
-        gu,
-        ge,
-        gr,
-        phi_limit,
-        gravity_feedforward,
-        settle,
         memory,
         zmp_frame,
         slope,
@@ -511,18 +536,20 @@ fn walk_push_limit<'py>(
         dead_sensors: dead_sensors.unwrap_or_default(),
         ..WalkDisturbances::default()
     };
-    let base = WalkParams::DANY_WALKER_BALANCE;
     let (params, config) = walk_setup(
         Some(steps),
         None,
-        balance,
+        &WalkLoop {
+            config: dany_sim::config::Config::default(),
+            balance: Some(balance),
+            gu: None,
+            ge: None,
+            gr: None,
+            phi_limit: None,
+            gravity_feedforward: None,
+            settle: None,
+        },
         None,
-        base.gu,
-        base.ge,
-        base.gr,
-        WalkParams::DANY_WALKER.phi_limit,
-        1.0,
-        WalkParams::DANY_WALKER.settle,
         "per_support",
         "feet",
         slope,

@@ -12,6 +12,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod balance;
+pub mod config;
 pub mod controller;
 pub mod error;
 pub mod log;
