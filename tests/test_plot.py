@@ -113,3 +113,29 @@ def test_animate_run_writes_a_gif_with_one_frame_per_used_row(tmp_path: Path, st
     anim = animate_run(old, path=str(tmp_path / "old.gif"), fps=10, every=10)
     assert _gif_frames(tmp_path / "old.gif") == 2
     plt.close(anim._fig)
+
+
+def test_the_blitted_gif_frames_are_the_full_drawings(tmp_path: Path, standing: Simulation) -> None:
+    # The GIF redraws only the moving artists on a still background: each of its frames is
+    # the full drawing of that frame (up to the 128-colour palette).
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    log = {k: v[:40] for k, v in standing.log().items()}
+    seen: list[float] = []
+    anim = animate_run(log, path=str(tmp_path / "run.gif"), fps=10, every=4, progress=seen.append)
+    assert seen[-1] == 1.0
+    fig = anim._fig
+    for k in (0, 5, 9):
+        anim._func(k)
+        fig.canvas.draw()
+        full = np.asarray(fig.canvas.buffer_rgba())[..., :3].astype(float)
+        gif = Image.open(tmp_path / "run.gif")
+        gif.seek(k)
+        frame = np.asarray(gif.convert("RGB")).astype(float)
+        assert frame.shape == full.shape
+        assert np.abs(frame - full).mean() < 3.0, k
+    plt.close(fig)

@@ -420,6 +420,10 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
     finally:
         if progress is not None:
             progress.close()
+    # The figures first: the plots and the animation take longer than a short walk.
+    if not args.json:
+        for line in summary_lines(report):
+            print(line, file=sys.stderr, flush=True)
     out = pathlib.Path(args.out)
     plots: list[str] = []
     if not args.no_plots:
@@ -438,7 +442,14 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         plots.append(str(out / "walk.png"))
         if not args.no_animation:
             every = max(1, int(round(1.0 / (args.fps * 0.01))))
-            anim = animate_run(log, path=str(out / "walk.gif"), fps=args.fps, every=every)
+            bar = None if args.json else _Progress()
+            if bar is not None:
+                print(f"writing {out / 'walk.gif'} ...", file=sys.stderr, flush=True)
+            try:
+                anim = animate_run(log, path=str(out / "walk.gif"), fps=args.fps, every=every, progress=bar)
+            finally:
+                if bar is not None:
+                    bar.close()
             plt.close(anim._fig)
             plots.append(str(out / "walk.gif"))
     if args.log:
@@ -447,9 +458,6 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         out.mkdir(parents=True, exist_ok=True)
         save_log(log, str(out / "walk_log.npz"))
         plots.append(str(out / "walk_log.npz"))
-    if not args.json:
-        for line in summary_lines(report):
-            print(line, file=sys.stderr)
     report["files"] = plots
     if chosen is not None:
         report["chosen_candidate"] = chosen["candidate"]

@@ -6,7 +6,7 @@ Both functions take the log of :meth:`dany.sim.Simulation.log` (or one loaded wi
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -221,6 +221,7 @@ def animate_run(
     path: str | None = None,
     fps: int = 25,
     every: int = 1,
+    progress: Callable[[float], Any] | None = None,
 ) -> Any:
     """An animation of a run from its log: the robot as a stick figure in a front (y-z) and
     a side (x-z) view.
@@ -230,19 +231,23 @@ def animate_run(
     (tilted by ``floor_roll`` / ``floor_pitch``), the support polygon's extent along the
     view on the floor (green bar), the ZMP (triangle), the COM (star) with its ground
     projection (cross), and the time. The side view spans the whole walk, or for a long walk
-    follows the pelvis. A log without link columns (an old one) shows the pelvis-to-feet
-    lines only.
+    follows the pelvis (its x axis is then relative to the view's left edge x0, given in the
+    title). A log without link columns (an old one) shows the pelvis-to-feet lines only.
+    The axes never move, so a GIF is written by redrawing only what changes (blitting),
+    about 20 ms a frame.
 
     Parameters
     ----------
     log : mapping of str to ndarray
         The log.
     path : str, optional
-        Where to save it: ``.gif`` (PillowWriter) or ``.mp4`` (needs ffmpeg).
+        Where to save it: ``.gif`` (Pillow, blitted frames) or ``.mp4`` (needs ffmpeg).
     fps : int
-        Frames per second of the saved file.
+        Frames per second of the saved file, in [1/s].
     every : int
-        Use every `every`-th log row.
+        Use every `every`-th log row [-].
+    progress : callable, optional
+        Called with the fraction of the GIF's frames written, in [-] (0..1).
 
     Returns
     -------
@@ -275,7 +280,7 @@ def animate_run(
         ax.set_ylim(*zlim)
         ax.set_xlim(*(ylim if i == 1 else (xspan if not follow else (0.0, width))))
         ax.set_aspect("equal")
-        ax.set_xlabel(label)
+        ax.set_xlabel("x - x0 (the view follows the pelvis) [m]" if i == 0 and follow else label)
         ax.set_ylabel("z [m]")
         ax.set_title(name, fontsize="medium")
         ax.grid(True, lw=0.3, alpha=0.5)
@@ -306,19 +311,22 @@ def animate_run(
     title = fig.suptitle("", fontsize="large")
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
 
+    # The side view's left edge in the world when it follows the pelvis [m] (0 otherwise):
+    # the data move, the axes do not.
+    shift = [0.0]
+
     def proj(p: np.ndarray, i: int) -> np.ndarray:
-        return np.stack([p[..., i], p[..., 2]], -1)
+        return np.stack([p[..., i] - (shift[0] if i == 0 else 0.0), p[..., 2]], -1)
 
     def draw(k: int) -> list[Any]:
         row = rows[k]
         centre_x = log["base_x"][row]
+        shift[0] = min(max(centre_x - 0.5 * width, xspan[0]), xspan[1] - width) if follow else 0.0
         for ax, i, _label, _name in views:
-            if i == 0 and follow:
-                lo = min(max(centre_x - 0.5 * width, xspan[0]), xspan[1] - width)
-                ax.set_xlim(lo, lo + width)
             lo, hi = ax.get_xlim()
+            off = shift[0] if i == 0 else 0.0
             h = np.array([lo, hi])
-            fz = _floor_z(log, row, i, h)
+            fz = _floor_z(log, row, i, h + off)
             arts[(i, "floor")].set_data(h, fz)
             arts[(i, "ground")].set_xy([[lo, fz[0]], [hi, fz[1]], [hi, zlim[0]], [lo, zlim[0]]])
             poly = support_polygon(log, row)
@@ -327,7 +335,7 @@ def animate_run(
                 ext = np.array([poly[:, j].min(), poly[:, j].max()])
                 if ext[1] - ext[0] < 1e-3:
                     ext += np.array([-1.5e-3, 1.5e-3])
-                arts[(i, "support")].set_data(ext, _floor_z(log, row, i, ext))
+                arts[(i, "support")].set_data(ext - off, _floor_z(log, row, i, ext))
             else:
                 arts[(i, "support")].set_data([], [])
             if root is not None:
@@ -357,22 +365,53 @@ def animate_run(
                         arts[(i, "leg/" + s)].set_data(*proj(np.array([base, foot]), i).T)
             com = np.array([log["com_x"][row], log["com_y"][row], log["com_z"][row]])
             g = float(_floor_z(log, row, i, np.array(com[i])))
-            arts[(i, "com")].set_data([com[i]], [com[2]])
-            arts[(i, "com_line")].set_data([com[i], com[i]], [com[2], g])
-            arts[(i, "com_ground")].set_data([com[i]], [g])
+            c = com[i] - off
+            arts[(i, "com")].set_data([c], [com[2]])
+            arts[(i, "com_line")].set_data([c, c], [com[2], g])
+            arts[(i, "com_ground")].set_data([c], [g])
             zmp = log["zmp_y"][row] if i == 1 else log["zmp_x"][row]
-            arts[(i, "zmp")].set_data([zmp], [float(_floor_z(log, row, i, np.array(zmp)))])
+            arts[(i, "zmp")].set_data([zmp - off], [float(_floor_z(log, row, i, np.array(zmp)))])
         floor = log["floor_angle"][row] if "floor_angle" in log else 0.0
         text = f"t = {log['time'][row]:.2f} s"
         if floor != 0.0:
             text += f"   floor {np.degrees(floor):+.1f}°"
+        if follow:
+            text += f"   side view x0 = {shift[0]:.2f} m"
         title.set_text(text)
         return list(arts.values()) + [title]
 
     anim = animation.FuncAnimation(fig, draw, frames=len(rows), interval=1000 / fps, blit=False)
     if path is not None:
         if path.endswith(".gif"):
-            anim.save(path, writer=animation.PillowWriter(fps=fps))
+            _save_gif(fig, draw, len(rows), path, fps, progress)
         else:
             anim.save(path, fps=fps)
     return anim
+
+
+def _save_gif(
+    fig: Any, draw: Callable[[int], list[Any]], n: int, path: str, fps: int, progress: Callable[[float], Any] | None
+) -> None:
+    """Writes `n` frames of `draw` as a GIF: the still parts of the figure are drawn once,
+    each frame redraws only the artists `draw` returns (blitting) on that background."""
+    from PIL import Image
+
+    canvas = fig.canvas
+    dynamic = draw(0)
+    for a in dynamic:
+        a.set_visible(False)
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    for a in dynamic:
+        a.set_visible(True)
+    images = []
+    for k in range(n):
+        artists = draw(k)
+        canvas.restore_region(background)
+        for a in artists:
+            (a.axes or fig).draw_artist(a)
+        rgb = np.asarray(canvas.buffer_rgba())[..., :3]
+        images.append(Image.fromarray(rgb).quantize(colors=128, method=Image.Quantize.FASTOCTREE))
+        if progress is not None and (k % 10 == 9 or k == n - 1):
+            progress((k + 1) / n)
+    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
