@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 from typing import Any, Callable
 
 import dany._dany as d
@@ -768,3 +769,25 @@ def test_3d_solver_iterations_range_is_enforced():
 
     with pytest.raises(ValueError, match="solver_iterations"):
         Simulation(solver_iterations=10**9)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["walk", "--slope-deg", "90"], r"--slope-deg: 90 \[deg\] is out of range: accepted \(-60, 60\) \[deg\]"),
+        (["walk", "--hip-height", "190"], r"--hip-height: 190 \[m\].*given in metres"),
+        (["walk", "--step-length-mm", "0.03"], r"--step-length-mm: 0.03 \[mm\].*given in millimetres"),
+        (["walk", "--tilt-deg", "-75"], r"--tilt-deg: -75 \[deg\]"),
+        (["balance", "--tilt-deg", "58"], r"--tilt-deg: 58 \[deg\].*1 rad"),
+        (["balance", "--rate-angle-deg", "x"], r"--rate-angle-deg: 'x' is not a number"),
+    ],
+)
+def test_cli_refuses_values_in_the_unit_the_user_typed(
+    argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from dany.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    assert e.value.code == 2
+    assert re.search(message, capsys.readouterr().err)

@@ -38,6 +38,28 @@ def _int_in(lo: int, hi: int | None = None) -> Callable[[str], int]:
 _SEED = _int_in(0, 2**64 - 1)
 
 
+def _float_in(lo: float, hi: float, unit: str, hint: str = "") -> Callable[[str], float]:
+    """An argparse type: a number in (lo, hi) given in `unit`, refused in that unit."""
+
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not lo < v < hi:
+            raise argparse.ArgumentTypeError(f"{v:g} {unit} is out of range: accepted ({lo:g}, {hi:g}) {unit}{hint}")
+        return v
+
+    return parse
+
+
+# The floor's angle limit is 60 degrees (pi/3); the leg's straight reach 0.22 m.
+_ANGLE_DEG = _float_in(-60.0, 60.0, "[deg]")
+_TILT_DEG = _float_in(-57.0, 57.0, "[deg]", " (the balance scenario's floor stays below 1 rad)")
+_STEP_MM = _float_in(1.0, 200.0, "[mm]", " (the step length is given in millimetres: 30 is 3 cm)")
+_HIP_M = _float_in(0.0, 0.22, "[m]", " (the pelvis height is given in metres: 0.19 is 19 cm)")
+
+
 class _Progress:
     """The text progress bar of a long run, which ends its line even when the run stops early."""
 
@@ -312,6 +334,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         if ignored:
             raise ValueError(f"--dim sagittal does not take {', '.join(ignored)} (3D only)")
 
+    if abs(args.slope_deg) > 45.0 and not args.json:
+        print(f"dany walk: warning: a {args.slope_deg:g} deg slope is steep for this robot", file=sys.stderr)
     # The settings file (or the defaults) under the flags given.
     cfg = config.load(args.gait) if args.gait else config.defaults()
     if args.steps is None:
@@ -587,7 +611,9 @@ def build_parser() -> argparse.ArgumentParser:
         "roll correction [rad], real-time factor; writes balance_<law>.png. --push-ns runs a lateral "
         "push instead, --find-limits searches the largest tilt, tilt rate and push survived.",
     )
-    b.add_argument("--tilt-deg", type=float, default=10.0, help="largest floor tilt in [deg] [default 10]")
+    b.add_argument(
+        "--tilt-deg", type=_TILT_DEG, default=10.0, help="largest floor tilt in [deg], |tilt| < 57 [default 10]"
+    )
     b.add_argument("--ramp", type=float, default=1.0, help="time to move between tilt angles in [s] [default 1]")
     b.add_argument("--hold", type=float, default=1.0, help="time held at each angle in [s] [default 1]")
     b.add_argument(
@@ -662,7 +688,7 @@ def build_parser() -> argparse.ArgumentParser:
         "+-(--rate-angle-deg) and the largest 50 ms push [N s] each controller survives",
     )
     b.add_argument(
-        "--rate-angle-deg", type=float, default=10.0, help="tilt angle of the rate search in [deg] [default 10]"
+        "--rate-angle-deg", type=_TILT_DEG, default=10.0, help="tilt angle of the rate search in [deg] [default 10]"
     )
     b.add_argument("--seed", type=_SEED, default=0, help="seed of the sensor noise [-] (0 to 2^64 - 1) [default 0]")
     b.add_argument("--out", default="dany-out", help="folder for the plots balance_<law>.png [default dany-out]")
@@ -703,7 +729,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     w.add_argument(
         "--step-length-mm",
-        type=float,
+        type=_STEP_MM,
         default=None,
         help=f"step length in [mm] [default {1e3 * gait['step_length']:g}]",
     )
@@ -716,7 +742,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     w.add_argument("--period", type=float, default=None, help=f"step period T in [s] [default {gait['period']:g}]")
     w.add_argument(
-        "--hip-height", type=float, default=None, help=f"pelvis height in [m] [default {gait['hip_height']:g}]"
+        "--hip-height", type=_HIP_M, default=None, help=f"pelvis height in [m] [default {gait['hip_height']:g}]"
     )
     w.add_argument(
         "--lateral-shift",
@@ -739,7 +765,10 @@ def build_parser() -> argparse.ArgumentParser:
         f"[default {defaults['walk']['gravity_feedforward']:g}]",
     )
     w.add_argument(
-        "--slope-deg", type=float, default=0.0, help="floor slope about --slope-axis in [deg] [default 0: flat]"
+        "--slope-deg",
+        type=_ANGLE_DEG,
+        default=0.0,
+        help="floor slope about --slope-axis in [deg], |slope| < 60 (warned beyond 45) [default 0: flat]",
     )
     w.add_argument(
         "--slope-axis",
@@ -749,7 +778,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     w.add_argument(
         "--tilt-deg",
-        type=float,
+        type=_ANGLE_DEG,
         default=0.0,
         help="slowly tilting floor: 0 -> +A -> -A -> 0 of amplitude A in [deg], from 1 s after the settle "
         "[default 0: none]",
