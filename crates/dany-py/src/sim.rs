@@ -669,26 +669,14 @@ impl PySimulation {
     /// Each sensor's contact point, world frame, shape (n_sensors, 3) [m].
     #[getter]
     fn sensor_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v: Vec<f64> = each!(&self.sim, s => s.sensor_positions())
-            .iter()
-            .flatten()
-            .copied()
-            .collect();
-        let n = v.len() / 3;
-        crate::arrays::to_numpy(py, v, &[n, 3])
+        rows3(py, each!(&self.sim, s => s.sensor_positions()))
     }
 
     /// The floor's force on each sensor over the last step (normal and friction), world
     /// frame, shape (n_sensors, 3) [N].
     #[getter]
     fn contact_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v: Vec<f64> = each!(&self.sim, s => s.contact_forces())
-            .iter()
-            .flatten()
-            .copied()
-            .collect();
-        let n = v.len() / 3;
-        crate::arrays::to_numpy(py, v, &[n, 3])
+        rows3(py, each!(&self.sim, s => s.contact_forces()))
     }
 
     /// The foot of each sensor (names from `foot_names`), in the order of `sensor_names`.
@@ -725,6 +713,12 @@ impl PySimulation {
         let p = each!(&self.sim, s => s.link_pose(i));
         Ok(([p[0], p[1], p[2]], [p[3], p[4], p[5], p[6]]))
     }
+}
+
+/// Rows of three as an (n, 3) array.
+fn rows3<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>> {
+    let v: Vec<f64> = rows.iter().flatten().copied().collect();
+    crate::arrays::to_numpy(py, v, &[rows.len(), 3])
 }
 
 /// A saved state of a `Simulation` (`Simulation.snapshot()`, `Simulation.restore()`).

@@ -217,6 +217,23 @@ struct WalkLoop {
     settle: Option<f64>,
 }
 
+impl WalkLoop {
+    /// The defaults under the keywords (balance; Gu, Ge, Gr, phi_limit, feed-forward, settle).
+    fn keywords(balance: Option<bool>, v: [Option<f64>; 6]) -> Self {
+        let [gu, ge, gr, phi_limit, gravity_feedforward, settle] = v;
+        Self {
+            config: dany_sim::config::Config::default(),
+            balance,
+            gu,
+            ge,
+            gr,
+            phi_limit,
+            gravity_feedforward,
+            settle,
+        }
+    }
+}
+
 fn walk_setup(
     steps: Option<usize>,
     step_length: Option<f64>,
@@ -378,13 +395,10 @@ fn walk<'py>(
         step_length,
         &WalkLoop {
             config: crate::config::load(config.as_deref())?,
-            balance,
-            gu,
-            ge,
-            gr,
-            phi_limit,
-            gravity_feedforward,
-            settle,
+            ..WalkLoop::keywords(
+                balance,
+                [gu, ge, gr, phi_limit, gravity_feedforward, settle],
+            )
         },
         gait.as_ref(),
         memory,
@@ -467,13 +481,10 @@ fn walk_choose<'py>(
         step_length,
         &WalkLoop {
             config: crate::config::load(config.as_deref())?,
-            balance,
-            gu,
-            ge,
-            gr,
-            phi_limit,
-            gravity_feedforward,
-            settle,
+            ..WalkLoop::keywords(
+                balance,
+                [gu, ge, gr, phi_limit, gravity_feedforward, settle],
+            )
         },
         gait.as_ref(),
         memory,
@@ -539,16 +550,7 @@ fn walk_push_limit<'py>(
     let (params, config) = walk_setup(
         Some(steps),
         None,
-        &WalkLoop {
-            config: dany_sim::config::Config::default(),
-            balance: Some(balance),
-            gu: None,
-            ge: None,
-            gr: None,
-            phi_limit: None,
-            gravity_feedforward: None,
-            settle: None,
-        },
+        &WalkLoop::keywords(Some(balance), [None; 6]),
         None,
         "per_support",
         "feet",

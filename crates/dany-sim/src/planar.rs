@@ -817,7 +817,13 @@ impl PlanarSimulation {
     /// and velocities must lie in the plane (out-of-plane components 0) and the base
     /// orientation and angular velocity must turn about the plane's normal.
     pub fn set_state(&mut self, state: &crate::world::RobotState, hold: bool) -> Result<()> {
-        let rot = state.check(self.q.len())?;
+        let limits: Vec<(&str, f64, f64)> = (0..self.q.len())
+            .map(|k| {
+                let (lo, hi) = self.joint_limits(k);
+                (self.model.joints[k].name.as_str(), lo, hi)
+            })
+            .collect();
+        let rot = state.check(&limits)?;
         let plane = self.model.plane;
         let n = plane.normal();
         let out_of_plane = |name: &str, v: [f64; 3]| -> Result<()> {
@@ -851,16 +857,6 @@ impl PlanarSimulation {
                 value: format!("{:?}", state.base_orientation),
                 accepted: format!("a rotation about the {} plane's normal", plane.name()),
             });
-        }
-        for (k, &q) in state.joint_positions.iter().enumerate() {
-            let (lo, hi) = self.joint_limits(k);
-            if !(lo..=hi).contains(&q) {
-                return Err(Error::Value {
-                    parameter: format!("joint_positions[\"{}\"]", self.model.joints[k].name),
-                    value: format!("{q} rad"),
-                    accepted: format!("[{lo}, {hi}] rad (the joint's limits)"),
-                });
-            }
         }
         let [u, v] = plane.project(&Vector3::from(state.base_position));
         let root_com = self.root_com_offset(a);

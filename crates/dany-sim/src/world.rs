@@ -391,12 +391,17 @@ pub struct RobotState {
 }
 
 impl RobotState {
-    /// Checks the lengths, that every value is finite and the quaternion's norm; returns the
+    /// Checks the lengths, that every value is finite, the quaternion's norm and each joint
+    /// position against its joint's (name, lower, upper) limits \[rad\]; returns the
     /// normalised orientation.
-    pub(crate) fn check(&self, joints: usize) -> Result<UnitQuaternion<f64>> {
+    pub(crate) fn check(&self, joints: &[(&str, f64, f64)]) -> Result<UnitQuaternion<f64>> {
         use dany_core::error::{finite, same_length};
-        same_length("joint_positions", joints, self.joint_positions.len())?;
-        same_length("joint_velocities", joints, self.joint_velocities.len())?;
+        same_length("joint_positions", joints.len(), self.joint_positions.len())?;
+        same_length(
+            "joint_velocities",
+            joints.len(),
+            self.joint_velocities.len(),
+        )?;
         for &v in &self.base_position {
             finite("base_position", v)?;
         }
@@ -419,6 +424,15 @@ impl RobotState {
                 value: format!("{:?} (norm {norm})", self.base_orientation),
                 accepted: "a unit quaternion (w, x, y, z), norm within 1e-3 of 1".into(),
             });
+        }
+        for (&(name, lo, hi), &q) in joints.iter().zip(&self.joint_positions) {
+            if !(lo..=hi).contains(&q) {
+                return Err(Error::Value {
+                    parameter: format!("joint_positions[\"{name}\"]"),
+                    value: format!("{q} rad"),
+                    accepted: format!("[{lo}, {hi}] rad (the joint's limits)"),
+                });
+            }
         }
         Ok(UnitQuaternion::from_quaternion(q))
     }
@@ -1391,24 +1405,19 @@ impl Simulation {
     /// that is not finite, a quaternion that is not unit, and the impulse joint model
     /// (only the multibody's state can be set).
     pub fn set_state(&mut self, state: &RobotState, hold: bool) -> Result<()> {
-        let rot = state.check(self.actuated.len())?;
+        let limits: Vec<(&str, f64, f64)> = (0..self.actuated.len())
+            .map(|k| {
+                let (lo, hi) = self.joint_limits(k);
+                (self.robot.joints[self.actuated[k]].name.as_str(), lo, hi)
+            })
+            .collect();
+        let rot = state.check(&limits)?;
         if self.joint_model != JointModel::Multibody {
             return Err(Error::Value {
                 parameter: "joints".into(),
                 value: "\"impulse\"".into(),
                 accepted: "\"multibody\" (the state of impulse joints cannot be set)".into(),
             });
-        }
-        for (k, &q) in state.joint_positions.iter().enumerate() {
-            let (lo, hi) = self.joint_limits(k);
-            if !(lo..=hi).contains(&q) {
-                let j = &self.robot.joints[self.actuated[k]];
-                return Err(Error::Value {
-                    parameter: format!("joint_positions[\"{}\"]", j.name),
-                    value: format!("{q} rad"),
-                    accepted: format!("[{lo}, {hi}] rad (the joint's limits)"),
-                });
-            }
         }
         let w = &mut *self.world;
         let root = self.bodies[self.robot.root];
