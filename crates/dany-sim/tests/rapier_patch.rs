@@ -142,3 +142,105 @@ fn spinning_free_multibody_2d_keeps_its_centre_of_mass_on_a_line() {
         "centre of mass {miss} m off its line (turned {spun} rad)"
     );
 }
+
+/// Patch 2 of PATCHES.md: the mass matrix is assembled over each link's ancestor columns.
+/// Against the dense formula M = Σ Jᵀ·diag(m, m, m, I_world)·J + diag(armature), built here
+/// from the public body Jacobians and each body's own mass, principal inertia and pose,
+/// on a branching tree in a bent, turned configuration.
+#[test]
+fn the_tree_sparse_mass_matrix_is_the_dense_one() {
+    use rapier3d::na::{DMatrix, Matrix3, Matrix6};
+    use rapier3d::prelude::*;
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::ZERO;
+    // Each body's mass and principal inertia (body axes), as given to rapier.
+    let mut given = std::collections::HashMap::new();
+    let mut body = |world: &mut PhysicsWorld, x: f32, mass: f32, com: Vector, inertia: Vector| {
+        let h = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .can_sleep(false)
+                .translation(Vector::new(x, 0.0, 0.0))
+                .additional_mass_properties(MassProperties::new(com, mass, inertia)),
+        );
+        given.insert(h, (mass, inertia));
+        h
+    };
+    let root = body(
+        &mut world,
+        0.0,
+        1.0,
+        Vector::new(0.01, -0.02, COM_OFFSET),
+        Vector::new(2e-3, 3e-3, 4e-3),
+    );
+    let axes = [Vector::X, Vector::Y, Vector::Z];
+    let mut handles = Vec::new();
+    for chain in 0..2 {
+        let mut parent = root;
+        for k in 0..3 {
+            let b = body(
+                &mut world,
+                0.1 * (k + 1) as f32,
+                0.2 + 0.05 * k as f32,
+                Vector::new(0.02, 0.01 * chain as f32, -0.03),
+                Vector::new(1e-4, 2e-4 + 1e-5 * k as f32, 3e-4),
+            );
+            let joint = RevoluteJointBuilder::new(axes[(k + chain) % 3])
+                .local_anchor1(Vector::new(0.1, 0.03 - 0.06 * chain as f32, 0.0))
+                .build();
+            handles.push(
+                world
+                    .multibody_joints
+                    .insert(parent, b, joint, true)
+                    .unwrap(),
+            );
+            parent = b;
+        }
+    }
+    let (mb, _) = world.multibody_joints.get_mut(handles[0]).unwrap();
+    let n = mb.ndofs();
+    let disp: Vec<f32> = (0..n)
+        .map(|i| if i < 6 { 0.0 } else { 0.3 + 0.2 * i as f32 })
+        .collect();
+    mb.apply_displacements(&disp);
+    for (i, a) in mb.armature_mut().iter_mut().enumerate() {
+        *a = 1e-4 * i as f32;
+    }
+    mb.forward_kinematics(&world.bodies, true);
+    mb.update_rigid_bodies(&mut world.bodies, true);
+    // One step (no gravity, at rest) makes rapier compute the bodies' mass properties.
+    world.step();
+    let (mb, _) = world.multibody_joints.get_mut(handles[0]).unwrap();
+    let diag_inv = mb.dof_inverse_inertia(&world.bodies);
+
+    let mut m = DMatrix::<f64>::zeros(n, n);
+    for l in 0..mb.num_links() {
+        let link = mb.link(l).unwrap();
+        let rb = &world.bodies[link.rigid_body_handle()];
+        let props = rb.mass_properties().local_mprops;
+        let r = rb.rotation();
+        let rot = Matrix3::from_fn(|i, j| (*r * axes[j])[i] as f64);
+        let p = props.principal_inertia();
+        let inertia =
+            rot * Matrix3::from_diagonal(&rapier3d::na::Vector3::new(
+                p.x as f64, p.y as f64, p.z as f64,
+            )) * rot.transpose();
+        let mut a = Matrix6::<f64>::zeros();
+        for i in 0..3 {
+            a[(i, i)] = props.mass() as f64;
+        }
+        a.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia);
+        let j = mb.body_jacobian(l).map(|x| x as f64);
+        m += j.transpose() * a * &j;
+    }
+    for i in 0..n {
+        m[(i, i)] += mb.armature()[i] as f64;
+    }
+    let inv = m.try_inverse().unwrap();
+    for i in 0..n {
+        let (got, want) = (diag_inv[i] as f64, inv[(i, i)]);
+        assert!(
+            (got - want).abs() <= 2e-3 * want.abs(),
+            "dof {i}: diag(M^-1) {got} vs dense {want}"
+        );
+    }
+}
