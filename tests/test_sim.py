@@ -10,6 +10,7 @@ import dany
 import numpy as np
 import pytest
 from dany.sim import Simulation, load_log, save_log
+from mujoco_model import servoed_model
 
 G = 9.81
 
@@ -210,36 +211,7 @@ def _mujoco_standing(
     whose angle and rate are prescribed every step, so contacts see its velocity).
     """
     mujoco = _mujoco()
-    src = (Path(__file__).parents[1] / "crates/dany-sim/models/dany_walker.urdf").read_text()
-    spec = mujoco.MjSpec.from_string(src)
-    spec.body("pelvis").add_freejoint()
-    floor = spec.worldbody.add_body(name="floor")
-    floor.add_joint(name="floor_tilt", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
-    floor.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[1, 1, 0.05], pos=[0, 0, -0.05], mass=100.0)
-    spec.option.timestep = sim.dt
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    # MuJoCo's soft friction creeps under a steady tangential load (1.3 mm/s on a 5 degree
-    # floor with the defaults): elliptic cones and a high impratio make it stick, as
-    # Coulomb friction with mu = 1 does.
-    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    spec.option.impratio = 100.0
-    for j in sim.joint_names:
-        # The servo of the model's dany:servo element and <limit effort>.
-        spec.joint(j).armature = 0.001
-        a = spec.add_actuator(name=j, target=j, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        a.gainprm[0] = 30.0
-        a.biastype = mujoco.mjtBias.mjBIAS_AFFINE
-        a.biasprm[:3] = [0.0, -30.0, -0.5]
-        a.forcelimited = True
-        a.forcerange = [-1.5, 1.5]
-    m = spec.compile()
-    d = mujoco.MjData(m)
-    home = sim.targets
-    for k, j in enumerate(sim.joint_names):
-        d.qpos[m.joint(j).qposadr[0]] = home[k]
-    d.ctrl[:] = home
-    d.qpos[:3] = sim.base_pose[0]
-    d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+    m, d = servoed_model(mujoco, sim)
     hinge_q, hinge_v = m.joint("floor_tilt").qposadr[0], m.joint("floor_tilt").dofadr[0]
     for _ in range(round(seconds / sim.dt)):
         if tilt is not None:
