@@ -19,9 +19,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::balance::{FUZZY_TUNED, IMU_TUNED, ImuFeedback, PID_TUNED};
 use crate::error::{Error, Result};
+use crate::run::SimConfig;
 use crate::sensing::SensorModel;
 use crate::walk::WalkParams;
-use crate::world::SimConfig;
 
 /// One section: a struct with serde defaults from the constants, and each key's unit and
 /// meaning for the commented TOML.

@@ -2,8 +2,10 @@
 //!
 //! The Dany walker simulator: the robot model from a URDF file with a small Dany extension
 //! ([`model`]), a rapier3d world with the robot as a multibody on a floating base, hobby
-//! servos, foot force sensors, a tilting floor and pushes ([`world`]), the fixed-step loop
-//! with controllers at their own period ([`controller`]) and the log as columns ([`log`]).
+//! servos, foot force sensors and pushes ([`world`]; planar models in [`planar`]), the floor
+//! ([`floor`]), the fixed-step loop with its settings and statistics ([`run`]), controllers
+//! at their own period ([`controller`]), the log as columns ([`log`]), the default robot's
+//! settings as TOML ([`config`]) and the scenarios ([`balance`], [`walk`], [`walk_sagittal`]).
 //!
 //! Units are SI: \[m\], \[s\], \[rad\], \[N\], \[N·m\]. World frame: x forward, y left, z up,
 //! gravity (0, 0, −9.81) m/s². Equation numbers such as \[4.9\] are the thesis chapter's.
@@ -15,9 +17,11 @@ pub mod balance;
 pub mod config;
 pub mod controller;
 pub mod error;
+pub mod floor;
 pub mod log;
 pub mod model;
 pub mod planar;
+pub mod run;
 pub mod sensing;
 pub mod walk;
 pub mod walk_sagittal;
@@ -25,8 +29,10 @@ pub mod world;
 
 pub use controller::{ControlInput, Controller, HoldPose, Imu, NoController};
 pub use error::{Error, Result};
+pub use floor::{Floor, TiltAxis};
 pub use log::Log;
 pub use model::{JOINT_NAMES, Robot};
 pub use planar::{PlanarSimulation, Plane};
+pub use run::{RunStats, SimConfig};
 pub use sensing::SensorModel;
-pub use world::{Floor, JointModel, Push, RunStats, SimConfig, Simulation, TiltAxis};
+pub use world::{JointModel, Push, Simulation};

@@ -207,7 +207,7 @@ pub(crate) struct Row<'a> {
     pub com: [f64; 3],
     pub margin: Option<f64>,
     pub floor: f64,
-    pub floor_axis: crate::world::TiltAxis,
+    pub floor_axis: crate::floor::TiltAxis,
     pub links: &'a [LinkPose],
 }
 
@@ -266,8 +266,8 @@ impl Log {
         self.push(r.margin.unwrap_or(f64::NAN));
         self.push(r.floor);
         let (roll, pitch) = match r.floor_axis {
-            crate::world::TiltAxis::X => (r.floor, 0.0),
-            crate::world::TiltAxis::Y => (0.0, r.floor),
+            crate::floor::TiltAxis::X => (r.floor, 0.0),
+            crate::floor::TiltAxis::Y => (0.0, r.floor),
         };
         self.push(roll);
         self.push(pitch);

@@ -24,10 +24,12 @@ use rapier2d::prelude::*;
 
 use crate::controller::Imu;
 use crate::error::{Error, Result};
+use crate::floor::{Floor, TiltAxis};
 use crate::log::{LinkPose, Log};
 use crate::model::{JointKind, Robot, Servo};
+use crate::run::SimConfig;
 use crate::sensing::{MIN_FORCE, SensorBank};
-use crate::world::{Floor, Push, SimConfig, TiltAxis};
+use crate::world::Push;
 
 /// The plane of a planar model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -34,8 +34,10 @@ use nalgebra::Vector3;
 
 use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
+use crate::floor::Floor;
+use crate::run::SimConfig;
 use crate::sensing::MIN_FORCE;
-use crate::world::{Floor, SimConfig, Simulation};
+use crate::world::Simulation;
 
 /// Standard gravity used by the feed-forward \[m/s²\].
 const G: f64 = 9.81;

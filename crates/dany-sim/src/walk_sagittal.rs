@@ -24,9 +24,9 @@ use nalgebra::Vector3;
 use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
 use crate::planar::{PlanarSimulation, Plane};
+use crate::run::SimConfig;
 use crate::sensing::MIN_FORCE;
 use crate::walk::{INSIDE_MARGIN, WalkParams, WalkTally, foot_by_side, plan_phase, smoothstep};
-use crate::world::SimConfig;
 
 /// Standard gravity used by the feed-forward \[m/s²\].
 const G: f64 = 9.81;

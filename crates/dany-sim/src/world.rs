@@ -1,5 +1,6 @@
 //! The 3D simulation of a robot model with rapier3d: the multibody, the servos, the foot
-//! force sensors, the floor, pushes, the IMU, and the fixed-step loop with its log.
+//! force sensors, the floor's body, pushes, the IMU, the state and snapshots. The floor's
+//! geometry is [`crate::floor`], the fixed-step loop and its settings [`crate::run`].
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
@@ -8,128 +9,11 @@ use crate::controller::Imu;
 use crate::error::{Error, Result};
 use crate::log::{LinkPose, Log};
 use crate::model::{JointKind, Robot};
-use crate::sensing::{self, MAX_SUPPORT_POINTS, MIN_FORCE, SensorBank, SensorModel};
+use crate::sensing::{self, MAX_SUPPORT_POINTS, MIN_FORCE, SensorBank};
 
-/// Axis of a tilting or sloped floor (through the world origin, on the floor surface).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TiltAxis {
-    /// About the world x axis: a frontal-plane tilt (positive lowers the right, −y, side).
-    X,
-    /// About the world y axis: a sagittal-plane tilt (positive lowers the front, +x, side).
-    Y,
-}
-
-/// The floor: a plane through the origin with normal +z, possibly tilted.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Floor {
-    /// Flat and still.
-    Flat,
-    /// A fixed slope of `angle` \[rad\] about `axis` (right-hand rule).
-    Slope {
-        /// Tilt axis.
-        axis: TiltAxis,
-        /// Slope angle \[rad\], |angle| < π/3.
-        angle: f64,
-    },
-    /// A platform tilting about `axis` by a scripted angle profile: piecewise linear through
-    /// (`times\[i\]` \[s\], `angles\[i\]` \[rad\]), held at the ends.
-    Tilt {
-        /// Tilt axis.
-        axis: TiltAxis,
-        /// Strictly increasing times \[s\].
-        times: Vec<f64>,
-        /// Angles at those times \[rad\], |angle| < π/3.
-        angles: Vec<f64>,
-    },
-}
-
-impl Floor {
-    /// The floor's tilt angle at time `t` \[rad\] (0 for a flat floor).
-    pub fn angle_at(&self, t: f64) -> f64 {
-        match self {
-            Floor::Flat => 0.0,
-            Floor::Slope { angle, .. } => *angle,
-            Floor::Tilt { times, angles, .. } => {
-                if t <= times[0] {
-                    return angles[0];
-                }
-                for i in 1..times.len() {
-                    if t <= times[i] {
-                        let s = (t - times[i - 1]) / (times[i] - times[i - 1]);
-                        return angles[i - 1] + s * (angles[i] - angles[i - 1]);
-                    }
-                }
-                angles[angles.len() - 1]
-            }
-        }
-    }
-
-    /// The floor's unit normal at time `t` \[s\], in the world frame.
-    pub fn normal(&self, t: f64) -> Vector3<f64> {
-        let (s, c) = self.angle_at(t).sin_cos();
-        match self.axis() {
-            TiltAxis::X => Vector3::new(0.0, -s, c),
-            TiltAxis::Y => Vector3::new(s, 0.0, c),
-        }
-    }
-
-    pub(crate) fn axis(&self) -> TiltAxis {
-        match self {
-            Floor::Flat => TiltAxis::X,
-            Floor::Slope { axis, .. } | Floor::Tilt { axis, .. } => *axis,
-        }
-    }
-
-    pub(crate) fn validate(&self) -> Result<()> {
-        let limit =
-            dany_core::Interval::open(-core::f64::consts::FRAC_PI_3, core::f64::consts::FRAC_PI_3);
-        match self {
-            Floor::Flat => Ok(()),
-            Floor::Slope { angle, .. } => {
-                dany_core::error::in_range("floor angle", *angle, limit)?;
-                Ok(())
-            }
-            Floor::Tilt { times, angles, .. } => {
-                if times.is_empty() {
-                    return Err(dany_core::Error::Empty {
-                        parameter: "floor times",
-                    }
-                    .into());
-                }
-                dany_core::error::same_length("floor angles", times.len(), angles.len())?;
-                for (i, (&t, &a)) in times.iter().zip(angles).enumerate() {
-                    dany_core::error::finite("floor times", t)?;
-                    dany_core::error::in_range("floor angle", a, limit)?;
-                    if i > 0 && !(t > times[i - 1]) {
-                        return Err(dany_core::Error::Invalid {
-                            parameter: "floor times",
-                            message: "must be strictly increasing",
-                        }
-                        .into());
-                    }
-                }
-                Ok(())
-            }
-        }
-    }
-
-    /// The floor's rotation at time `t` \[s\] (identity for a flat floor).
-    pub(crate) fn rotation_f64(&self, t: f64) -> UnitQuaternion<f64> {
-        let axis = match self.axis() {
-            TiltAxis::X => Vector3::x_axis(),
-            TiltAxis::Y => Vector3::y_axis(),
-        };
-        UnitQuaternion::from_axis_angle(&axis, self.angle_at(t))
-    }
-
-    fn rotation(&self, t: f64) -> Rotation {
-        let a = self.angle_at(t) as f32;
-        match self.axis() {
-            TiltAxis::X => Rotation::from_rotation_x(a),
-            TiltAxis::Y => Rotation::from_rotation_y(a),
-        }
-    }
-}
+// The floor and the loop's settings have their own modules; these names stay reachable here.
+pub use crate::floor::{Floor, TiltAxis};
+pub use crate::run::{RunStats, SimConfig, steps_per};
 
 /// A push: a force applied for a while at a point of a link.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,117 +28,6 @@ pub struct Push {
     pub start: f64,
     /// Duration \[s\] (> 0); the impulse is `force · duration` \[N·s\].
     pub duration: f64,
-}
-
-/// Settings of a simulation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SimConfig {
-    /// Physics time step \[s\] (default 1e-3), in (0, 0.01].
-    pub dt: f64,
-    /// Controller period \[s\] (default 0.01): a whole multiple of `dt`.
-    pub control_period: f64,
-    /// Log period \[s\] (default: the controller period): a whole multiple of `dt`.
-    pub log_period: Option<f64>,
-    /// Seed of the sensor noise (same seed, same run).
-    pub seed: u64,
-    /// The force sensor model.
-    pub sensor: SensorModel,
-    /// The floor.
-    pub floor: Floor,
-    /// Friction coefficient between the sensor balls and the floor (default 1.0).
-    pub friction: f64,
-    /// Solver iterations (rapier substeps) per step (default 1: standing statics, slopes and
-    /// tilts agree with 2 and 4 substeps to well under 1 %, at 1.7x and 3x the speed).
-    pub solver_iterations: usize,
-    /// Torso tilt beyond which the robot counts as fallen \[rad\] (default 1.0).
-    pub fall_tilt: f64,
-    /// Stop a run when the robot falls (default true).
-    pub stop_on_fall: bool,
-    /// Pace runs to the wall clock (one controller period of simulated time per period of
-    /// real time) and count deadline misses (default false).
-    pub realtime: bool,
-}
-
-impl Default for SimConfig {
-    fn default() -> Self {
-        Self {
-            dt: 1e-3,
-            control_period: 0.01,
-            log_period: None,
-            seed: 0,
-            sensor: SensorModel::default(),
-            floor: Floor::Flat,
-            friction: 1.0,
-            solver_iterations: 1,
-            fall_tilt: 1.0,
-            stop_on_fall: true,
-            realtime: false,
-        }
-    }
-}
-
-impl SimConfig {
-    /// Checks every setting (for the 3D and the planar models alike) and returns the
-    /// physics steps per controller tick and per log row.
-    pub fn validate(&self) -> Result<(usize, usize)> {
-        dany_core::error::in_range("dt", self.dt, dany_core::Interval::open_closed(0.0, 0.01))?;
-        let steps_per_tick = steps_per("control_period", self.control_period, self.dt)?;
-        let steps_per_log = steps_per(
-            "log_period",
-            self.log_period.unwrap_or(self.control_period),
-            self.dt,
-        )?;
-        self.floor.validate()?;
-        dany_core::error::non_negative("friction", self.friction)?;
-        // The accepted range is enforced, not only named: 10^9 iterations would hang a step.
-        if !(1..=64).contains(&self.solver_iterations) {
-            return Err(dany_core::Error::OutOfRange {
-                parameter: "solver_iterations",
-                value: self.solver_iterations as f64,
-                accepted: dany_core::Interval::closed(1.0, 64.0),
-            }
-            .into());
-        }
-        dany_core::error::in_range(
-            "fall_tilt",
-            self.fall_tilt,
-            dany_core::Interval::open_closed(0.0, core::f64::consts::PI),
-        )?;
-        Ok((steps_per_tick, steps_per_log))
-    }
-}
-
-/// The number of `dt` steps in `period`, or an error if it is not a whole multiple.
-pub fn steps_per(parameter: &'static str, period: f64, dt: f64) -> Result<usize> {
-    dany_core::error::positive(parameter, period)?;
-    let n = (period / dt).round();
-    if n < 1.0 || ((n * dt) - period).abs() > 1e-9 * period.max(dt) {
-        return Err(dany_core::Error::Invalid {
-            parameter,
-            message: "must be a whole multiple of the physics step dt",
-        }
-        .into());
-    }
-    Ok(n as usize)
-}
-
-/// Statistics of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct RunStats {
-    /// Controller ticks run.
-    pub ticks: usize,
-    /// Physics steps run.
-    pub steps: u64,
-    /// Median compute time of one controller tick (its physics steps included) \[s\].
-    pub tick_median: f64,
-    /// 99th percentile of the tick compute time \[s\].
-    pub tick_p99: f64,
-    /// Longest tick compute time \[s\].
-    pub tick_max: f64,
-    /// Ticks whose compute time exceeded the controller period.
-    pub deadline_misses: usize,
-    /// Whether the robot fell (and, with `stop_on_fall`, the run stopped).
-    pub fell: bool,
 }
 
 /// How the links of the 3D model are joined in rapier.
@@ -532,7 +305,7 @@ fn contact_force_on(pair: &ContactPair, on: ColliderHandle, dt: f64) -> [f64; 3]
 
 /// The methods that the 3D [`Simulation`] and the [`crate::PlanarSimulation`] share to the
 /// letter (state accessors, the log, targets, pushes, the sensor processing, the controller
-/// tick, the run loop and the [`crate::controller::Plant`] implementation), written once.
+/// tick, the run loop and the [`crate::run::Plant`] implementation), written once.
 /// Both types have the same state fields (`time`, `step`, `q`, `qd`, `targets`,
 /// `motor_targets`, `torque`, `readings`, `true_forces`, `sensor_local`, `sensor_world`,
 /// `contact_force`, `foot_of_sensor`, `bank`, `foot_cop`, `pushes`, `link_world`, `log`, `robot`, `config`,
@@ -802,7 +575,7 @@ macro_rules! shared_simulation_methods {
 
             /// Appends the current state as one row of the log, the link poses already
             /// updated; `floor_axis` names the floor angle's axis.
-            fn push_log_row(&mut self, floor_axis: $crate::world::TiltAxis) {
+            fn push_log_row(&mut self, floor_axis: $crate::floor::TiltAxis) {
                 let (base_p, base_q) = self.base_pose();
                 let row = $crate::log::Row {
                     time: self.time,
@@ -842,19 +615,19 @@ macro_rules! shared_simulation_methods {
                 duration: f64,
                 controller: &mut dyn $crate::controller::Controller,
                 progress: Option<&mut dyn FnMut(f64) -> bool>,
-            ) -> $crate::error::Result<$crate::world::RunStats> {
-                $crate::controller::run_fixed_step(self, duration, controller, progress)
+            ) -> $crate::error::Result<$crate::run::RunStats> {
+                $crate::run::run_fixed_step(self, duration, controller, progress)
             }
         }
 
-        impl $crate::controller::Plant for $ty {
+        impl $crate::run::Plant for $ty {
             fn physics_steps(&self) -> u64 {
                 self.step
             }
             fn timing(&self) -> (f64, usize, usize) {
                 (self.config.dt, self.steps_per_tick, self.steps_per_log)
             }
-            fn settings(&self) -> &$crate::world::SimConfig {
+            fn settings(&self) -> &$crate::run::SimConfig {
                 &self.config
             }
             fn num_joints(&self) -> usize {

@@ -214,7 +214,7 @@ fn numerical_blow_up_stops_with_an_error_saying_when_and_where() {
 fn an_endless_run_is_a_range_error() {
     let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
     let mut hold = HoldPose::new(vec![0.0; 10]);
-    let too_long = (dany_sim::controller::MAX_RUN_STEPS as f64 + 10.0) * sim.config().dt;
+    let too_long = (dany_sim::run::MAX_RUN_STEPS as f64 + 10.0) * sim.config().dt;
     for d in [f64::INFINITY, f64::NAN, 1e308, too_long] {
         match sim.run(d, &mut hold, None) {
             Err(Error::Core(dany_core::Error::OutOfRange { parameter, .. }))
