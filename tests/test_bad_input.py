@@ -791,3 +791,33 @@ def test_cli_refuses_values_in_the_unit_the_user_typed(
         main(argv)
     assert e.value.code == 2
     assert re.search(message, capsys.readouterr().err)
+
+
+def test_python_conventions_give_errors_that_name_the_parameter(tmp_path) -> None:  # noqa: ANN001
+    from dany.sim import Simulation, load_log, save_log
+
+    sim = Simulation(dead_sensors="left_heel")
+    assert sim.run(0.02)["steps"] == 20
+    with pytest.raises(d.DanyError, match="dead_sensors"):
+        Simulation(dead_sensors=3)
+    with pytest.raises(d.DanyError, match=r"n = -5: accepted an integer >= 0"):
+        sim.step(-5)
+    with pytest.raises(d.DanyError, match=r"force: expected \(x, y, z\) in \[N\], got 2 values"):
+        sim.push("pelvis", [1, 0], 0.05)
+    with pytest.raises(d.DanyError, match=r"point: expected \(x, y, z\) in \[m\]"):
+        sim.push("pelvis", [1, 0, 0], 0.05, point=[0.0])
+    with pytest.raises(d.DanyError, match="floor_angle.*slope"):
+        Simulation(floor_angle=0.1)
+    with pytest.raises(d.DanyError, match="floor_times and floor_angles are for floor=.tilt"):
+        Simulation(floor="slope", floor_angle=0.1, floor_times=[0.0, 1.0])
+    with pytest.raises(d.DanyError, match=r"steps = -1: accepted an integer >= 1"):
+        d.walk(steps=-1)
+    with pytest.raises(d.DanyError, match=r"steps = 0: accepted an integer >= 1"):
+        d.walk_sagittal(steps=0)
+    # numpy's argument order works too.
+    log = sim.log()
+    save_log(str(tmp_path / "a.npz"), log)
+    save_log(log, str(tmp_path / "b.npz"))
+    assert set(load_log(str(tmp_path / "a.npz"))) == set(load_log(str(tmp_path / "b.npz"))) == set(log)
+    with pytest.raises(TypeError, match="mapping"):
+        save_log(str(tmp_path / "c.npz"), str(tmp_path / "d.npz"))

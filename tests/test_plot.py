@@ -137,5 +137,7 @@ def test_the_blitted_gif_frames_are_the_full_drawings(tmp_path: Path, standing: 
         gif.seek(k)
         frame = np.asarray(gif.convert("RGB")).astype(float)
         assert frame.shape == full.shape
-        assert np.abs(frame - full).mean() < 3.0, k
+        # Only palette noise: no pixel far off (a grid hidden under the ground was).
+        assert np.abs(frame - full).mean() < 2.0, k
+        assert (np.abs(frame - full).max(axis=2) > 60).mean() < 1e-4, k
     plt.close(fig)

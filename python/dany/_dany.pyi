@@ -569,7 +569,7 @@ class Simulation:
         cutoff_hz: float | None = None,
         adc_step: float = 0.0,
         full_scale: float = ...,
-        dead_sensors: Sequence[str] = ...,
+        dead_sensors: str | Sequence[str] | None = None,
         floor: str = "flat",
         floor_axis: str = "x",
         floor_angle: float = 0.0,

@@ -336,6 +336,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
 
     if abs(args.slope_deg) > 45.0 and not args.json:
         print(f"dany walk: warning: a {args.slope_deg:g} deg slope is steep for this robot", file=sys.stderr)
+    if args.gait and args.push_limit:
+        raise ValueError("--gait and --push-limit: the push search walks the default gait (give one of them)")
     # The settings file (or the defaults) under the flags given.
     cfg = config.load(args.gait) if args.gait else config.defaults()
     if args.steps is None:
@@ -435,6 +437,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
                 step_length=args.step_length_mm * 1e-3,
                 gait=gait,
                 gravity_feedforward=args.feedforward,
+                settle=cfg["walk"]["settle"],
                 slope=math.radians(args.slope_deg),
                 seed=args.seed,
                 progress=progress,
@@ -712,7 +715,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE.toml",
         default=None,
         help="a settings file (the format of `dany config`) whose [gait], [walk], [sim] and [sensor] "
-        "replace the defaults; the flags below override it",
+        "replace the defaults (the sagittal walk reads [gait] and [walk]); the flags below override it",
     )
     w.add_argument(
         "--steps",

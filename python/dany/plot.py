@@ -404,11 +404,19 @@ def _save_gif(
     background = canvas.copy_from_bbox(fig.bbox)
     for a in dynamic:
         a.set_visible(True)
+    # The grid and the spines lie between the ground (below) and the robot (above): redraw
+    # them with the moving artists, everything in z-order, as a full drawing stacks them.
+    still = [
+        a
+        for ax in fig.axes
+        for a in [*ax.get_xgridlines(), *ax.get_ygridlines(), *ax.spines.values()]
+        if a.get_visible()
+    ]
     images = []
     for k in range(n):
         artists = draw(k)
         canvas.restore_region(background)
-        for a in artists:
+        for a in sorted([*artists, *still], key=lambda a: a.get_zorder()):
             (a.axes or fig).draw_artist(a)
         rgb = np.asarray(canvas.buffer_rgba())[..., :3]
         images.append(Image.fromarray(rgb).quantize(colors=128, method=Image.Quantize.FASTOCTREE))

@@ -18,6 +18,7 @@ Examples
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -55,7 +56,7 @@ def text_progress(width: int = 40) -> Callable[[float], bool]:
     return show
 
 
-def save_log(log: Mapping[str, np.ndarray], path: str) -> None:
+def save_log(log: Mapping[str, np.ndarray], path: str | os.PathLike[str]) -> None:
     """Saves a log (column name -> array) as a ``.npz`` file.
 
     Column names contain ``/`` (``q/left_knee``); they are stored as they are.
@@ -65,8 +66,18 @@ def save_log(log: Mapping[str, np.ndarray], path: str) -> None:
     log : mapping of str to ndarray
         The log, as returned by :meth:`Simulation.log`.
     path : str
-        Output path (``.npz`` is appended by numpy when missing).
+        Output path (``.npz`` is appended by numpy when missing). The two arguments may
+        also come in numpy's order, ``save_log(path, log)``.
+
+    Raises
+    ------
+    TypeError
+        Neither argument is a mapping of columns.
     """
+    if isinstance(log, (str, os.PathLike)) and isinstance(path, Mapping):
+        log, path = path, log
+    if not isinstance(log, Mapping):
+        raise TypeError(f"save_log(log, path): log must be a mapping of column name -> array, got {type(log).__name__}")
     np.savez(path, **{k: np.asarray(v) for k, v in log.items()})
 
 
@@ -119,15 +130,15 @@ class Simulation(_Simulation):
         ADC resolution in [N] (0: none).
     full_scale : float
         Sensor saturation in [N].
-    dead_sensors : list of str
-        Names of sensors that read 0.
+    dead_sensors : str or list of str, optional
+        Name(s) of sensors that read 0.
     floor : {"flat", "slope", "tilt"}
         The floor: flat; a fixed slope of `floor_angle`; a platform tilting through
         (`floor_times`, `floor_angles`), piecewise linear.
     floor_axis : {"x", "y"}
         Tilt axis: "x" frontal plane, "y" sagittal plane.
     floor_angle : float
-        Slope angle in [rad].
+        Slope angle in [rad] (floor="slope" only: refused with another floor).
     floor_times, floor_angles : list of float, optional
         The tilt profile: times in [s] (increasing) and angles in [rad].
     friction : float

@@ -14,6 +14,18 @@ create_exception!(
     "A parameter is out of range, not finite, mismatched or malformed. A ValueError."
 );
 
+/// A count given from Python (any int) as a `usize`, at least `min`: a negative count is
+/// an error naming the parameter, not an OverflowError.
+pub fn count(parameter: &str, value: i64, min: i64) -> PyResult<usize> {
+    if value < min {
+        return Err(DanyError::new_err(format!(
+            "{parameter} = {value}: accepted an integer >= {min}"
+        )));
+    }
+    usize::try_from(value)
+        .map_err(|_| DanyError::new_err(format!("{parameter} = {value}: too large")))
+}
+
 /// Converts a dany-core error into a Python exception.
 pub fn core_err(e: dany_core::Error) -> PyErr {
     DanyError::new_err(e.to_string())

@@ -128,7 +128,7 @@ macro_rules! each {
 impl PySimulation {
     #[new]
     #[pyo3(signature = (model=None, *, dim="3d", dt=1e-3, control_period=0.01, log_period=None, seed=0,
-        noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=f64::INFINITY, dead_sensors=Vec::new(),
+        noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=f64::INFINITY, dead_sensors=None,
         floor="flat", floor_axis="x", floor_angle=0.0, floor_times=None, floor_angles=None,
         friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
         torque_limits=None, joints="multibody"))]
@@ -145,7 +145,7 @@ impl PySimulation {
         cutoff_hz: Option<f64>,
         adc_step: f64,
         full_scale: f64,
-        dead_sensors: Vec<String>,
+        dead_sensors: Option<Bound<'_, PyAny>>,
         floor: &str,
         floor_axis: &str,
         floor_angle: f64,
@@ -214,6 +214,18 @@ impl PySimulation {
                 .map(|s| s.name.clone())
                 .collect(),
         };
+        // One name or a list of names.
+        let dead_sensors: Vec<String> = match &dead_sensors {
+            None => Vec::new(),
+            Some(v) => match v.extract::<String>() {
+                Ok(name) => vec![name],
+                Err(_) => v.extract().map_err(|_| {
+                    DanyError::new_err(
+                        "dead_sensors: expected a sensor name or a list of names (see sensor_names)",
+                    )
+                })?,
+            },
+        };
         let mut dead = Vec::with_capacity(dead_sensors.len());
         for name in dead_sensors {
             let i = sensor_names
@@ -229,6 +241,17 @@ impl PySimulation {
         }
         // Checked even for a flat floor, which ignores it: a typo must not pass silently.
         axis_of(floor_axis)?;
+        // Settings of another kind of floor are refused, not ignored.
+        if floor != "slope" && floor_angle != 0.0 {
+            return Err(DanyError::new_err(format!(
+                "floor_angle = {floor_angle} rad is for floor=\"slope\" (floor = {floor:?}; a tilting floor takes floor_times and floor_angles)"
+            )));
+        }
+        if floor != "tilt" && (floor_times.is_some() || floor_angles.is_some()) {
+            return Err(DanyError::new_err(format!(
+                "floor_times and floor_angles are for floor=\"tilt\" (floor = {floor:?})"
+            )));
+        }
         let floor = match floor {
             "flat" => Floor::Flat,
             "slope" => Floor::Slope {
@@ -497,15 +520,27 @@ impl PySimulation {
 
     /// Schedules a push: `force` (world) [N] at `point` (link frame) [m] of `link`, from
     /// `start` [s] (default now) for `duration` [s].
-    #[pyo3(signature = (link, force, duration, start=None, point=[0.0, 0.0, 0.0]))]
+    #[pyo3(signature = (link, force, duration, start=None, point=vec![0.0, 0.0, 0.0]))]
     fn push(
         &mut self,
         link: &str,
-        force: [f64; 3],
+        force: Vec<f64>,
         duration: f64,
         start: Option<f64>,
-        point: [f64; 3],
+        point: Vec<f64>,
     ) -> PyResult<()> {
+        let three = |name: &str, unit: &str, v: &[f64]| -> PyResult<[f64; 3]> {
+            <[f64; 3]>::try_from(v).map_err(|_| {
+                DanyError::new_err(format!(
+                    "{name}: expected (x, y, z) in {unit}, got {} values",
+                    v.len()
+                ))
+            })
+        };
+        let (force, point) = (
+            three("force", "[N]", &force)?,
+            three("point", "[m]", &point)?,
+        );
         let l = self.robot().link_index(link).py()?;
         let start = start.unwrap_or(each!(&self.sim, s => s.time()));
         let push = Push {
@@ -520,7 +555,8 @@ impl PySimulation {
 
     /// Advances `n` physics steps without a controller (targets stay as set).
     #[pyo3(signature = (n=1))]
-    fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
+    fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<()> {
+        let n = crate::errors::count("n", n, 0)?;
         let sim = &mut self.sim;
         py.detach(|| -> dany_sim::Result<()> {
             for _ in 0..n {

@@ -351,7 +351,7 @@ fn walk_setup(
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
     py: Python<'py>,
-    steps: Option<usize>,
+    steps: Option<i64>,
     step_length: Option<f64>,
     balance: Option<bool>,
     gait: Option<Bound<'py, PyDict>>,
@@ -391,7 +391,9 @@ fn walk<'py>(
         raw_sensing,
     };
     let (params, config) = walk_setup(
-        steps,
+        steps
+            .map(|n| crate::errors::count("steps", n, 1))
+            .transpose()?,
         step_length,
         &WalkLoop {
             config: crate::config::load(config.as_deref())?,
@@ -460,7 +462,7 @@ fn walk<'py>(
 fn walk_choose<'py>(
     py: Python<'py>,
     candidates: &Bound<'py, PyList>,
-    steps: Option<usize>,
+    steps: Option<i64>,
     step_length: Option<f64>,
     balance: Option<bool>,
     gait: Option<Bound<'py, PyDict>>,
@@ -477,7 +479,9 @@ fn walk_choose<'py>(
     seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (params, config) = walk_setup(
-        steps,
+        steps
+            .map(|n| crate::errors::count("steps", n, 1))
+            .transpose()?,
         step_length,
         &WalkLoop {
             config: crate::config::load(config.as_deref())?,

@@ -61,7 +61,7 @@ fn sagittal_report_dict<'py>(
     settle=0.5, slope=0.0, seed=0, log_period=None, progress=None))]
 fn walk_sagittal<'py>(
     py: Python<'py>,
-    steps: Option<usize>,
+    steps: Option<i64>,
     step_length: Option<f64>,
     gait: Option<Bound<'py, PyDict>>,
     gravity_feedforward: f64,
@@ -80,7 +80,7 @@ fn walk_sagittal<'py>(
         sagittal_gait_overrides(&mut params.gait, g)?;
     }
     if let Some(n) = steps {
-        params.gait.steps = n;
+        params.gait.steps = crate::errors::count("steps", n, 1)?;
     }
     if let Some(l) = step_length {
         params.gait.step_length = l;

@@ -261,37 +261,91 @@ impl Config {
     /// Errors: malformed TOML or an unknown key ([`Error::Model`], naming the line and the
     /// key) and every value out of its range (as [`Config::validate`]).
     pub fn from_toml(text: &str, source: &str) -> Result<Self> {
-        let config: Config = toml::from_str(text).map_err(|e| Error::Model {
+        let syntax = |e: toml::de::Error| Error::Model {
             file: source.to_string(),
             element: e
                 .span()
                 .map(|s| format!("line {}", text[..s.start].matches('\n').count() + 1))
                 .unwrap_or_else(|| "the file".into()),
             message: e.message().to_string(),
+        };
+        // A strict read first: malformed TOML and unknown keys, with their line.
+        toml::from_str::<Config>(text).map_err(syntax)?;
+        // Then the file's keys over the defaults, table by table: a partial subsection
+        // (`[walk.fuzzy_pd]` with only `ge`) keeps its own section's defaults for the rest.
+        let file: toml::Table = toml::from_str(text).map_err(syntax)?;
+        let mut merged = toml::Table::try_from(Config::default()).expect("the defaults serialize");
+        merge(&mut merged, file);
+        let config: Config = merged.try_into().map_err(syntax)?;
+        config.validate().map_err(|e| match e {
+            Error::Model {
+                element, message, ..
+            } => Error::Model {
+                file: source.to_string(),
+                element,
+                message,
+            },
+            other => other,
         })?;
-        config.validate()?;
         Ok(config)
     }
 
     /// Checks every value: the simulation and sensor settings, the gait (the trajectories
-    /// must be buildable), the three sets of fuzzy PD gains, the PID and the IMU term.
+    /// must be buildable), the three sets of fuzzy PD gains, the PID and the IMU term. An
+    /// error names the section (`[walk.fuzzy_pd]: ...`).
     pub fn validate(&self) -> Result<()> {
-        self.sim_config()?.validate()?;
-        crate::sensing::SensorBank::new(self.sensor_model(), 6, self.sim.dt, 0)?;
+        let sections: [(&str, &dyn Fn() -> Result<()>); 7] = [
+            ("[sim]", &|| self.sim_config()?.validate().map(|_| ())),
+            ("[sensor]", &|| {
+                crate::sensing::SensorBank::new(self.sensor_model(), 6, self.sim.dt, 0).map(|_| ())
+            }),
+            ("[gait]", &|| self.check_gait()),
+            ("[walk.fuzzy_pd]", &|| {
+                Ok(self
+                    .walk
+                    .fuzzy_pd
+                    .params(self.sim.control_period)
+                    .validate()?)
+            }),
+            ("[balance.fuzzy_pd]", &|| {
+                Ok(self
+                    .balance
+                    .fuzzy_pd
+                    .params(self.sim.control_period)
+                    .validate()?)
+            }),
+            ("[fuzzy_pd]", &|| {
+                Ok(self.fuzzy_pd.params(self.sim.control_period).validate()?)
+            }),
+            ("[walk] and [balance]", &|| self.check_loops()),
+        ];
+        for (section, check) in sections {
+            check().map_err(|e| Error::Model {
+                file: "<settings>".into(),
+                element: section.into(),
+                message: e.to_string(),
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The gait must be buildable and the pelvis below the straight leg's reach.
+    fn check_gait(&self) -> Result<()> {
         Gait::new(self.gait_params()?)?;
         let leg = dany_core::kinematics::LegGeometry::DANY_WALKER;
         let reach = leg.thigh + leg.shank + leg.ankle_height;
         if !(self.gait.hip_height > 0.0 && self.gait.hip_height < reach) {
             return Err(Error::Value {
-                parameter: "gait.hip_height".into(),
+                parameter: "hip_height".into(),
                 value: format!("{} m", self.gait.hip_height),
                 accepted: format!("(0, {reach}) m, below the straight leg's reach"),
             });
         }
-        let dt = self.sim.control_period;
-        self.walk.fuzzy_pd.params(dt).validate()?;
-        self.balance.fuzzy_pd.params(dt).validate()?;
-        self.fuzzy_pd.params(dt).validate()?;
+        Ok(())
+    }
+
+    /// The PID, the IMU term and the walk's and balance's loop settings.
+    fn check_loops(&self) -> Result<()> {
         self.pid_params().validate()?;
         self.imu().validate()?;
         dany_core::error::positive("walk.phi_limit", self.walk.phi_limit)?;
@@ -492,6 +546,18 @@ impl Config {
     }
 }
 
+/// Puts the keys of `over` into `base`, recursing into tables that both have.
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
 mod erased {
     /// A section as a TOML table (for the commented writer).
     pub trait Section {
@@ -555,6 +621,13 @@ mod tests {
         assert_eq!(c.gait.period, d.gait.period);
         assert_eq!(c.walk, d.walk);
         assert_eq!(Config::from_toml("", "empty.toml").unwrap(), d);
+        // A partial subsection keeps its own section's defaults, not another section's.
+        let c = Config::from_toml("[balance.fuzzy_pd]\nge = 60.0\n", "g.toml").unwrap();
+        assert_eq!(c.balance.fuzzy_pd.ge, 60.0);
+        assert_eq!(c.balance.fuzzy_pd.gu, FUZZY_TUNED.gu);
+        assert_eq!(c.balance.fuzzy_pd.inc, FUZZY_TUNED.inc);
+        let c = Config::from_toml("[walk.fuzzy_pd]\ngr = 0.4\n", "g.toml").unwrap();
+        assert_eq!(c.walk.fuzzy_pd.gu, WalkParams::DANY_WALKER_BALANCE.gu);
     }
 
     #[test]
@@ -573,7 +646,10 @@ mod tests {
         let e = Config::from_toml("[walk.fuzzy_pd]\ngu = -1.0\n", "g.toml")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("gu"), "{e}");
+        assert!(
+            e.contains("g.toml: [walk.fuzzy_pd]") && e.contains("gu"),
+            "{e}"
+        );
         let e = Config::from_toml("[sim]\ndt = 0.5\n", "s.toml")
             .unwrap_err()
             .to_string();

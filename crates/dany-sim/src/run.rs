@@ -81,6 +81,19 @@ impl SimConfig {
             self.fall_tilt,
             dany_core::Interval::open_closed(0.0, core::f64::consts::PI),
         )?;
+        // The robot starts turned with the floor: at or beyond the fall tilt it would count
+        // as fallen before its first step.
+        let start = self.floor.angle_at(0.0).abs();
+        if start >= self.fall_tilt {
+            return Err(crate::error::Error::Value {
+                parameter: "floor angle at t = 0".into(),
+                value: format!("{start} rad"),
+                accepted: format!(
+                    "below fall_tilt = {} rad (the robot starts turned with the floor)",
+                    self.fall_tilt
+                ),
+            });
+        }
         Ok((steps_per_tick, steps_per_log))
     }
 }

@@ -147,9 +147,15 @@ fn spinning_free_multibody_2d_keeps_its_centre_of_mass_on_a_line() {
 /// Against the dense formula M = Σ Jᵀ·diag(m, m, m, I_world)·J + diag(armature), built here
 /// from the public body Jacobians and each body's own mass, principal inertia and pose,
 /// on a branching tree in a bent, turned configuration.
-#[test]
-fn the_tree_sparse_mass_matrix_is_the_dense_one() {
-    use rapier3d::na::{DMatrix, Matrix3, Matrix6};
+/// A branching tree: a free root with an offset centre of mass and two chains of three
+/// revolute links about x, y and z; no gravity. Returns the world, the joint handles and
+/// each body's (mass, principal inertia) as given to rapier.
+#[allow(clippy::type_complexity)]
+fn branching_tree() -> (
+    rapier3d::prelude::PhysicsWorld,
+    Vec<rapier3d::prelude::MultibodyJointHandle>,
+    std::collections::HashMap<rapier3d::prelude::RigidBodyHandle, (f32, rapier3d::prelude::Vector)>,
+) {
     use rapier3d::prelude::*;
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::ZERO;
@@ -196,6 +202,15 @@ fn the_tree_sparse_mass_matrix_is_the_dense_one() {
             parent = b;
         }
     }
+    (world, handles, given)
+}
+
+#[test]
+fn the_tree_sparse_mass_matrix_is_the_dense_one() {
+    use rapier3d::na::{DMatrix, Matrix3, Matrix6};
+    use rapier3d::prelude::*;
+    let (mut world, handles, given) = branching_tree();
+    let axes = [Vector::X, Vector::Y, Vector::Z];
     let (mb, _) = world.multibody_joints.get_mut(handles[0]).unwrap();
     let n = mb.ndofs();
     let disp: Vec<f32> = (0..n)
@@ -216,17 +231,14 @@ fn the_tree_sparse_mass_matrix_is_the_dense_one() {
     for l in 0..mb.num_links() {
         let link = mb.link(l).unwrap();
         let rb = &world.bodies[link.rigid_body_handle()];
-        let props = rb.mass_properties().local_mprops;
+        let (mass, p) = given[&link.rigid_body_handle()];
         let r = rb.rotation();
         let rot = Matrix3::from_fn(|i, j| (*r * axes[j])[i] as f64);
-        let p = props.principal_inertia();
-        let inertia =
-            rot * Matrix3::from_diagonal(&rapier3d::na::Vector3::new(
-                p.x as f64, p.y as f64, p.z as f64,
-            )) * rot.transpose();
+        let principal = rapier3d::na::Vector3::new(p.x as f64, p.y as f64, p.z as f64);
+        let inertia = rot * Matrix3::from_diagonal(&principal) * rot.transpose();
         let mut a = Matrix6::<f64>::zeros();
         for i in 0..3 {
-            a[(i, i)] = props.mass() as f64;
+            a[(i, i)] = mass as f64;
         }
         a.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia);
         let j = mb.body_jacobian(l).map(|x| x as f64);
@@ -241,6 +253,59 @@ fn the_tree_sparse_mass_matrix_is_the_dense_one() {
         assert!(
             (got - want).abs() <= 2e-3 * want.abs(),
             "dof {i}: diag(M^-1) {got} vs dense {want}"
+        );
+    }
+}
+
+/// Patch 2's Coriolis and gyroscopic products drive the accelerations of a moving tree: the
+/// branching tree, free in zero gravity with every joint and the root moving, keeps its
+/// centre of mass on a straight line at its momentum's velocity.
+#[test]
+fn a_moving_free_tree_keeps_its_momentum() {
+    let (mut world, handles, given) = branching_tree();
+    {
+        let (mb, _) = world.multibody_joints.get_mut(handles[0]).unwrap();
+        mb.damping_mut().fill(0.0);
+        let n = mb.ndofs();
+        let mut v = mb.generalized_velocity_mut();
+        for i in 0..n {
+            v[i] = if i < 3 {
+                0.0
+            } else {
+                0.8 - 0.3 * (i % 4) as f32
+            };
+        }
+    }
+    world.step();
+    let centre = |world: &rapier3d::prelude::PhysicsWorld| {
+        let (mut m, mut c) = (0.0f64, [0.0f64; 3]);
+        for (h, rb) in world.bodies.iter() {
+            let mass = given[&h].0 as f64;
+            let p = rb.position() * rb.mass_properties().local_mprops.local_com;
+            m += mass;
+            for k in 0..3 {
+                c[k] += mass * p[k] as f64;
+            }
+        }
+        c.map(|x| x / m)
+    };
+    // Uniform motion: equal displacements over equal times (the link velocities rapier
+    // reports lag a step behind a multibody's, so positions only), to rapier's first-order
+    // integration: 0.33 mm of 205 mm here, bit for bit the same with the dense products.
+    let c0 = centre(&world);
+    for _ in 0..250 {
+        world.step();
+    }
+    let c1 = centre(&world);
+    for _ in 0..250 {
+        world.step();
+    }
+    let c2 = centre(&world);
+    for k in 0..3 {
+        let (d1, d2) = (c1[k] - c0[k], c2[k] - c1[k]);
+        assert!(
+            (d2 - d1).abs() < 5e-3 * d1.abs() + 1e-4,
+            "axis {k}: the centre of mass moved {d1} m, then {d2} m"
         );
     }
 }
