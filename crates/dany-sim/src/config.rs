@@ -296,9 +296,7 @@ impl Config {
     pub fn validate(&self) -> Result<()> {
         let sections: [(&str, &dyn Fn() -> Result<()>); 7] = [
             ("[sim]", &|| self.sim_config()?.validate().map(|_| ())),
-            ("[sensor]", &|| {
-                crate::sensing::SensorBank::new(self.sensor_model(), 6, self.sim.dt, 0).map(|_| ())
-            }),
+            ("[sensor]", &|| self.sensor_model().validate(0)),
             ("[gait]", &|| self.check_gait()),
             ("[walk.fuzzy_pd]", &|| {
                 Ok(self

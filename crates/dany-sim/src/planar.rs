@@ -861,7 +861,8 @@ impl PlanarSimulation {
             });
         }
         let [u, v] = plane.project(&Vector3::from(state.base_position));
-        let root_com = self.root_com_offset(a);
+        // The root's centre of mass from its origin, for its generalized velocity.
+        let c = self.root_com_offset(a);
         let w = &mut *self.world;
         w.bodies[self.bodies[0]]
             .set_position(Pose::new(Vector::new(u as f32, v as f32), a as f32), true);
@@ -886,7 +887,6 @@ impl PlanarSimulation {
         mb.forward_kinematics(&w.bodies, true);
         mb.update_rigid_bodies(&mut w.bodies, true);
         let omega = wv.dot(&n);
-        let c = root_com;
         let vo = plane.project(&Vector3::from(state.base_linear_velocity));
         let mut gv = mb.generalized_velocity_mut();
         gv[0] = (vo[0] - omega * c[1]) as f32;

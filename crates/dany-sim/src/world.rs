@@ -1192,6 +1192,8 @@ impl Simulation {
                 accepted: "\"multibody\" (the state of impulse joints cannot be set)".into(),
             });
         }
+        // The root's centre of mass from its origin, for its generalized velocity.
+        let com = self.root_com_offset(&state.base_orientation);
         let w = &mut *self.world;
         let root = self.bodies[self.robot.root];
         let p = Vector3::from(state.base_position);
@@ -1212,8 +1214,7 @@ impl Simulation {
         mb.forward_kinematics(&w.bodies, true);
         mb.update_rigid_bodies(&mut w.bodies, true);
         let wv = Vector3::from(state.base_angular_velocity);
-        let v_com = Vector3::from(state.base_linear_velocity)
-            + wv.cross(&(rot * self.robot.links[self.robot.root].inertial.com));
+        let v_com = Vector3::from(state.base_linear_velocity) + wv.cross(&com);
         let mut v = mb.generalized_velocity_mut();
         for a in 0..3 {
             v[a] = v_com[a] as f32;
