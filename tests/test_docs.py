@@ -36,6 +36,7 @@ import pytest
 
 MODULES = [
     "dany.config",
+    "dany.firmware",
     "dany.fuzzy",
     "dany.control",
     "dany.zmp",

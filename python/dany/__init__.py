@@ -3,6 +3,7 @@
 The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 
 - :mod:`dany.config` -- the default robot's settings, one source, as TOML;
+- :mod:`dany.firmware` -- the balance loop as a C99 library for a microcontroller;
 - :mod:`dany.fuzzy` -- the incremental fuzzy PD balance controller [4.36]-[4.44]
   and a general fuzzy inference engine;
 - :mod:`dany.control` -- P/PI/PD/PID and state-feedback baselines [4.31]-[4.35],
@@ -18,7 +19,7 @@ Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, 
 ``ValueError`` that names the parameter and the accepted range.
 """
 
-from dany import config, control, fuzzy, kinematics, plot, sim, trajectory, walk, walk_sagittal, zmp
+from dany import config, control, firmware, fuzzy, kinematics, plot, sim, trajectory, walk, walk_sagittal, zmp
 from dany._dany import DanyError, __version__
 
 __all__ = [
@@ -26,6 +27,7 @@ __all__ = [
     "__version__",
     "config",
     "control",
+    "firmware",
     "fuzzy",
     "kinematics",
     "plot",

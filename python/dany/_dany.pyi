@@ -12,6 +12,7 @@ from typing_extensions import disjoint_base
 __all__ = [
     "__version__",
     "DanyError",
+    "BalanceFirmware",
     "fuzzy_pd",
     "fuzzy_pd_region",
     "fuzzy_pd_rules",
@@ -843,6 +844,63 @@ def config_toml(path: str | None = None) -> str:
     path : str, optional
         A settings file read over the defaults (checked); the defaults when omitted.
     """
+
+# --- firmware ---
+@final
+class BalanceFirmware:
+    """The default robot's balance loop, as the C export holds it (see `dany.firmware`).
+
+    The gains are the ``[balance]`` section (fuzzy PD, IMU term, phi_limit) of a settings
+    file over the defaults, at its ``[sim]`` control period; the sensor geometry and the
+    home roll angles are the default robot's.
+
+    Parameters
+    ----------
+    gains : str, optional
+        A settings TOML file; the built-in defaults when omitted.
+    """
+
+    def __new__(cls, gains: str | None = None) -> BalanceFirmware: ...
+    def params(self) -> dict[str, Any]:
+        """Every parameter with the C field name (``ge`` [1/m], ``dt_s`` [s], ``phi_limit_rad``
+        [rad], ``sensor_x_m`` [m], ...)."""
+
+    def c_library(self, name: str = "dany", precision: str = "f32", libm: bool = True) -> tuple[str, str, str, str]:
+        """The C99 library as (header file name, header text, source file name, source text).
+
+        Parameters
+        ----------
+        name : str
+            Prefix of the files and of every C name, a lowercase C identifier.
+        precision : str
+            ``"f32"`` (single precision) or ``"f64"`` (double precision).
+        libm : bool
+            Whether the library may include ``<math.h>``.
+        """
+
+    def replay(self, forces: ArrayLike, setpoint: ArrayLike, roll: ArrayLike, roll_rate: ArrayLike) -> dict[str, Any]:
+        """The Rust loop stepped from rest over recorded inputs, one row per tick.
+
+        The same code as the simulated balance controller; the C step equals it (f64 to
+        rounding).
+
+        Parameters
+        ----------
+        forces : array_like
+            (n, 6) sensor readings in [N], order `dany.firmware.SENSOR_NAMES`.
+        setpoint : array_like
+            (n,) lateral ZMP set points in [m].
+        roll : array_like
+            (n,) torso roll from vertical in [rad].
+        roll_rate : array_like
+            (n,) gyroscope roll rate in [rad/s].
+
+        Returns
+        -------
+        dict
+            ``hip_roll``, ``ankle_roll`` (n, 2) [rad] (left, right), ``phi`` (n,) [rad],
+            ``zmp`` (n,) [m] (held without load) and ``measured`` (n,) bool.
+        """
 
 # --- trajectory ---
 def interpolate(x: Sequence[float] | ArrayLike, y: Sequence[float] | ArrayLike) -> NDArray[np.float64]:

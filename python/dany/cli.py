@@ -500,6 +500,13 @@ def _config(args: argparse.Namespace) -> None:
         print(f"wrote {args.out}", file=sys.stderr)
 
 
+def _export_c(args: argparse.Namespace) -> dict[str, Any]:
+    from dany import firmware
+
+    paths = firmware.export_c(args.out, name=args.name, precision=args.float, gains=args.gains, libm=not args.no_libm)
+    return {"header": str(paths["header"]), "source": str(paths["source"]), "float": args.float}
+
+
 def _jsonable(value: Any) -> Any:
     """`value` with every non-finite float as None (JSON has no NaN or infinity)."""
     if isinstance(value, float) and not math.isfinite(value):
@@ -552,6 +559,38 @@ def build_parser() -> argparse.ArgumentParser:
     )
     c.add_argument("--out", default=None, help="write the TOML to this file instead of printing it")
     c.set_defaults(run=_config)
+
+    x = sub.add_parser(
+        "export-c",
+        help="write the balance loop as a C99 library for the robot's microcontroller",
+        description="Writes OUT/NAME.h and OUT/NAME.c: each foot's centre of pressure from its three "
+        "force sensors [4.9], the lateral ZMP, the incremental fuzzy PD [4.36]-[4.44] with its IMU "
+        "term and anti-windup, and the hip- and ankle-roll targets, with the default robot's gains "
+        "and sensor geometry (or the [balance] section of --gains). No heap, no global state, no "
+        "libc beyond <stdint.h>, <stdbool.h> and <math.h>. See docs/firmware.md.",
+    )
+    x.add_argument("--out", required=True, help="folder for the header and the source (created if missing)")
+    x.add_argument(
+        "--name",
+        default="dany",
+        metavar="PREFIX",
+        help="prefix of the file names and of every C name, a lowercase C identifier [default dany]",
+    )
+    x.add_argument(
+        "--float",
+        choices=("f32", "f64"),
+        default="f32",
+        help="arithmetic: f32 (float, for a single-precision FPU or none) or f64 (double) [default f32]",
+    )
+    x.add_argument(
+        "--gains",
+        default=None,
+        metavar="FILE.toml",
+        help="settings file whose [balance] gains and [sim] control period replace the defaults",
+    )
+    x.add_argument("--no-libm", action="store_true", help="do not use <math.h> (fabs and isfinite written out)")
+    x.add_argument("--json", action="store_true", help="print the paths as one JSON object")
+    x.set_defaults(run=_export_c)
 
     f = sub.add_parser(
         "fuzzy",
@@ -751,8 +790,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--lateral-shift",
         type=float,
         default=None,
-        help=f"pelvis y in single support as a multiple of the stance foot's y [-] "
-        f"[default {gait['lateral_shift']:g}]",
+        help=f"pelvis y in single support as a multiple of the stance foot's y [-] [default {gait['lateral_shift']:g}]",
     )
     w.add_argument(
         "--gu",

@@ -14,6 +14,7 @@ mod balance;
 mod config;
 mod control;
 mod errors;
+mod firmware;
 mod fuzzy;
 mod kinematics;
 mod sim;
@@ -34,6 +35,7 @@ fn _dany(m: &Bound<'_, PyModule>) -> PyResult<()> {
     kinematics::register(m)?;
     sim::register(m)?;
     config::register(m)?;
+    firmware::register(m)?;
     balance::register(m)?;
     walk::register(m)?;
     walk_sagittal::register(m)?;

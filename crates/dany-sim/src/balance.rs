@@ -110,12 +110,20 @@ impl LateralSignal {
     pub fn measure(&self, input: &ControlInput<'_>) -> Option<f64> {
         match self {
             Self::LateralTotal => input.lateral_total,
-            Self::CombinedCop { sensor_y } => dany_core::zmp::centre_of_pressure(
-                input.sensor_forces,
-                sensor_y,
-                crate::sensing::MIN_FORCE,
-            )
-            .ok(),
+            Self::CombinedCop { .. } => self.measure_forces(input.sensor_forces),
+        }
+    }
+
+    /// The combined centre of pressure's lateral coordinate \[m\] from the sensor readings
+    /// `forces` \[N\] alone (None: below [`crate::sensing::MIN_FORCE`] of total load, a
+    /// reading not finite, or the [`Self::LateralTotal`] signal, which needs each foot's
+    /// centre of pressure).
+    pub fn measure_forces(&self, forces: &[f64]) -> Option<f64> {
+        match self {
+            Self::LateralTotal => None,
+            Self::CombinedCop { sensor_y } => {
+                dany_core::zmp::centre_of_pressure(forces, sensor_y, crate::sensing::MIN_FORCE).ok()
+            }
         }
     }
 }
@@ -287,6 +295,16 @@ impl BalanceController {
             }
         };
         Ok(())
+    }
+
+    /// The signal this controller measures.
+    pub fn signal(&self) -> &LateralSignal {
+        &self.signal
+    }
+
+    /// The roll joints this controller drives (indices into the targets).
+    pub fn joints(&self) -> RollJoints {
+        self.joints
     }
 
     /// Writes the parallelogram correction into `targets`.

@@ -17,6 +17,7 @@ pub mod balance;
 pub mod config;
 pub mod controller;
 pub mod error;
+pub mod firmware;
 pub mod floor;
 pub mod log;
 pub mod model;

@@ -398,6 +398,12 @@ macro_rules! shared_simulation_methods {
                 &self.foot_of_sensor
             }
 
+            /// Each sensor's contact point in its foot's frame, x and y \[m\] (where each
+            /// foot's centre of pressure \[4.9\] is computed).
+            pub fn sensor_foot_points(&self) -> &[[f64; 2]] {
+                &self.sensor_local
+            }
+
             /// The floor's force on each sensor over the last step, world frame: the
             /// normal force ([`Self::true_sensor_forces`] is its size) plus friction \[N\].
             pub fn contact_forces(&self) -> &[[f64; 3]] {
