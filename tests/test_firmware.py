@@ -147,11 +147,11 @@ def parse(output: str, float_type: str) -> dict[str, list]:
     def integer(h: str) -> int:
         return -int(h[1:], 16) if h.startswith("-") else int(h, 16)
 
-    out: dict[str, list] = {"F": [], "T": [], "B": [], "C": [], "E": []}
+    out: dict[str, list] = {"F": [], "L": [], "T": [], "B": [], "C": [], "E": []}
     for line in output.splitlines():
         tag, *fields = line.split()
-        if tag == "F":
-            out["F"].append(real(fields[0]))
+        if tag in ("F", "L"):
+            out[tag].append(real(fields[0]))
         elif tag == "T":
             out["T"].append([integer(fields[0]), *(real(h) for h in fields[1:])])
         elif tag in ("B", "C"):
@@ -161,12 +161,16 @@ def parse(output: str, float_type: str) -> dict[str, list]:
     return out
 
 
-def export(folder: pathlib.Path, float_type: str, libm: bool = True, name: str = "dany") -> None:
-    firmware.export_c(folder, name=name, precision=float_type, libm=libm)
+def export(
+    folder: pathlib.Path, float_type: str, libm: bool = True, name: str = "dany", lut: int | None = None
+) -> None:
+    firmware.export_c(folder, name=name, precision=float_type, libm=libm, lut=lut)
 
 
-def run_host(tmp: pathlib.Path, float_type: str, libm: bool, fuzzy: np.ndarray, runs: list[np.ndarray]) -> dict:
-    export(tmp, float_type, libm)
+def run_host(
+    tmp: pathlib.Path, float_type: str, libm: bool, fuzzy: np.ndarray, runs: list[np.ndarray], lut: int | None = None
+) -> dict:
+    export(tmp, float_type, libm, lut=lut)
     write_golden(tmp, fuzzy, runs)
     exe = tmp / "harness"
     cmd = [CC, *STRICT, f"-I{tmp}", str(HERE / "host.c"), str(HERE / "harness.c"), str(tmp / "dany.c"), "-o", str(exe)]
@@ -334,9 +338,11 @@ def arm_tools() -> None:
     pytest.skip(message)
 
 
-def run_arm(tmp: pathlib.Path, target: str, float_type: str, fuzzy, runs, libm: bool = True) -> tuple[dict, dict]:
+def run_arm(
+    tmp: pathlib.Path, target: str, float_type: str, fuzzy, runs, libm: bool = True, lut: int | None = None
+) -> tuple[dict, dict]:
     flags, machine = ARM_TARGETS[target]
-    export(tmp, float_type, libm)
+    export(tmp, float_type, libm, lut=lut)
     write_golden(tmp, fuzzy, runs)
     elf = tmp / "harness.elf"
     common = ["-std=c99", "-O2", "-mthumb", *flags, f"-I{tmp}"]
@@ -415,3 +421,45 @@ def test_the_c_loop_on_an_emulated_cortex_m_equals_the_host(tmp_path, traces, fw
     print(f"\n{target} {float_type}: {size['text']} B of code, {per_step:.0f} instructions per step, worst {worst}")
     assert size["text"] < 8192
     assert 50 < per_step < 20_000
+
+
+def test_the_look_up_table_export_interpolates_the_surface(tmp_path, traces, fw):
+    """--lut N: u* = L * table(E/L, R/L), the Rust ControlSurface over [-1, 1]^2; the balance
+    step on it stays within the table's error of the closed-form loop."""
+    from dany.fuzzy import ControlSurface
+
+    fuzzy = fuzzy_inputs(5_000, (0.05, 1.0, 3.7))
+    runs = with_edges(traces, "f64")
+    out = run_host(tmp_path, "f64", True, fuzzy, runs, lut=33)
+    unit = ControlSurface(1.0, 33, 33)
+    want = unit.eval(fuzzy[:, 0] / fuzzy[:, 2], fuzzy[:, 1] / fuzzy[:, 2]) * fuzzy[:, 2]
+    assert np.max(np.abs(np.asarray(out["L"]) - want) / fuzzy[:, 2]) < 1e-12
+    error = firmware.lut_error(33)
+    assert np.max(np.abs(np.asarray(out["L"]) - np.asarray(out["F"])) / fuzzy[:, 2]) <= error * (1 + 1e-9)
+    assert error < 0.02  # 1.56 % of L for 33 x 33 (largest near the corners of the square)
+    # The loop on the table: close to the closed-form loop (each increment differs by at
+    # most Gu * error * L), and it measures on the same ticks.
+    t = np.asarray(out["T"])
+    ref = [rust_reference(fw, r) for r in runs]
+    phi = np.concatenate([r["phi"] for r in ref])
+    measured = np.concatenate([r["measured"] for r in ref])
+    assert np.array_equal(t[:, 0] == 0, measured)
+    drift = float(np.max(np.abs(t[:, 6] - phi)))
+    print(f"\nlut 33: max error {error:.3e} L; loop phi within {drift:.2e} rad of the closed form")
+    assert drift < 0.02
+    assert "#define DANY_LUT_N 33" in (tmp_path / "dany.h").read_text()
+    with pytest.raises(ValueError, match="lut"):
+        firmware.export_c(tmp_path, lut=1)
+
+
+def test_the_look_up_table_on_a_cortex_m3_without_fpu(tmp_path, traces):
+    arm_tools()
+    fuzzy = fuzzy_inputs(500, (0.05, 1.0, 3.7))
+    runs = [traces[0][:600], edge_trace("f32")]
+    arm, size = run_arm(tmp_path / "arm", "cortex-m3", "f32", fuzzy, runs, lut=33)
+    host = run_host(tmp_path / "host", "f32", True, fuzzy, runs, lut=33)
+    assert arm["L"] == host["L"] and np.array_equal(np.asarray(arm["T"]), np.asarray(host["T"]))
+    ticks, steps, calibration_ticks, calibration_instructions = arm["C"][0]
+    per_step = ticks * calibration_instructions / calibration_ticks / steps
+    print(f"\ncortex-m3 f32 lut 33: {size['text']} B of code, {per_step:.0f} instructions per step")
+    assert size["text"] < 16384

@@ -500,9 +500,7 @@ class DiscreteStateSpace:
 
     def __new__(cls, a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike) -> DiscreteStateSpace: ...
     @staticmethod
-    def from_continuous(
-        a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike, dt: float
-    ) -> DiscreteStateSpace:
+    def from_continuous(a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike, dt: float) -> DiscreteStateSpace:
         """Zero-order-hold discretisation of x' = A x + B u [4.24].
 
         Parameters
@@ -865,7 +863,9 @@ class BalanceFirmware:
         """Every parameter with the C field name (``ge`` [1/m], ``dt_s`` [s], ``phi_limit_rad``
         [rad], ``sensor_x_m`` [m], ...)."""
 
-    def c_library(self, name: str = "dany", precision: str = "f32", libm: bool = True) -> tuple[str, str, str, str]:
+    def c_library(
+        self, name: str = "dany", precision: str = "f32", libm: bool = True, lut: int | None = None
+    ) -> tuple[str, str, str, str]:
         """The C99 library as (header file name, header text, source file name, source text).
 
         Parameters
@@ -876,6 +876,9 @@ class BalanceFirmware:
             ``"f32"`` (single precision) or ``"f64"`` (double precision).
         libm : bool
             Whether the library may include ``<math.h>``.
+        lut : int, optional
+            Points per axis (2 to 257) of a look-up table of the control surface that the
+            balance step uses in place of the closed form; the closed form when omitted.
         """
 
     def replay(self, forces: ArrayLike, setpoint: ArrayLike, roll: ArrayLike, roll_rate: ArrayLike) -> dict[str, Any]:
@@ -943,9 +946,13 @@ def polyval(coefficients: Sequence[float], x: ArrayLike) -> NDArray[np.float64]:
     """
 
 @overload
-def hip_z(t: float, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0) -> float: ...
+def hip_z(
+    t: float, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0
+) -> float: ...
 @overload
-def hip_z(t: ArrayLike, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]:
+def hip_z(
+    t: ArrayLike, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float, t_s: float, derivative: int = 0
+) -> NDArray[np.float64]:
     """Hip height over the single-support phase, a cubic [4.52]-[4.55].
 
     [4.53]'s printed "z_zhs, z_zhe" are the end velocities v_zhs, v_zhe. Held constant
@@ -975,9 +982,33 @@ def hip_z(t: ArrayLike, *, z_hs: float, z_he: float, v_zhs: float, v_zhe: float,
     """
 
 @overload
-def hip_x(t: float, *, x_hs: float, x_hl: float, x_he: float, v_xhs: float, v_xhe: float, a0: float, t1: float, t_p: float, derivative: int = 0) -> float: ...
+def hip_x(
+    t: float,
+    *,
+    x_hs: float,
+    x_hl: float,
+    x_he: float,
+    v_xhs: float,
+    v_xhe: float,
+    a0: float,
+    t1: float,
+    t_p: float,
+    derivative: int = 0,
+) -> float: ...
 @overload
-def hip_x(t: ArrayLike, *, x_hs: float, x_hl: float, x_he: float, v_xhs: float, v_xhe: float, a0: float, t1: float, t_p: float, derivative: int = 0) -> NDArray[np.float64]:
+def hip_x(
+    t: ArrayLike,
+    *,
+    x_hs: float,
+    x_hl: float,
+    x_he: float,
+    v_xhs: float,
+    v_xhe: float,
+    a0: float,
+    t1: float,
+    t_p: float,
+    derivative: int = 0,
+) -> NDArray[np.float64]:
     """Hip forward position, two cubic pieces joined at T_1 [4.56]-[4.57].
 
     The first piece starts at (x_hs, v_xhs, a0) and reaches x_hl at T_1; the second is
@@ -1040,9 +1071,13 @@ def foot_x(t: ArrayLike, *, x_fs: float, x_fe: float, t_s: float, derivative: in
     """
 
 @overload
-def foot_z(t: float, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0) -> float: ...
+def foot_z(
+    t: float, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0
+) -> float: ...
 @overload
-def foot_z(t: ArrayLike, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0) -> NDArray[np.float64]:
+def foot_z(
+    t: ArrayLike, *, z_fs: float, z_fm: float, z_fe: float, t_m: float, t_s: float, derivative: int = 0
+) -> NDArray[np.float64]:
     """Swing-foot height, two cubic pieces with the apex z_fm at T_m [4.61].
 
     Parameters
@@ -1273,6 +1308,7 @@ def gait_zmp(
     dict of str to ndarray
         ``t`` (T,) [s], ``zmp`` (T, 2) [m], ``margin`` (T,) [m] (positive inside).
     """
+
 # --- end trajectory ---
 
 # --- kinematics ---
@@ -1296,7 +1332,9 @@ class LegGeometry:
         Height of the ankle point above the sole in [m], >= 0; default 0.03.
     """
 
-    def __new__(cls, *, hip_y: float = ..., thigh: float = ..., shank: float = ..., ankle_height: float = ...) -> LegGeometry: ...
+    def __new__(
+        cls, *, hip_y: float = ..., thigh: float = ..., shank: float = ..., ankle_height: float = ...
+    ) -> LegGeometry: ...
     @property
     def hip_y(self) -> float:
         """Lateral hip offset in [m]."""
@@ -1425,7 +1463,9 @@ class BipedMassModel:
             Centres of mass in [m], in the order of `masses`.
         """
 
-def gait_joint_angles(gait: Gait, dt: float = 0.01, geometry: LegGeometry | None = None) -> dict[str, NDArray[np.float64]]:
+def gait_joint_angles(
+    gait: Gait, dt: float = 0.01, geometry: LegGeometry | None = None
+) -> dict[str, NDArray[np.float64]]:
     """Joint angles of both legs along a gait, by inverse kinematics.
 
     Parameters
@@ -1442,6 +1482,7 @@ def gait_joint_angles(gait: Gait, dt: float = 0.01, geometry: LegGeometry | None
     dict of str to ndarray
         ``t`` (T,) [s], ``left`` (T, 5) and ``right`` (T, 5) [rad].
     """
+
 # --- end kinematics ---
 
 # --- zmp ---
@@ -1492,9 +1533,7 @@ def zmp_combined(
 ) -> Any:
     """Force-weighted ZMP of both feet, world frame (see dany.zmp.combined)."""
 
-def zmp_foot_corners(
-    centre: tuple[float, float], yaw: float, length: float, width: float
-) -> NDArray[np.float64]:
+def zmp_foot_corners(centre: tuple[float, float], yaw: float, length: float, width: float) -> NDArray[np.float64]:
     """The four corners (4, 2) [m] of a rectangular sole (see dany.zmp.foot_corners)."""
 
 @final

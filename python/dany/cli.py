@@ -503,8 +503,14 @@ def _config(args: argparse.Namespace) -> None:
 def _export_c(args: argparse.Namespace) -> dict[str, Any]:
     from dany import firmware
 
-    paths = firmware.export_c(args.out, name=args.name, precision=args.float, gains=args.gains, libm=not args.no_libm)
-    return {"header": str(paths["header"]), "source": str(paths["source"]), "float": args.float}
+    paths = firmware.export_c(
+        args.out, name=args.name, precision=args.float, gains=args.gains, libm=not args.no_libm, lut=args.lut
+    )
+    summary: dict[str, Any] = {"header": str(paths["header"]), "source": str(paths["source"]), "float": args.float}
+    if args.lut is not None:
+        summary["lut_points"] = args.lut
+        summary["lut_max_error_of_L"] = firmware.lut_error(args.lut)
+    return summary
 
 
 def _jsonable(value: Any) -> Any:
@@ -589,6 +595,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="settings file whose [balance] gains and [sim] control period replace the defaults",
     )
     x.add_argument("--no-libm", action="store_true", help="do not use <math.h> (fabs and isfinite written out)")
+    x.add_argument(
+        "--lut",
+        type=_int_in(2, 257),
+        default=None,
+        metavar="N",
+        help="evaluate u* from an N x N look-up table [-] (2 to 257) instead of the closed form, for a board "
+        "without an FPU; prints its largest error [default: the closed form]",
+    )
     x.add_argument("--json", action="store_true", help="print the paths as one JSON object")
     x.set_defaults(run=_export_c)
 

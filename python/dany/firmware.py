@@ -23,7 +23,7 @@ import numpy as np
 
 from dany._dany import BalanceFirmware
 
-__all__ = ["SENSOR_NAMES", "BalanceFirmware", "export_c", "replay_log"]
+__all__ = ["SENSOR_NAMES", "BalanceFirmware", "export_c", "lut_error", "replay_log"]
 
 #: The order of the six readings the C step takes (the simulator's sensor names).
 SENSOR_NAMES = ("left_heel", "left_toe_out", "left_toe_in", "right_heel", "right_toe_out", "right_toe_in")
@@ -36,6 +36,7 @@ def export_c(
     precision: str = "f32",
     gains: str | os.PathLike[str] | None = None,
     libm: bool = True,
+    lut: int | None = None,
 ) -> dict[str, pathlib.Path]:
     """Writes the balance loop as a C99 library into the folder ``out``.
 
@@ -55,6 +56,11 @@ def export_c(
     libm : bool
         ``False`` writes the library without ``<math.h>`` (``fabs`` and ``isfinite``
         written out), for a toolchain without a maths library.
+    lut : int, optional
+        Points per axis (2 to 257) of a look-up table of the control surface u*(E, R)
+        [4.44] that the balance step uses in place of the closed form, for a board
+        without an FPU; its largest interpolation error (a fraction of L) is in the header
+        and given by :func:`lut_error`.
 
     Returns
     -------
@@ -62,13 +68,31 @@ def export_c(
         ``{"header": path, "source": path}``.
     """
     fw = BalanceFirmware(None if gains is None else os.fspath(gains))
-    header_name, header, source_name, source = fw.c_library(name, precision, libm)
+    header_name, header, source_name, source = fw.c_library(name, precision, libm, lut)
     folder = pathlib.Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     paths = {"header": folder / header_name, "source": folder / source_name}
     paths["header"].write_text(header)
     paths["source"].write_text(source)
     return paths
+
+
+def lut_error(points: int) -> float:
+    """The largest error of a ``points`` x ``points`` look-up table of u*, as a fraction of L.
+
+    Parameters
+    ----------
+    points : int
+        Points per axis of the table over [-L, L]^2 (2 to 257) [-].
+
+    Returns
+    -------
+    float
+        max |table - closed form [4.44]| / L over a grid 8 times finer [-].
+    """
+    from dany.fuzzy import ControlSurface
+
+    return float(ControlSurface(1.0, points, points).max_error(8))
 
 
 def replay_log(

@@ -124,9 +124,7 @@ def from_multibody(
     ndarray of shape (2,) or None, or ndarray of shape (T, 2)
         The ZMP (x, y) in [m]; None / NaN rows in free fall or flight.
     """
-    return _dany.zmp_from_multibody(
-        masses, positions, accelerations, inertias, angular_accelerations, g, min_force
-    )
+    return _dany.zmp_from_multibody(masses, positions, accelerations, inertias, angular_accelerations, g, min_force)
 
 
 def from_com(
@@ -192,14 +190,10 @@ def from_ankle_torque(
     float or None, or ndarray
         x in [m]; None (numbers in) or NaN (arrays in) without a ZMP.
     """
-    return _dany.zmp_from_ankle_torque(
-        ankle_torque, vertical_force, horizontal_force, ankle_height, min_force
-    )
+    return _dany.zmp_from_ankle_torque(ankle_torque, vertical_force, horizontal_force, ankle_height, min_force)
 
 
-def from_sensors(
-    forces: ArrayLike, positions: ArrayLike, min_force: float = DEFAULT_MIN_FORCE
-) -> Any:
+def from_sensors(forces: ArrayLike, positions: ArrayLike, min_force: float = DEFAULT_MIN_FORCE) -> Any:
     """Centre of pressure of force sensors, [4.9]: ``sum f_i r_i / sum f_i``, any number of sensors.
 
     Parameters

@@ -141,6 +141,13 @@ int harness_main(void)
         put_real(dany_fuzzy_pd((dany_real)FUZZY[i][0], (dany_real)FUZZY[i][1], (dany_real)FUZZY[i][2]));
         end();
     }
+#ifdef DANY_LUT_N
+    for (i = 0; i < FUZZY_N; i++) {
+        start('L');
+        put_real(dany_fuzzy_pd_lut((dany_real)FUZZY[i][0], (dany_real)FUZZY[i][1], (dany_real)FUZZY[i][2]));
+        end();
+    }
+#endif
     dany_balance_default_params(&p);
     for (t = 0; t < TRACE_RUNS; t++) {
         run_trace(TRACE_START[t], TRACE_START[t + 1], &p);

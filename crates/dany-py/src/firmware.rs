@@ -83,17 +83,19 @@ impl PyBalanceFirmware {
     }
 
     /// The C library as (header file name, header, source file name, source).
-    #[pyo3(signature = (name="dany", precision="f32", libm=true))]
+    #[pyo3(signature = (name="dany", precision="f32", libm=true, lut=None))]
     fn c_library(
         &self,
         name: &str,
         precision: &str,
         libm: bool,
+        lut: Option<i64>,
     ) -> PyResult<(String, String, String, String)> {
         let export = CExport {
             prefix: name.to_string(),
             float: CFloat::parse(precision).py()?,
             libm,
+            lut: lut.map(|n| crate::errors::count("lut", n, 2)).transpose()?,
         };
         let lib = self.inner.c_library(&export, &self.source).py()?;
         Ok((lib.header_name, lib.header, lib.source_name, lib.source))

@@ -65,6 +65,29 @@ pub struct CExport {
     /// Whether the library may use `<math.h>` (`fabs`, `isfinite`); without it the two
     /// are written out and the library needs no library at all.
     pub libm: bool,
+    /// With `Some(n)`, the balance step evaluates u\* from a look-up table of n × n
+    /// samples (2 ≤ n ≤ 257) instead of the closed form, for a board without an FPU
+    /// (see [`unit_surface`]).
+    pub lut: Option<usize>,
+}
+
+/// The largest table accepted for [`CExport::lut`], per axis.
+pub const MAX_LUT_POINTS: usize = 257;
+
+/// The unit control surface of a look-up-table export: u\*(E, R; L = 1) sampled on n × n
+/// points over \[−1, 1\]² ([`dany_core::fuzzy::ControlSurface::square`]). u\* is
+/// homogeneous, u\*(kE, kR; kL) = k·u\*(E, R; L), so the C evaluates
+/// L·table(E/L, R/L) for any L. Returns the surface and its largest interpolation error
+/// over a grid 8 times finer, as a fraction of L.
+pub fn unit_surface(n: usize) -> Result<(dany_core::fuzzy::ControlSurface, f64)> {
+    dany_core::error::in_range(
+        "lut",
+        n as f64,
+        dany_core::Interval::closed(2.0, MAX_LUT_POINTS as f64),
+    )?;
+    let surface = dany_core::fuzzy::ControlSurface::square(1.0, n)?;
+    let error = surface.max_error(8)?;
+    Ok((surface, error))
 }
 
 impl Default for CExport {
@@ -73,6 +96,7 @@ impl Default for CExport {
             prefix: "dany".into(),
             float: CFloat::F32,
             libm: true,
+            lut: None,
         }
     }
 }
@@ -309,6 +333,43 @@ impl BalanceFirmware {
                 ),
             )
         };
+        let (lut_decl, lut_def, surface) = match export.lut {
+            None => (String::new(), String::new(), format!("{p}_fuzzy_pd")),
+            Some(n) => {
+                let (table, error) = unit_surface(n)?;
+                let decl = format!(
+                    "/** The look-up-table form of u*, used by the balance step in place of the\n \
+                     *  closed form: u*(E, R; 1) sampled on {n} x {n} points over [-1, 1]^2,\n \
+                     *  bilinear, times L (u* is homogeneous). Largest error from the closed\n \
+                     *  form: {error:.3e} L. */\n\
+                     #define {pu}_LUT_N {n}\n\
+                     {p}_real {p}_fuzzy_pd_lut({p}_real e, {p}_real r, {p}_real l);\n\n"
+                );
+                let mut rows = String::new();
+                let v = table.table();
+                for i in 0..n {
+                    let row: Vec<String> = (0..n).map(|j| lit(v[i * n + j])).collect();
+                    rows.push_str(&format!("    {{{}}},\n", row.join(", ")));
+                }
+                let def = format!(
+                    "/* u*(E, R; 1) on the grid E_i = -1 + 2i/(N-1), R_j = -1 + 2j/(N-1). */\n\
+                     static const {p}_real {p}_surface[{pu}_LUT_N][{pu}_LUT_N] = {{\n{rows}}};\n\n\
+                     {p}_real {p}_fuzzy_pd_lut({p}_real e, {p}_real r, {p}_real l)\n{{\n    \
+                     const {p}_real half_span = {half};\n    \
+                     {p}_real fe = ({p}_clamp(e / l, -{one}, {one}) + {one}) * half_span;\n    \
+                     {p}_real fr = ({p}_clamp(r / l, -{one}, {one}) + {one}) * half_span;\n    \
+                     int i = (int)fe;\n    int j = (int)fr;\n    {p}_real s, t;\n    \
+                     if (i > {pu}_LUT_N - 2) {{\n        i = {pu}_LUT_N - 2;\n    }}\n    \
+                     if (j > {pu}_LUT_N - 2) {{\n        j = {pu}_LUT_N - 2;\n    }}\n    \
+                     s = fe - ({p}_real)i;\n    t = fr - ({p}_real)j;\n    \
+                     return l * (({one} - s) * (({one} - t) * {p}_surface[i][j] + t * {p}_surface[i][j + 1])\n                \
+                     + s * (({one} - t) * {p}_surface[i + 1][j] + t * {p}_surface[i + 1][j + 1]));\n}}\n\n",
+                    half = lit(0.5 * (n - 1) as f64),
+                    one = lit(1.0),
+                );
+                (decl, def, format!("{p}_fuzzy_pd_lut"))
+            }
+        };
         let fill = |template: &str| {
             template
                 .replace("@PU@", &pu)
@@ -338,6 +399,9 @@ impl BalanceFirmware {
                 )
                 .replace("@NO_OVERFLOW_L@", if f32 { "1e18f" } else { "1e150" })
                 .replace("@DEFAULTS@", &defaults)
+                .replace("@LUT_DECL@", &lut_decl)
+                .replace("@LUT_DEF@", &lut_def)
+                .replace("@SURFACE@", &surface)
         };
         Ok(CLibrary {
             header_name: format!("{p}.h"),
@@ -471,6 +535,7 @@ mod tests {
                     prefix: "bot".into(),
                     float: CFloat::F64,
                     libm: false,
+                    lut: None,
                 },
                 "tests",
             )
