@@ -757,8 +757,8 @@ def test_cli_every_numeric_flag_states_its_unit() -> None:
                 continue  # switches, choices and the output folder carry no unit
             if (action.metavar or "").endswith(".toml"):
                 continue  # a settings file: its keys carry their units
-            if action.metavar == "PREFIX":
-                continue  # a C identifier, not a number
+            if action.metavar in ("PREFIX", "ADDRESS"):
+                continue  # a C identifier or a network address, not a number
             text = re.sub(r"\[default[^\]]*\]", "", action.help or "")
             if not re.search(r"\[[^\]]+\]", text):
                 missing.append(f"{name} {action.option_strings}")

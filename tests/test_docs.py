@@ -37,6 +37,7 @@ import pytest
 MODULES = [
     "dany.config",
     "dany.firmware",
+    "dany.sweep",
     "dany.fuzzy",
     "dany.control",
     "dany.zmp",

@@ -12,6 +12,7 @@ The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 - :mod:`dany.trajectory` -- polynomial interpolation and the cubic gait [4.45]-[4.61];
 - :mod:`dany.kinematics` -- the leg of the Dany walker;
 - :mod:`dany.sim` -- the rapier simulator;
+- :mod:`dany.sweep` -- Monte-Carlo sweeps of the balance scenarios on Dask;
 - :mod:`dany.plot` -- plots of simulation logs (matplotlib, imported when used).
 
 The submodules are attributes of the package: ``import dany; dany.fuzzy.FuzzyPD()``.
@@ -19,7 +20,7 @@ Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, 
 ``ValueError`` that names the parameter and the accepted range.
 """
 
-from dany import config, control, firmware, fuzzy, kinematics, plot, sim, trajectory, walk, walk_sagittal, zmp
+from dany import config, control, firmware, fuzzy, kinematics, plot, sim, sweep, trajectory, walk, walk_sagittal, zmp
 from dany._dany import DanyError, __version__
 
 __all__ = [
@@ -32,6 +33,7 @@ __all__ = [
     "kinematics",
     "plot",
     "sim",
+    "sweep",
     "trajectory",
     "walk",
     "walk_sagittal",

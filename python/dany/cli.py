@@ -513,6 +513,28 @@ def _export_c(args: argparse.Namespace) -> dict[str, Any]:
     return summary
 
 
+def _sweep(args: argparse.Namespace) -> dict[str, Any]:
+    from dany import sweep
+
+    if args.replay is not None:
+        again = sweep.replay(args.out, args.replay)
+        summary = {k: again[k] for k in ("row", "seed", *sweep.OUTCOMES)}
+        summary["equal_to_the_sweep"] = again["equal"]
+        summary["plot"] = str(pathlib.Path(args.out) / f"replay_{args.replay}.png")
+        return summary
+    if args.spec is None:
+        raise ValueError("give SPEC.toml (or --replay ROW to rerun a row of the sweep in --out)")
+    sweep.load_spec(args.spec)  # errors before a cluster starts
+    table = sweep.run(args.spec, scheduler=args.scheduler, workers=args.workers)
+    paths = sweep.write(table, args.out, args.spec)
+    return {
+        "runs": len(table),
+        "success_rate": paths.pop("success_rate"),
+        "falls": int(table["fell"].sum()),
+        **{k: str(v) for k, v in paths.items()},
+    }
+
+
 def _jsonable(value: Any) -> Any:
     """`value` with every non-finite float as None (JSON has no NaN or infinity)."""
     if isinstance(value, float) and not math.isfinite(value):
@@ -605,6 +627,38 @@ def build_parser() -> argparse.ArgumentParser:
     )
     x.add_argument("--json", action="store_true", help="print the paths as one JSON object")
     x.set_defaults(run=_export_c)
+
+    sw = sub.add_parser(
+        "sweep",
+        help="Monte-Carlo sweep of a balance scenario over a grid or a random sample, on Dask",
+        description="Runs every point of SPEC.toml (a grid or a random sample over the parameters of "
+        "the tilting-floor or the push scenario, several seeds each; see dany.sweep) as one Rust "
+        "simulation per run on a Dask cluster (a local one with --workers processes, or --scheduler), "
+        "with a progress line, and writes results.parquet, results.csv, a success-rate heat map over "
+        "the first two swept parameters, the outcome distributions and the worst runs to --out.",
+    )
+    sw.add_argument("spec", metavar="SPEC.toml", nargs="?", default=None, help="the sweep's spec")
+    sw.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="address of a running Dask scheduler, e.g. tcp://host:8786 [default: a local cluster]",
+    )
+    sw.add_argument(
+        "--workers", type=_int_in(1, 256), default=2, help="processes of the local cluster [-] (1 to 256) [default 2]"
+    )
+    sw.add_argument(
+        "--out", default="dany-out/sweep", help="folder for the table and the plots [default dany-out/sweep]"
+    )
+    sw.add_argument(
+        "--replay",
+        type=_int_in(0),
+        default=None,
+        metavar="ROW",
+        help="instead, rerun row ROW [-] of the sweep in --out bit for bit and plot it",
+    )
+    sw.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    sw.set_defaults(run=_sweep)
 
     f = sub.add_parser(
         "fuzzy",

@@ -1,0 +1,124 @@
+"""Monte-Carlo sweeps on Dask (dany.sweep, dany sweep): a LocalCluster with 2 workers."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+pytest.importorskip("dask.distributed", reason="the sweep extra (pip install .[sweep]) is not installed")
+import dany  # noqa: E402
+from dany import cli, sweep  # noqa: E402
+from dask.distributed import Client, LocalCluster  # noqa: E402
+
+# Short tilting-floor runs: 0.1 s settle, 0.3 s ramps, 0.2 s holds (about 1.7 s simulated).
+SPEC = {
+    "scenario": "tilt",
+    "law": "fuzzy_pd",
+    "seeds": 2,
+    "params": {"angle_deg": [5.0, 40.0], "noise_n": {"min": 0.0, "max": 0.1, "n": 2}},
+    "fixed": {"ramp_s": 0.3, "hold_s": 0.2, "settle_s": 0.1},
+}
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
+    c = Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+def test_a_sweep_of_8_runs_writes_its_table_and_plots(client, tmp_path):
+    table = sweep.run(SPEC, client, progress=False)
+    assert len(table) == 8 and list(table["row"]) == list(range(8))
+    assert set(table["seed"]) == {0, 1}
+    # 5 degrees is stood, 40 degrees is not (the fuzzy PD with its IMU term survives about 32).
+    assert not table[table["angle_deg"] == 5.0]["fell"].any()
+    assert table[table["angle_deg"] == 40.0]["fell"].all()
+    paths = sweep.write(table, tmp_path, SPEC)
+    for key in ("parquet", "csv", "heatmap", "distributions", "worst"):
+        assert paths[key].exists() and paths[key].stat().st_size > 0, key
+    assert paths["success_rate"] == pytest.approx(0.5)
+    # A row rerun alone equals its sweep row exactly.
+    again = sweep.replay(tmp_path, 3)
+    assert again["equal"] is True
+    assert (tmp_path / "replay_3.png").exists()
+    # The noise seeds matter: the two seeds of a noisy point differ.
+    noisy = table[(table["noise_n"] == 0.1) & (table["angle_deg"] == 5.0)]
+    assert noisy["zmp_error_rms_mm"].nunique() == 2
+
+
+def test_the_cluster_gives_what_a_plain_loop_gives(client):
+    table = sweep.run(SPEC, client, progress=False)
+    for row in sweep.plan(SPEC)[:3]:
+        alone = sweep.run_one(row)
+        got = table[table["row"] == row["row"]].iloc[0]
+        assert all(alone[k] == got[k] for k in sweep.OUTCOMES)
+
+
+def test_a_worker_killed_mid_sweep_loses_no_rows(client):
+    spec = {**SPEC, "seeds": 10}  # 40 runs, about 2.5 s on 2 workers
+    rows = sweep.plan(spec)
+
+    killed: list[float] = []
+    worker = sorted(client.scheduler_info()["workers"])[0]
+    pid = client.run(os.getpid, workers=[worker])[worker]
+
+    def kill_one() -> None:
+        os.kill(pid, signal.SIGKILL)  # mid-run: its nanny starts a new worker
+        killed.append(time.perf_counter())
+
+    timer = threading.Timer(0.5, kill_one)
+    timer.start()
+    table = sweep.run(spec, client, progress=False)
+    finished = time.perf_counter()
+    timer.join()
+    assert killed and killed[0] < finished, "the worker died while the sweep ran"
+    assert worker not in client.scheduler_info()["workers"]
+    assert list(table["row"]) == [r["row"] for r in rows]
+    plain = [sweep.run_one(r)["min_margin_mm"] for r in rows[:4]]
+    assert np.array_equal(table["min_margin_mm"][:4], plain)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"params": {"nose_length": [1.0]}}, "nose_length: not a parameter of the tilt scenario"),
+        ({"params": {"angle_deg": {"min": 20.0, "max": 10.0}}}, "min = 20.0 > max = 10.0"),
+        ({"seeds": 0}, "seeds = 0: accepted an integer > 0"),
+        ({"scenario": "swim"}, "scenario = 'swim'"),
+        ({"law": "magic"}, "law = 'magic'"),
+        ({"colour": "red"}, "unknown key"),
+    ],
+)
+def test_a_bad_spec_is_refused_before_any_run(change, message):
+    with pytest.raises(dany.DanyError, match=message):
+        sweep.run({**SPEC, **change}, client=object())  # no run: the client is never used
+
+
+def test_a_bad_scheduler_address_is_an_error():
+    with pytest.raises(dany.DanyError, match="scheduler = 'localhost:1'"):
+        sweep.run(SPEC, scheduler="localhost:1")
+
+
+def test_cli_sweep_and_replay(tmp_path, capsys):
+    spec = tmp_path / "spec.toml"
+    spec.write_text(
+        'scenario = "push"\nlaw = "off"\nseeds = 1\n[params]\nimpulse_ns = [0.1, 0.9]\n[fixed]\nafter_s = 0.5\n'
+    )
+    out = tmp_path / "out"
+    assert cli.main(["sweep", str(spec), "--workers", "1", "--out", str(out), "--json"]) == 0
+    text = capsys.readouterr().out
+    assert '"runs": 2' in text and (out / "results.parquet").exists()
+    assert cli.main(["sweep", "--replay", "1", "--out", str(out), "--json"]) == 0
+    assert '"equal_to_the_sweep": true' in capsys.readouterr().out
+    bad = tmp_path / "bad.toml"
+    bad.write_text("seeds = -2\n")
+    assert cli.main(["sweep", str(bad), "--out", str(out)]) == 2
+    assert "seeds = -2" in capsys.readouterr().err
