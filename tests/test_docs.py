@@ -38,6 +38,7 @@ MODULES = [
     "dany.config",
     "dany.firmware",
     "dany.sweep",
+    "dany.tune",
     "dany.fuzzy",
     "dany.control",
     "dany.zmp",

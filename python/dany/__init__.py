@@ -13,6 +13,7 @@ The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 - :mod:`dany.kinematics` -- the leg of the Dany walker;
 - :mod:`dany.sim` -- the rapier simulator;
 - :mod:`dany.sweep` -- Monte-Carlo sweeps of the balance scenarios on Dask;
+- :mod:`dany.tune` -- Optuna tuning of the balance gains for robustness, on Dask;
 - :mod:`dany.plot` -- plots of simulation logs (matplotlib, imported when used).
 
 The submodules are attributes of the package: ``import dany; dany.fuzzy.FuzzyPD()``.
@@ -20,7 +21,21 @@ Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, 
 ``ValueError`` that names the parameter and the accepted range.
 """
 
-from dany import config, control, firmware, fuzzy, kinematics, plot, sim, sweep, trajectory, walk, walk_sagittal, zmp
+from dany import (
+    config,
+    control,
+    firmware,
+    fuzzy,
+    kinematics,
+    plot,
+    sim,
+    sweep,
+    trajectory,
+    tune,
+    walk,
+    walk_sagittal,
+    zmp,
+)
 from dany._dany import DanyError, __version__
 
 __all__ = [
@@ -35,6 +50,7 @@ __all__ = [
     "sim",
     "sweep",
     "trajectory",
+    "tune",
     "walk",
     "walk_sagittal",
     "zmp",

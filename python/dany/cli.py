@@ -535,6 +535,23 @@ def _sweep(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
+def _tune(args: argparse.Namespace) -> dict[str, Any]:
+    from dany import tune
+
+    spec = tune.load_spec(args.spec)  # errors before a cluster starts
+    study = tune.run(args.spec, args.trials, scheduler=args.scheduler, workers=args.workers, out=args.out)
+    best = study.best_trial
+    return {
+        "study": spec["study"],
+        "storage": spec["storage"] or "in memory",
+        "trials": len(study.trials),
+        "best_score": best.value,
+        "best_success_rate": best.user_attrs.get("success_rate"),
+        **{f"best_{k}": v for k, v in best.params.items()},
+        "best_gains": str(pathlib.Path(args.out) / "best_gains.toml"),
+    }
+
+
 def _jsonable(value: Any) -> Any:
     """`value` with every non-finite float as None (JSON has no NaN or infinity)."""
     if isinstance(value, float) and not math.isfinite(value):
@@ -659,6 +676,33 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sw.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     sw.set_defaults(run=_sweep)
+
+    tu = sub.add_parser(
+        "tune",
+        help="tune the balance gains for robustness with Optuna, trials evaluated on Dask",
+        description="Runs (or resumes) the Optuna study of SPEC.toml (see dany.tune): each trial is a set "
+        "of balance gains scored on the same randomized scenario set (tilting-floor ramps, pushes while "
+        "standing, sensor noise, a dead sensor), in parallel on a Dask cluster. Writes best_gains.toml "
+        "(read by `dany balance --gains`) and the study's plots to --out; the study lives in the spec's "
+        "storage (an Optuna RDB URL such as sqlite:///dany-tune.db), so it can be resumed and opened in "
+        "optuna-dashboard.",
+    )
+    tu.add_argument("spec", metavar="SPEC.toml", help="the tuning spec")
+    tu.add_argument("--trials", type=_int_in(1), default=20, help="trials to run now [-] (>= 1) [default 20]")
+    tu.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="address of a running Dask scheduler, e.g. tcp://host:8786 [default: a local cluster]",
+    )
+    tu.add_argument(
+        "--workers", type=_int_in(1, 256), default=2, help="processes of the local cluster [-] (1 to 256) [default 2]"
+    )
+    tu.add_argument(
+        "--out", default="dany-out/tune", help="folder for best_gains.toml and the plots [default dany-out/tune]"
+    )
+    tu.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    tu.set_defaults(run=_tune)
 
     f = sub.add_parser(
         "fuzzy",
