@@ -36,6 +36,7 @@ import pytest
 
 MODULES = [
     "dany.config",
+    "dany.design",
     "dany.firmware",
     "dany.sweep",
     "dany.tune",

@@ -3,6 +3,7 @@
 The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 
 - :mod:`dany.config` -- the default robot's settings, one source, as TOML;
+- :mod:`dany.design` -- the gait and balance designer page (Figure 5.20);
 - :mod:`dany.firmware` -- the balance loop as a C99 library for a microcontroller;
 - :mod:`dany.fuzzy` -- the incremental fuzzy PD balance controller [4.36]-[4.44]
   and a general fuzzy inference engine;
@@ -24,6 +25,7 @@ Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, 
 from dany import (
     config,
     control,
+    design,
     firmware,
     fuzzy,
     kinematics,
@@ -43,6 +45,7 @@ __all__ = [
     "__version__",
     "config",
     "control",
+    "design",
     "firmware",
     "fuzzy",
     "kinematics",

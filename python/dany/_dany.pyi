@@ -13,6 +13,7 @@ __all__ = [
     "__version__",
     "DanyError",
     "BalanceFirmware",
+    "gait_joint_demand",
     "fuzzy_pd",
     "fuzzy_pd_region",
     "fuzzy_pd_rules",
@@ -1192,6 +1193,23 @@ class Gait:
         t_end: float = ...,
         t_hold: float = ...,
     ) -> Gait: ...
+    @staticmethod
+    def from_toml(path: str) -> Gait:
+        """The ``[gait]`` of a settings file (read over the defaults and checked).
+
+        Parameters
+        ----------
+        path : str
+            The TOML file (the format of ``dany config``; ``dany design`` saves it).
+        """
+    def to_toml(self, path: str | None = None) -> str:
+        """A settings file with this gait as its ``[gait]``, the other sections the defaults.
+
+        Parameters
+        ----------
+        path : str, optional
+            Where to write it; the text is returned either way.
+        """
     @property
     def duration(self) -> float:
         """Total duration of the walk in [s]."""
@@ -1231,6 +1249,27 @@ class Gait:
         dict of str to ndarray
             As for :meth:`sample`.
         """
+
+def gait_joint_demand(gait: Gait, dt: float = 0.005) -> dict[str, Any]:
+    """What a gait asks of the default robot's ten leg joints, every `dt`.
+
+    Parameters
+    ----------
+    gait : Gait
+        The walk.
+    dt : float
+        Sampling period in [s], > 0.
+
+    Returns
+    -------
+    dict
+        ``t`` (T,) [s]; ``names`` (10 joints, left leg then right: hip roll, hip pitch,
+        knee, ankle pitch, ankle roll); ``angles`` (T, 10) [rad] through the leg inverse
+        kinematics (NaN where out of reach), ``velocities`` (T, 10) [rad/s] (central
+        differences), ``torques`` (T, 10) [N m] (static, under gravity), ``reachable`` (T,);
+        the URDF limits ``lower``, ``upper`` [rad], ``effort`` [N m], ``velocity_limit``
+        [rad/s].
+    """
 
 def choose_gait(
     candidates: Sequence[dict[str, float]],

@@ -552,6 +552,12 @@ def _tune(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
+def _design(args: argparse.Namespace) -> None:
+    from dany import design
+
+    design.serve(host=args.host, port=args.port, open_browser=not args.no_browser)
+
+
 def _jsonable(value: Any) -> Any:
     """`value` with every non-finite float as None (JSON has no NaN or infinity)."""
     if isinstance(value, float) and not math.isfinite(value):
@@ -703,6 +709,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     tu.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     tu.set_defaults(run=_tune)
+
+    de = sub.add_parser(
+        "design",
+        help="the gait and balance designer (Figure 5.20), a page on a local web server",
+        description="Serves the designer page: every gait parameter as a slider, one step's and the whole "
+        "walk's trajectories with their velocities and accelerations, the joints against the URDF's limits, "
+        "the planned ZMP against the support polygon, a feasibility verdict, a 3D simulation of the design, "
+        "and save/load as the TOML file `dany walk --gait` reads. Prints the address and opens a browser.",
+    )
+    de.add_argument("--port", type=_int_in(1, 65535), default=8050, help="TCP port [-] (1 to 65535) [default 8050]")
+    de.add_argument(
+        "--host", default="127.0.0.1", metavar="ADDRESS", help="address to bind [default 127.0.0.1: this machine only]"
+    )
+    de.add_argument("--no-browser", action="store_true", help="do not open the page in a browser")
+    de.set_defaults(run=_design)
 
     f = sub.add_parser(
         "fuzzy",

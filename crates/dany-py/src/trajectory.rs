@@ -330,6 +330,31 @@ impl PyGait {
         })
     }
 
+    /// The `[gait]` of a settings file (TOML, read over the defaults and checked).
+    #[staticmethod]
+    fn from_toml(path: std::path::PathBuf) -> PyResult<Self> {
+        let config = crate::config::load(Some(&path))?;
+        Ok(Self {
+            inner: Gait::new(config.gait_params().py()?).py()?,
+        })
+    }
+
+    /// A settings file with this gait as its `[gait]` (the other sections the defaults),
+    /// written to `path` if given; returns the text.
+    #[pyo3(signature = (path=None))]
+    fn to_toml(&self, path: Option<std::path::PathBuf>) -> PyResult<String> {
+        let config = dany_sim::config::Config {
+            gait: dany_sim::config::GaitSection::from_params(self.inner.params()),
+            ..Default::default()
+        };
+        let text = config.to_toml();
+        if let Some(p) = path {
+            std::fs::write(&p, &text)
+                .map_err(|e| DanyError::new_err(format!("{}: {e}", p.display())))?;
+        }
+        Ok(text)
+    }
+
     /// Total duration [s].
     #[getter]
     fn duration(&self) -> f64 {

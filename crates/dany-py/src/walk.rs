@@ -583,7 +583,51 @@ fn walk_push_limit<'py>(
     Ok(d)
 }
 
+/// What a gait asks of the default robot's ten leg joints, every `dt` [s]: angles, their
+/// velocities, static torques, reachability, and the URDF limits. See `dany.design`.
+#[pyfunction]
+#[pyo3(signature = (gait, dt=0.005))]
+fn gait_joint_demand<'py>(
+    py: Python<'py>,
+    gait: &crate::trajectory::PyGait,
+    dt: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let params = WalkParams {
+        gait: *gait.inner.params(),
+        ..WalkParams::DANY_WALKER
+    };
+    let sim = dany_sim::Simulation::dany_walker(SimConfig::default()).py()?;
+    let d = dany_sim::walk::joint_demand(&params, &sim, dt).py()?;
+    let n = d.t.len();
+    let flat = |rows: &[[f64; 10]]| rows.iter().flatten().copied().collect::<Vec<f64>>();
+    let out = PyDict::new(py);
+    out.set_item("t", crate::arrays::to_numpy(py, d.t.clone(), &[n])?)?;
+    out.set_item("names", d.names.clone())?;
+    out.set_item(
+        "angles",
+        crate::arrays::to_numpy(py, flat(&d.angles), &[n, 10])?,
+    )?;
+    out.set_item(
+        "velocities",
+        crate::arrays::to_numpy(py, flat(&d.velocities), &[n, 10])?,
+    )?;
+    out.set_item(
+        "torques",
+        crate::arrays::to_numpy(py, flat(&d.torques), &[n, 10])?,
+    )?;
+    out.set_item(
+        "reachable",
+        numpy::PyArray1::from_vec(py, d.reachable.clone()),
+    )?;
+    out.set_item("lower", d.lower.to_vec())?;
+    out.set_item("upper", d.upper.to_vec())?;
+    out.set_item("effort", d.effort.to_vec())?;
+    out.set_item("velocity_limit", d.velocity_limit.to_vec())?;
+    Ok(out)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(gait_joint_demand, m)?)?;
     m.add_function(wrap_pyfunction!(walk, m)?)?;
     m.add_function(wrap_pyfunction!(walk_push_limit, m)?)?;
     m.add_function(wrap_pyfunction!(walk_choose, m)?)?;

@@ -197,6 +197,38 @@ impl BalanceSection {
         &[("phi_limit", "[rad]", "limit on the roll correction |phi|")];
 }
 
+impl GaitSection {
+    /// The section holding the gait `p`.
+    pub fn from_params(p: &GaitParams) -> Self {
+        Self {
+            step_length: p.step_length,
+            period: p.period,
+            t_s: p.t_s,
+            t_p: p.t_p,
+            t1: p.t1,
+            t_m: p.t_m,
+            z_fm: p.z_fm,
+            v_xhs: p.v_xhs,
+            v_xhe: p.v_xhe,
+            a0: p.a0,
+            hip_x_start: p.hip_x_start,
+            hip_x_mid: p.hip_x_mid,
+            hip_x_end: p.hip_x_end,
+            hip_height: p.hip_height,
+            lateral_shift: p.lateral_shift,
+            foot_spacing: p.foot_spacing,
+            steps: p.steps,
+            first_stance: match p.first_stance {
+                Side::Left => "left".into(),
+                Side::Right => "right".into(),
+            },
+            t_start: p.t_start,
+            t_end: p.t_end,
+            t_hold: p.t_hold,
+        }
+    }
+}
+
 impl Default for BalanceSection {
     fn default() -> Self {
         Self {

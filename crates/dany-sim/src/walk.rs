@@ -706,6 +706,108 @@ impl Controller for WalkController {
     }
 }
 
+/// What a planned walk asks of the robot's ten leg joints, sampled every `dt` over the whole
+/// walk (for the gait designer: section 5.6 chooses the gait parameters so that the robot
+/// can follow them). Joints in leg order: left hip roll, hip pitch, knee, ankle pitch,
+/// ankle roll, then the same on the right.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointDemand {
+    /// Sample times \[s\].
+    pub t: Vec<f64>,
+    /// The joint names, in the order of the columns.
+    pub names: Vec<String>,
+    /// Joint angles from the leg inverse kinematics \[rad\] (NaN where unreachable).
+    pub angles: Vec<[f64; 10]>,
+    /// Joint velocities, central differences of `angles` \[rad/s\] (NaN next to an
+    /// unreachable sample).
+    pub velocities: Vec<[f64; 10]>,
+    /// Static joint torques of the planned pose under gravity \[N·m\] (the load shared by
+    /// the feet as [`WalkController::static_torques`]; NaN where unreachable).
+    pub torques: Vec<[f64; 10]>,
+    /// Whether both feet's targets are within the legs' reach.
+    pub reachable: Vec<bool>,
+    /// The URDF's `<limit lower>` and `<limit upper>` \[rad\].
+    pub lower: [f64; 10],
+    /// See `lower`.
+    pub upper: [f64; 10],
+    /// The URDF's `<limit effort>` \[N·m\].
+    pub effort: [f64; 10],
+    /// The URDF's `<limit velocity>` \[rad/s\].
+    pub velocity_limit: [f64; 10],
+}
+
+/// The joint demand of the walk `params` on the robot of `sim`, every `dt` \[s\] (> 0,
+/// at most 10^6 samples). Errors: a gait that cannot be built, a bad `dt`.
+pub fn joint_demand(params: &WalkParams, sim: &Simulation, dt: f64) -> Result<JointDemand> {
+    let c = WalkController::new(*params, sim)?;
+    dany_core::error::positive("dt", dt)?;
+    let duration = c.gait.duration();
+    let n = (duration / dt).floor() as usize + 1;
+    if n > 1_000_000 {
+        return Err(crate::Error::Value {
+            parameter: "dt".into(),
+            value: format!("{dt} s"),
+            accepted: format!("at least {} s for this {duration} s walk", duration / 1e6),
+        });
+    }
+    let robot = sim.robot();
+    let order: Vec<usize> = c
+        .joints
+        .left
+        .iter()
+        .chain(&c.joints.right)
+        .copied()
+        .collect();
+    let actuated: Vec<&crate::model::Joint> = robot.actuated().collect();
+    let joint = |k: usize| actuated[order[k]];
+    let mut d = JointDemand {
+        t: Vec::with_capacity(n),
+        names: (0..10).map(|k| joint(k).name.clone()).collect(),
+        angles: Vec::with_capacity(n),
+        velocities: Vec::with_capacity(n),
+        torques: Vec::with_capacity(n),
+        reachable: Vec::with_capacity(n),
+        lower: core::array::from_fn(|k| joint(k).lower),
+        upper: core::array::from_fn(|k| joint(k).upper),
+        effort: core::array::from_fn(|k| joint(k).servo.torque_limit),
+        velocity_limit: core::array::from_fn(|k| joint(k).servo.speed_limit),
+    };
+    for i in 0..n {
+        let t = i as f64 * dt;
+        let s = c.gait.sample(t);
+        let g = &c.geometry;
+        let ik = g
+            .ik_world(Side::Left, &s.hip, &s.left_foot)
+            .and_then(|l| Ok((l, g.ik_world(Side::Right, &s.hip, &s.right_foot)?)));
+        let ik: core::result::Result<_, dany_core::Error> = ik;
+        let (angles, torques, ok) = match ik {
+            Ok((l, r)) => {
+                let (tl, tr) = c.static_torques(&s, &l, &r);
+                let a = core::array::from_fn(|k| if k < 5 { l[k] } else { r[k - 5] });
+                let q = core::array::from_fn(|k| if k < 5 { tl[k] } else { tr[k - 5] });
+                (a, q, true)
+            }
+            Err(_) => ([f64::NAN; 10], [f64::NAN; 10], false),
+        };
+        d.t.push(t);
+        d.angles.push(angles);
+        d.torques.push(torques);
+        d.reachable.push(ok);
+    }
+    for i in 0..n {
+        let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+        let span = (b - a) as f64 * dt;
+        d.velocities.push(core::array::from_fn(|k| {
+            if span > 0.0 {
+                (d.angles[b][k] - d.angles[a][k]) / span
+            } else {
+                0.0
+            }
+        }));
+    }
+    Ok(d)
+}
+
 /// What a walk measured. Margins are those of the TRUE ZMP (the centre of pressure of
 /// the true contact forces) in the support polygon (convex hull of the sensor contact
 /// points carrying load), positive inside \[m\].
@@ -1374,6 +1476,47 @@ pub fn choose_walk(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_default_walk_is_within_every_joint_limit_and_an_unreachable_one_is_flagged() {
+        let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+        let d = joint_demand(&WalkParams::DANY_WALKER, &sim, 0.01).unwrap();
+        assert!(d.reachable.iter().all(|&r| r));
+        assert_eq!(d.names[0], "left_hip_roll");
+        assert_eq!(d.names[7], "right_knee");
+        for (i, a) in d.angles.iter().enumerate() {
+            for k in 0..10 {
+                assert!(
+                    a[k] >= d.lower[k] && a[k] <= d.upper[k],
+                    "{} at {}",
+                    d.names[k],
+                    d.t[i]
+                );
+                assert!(d.velocities[i][k].abs() < d.velocity_limit[k]);
+                assert!(d.torques[i][k].abs() < d.effort[k]);
+            }
+        }
+        // Standing on both feet at the start, the knees carry the weight: a static torque
+        // that bends them (not zero), the same on both sides.
+        assert!(d.torques[0][2].abs() > 0.01);
+        assert!((d.torques[0][2] - d.torques[0][7]).abs() < 1e-9);
+        let tall = WalkParams {
+            gait: GaitParams {
+                hip_height: 0.215,
+                ..WalkParams::DANY_WALKER.gait
+            },
+            ..WalkParams::DANY_WALKER
+        };
+        let d = joint_demand(&tall, &sim, 0.01).unwrap();
+        let out = d
+            .reachable
+            .iter()
+            .position(|&r| !r)
+            .expect("out of reach somewhere");
+        assert!(d.angles[out].iter().all(|a| a.is_nan()));
+        assert!(d.torques[out].iter().all(|a| a.is_nan()));
+        assert!(joint_demand(&WalkParams::DANY_WALKER, &sim, 0.0).is_err());
+    }
 
     #[test]
     fn a_candidate_gait_is_disqualified_by_a_fall_missing_steps_distance_or_the_zmp() {
