@@ -122,3 +122,23 @@ def test_cli_sweep_and_replay(tmp_path, capsys):
     bad.write_text("seeds = -2\n")
     assert cli.main(["sweep", str(bad), "--out", str(out)]) == 2
     assert "seeds = -2" in capsys.readouterr().err
+
+
+def test_a_walk_sweep_over_gait_parameters_and_a_push(client, tmp_path):
+    spec = {
+        "scenario": "walk",
+        "seeds": 1,
+        "params": {"period_s": [1.6, 1.8], "push_ns": [0.0, 0.15]},
+        "fixed": {"steps": 2, "push_step": 1, "noise_n": 0.05},
+    }
+    table = sweep.run(spec, client, progress=False)
+    assert len(table) == 4 and set(sweep.WALK_OUTCOMES) <= set(table.columns)
+    calm = table[table["push_ns"] == 0.0]
+    assert (calm["steps_done"] == 2).all() and not calm["fell"].any()
+    assert (calm["distance_m"] > 0.02).all()
+    paths = sweep.write(table, tmp_path, spec)
+    assert paths["heatmap"].exists() and paths["distributions"].exists()
+    again = sweep.replay(tmp_path, 1)
+    assert again["equal"] is True and (tmp_path / "replay_1.png").exists()
+    with pytest.raises(dany.DanyError, match="walk's balance loop is the fuzzy PD"):
+        sweep.load_spec({**spec, "law": "pid"})

@@ -10,7 +10,7 @@ cannot run is a :class:`dany.DanyError` naming the key, before any run starts.
 
 A spec, as a TOML file or a dict::
 
-    scenario = "tilt"          # or "push"
+    scenario = "tilt"          # or "push", or "walk" (gait parameters, push step, slope, ...)
     law = "fuzzy_pd"           # "off", "fuzzy_pd" or "pid"
     seeds = 4                  # runs per point (seeds 0, 1, ...), > 0
     sample = "grid"            # or "random", with samples = N and random_seed
@@ -38,7 +38,18 @@ import numpy as np
 
 from dany._dany import DanyError
 
-__all__ = ["OUTCOMES", "PARAMETERS", "load_spec", "plan", "replay", "run", "run_one", "write"]
+__all__ = [
+    "OUTCOMES",
+    "PARAMETERS",
+    "WALK_OUTCOMES",
+    "load_spec",
+    "outcomes",
+    "plan",
+    "replay",
+    "run",
+    "run_one",
+    "write",
+]
 
 
 # name -> (keyword of the Rust scenario, scale from the spec's unit to SI, unit)
@@ -68,6 +79,47 @@ PARAMETERS: dict[str, dict[str, str]] = {
         **{k: v[2] for k, v in _COMMON.items()},
     },
 }
+# The walk scenario: gait parameters (see dany.trajectory.Gait) and the walk's own keywords.
+_GAIT = {
+    "step_length_m": "step_length",
+    "period_s": "period",
+    "t_s_s": "t_s",
+    "t_p_s": "t_p",
+    "t1_s": "t1",
+    "t_m_s": "t_m",
+    "z_fm_m": "z_fm",
+    "v_xhs_ms": "v_xhs",
+    "v_xhe_ms": "v_xhe",
+    "hip_height_m": "hip_height",
+    "lateral_shift": "lateral_shift",
+}
+_WALK = {
+    "steps": ("steps", 1.0, "[-]"),
+    "slope_deg": ("slope", math.pi / 180.0, "[deg]"),
+    "tilt_deg": ("tilt", math.pi / 180.0, "[deg]"),
+    "noise_n": ("noise_std", 1.0, "[N]"),
+    "push_ns": ("push_impulse", 1.0, "[N s]"),
+    "push_step": ("push_step", 1.0, "[-]"),
+    "push_time_s": ("push_time", 1.0, "[s]"),
+    "gu": ("gu", 1.0, "[rad]"),
+    "ge": ("ge", 1.0, "[1/m]"),
+    "gr": ("gr", 1.0, "[s/m]"),
+    "phi_limit": ("phi_limit", 1.0, "[rad]"),
+}
+_GAIT_UNITS = {
+    "step_length_m": "[m]",
+    "period_s": "[s]",
+    "t_s_s": "[s]",
+    "t_p_s": "[s]",
+    "t1_s": "[s]",
+    "t_m_s": "[s]",
+    "z_fm_m": "[m]",
+    "v_xhs_ms": "[m/s]",
+    "v_xhe_ms": "[m/s]",
+    "hip_height_m": "[m]",
+    "lateral_shift": "[-]",
+}
+PARAMETERS["walk"] = {**_GAIT_UNITS, **{k: v[2] for k, v in _WALK.items()}}
 _KEYWORDS = {
     "angle_deg": ("angle", math.pi / 180.0),
     "ramp_s": ("ramp", 1.0),
@@ -77,8 +129,11 @@ _KEYWORDS = {
     "after_s": ("after", 1.0),
     **{k: (v[0], v[1]) for k, v in _COMMON.items()},
 }
-_REQUIRED = {"tilt": ("angle_deg", 10.0), "push": ("impulse_ns", 0.3)}
-#: The outcomes of each run (columns of the table besides the inputs and the seed).
+_REQUIRED = {"tilt": ("angle_deg", 10.0), "push": ("impulse_ns", 0.3), "walk": ("steps", 4.0)}
+#: The outcomes of a walk run: steps done, distance [m], the share of single support with the
+#: true ZMP 2 mm inside [-], the worst margin [mm], and whether and when it fell [s].
+WALK_OUTCOMES = ("fell", "steps_done", "distance_m", "inside_share", "min_margin_mm", "fall_time")
+#: The outcomes of each balance run (columns of the table besides the inputs and the seed).
 OUTCOMES = (
     "fell",
     "time",
@@ -127,6 +182,8 @@ def load_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> dict[str, Any
     law = data.get("law", "fuzzy_pd")
     if law not in ("off", "fuzzy_pd", "pid"):
         raise DanyError(f"{source}: law = {law!r}: accepted 'off', 'fuzzy_pd' or 'pid'")
+    if scenario == "walk" and law == "pid":
+        raise DanyError(f"{source}: law = 'pid': the walk's balance loop is the fuzzy PD ('fuzzy_pd' or 'off')")
     seeds = data.get("seeds", 1)
     if not isinstance(seeds, int) or isinstance(seeds, bool) or seeds <= 0:
         raise DanyError(f"{source}: seeds = {seeds!r}: accepted an integer > 0 (runs per point)")
@@ -229,6 +286,8 @@ def run_one(row: Mapping[str, Any], log: bool = False) -> dict[str, Any]:
     dict
         The inputs, the seed and the outcomes (:data:`OUTCOMES`).
     """
+    if row["scenario"] == "walk":
+        return _run_walk(row, log)
     from dany._dany import balance_push, balance_tilt
 
     kwargs: dict[str, Any] = {"seed": int(row["seed"]), "log": log}
@@ -244,6 +303,48 @@ def run_one(row: Mapping[str, Any], log: bool = False) -> dict[str, Any]:
     if log:
         out["log"] = result["log"]
     return out
+
+
+def _run_walk(row: Mapping[str, Any], log: bool) -> dict[str, Any]:
+    from dany.walk import walk
+
+    gait = {_GAIT[k]: float(v) for k, v in row.items() if k in _GAIT}
+    kwargs: dict[str, Any] = {"seed": int(row["seed"]), "balance": row["law"] != "off"}
+    for name, value in row.items():
+        if name in _WALK:
+            keyword, scale = _WALK[name][:2]
+            kwargs[keyword] = int(value) if keyword in ("steps", "push_step") else float(value) * scale
+    if "noise_std" not in kwargs:
+        kwargs["noise_std"] = 0.0
+    report, walk_log = walk(gait=gait, **kwargs)
+    out = dict(row)
+    out.update(
+        fell=bool(report["fell"]),
+        steps_done=int(report["steps"]),
+        distance_m=float(report["distance"]),
+        inside_share=float(report["single_support_inside_share"]),
+        min_margin_mm=float(report["worst_margin"]) * 1e3,
+        fall_time=float("nan") if report["fall_time"] is None else float(report["fall_time"]),
+    )
+    if log:
+        out["log"] = walk_log
+    return out
+
+
+def outcomes(scenario: str) -> tuple[str, ...]:
+    """The outcome columns of a scenario's runs.
+
+    Parameters
+    ----------
+    scenario : str
+        ``"tilt"``, ``"push"`` or ``"walk"``.
+
+    Returns
+    -------
+    tuple of str
+        :data:`WALK_OUTCOMES` for a walk, :data:`OUTCOMES` otherwise.
+    """
+    return WALK_OUTCOMES if scenario == "walk" else OUTCOMES
 
 
 def _progress(done: int, total: int, started: float) -> None:
@@ -374,14 +475,20 @@ def write(table: Any, out: str | os.PathLike[str], spec: str | os.PathLike[str] 
         fig.savefig(paths["heatmap"], dpi=100)
         plt.close(fig)
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
-    for ax, (col, label) in zip(
-        axes,
+    columns = (
         [
+            ("min_margin_mm", "worst ZMP margin [mm]"),
+            ("inside_share", "single support 2 mm inside [-]"),
+            ("distance_m", "distance [m]"),
+        ]
+        if s["scenario"] == "walk"
+        else [
             ("min_margin_mm", "worst ZMP margin [mm]"),
             ("zmp_error_rms_mm", "ZMP error RMS [mm]"),
             ("max_phi", "max |phi| [rad]"),
-        ],
-    ):
+        ]
+    )
+    for ax, (col, label) in zip(axes, columns):
         ax.hist(table[col][np.isfinite(table[col])], bins=20, color="tab:blue")
         ax.set_xlabel(label)
     axes[0].set_ylabel("runs")
@@ -421,11 +528,20 @@ def replay(out: str | os.PathLike[str], row: int, *, plot: bool = True) -> dict[
     if match.empty:
         raise DanyError(f"row = {row}: accepted 0 to {int(table['row'].max())}")
     stored = match.iloc[0].to_dict()
-    inputs = {k: v for k, v in stored.items() if k not in OUTCOMES}
+    names = outcomes(stored["scenario"])
+    inputs = {k: v for k, v in stored.items() if k not in names}
     inputs = {k: (int(v) if k in ("seed", "row") else v) for k, v in inputs.items() if not _missing(v)}
     again = run_one(inputs, log=True)
-    again["equal"] = all(_same(again[k], stored[k]) for k in OUTCOMES)
-    if plot:
+    again["equal"] = all(_same(again[k], stored[k]) for k in names)
+    if plot and stored["scenario"] == "walk":
+        import matplotlib
+
+        from dany.plot import plot_run
+
+        matplotlib.use("Agg")
+        fig = plot_run(again["log"])
+        fig.savefig(pathlib.Path(out) / f"replay_{row}.png", dpi=90)
+    elif plot:
         from dany.cli import _plot_balance
 
         _plot_balance(again["log"], f"sweep row {row}", pathlib.Path(out) / f"replay_{row}.png")

@@ -16,6 +16,7 @@ A spec, as a TOML file or a dict::
     storage = "sqlite:///dany-tune.db"   # any Optuna RDB URL
     scenarios = 8              # scenarios per trial
     scenario_seed = 1
+    start = true               # the first trial is the hand-tuned point
     [search]                   # ranges of the tuned gains (defaults: SEARCH)
     gu = {min = 0.0005, max = 0.02, log = true}
 
@@ -38,15 +39,26 @@ import numpy as np
 
 from dany._dany import DanyError
 
-__all__ = ["SEARCH", "evaluate", "gains_toml", "load_spec", "run", "run_scenario", "scenario_set", "score", "wilson"]
+__all__ = [
+    "SEARCH",
+    "default_gains",
+    "evaluate",
+    "gains_toml",
+    "load_spec",
+    "run",
+    "run_scenario",
+    "scenario_set",
+    "score",
+    "wilson",
+]
 
 #: The default search ranges: law -> gain -> (min, max, log scale). IMU gains for imu = true.
 SEARCH: dict[str, dict[str, tuple[float, float, bool]]] = {
     "fuzzy_pd": {"ge": (5.0, 500.0, True), "gr": (0.01, 5.0, True), "gu": (0.0003, 0.03, True)},
-    "pid": {"kp": (0.0, 10.0, False), "ki": (0.05, 20.0, True), "kd": (0.0, 0.2, False)},
+    "pid": {"kp": (0.0, 2.0, False), "ki": (0.05, 20.0, True), "kd": (0.0, 0.05, False)},
     "imu": {"roll_gain": (0.0, 1.2, False), "rate_gain": (0.0, 0.1, False)},
 }
-_SPEC_KEYS = {"law", "imu", "sampler", "study", "storage", "scenarios", "scenario_seed", "search", "trials"}
+_SPEC_KEYS = {"law", "imu", "sampler", "study", "storage", "scenarios", "scenario_seed", "search", "trials", "start"}
 _DEAD = 6  # sensors of the default robot
 
 
@@ -102,9 +114,13 @@ def load_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> dict[str, Any
         if log and lo <= 0:
             raise DanyError(f"{source}: [search] {name}: a log range needs min > 0, got {lo}")
         space[name] = (float(lo), float(hi), log)
+    start = data.get("start", True)
+    if not isinstance(start, bool):
+        raise DanyError(f"{source}: start = {start!r}: accepted true or false")
     return {
         "law": law,
         "imu": imu,
+        "start": start,
         "sampler": sampler,
         "study": str(data.get("study", f"{law}{'_imu' if imu else ''}")),
         "storage": data.get("storage"),
@@ -144,6 +160,31 @@ def scenario_set(count: int, seed: int) -> list[dict[str, Any]]:
         else:
             scenario.update(kind="push", impulse_ns=float(rng.uniform(0.2, 0.7) * rng.choice([-1.0, 1.0])))
         out.append(scenario)
+    return out
+
+
+def default_gains(law: str, imu: bool) -> dict[str, float]:
+    """The hand-tuned gains of a law (the ``[balance]`` section of ``dany config``).
+
+    Parameters
+    ----------
+    law : str
+        ``"fuzzy_pd"`` or ``"pid"``.
+    imu : bool
+        Whether to include the IMU term's gains.
+
+    Returns
+    -------
+    dict
+        Gain name -> value, in the units of :func:`gains_toml`.
+    """
+    from dany import config
+
+    balance = config.defaults()["balance"]
+    own = balance["fuzzy_pd" if law == "fuzzy_pd" else "pid"]
+    out = {k: float(own[k]) for k in SEARCH[law]}
+    if imu:
+        out.update({k: float(balance["imu"][k]) for k in SEARCH["imu"]})
     return out
 
 
@@ -295,6 +336,12 @@ def run(
         load_if_exists=True,
     )
     scenarios = scenario_set(s["scenarios"], s["scenario_seed"])
+    if s["start"] and not study.trials:
+        # The first trial of a new study is the hand-tuned point (where it lies in the
+        # search space): both laws start from their defaults.
+        first = {k: v for k, v in default_gains(s["law"], s["imu"]).items() if k in s["space"]}
+        first = {k: v for k, v in first.items() if s["space"][k][0] <= v <= s["space"][k][1]}
+        study.enqueue_trial(first, skip_if_exists=True)
     dists = {k: optuna.distributions.FloatDistribution(lo, hi, log=log) for k, (lo, hi, log) in s["space"].items()}
     own = None
     if client is None:
