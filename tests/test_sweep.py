@@ -142,3 +142,23 @@ def test_a_walk_sweep_over_gait_parameters_and_a_push(client, tmp_path):
     assert again["equal"] is True and (tmp_path / "replay_1.png").exists()
     with pytest.raises(dany.DanyError, match="walk's balance loop is the fuzzy PD"):
         sweep.load_spec({**spec, "law": "pid"})
+
+
+def test_sensor_bias_and_friction_reach_the_simulation():
+    base = {
+        "scenario": "tilt",
+        "law": "fuzzy_pd",
+        "angle_deg": 10.0,
+        "ramp_s": 0.3,
+        "hold_s": 0.2,
+        "settle_s": 0.1,
+        "seed": 0,
+        "row": 0,
+    }
+    plain = sweep.run_one(base)
+    biased = sweep.run_one({**base, "bias_n": 0.5})
+    slippery = sweep.run_one({**base, "friction": 0.3})
+    assert biased["zmp_error_rms_mm"] != plain["zmp_error_rms_mm"]
+    assert slippery["min_margin_mm"] != plain["min_margin_mm"]
+    with pytest.raises(dany.DanyError, match="friction"):
+        sweep.run_one({**base, "friction": -1.0})

@@ -529,7 +529,53 @@ def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
             f"2 mm; worst margin {r['worst_margin'] * 1e3:.1f} mm"
         },
     )
-    return {"step": step, "walk": walk, "joints": joints, "zmp": zmp}
+    # Top view: the planned ZMP's path over the footprints (the soles of gait_zmp, 10 x 6 cm,
+    # centred on the foot points; zmp_foot_corners from the Rust core).
+    from dany._dany import zmp_foot_corners
+
+    traces = []
+    for part, colour in (("left_foot", "#2ca02c"), ("right_foot", "#ff7f0e")):
+        down = pos[part][:, 2] <= 1e-9
+        placements = np.unique(np.round(pos[part][down, :2], 9), axis=0)
+        for i, (x, y) in enumerate(placements):
+            c = zmp_foot_corners((float(x), float(y)), 0.0, 0.10, 0.06)
+            c = np.vstack([c, c[:1]])
+            traces.append(
+                {
+                    "type": "scatter",
+                    "mode": "lines",
+                    "x": c[:, 0],
+                    "y": c[:, 1],
+                    "fill": "toself",
+                    "opacity": 0.35,
+                    "line": {"color": colour},
+                    "name": part,
+                    "legendgroup": part,
+                    "showlegend": i == 0,
+                }
+            )
+    if len(zt):
+        traces.append(
+            {
+                "type": "scatter",
+                "mode": "lines",
+                "x": z["zmp"][::ze, 0],
+                "y": z["zmp"][::ze, 1],
+                "name": "planned ZMP",
+                "line": {"color": "black"},
+            }
+        )
+    top = {
+        "data": traces,
+        "layout": {
+            "height": 320,
+            "margin": {"t": 40, "b": 40, "l": 50, "r": 10},
+            "title": {"text": "Top view: the planned ZMP over the footprints (support polygons)"},
+            "xaxis": {"title": {"text": "x [m]"}},
+            "yaxis": {"title": {"text": "y [m]"}, "scaleanchor": "x"},
+        },
+    }
+    return {"step": step, "walk": walk, "joints": joints, "zmp": zmp, "top": top}
 
 
 def _loop_figures(loop: Mapping[str, float]) -> dict[str, Any]:
@@ -561,26 +607,39 @@ def _loop_figures(loop: Mapping[str, float]) -> dict[str, Any]:
 
 
 def _animation(log: Mapping[str, np.ndarray]) -> Any:
-    """A side view (x-z) of the links, as a Plotly animation."""
+    """A side view (x-z) of the robot as a stick figure: each leg a line from the pelvis
+    through its links' origins, as a Plotly animation."""
     import plotly.graph_objects as go
 
-    links = sorted({k.split("/")[1] for k in log if k.startswith("link/")})
+    from dany.plot import _legs
+
+    links = list(dict.fromkeys(k.split("/")[1] for k in log if k.startswith("link/")))
+    legs = _legs(log, links)
+    root = next((n for n in links if not any(n in chain for chain in legs.values())), links[0])
     t = log["time"]
     rows = np.unique(np.linspace(0, len(t) - 1, min(len(t), 80)).astype(int))
 
-    def points(i: int) -> tuple[list[float], list[float]]:
-        return [float(log[f"link/{n}/x"][i]) for n in links], [float(log[f"link/{n}/z"][i]) for n in links]
+    def chains(i: int) -> list[Any]:
+        out = []
+        for side, chain in legs.items():
+            names = [root, *chain]
+            out.append(
+                go.Scatter(
+                    x=[float(log[f"link/{n}/x"][i]) for n in names],
+                    y=[float(log[f"link/{n}/z"][i]) for n in names],
+                    mode="lines+markers",
+                    name=side,
+                    line={"width": 4},
+                )
+            )
+        return out
 
-    x0, z0 = points(int(rows[0]))
-    frames = [
-        go.Frame(data=[go.Scatter(x=points(int(i))[0], y=points(int(i))[1], mode="markers")], name=f"{t[i]:.2f}")
-        for i in rows
-    ]
+    frames = [go.Frame(data=chains(int(i)), name=f"{t[i]:.2f}") for i in rows]
     xs = np.concatenate([log[f"link/{n}/x"] for n in links])
-    fig = go.Figure(data=[go.Scatter(x=x0, y=z0, mode="markers", marker={"size": 9})], frames=frames)
+    fig = go.Figure(data=chains(int(rows[0])), frames=frames)
     fig.update_layout(
         height=330,
-        title="The simulated walk, side view (links' origins)",
+        title="The simulated walk, side view",
         xaxis={"range": [float(np.min(xs)) - 0.05, float(np.max(xs)) + 0.05], "title": "x [m]"},
         yaxis={"range": [-0.01, 0.3], "title": "z [m]", "scaleanchor": "x"},
         updatemenus=[
@@ -720,6 +779,7 @@ def make_app() -> Any:
                             dcc.Graph(id="graph-step", config=graph),
                             dcc.Graph(id="graph-joints", config=graph),
                             dcc.Graph(id="graph-zmp", config=graph),
+                            dcc.Graph(id="graph-top", config=graph),
                             dcc.Graph(id="graph-walk", config=graph),
                             html.Div(
                                 [
@@ -801,6 +861,7 @@ def make_app() -> Any:
         Output("graph-step", "figure"),
         Output("graph-joints", "figure"),
         Output("graph-zmp", "figure"),
+        Output("graph-top", "figure"),
         Output("graph-walk", "figure"),
         Output("graph-surface", "figure"),
         Output("graph-response", "figure"),
@@ -825,7 +886,7 @@ def make_app() -> Any:
             if not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
                 messages[i] = f"accepted: a number in [{lo}, {hi}]"
         if any(messages):
-            keep = [dash.no_update] * 7
+            keep = [dash.no_update] * 8
             return dash.no_update, messages, "Out of range: the last valid design stays drawn.", *keep
         gait["steps"] = int(gait["steps"])
         gait["first_stance"] = stance
@@ -836,7 +897,7 @@ def make_app() -> Any:
             for i, n in enumerate(names):
                 if n in text:
                     messages[i] = text
-            keep = [dash.no_update] * 7
+            keep = [dash.no_update] * 8
             return dash.no_update, messages, f"Not a valid gait: {text}", *keep
         # Redraw only what changed: the gait's four figures or the loop's two (a figure
         # left alone is not re-rendered by the browser).
@@ -845,7 +906,7 @@ def make_app() -> Any:
         figs = (
             _figures(r)
             if not changed or changed - set(LOOP)
-            else dict.fromkeys(("step", "joints", "zmp", "walk"), keep)
+            else dict.fromkeys(("step", "joints", "zmp", "top", "walk"), keep)
         )
         lfigs = _loop_figures(loop) if not changed or changed & set(LOOP) else {"surface": keep, "response": keep}
         errors = [q for q in r["problems"] if q["severity"] == "error"]
@@ -871,6 +932,7 @@ def make_app() -> Any:
             figs["step"],
             figs["joints"],
             figs["zmp"],
+            figs["top"],
             figs["walk"],
             lfigs["surface"],
             lfigs["response"],

@@ -79,6 +79,16 @@ PARAMETERS: dict[str, dict[str, str]] = {
         **{k: v[2] for k, v in _COMMON.items()},
     },
 }
+# Settings of the simulator and of the sensors, given to a balance run as a settings file:
+# name -> (section, key, unit).
+_SETTINGS = {
+    "bias_n": ("sensor", "bias", "[N]"),
+    "cutoff_hz": ("sensor", "cutoff_hz", "[Hz]"),
+    "adc_step_n": ("sensor", "adc_step", "[N]"),
+    "friction": ("sim", "friction", "[-]"),
+}
+for _scenario in ("tilt", "push"):
+    PARAMETERS[_scenario].update({k: v[2] for k, v in _SETTINGS.items()})
 # The walk scenario: gait parameters (see dany.trajectory.Gait) and the walk's own keywords.
 _GAIT = {
     "step_length_m": "step_length",
@@ -296,7 +306,21 @@ def run_one(row: Mapping[str, Any], log: bool = False) -> dict[str, Any]:
             keyword, scale = _KEYWORDS[name]
             kwargs[keyword] = float(value) * scale
     fn = balance_tilt if row["scenario"] == "tilt" else balance_push
-    result = fn(row["law"], **kwargs)
+    settings = [(k, v) for k, v in row.items() if k in _SETTINGS]
+    if settings:
+        import tempfile
+
+        sections: dict[str, list[str]] = {}
+        for name, value in settings:
+            section, key, _ = _SETTINGS[name]
+            sections.setdefault(section, []).append(f"{key} = {float(value)!r}")
+        text = "".join(f"[{sec}]\n" + "\n".join(lines) + "\n" for sec, lines in sections.items())
+        with tempfile.TemporaryDirectory() as folder:
+            path = pathlib.Path(folder) / "settings.toml"
+            path.write_text(text)
+            result = fn(row["law"], gains=str(path), **kwargs)
+    else:
+        result = fn(row["law"], **kwargs)
     out = dict(row)
     for k in OUTCOMES:
         out[k] = result[k]
