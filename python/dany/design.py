@@ -388,7 +388,64 @@ def _line(x: Any, y: Any, n: int, name: str, colour: str | None = None, legend: 
     return trace
 
 
+def _shapes_as_traces(traces: list, shapes: list) -> tuple[list, list]:
+    """The vertical lines and bands of `shapes` as a few scatter traces (one per subplot and
+    style, segments separated by gaps) spanning each subplot's data: a browser draws one
+    trace much faster than dozens of layout shapes. Other shapes are kept."""
+    keep, groups = [], {}
+    for sh in shapes:
+        if sh.get("xref", "paper") == "paper" or not str(sh.get("yref", "")).endswith("domain"):
+            keep.append(sh)
+            continue
+        yaxis = sh["yref"].split(" ")[0]
+        style = (
+            sh["type"],
+            sh["xref"],
+            yaxis,
+            sh.get("line", {}).get("color"),
+            sh.get("line", {}).get("width"),
+            sh.get("line", {}).get("dash"),
+            sh.get("fillcolor"),
+            sh.get("opacity"),
+        )
+        groups.setdefault(style, []).append(sh)
+    out = list(traces)
+    for (kind, xref, yaxis, colour, width, dash, fill, opacity), items in groups.items():
+        ys = [np.asarray(tr["y"], dtype=float) for tr in traces if tr.get("yaxis", "y") == yaxis and len(tr["y"])]
+        finite = [y[np.isfinite(y)] for y in ys]
+        finite = [y for y in finite if y.size]
+        lo = min((float(y.min()) for y in finite), default=0.0)
+        hi = max((float(y.max()) for y in finite), default=1.0)
+        pad = 0.05 * (hi - lo or 1.0)
+        lo, hi = lo - pad, hi + pad
+        x: list[Any] = []
+        y: list[Any] = []
+        for sh in items:
+            if kind == "line":
+                x += [sh["x0"], sh["x0"], None]
+                y += [lo, hi, None]
+            else:
+                x += [sh["x0"], sh["x1"], sh["x1"], sh["x0"], sh["x0"], None]
+                y += [lo, lo, hi, hi, lo, None]
+        trace = {
+            "type": "scatter",
+            "mode": "lines",
+            "x": x,
+            "y": y,
+            "xaxis": xref,
+            "yaxis": yaxis,
+            "showlegend": False,
+            "hoverinfo": "skip",
+            "line": {"color": colour or "rgba(0,0,0,0)", "width": width or 0, "dash": dash or "solid"},
+        }
+        if kind == "rect":
+            trace.update(fill="toself", fillcolor=fill, opacity=opacity, line={"width": 0})
+        out.append(trace)
+    return out, keep
+
+
 def _figure(rows: int, cols: int, titles: tuple[str, ...], traces: list, **layout: Any) -> dict[str, Any]:
+    traces, layout["shapes"] = _shapes_as_traces(traces, layout.get("shapes", []))
     base = copy.deepcopy(_grid(rows, cols, titles))
     notes = layout.pop("annotations", [])
     base.update(layout)
