@@ -162,3 +162,8 @@ def test_sensor_bias_and_friction_reach_the_simulation():
     assert slippery["min_margin_mm"] != plain["min_margin_mm"]
     with pytest.raises(dany.DanyError, match="friction"):
         sweep.run_one({**base, "friction": -1.0})
+    # Softer servos and a heavier robot: the same tilt costs more margin.
+    soft = sweep.run_one({**base, "stiffness_scale": 0.3, "mass_scale": 1.5})
+    assert soft["min_margin_mm"] < plain["min_margin_mm"]
+    with pytest.raises(dany.DanyError, match="mass_scale"):
+        sweep.run_one({**base, "mass_scale": 0.0})

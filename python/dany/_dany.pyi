@@ -1699,6 +1699,9 @@ def balance_tilt(
     noise_n: float = 0.0,
     dead: Sequence[int] = ...,
     seed: int = 0,
+    stiffness_scale: float = 1.0,
+    damping_scale: float = 1.0,
+    mass_scale: float = 1.0,
     log: bool = False,
 ) -> dict[str, Any]:
     """The tilting-floor scenario (Figure 5.15) with one balance law.
@@ -1739,6 +1742,10 @@ def balance_tilt(
         Indices of dead sensors (they read 0).
     seed : int
         Sensor-noise seed.
+    stiffness_scale, damping_scale : float
+        Factors on every servo's stiffness and damping [-], in (0, 100].
+    mass_scale : float
+        Factor on every link's mass and inertia [-], in (0, 100].
     log : bool
         Also return the run's log (dict of numpy arrays) under "log".
     """
@@ -1762,6 +1769,9 @@ def balance_push(
     noise_n: float = 0.0,
     dead: Sequence[int] = ...,
     seed: int = 0,
+    stiffness_scale: float = 1.0,
+    damping_scale: float = 1.0,
+    mass_scale: float = 1.0,
     log: bool = False,
 ) -> dict[str, Any]:
     """A lateral push on the torso (at its centre of mass) while standing.
@@ -1800,6 +1810,10 @@ def balance_push(
         Indices of dead sensors (they read 0).
     seed : int
         Sensor-noise seed.
+    stiffness_scale, damping_scale : float
+        Factors on every servo's stiffness and damping [-], in (0, 100].
+    mass_scale : float
+        Factor on every link's mass and inertia [-], in (0, 100].
     log : bool
         Also return the run's log (dict of numpy arrays) under "log".
     """
@@ -1828,6 +1842,9 @@ def balance_limit(
     noise_n: float = 0.0,
     dead: Sequence[int] = ...,
     seed: int = 0,
+    stiffness_scale: float = 1.0,
+    damping_scale: float = 1.0,
+    mass_scale: float = 1.0,
 ) -> dict[str, Any]:
     """The largest tilt, tilt rate or push survived, by bisection (monotone survival assumed).
 
@@ -1868,6 +1885,10 @@ def balance_limit(
         Indices of dead sensors (they read 0).
     seed : int
         Sensor-noise seed.
+    stiffness_scale, damping_scale : float
+        Factors on every servo's stiffness and damping [-], in (0, 100].
+    mass_scale : float
+        Factor on every link's mass and inertia [-], in (0, 100].
     """
 
 # --- walk ---

@@ -63,6 +63,9 @@ _COMMON = {
     "rate_gain": ("rate_gain", 1.0, "[rad s/rad]"),
     "noise_n": ("noise_n", 1.0, "[N]"),
     "settle_s": ("settle", 1.0, "[s]"),
+    "stiffness_scale": ("stiffness_scale", 1.0, "[-]"),
+    "damping_scale": ("damping_scale", 1.0, "[-]"),
+    "mass_scale": ("mass_scale", 1.0, "[-]"),
 }
 #: The parameters each scenario accepts: name -> unit.
 PARAMETERS: dict[str, dict[str, str]] = {

@@ -36,6 +36,7 @@ fn options(
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
+    robot: dany_sim::RobotVariation,
 ) -> PyResult<Options> {
     let config = crate::config::load(gains.file.as_deref())?;
     let dt = config.sim.control_period;
@@ -95,6 +96,7 @@ fn options(
                 ..config.sensor_model()
             },
             seed,
+            robot,
             ..config.sim_config().py()?
         },
     })
@@ -137,7 +139,7 @@ fn report_dict<'py>(
 /// Runs the tilting-floor scenario (Figure 5.15) with one balance law and returns the
 /// report as a dict (with the run's log as numpy arrays under "log" if `log`).
 #[pyfunction]
-#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, log=false))]
+#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, log=false))]
 #[allow(clippy::too_many_arguments)]
 fn balance_tilt<'py>(
     py: Python<'py>,
@@ -159,6 +161,9 @@ fn balance_tilt<'py>(
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
+    stiffness_scale: f64,
+    damping_scale: f64,
+    mass_scale: f64,
     log: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let gains = Gains {
@@ -171,7 +176,19 @@ fn balance_tilt<'py>(
         roll_gain,
         rate_gain,
     };
-    let o = options(law, gains, imu, noise_n, dead, seed)?;
+    let o = options(
+        law,
+        gains,
+        imu,
+        noise_n,
+        dead,
+        seed,
+        dany_sim::RobotVariation {
+            stiffness_scale,
+            damping_scale,
+            mass_scale,
+        },
+    )?;
     let axis = axis_of(axis)?;
     let scenario = TiltScenario {
         angle,
@@ -196,7 +213,7 @@ fn balance_tilt<'py>(
 /// A lateral push on the torso while standing: `impulse` [N·s] over `duration` [s]
 /// (positive toward +y). Returns the report as a dict.
 #[pyfunction]
-#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, log=false))]
+#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, log=false))]
 #[allow(clippy::too_many_arguments)]
 fn balance_push<'py>(
     py: Python<'py>,
@@ -217,6 +234,9 @@ fn balance_push<'py>(
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
+    stiffness_scale: f64,
+    damping_scale: f64,
+    mass_scale: f64,
     log: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let gains = Gains {
@@ -229,7 +249,19 @@ fn balance_push<'py>(
         roll_gain,
         rate_gain,
     };
-    let o = options(law, gains, imu, noise_n, dead, seed)?;
+    let o = options(
+        law,
+        gains,
+        imu,
+        noise_n,
+        dead,
+        seed,
+        dany_sim::RobotVariation {
+            stiffness_scale,
+            damping_scale,
+            mass_scale,
+        },
+    )?;
     let push = PushScenario {
         impulse,
         duration,
@@ -252,7 +284,7 @@ fn balance_push<'py>(
 /// ("rate", to ±`angle`) or lateral push [N·s] ("push", both directions, the smaller)
 /// survived, by bisection between `low` and `high` to `tol`. Returns a dict.
 #[pyfunction]
-#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0))]
+#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0))]
 #[allow(clippy::too_many_arguments)]
 fn balance_limit<'py>(
     py: Python<'py>,
@@ -278,6 +310,9 @@ fn balance_limit<'py>(
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
+    stiffness_scale: f64,
+    damping_scale: f64,
+    mass_scale: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let gains = Gains {
         file: gains,
@@ -289,7 +324,19 @@ fn balance_limit<'py>(
         roll_gain,
         rate_gain,
     };
-    let o = options(law, gains, imu, noise_n, dead, seed)?;
+    let o = options(
+        law,
+        gains,
+        imu,
+        noise_n,
+        dead,
+        seed,
+        dany_sim::RobotVariation {
+            stiffness_scale,
+            damping_scale,
+            mass_scale,
+        },
+    )?;
     let bounds = (low, high, tol);
     let l: Limit = match what {
         "angle" => py

@@ -290,6 +290,7 @@ impl PySimulation {
             fall_tilt,
             stop_on_fall,
             realtime,
+            robot: dany_sim::RobotVariation::NONE,
         };
         let sim = match plane {
             None => Inner::D3(Box::new(

@@ -34,6 +34,6 @@ pub use floor::{Floor, TiltAxis};
 pub use log::Log;
 pub use model::{JOINT_NAMES, Robot};
 pub use planar::{PlanarSimulation, Plane};
-pub use run::{RunStats, SimConfig};
+pub use run::{RobotVariation, RunStats, SimConfig};
 pub use sensing::SensorModel;
 pub use world::{JointModel, Push, Simulation};

@@ -490,8 +490,9 @@ impl PlanarSimulation {
     /// referring to [`PlanarSimulation::sensor_names`], friction, iterations, fall tilt); a
     /// tilting or sloped floor whose axis does not act in the plane; the errors of
     /// [`PlanarModel::from_robot`].
-    pub fn new(robot: Robot, plane: Plane, config: SimConfig) -> Result<Self> {
+    pub fn new(mut robot: Robot, plane: Plane, config: SimConfig) -> Result<Self> {
         let (steps_per_tick, steps_per_log) = config.validate()?;
+        config.robot.apply(&mut robot);
         if config.floor != Floor::Flat && config.floor.axis() != plane.tilt_axis() {
             return Err(dany_core::Error::Invalid {
                 parameter: "floor axis",

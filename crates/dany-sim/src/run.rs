@@ -7,6 +7,54 @@ use crate::error::Result;
 use crate::floor::Floor;
 use crate::sensing::SensorModel;
 
+/// Changes to the robot for robustness studies, applied when a simulation is built: every
+/// servo's stiffness and damping, and every link's mass and inertia, scaled by a factor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotVariation {
+    /// Factor on every servo's position stiffness \[-\], in (0, 100] (default 1).
+    pub stiffness_scale: f64,
+    /// Factor on every servo's damping \[-\], in (0, 100] (default 1).
+    pub damping_scale: f64,
+    /// Factor on every link's mass and inertia \[-\], in (0, 100] (default 1).
+    pub mass_scale: f64,
+}
+
+impl RobotVariation {
+    /// The robot as its model says.
+    pub const NONE: Self = Self {
+        stiffness_scale: 1.0,
+        damping_scale: 1.0,
+        mass_scale: 1.0,
+    };
+
+    /// Checks the factors: each in (0, 100].
+    pub fn validate(&self) -> Result<()> {
+        let range = dany_core::Interval::open_closed(0.0, 100.0);
+        dany_core::error::in_range("stiffness_scale", self.stiffness_scale, range)?;
+        dany_core::error::in_range("damping_scale", self.damping_scale, range)?;
+        dany_core::error::in_range("mass_scale", self.mass_scale, range)?;
+        Ok(())
+    }
+
+    /// Applies the factors to `robot`.
+    pub fn apply(&self, robot: &mut crate::model::Robot) {
+        for j in &mut robot.joints {
+            j.servo.stiffness *= self.stiffness_scale;
+            j.servo.damping *= self.damping_scale;
+        }
+        for l in &mut robot.links {
+            l.inertial.mass *= self.mass_scale;
+            l.inertial.inertia *= self.mass_scale;
+        }
+    }
+}
+
+impl Default for RobotVariation {
+    fn default() -> Self {
+        Self::NONE
+    }
+}
+
 /// Settings of a simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
@@ -34,6 +82,8 @@ pub struct SimConfig {
     /// Pace runs to the wall clock (one controller period of simulated time per period of
     /// real time) and count deadline misses (default false).
     pub realtime: bool,
+    /// Changes to the robot's servos and masses (default none).
+    pub robot: RobotVariation,
 }
 
 impl Default for SimConfig {
@@ -50,6 +100,7 @@ impl Default for SimConfig {
             fall_tilt: 1.0,
             stop_on_fall: true,
             realtime: false,
+            robot: RobotVariation::NONE,
         }
     }
 }
@@ -66,6 +117,7 @@ impl SimConfig {
             self.dt,
         )?;
         self.floor.validate()?;
+        self.robot.validate()?;
         dany_core::error::non_negative("friction", self.friction)?;
         // The accepted range is enforced, not only named: 10^9 iterations would hang a step.
         if !(1..=64).contains(&self.solver_iterations) {

@@ -688,8 +688,13 @@ impl Simulation {
 
     /// As [`Simulation::new`], with the links joined as `joints` (a multibody or impulse
     /// joints, see [`JointModel`]). Same errors as [`Simulation::new`].
-    pub fn with_joint_model(robot: Robot, config: SimConfig, joints: JointModel) -> Result<Self> {
+    pub fn with_joint_model(
+        mut robot: Robot,
+        config: SimConfig,
+        joints: JointModel,
+    ) -> Result<Self> {
         let (steps_per_tick, steps_per_log) = config.validate()?;
+        config.robot.apply(&mut robot);
         let bank = SensorBank::new(
             config.sensor.clone(),
             robot.sensors.len(),

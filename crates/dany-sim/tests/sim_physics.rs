@@ -682,3 +682,57 @@ fn a_snapshot_restores_a_run_bit_for_bit() {
     sim.run(0.4, &mut hold, None).unwrap();
     assert!(same_bits(&first, sim.log()));
 }
+
+/// A robot variation scales the weight the sensors carry (statics: the sum of the normal
+/// forces is m g) and the servos' stiffness (a standing robot sags more on softer servos).
+#[test]
+fn a_robot_variation_scales_the_weight_and_the_servos() {
+    let robot = Robot::dany_walker().unwrap();
+    let mg = robot.total_mass() * G;
+    let heavy = SimConfig {
+        robot: dany_sim::RobotVariation {
+            mass_scale: 1.5,
+            ..Default::default()
+        },
+        ..SimConfig::default()
+    };
+    let sim = settle(robot.clone(), heavy, 1.5);
+    let total: f64 = sim
+        .sensor_names()
+        .iter()
+        .map(|n| tail_mean(&sim, &format!("force/{n}"), 20))
+        .sum();
+    assert!(
+        (total - 1.5 * mg).abs() < 0.01 * 1.5 * mg,
+        "{total} N for 1.5 m g = {} N",
+        1.5 * mg
+    );
+    let knee_error = |stiffness_scale: f64| {
+        let config = SimConfig {
+            robot: dany_sim::RobotVariation {
+                stiffness_scale,
+                ..Default::default()
+            },
+            ..SimConfig::default()
+        };
+        let sim = settle(robot.clone(), config, 1.0);
+        let k = sim
+            .joint_names()
+            .iter()
+            .position(|n| *n == "left_knee")
+            .unwrap();
+        (sim.targets()[k] - sim.joint_positions()[k]).abs()
+    };
+    let (stiff, soft) = (knee_error(1.0), knee_error(0.5));
+    // The static sag of a position servo is torque / stiffness: halving it doubles the sag.
+    assert!((soft / stiff - 2.0).abs() < 0.15, "sag {stiff} -> {soft}");
+    let bad = SimConfig {
+        robot: dany_sim::RobotVariation {
+            damping_scale: 0.0,
+            ..Default::default()
+        },
+        ..SimConfig::default()
+    };
+    let msg = Simulation::new(robot, bad).err().unwrap().to_string();
+    assert!(msg.contains("damping_scale"), "{msg}");
+}
