@@ -97,3 +97,9 @@ def test_cli_balance_axis_y_is_refused_where_it_would_be_ignored(capsys) -> None
     assert cli.main(["balance", "--find-limits", "--axis", "y", "--json"]) == 2
     assert cli.main(["balance", "--push-ns", "0.2", "--axis", "y", "--json"]) == 2
     assert "--axis y" in capsys.readouterr().err
+
+
+def test_the_report_has_the_largest_servo_torque_within_its_limit():
+    r = balance_tilt("fuzzy_pd", angle=math.radians(15), settle=0.3, ramp=0.5, hold=0.3)
+    # Standing and tilting loads the servos, never beyond their 1.5 N m <limit effort>.
+    assert 0.05 < r["max_torque_nm"] <= 1.5 + 1e-9

@@ -155,6 +155,7 @@ OUTCOMES = (
     "min_margin_mm",
     "inside_share",
     "max_phi",
+    "max_torque_nm",
 )
 _SPEC_KEYS = {"scenario", "law", "seeds", "sample", "samples", "random_seed", "params", "fixed"}
 

@@ -129,6 +129,7 @@ fn report_dict<'py>(
     d.set_item("min_margin_mm", r.min_margin * 1e3)?;
     d.set_item("inside_share", r.inside_share)?;
     d.set_item("max_phi", r.max_phi)?;
+    d.set_item("max_torque_nm", r.max_torque)?;
     d.set_item("real_time_factor", r.time / r.wall_time.max(1e-9))?;
     if let Some(sim) = sim {
         d.set_item("log", crate::sim::log_dict(py, sim.log())?)?;

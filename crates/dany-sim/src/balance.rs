@@ -397,6 +397,8 @@ pub struct BalanceReport {
     pub inside_share: f64,
     /// Largest |φ| used [rad].
     pub max_phi: f64,
+    /// Largest |servo torque| of any joint, sampled at the controller ticks \[N·m\].
+    pub max_torque: f64,
     /// Wall-clock time of the run [s].
     pub wall_time: f64,
 }
@@ -456,6 +458,11 @@ pub fn run_balance(
     let mut fell = false;
     while sim.time() < end - 1e-9 {
         let stats = sim.run(period, &mut obs, None)?;
+        let torque = sim
+            .joint_torques()
+            .iter()
+            .fold(0.0f64, |m, t| m.max(t.abs()));
+        obs.report.max_torque = obs.report.max_torque.max(torque);
         match sim.true_support_margin(None) {
             Some(m) => {
                 obs.report.min_margin = obs.report.min_margin.min(m);
