@@ -274,3 +274,28 @@ def test_the_page_in_a_browser(page, tmp_path):
     report = json.loads(done.stdout.strip().splitlines()[-1])
     assert report["steps"] == 2 and report["fell"] is False
     assert pathlib.Path(target).read_text().startswith("# A Dany walker gait")
+
+
+def test_the_page_loads_a_file_and_resets(page, tmp_path):
+    from selenium.webdriver.common.by import By
+
+    browser = page
+    _wait(lambda: _swing_z(browser), 60, "the drawing")
+    upload = browser.find_element(By.CSS_SELECTOR, "#load input[type=file]")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[gait]\nt_m = 0.3\nstep_lenght = 0.03\n")
+    upload.send_keys(str(bad))
+    message = _wait(
+        lambda: "not loaded" in (t := browser.find_element(By.ID, "load-msg").text) and t, 20, "the refusal"
+    )
+    assert "line 3" in message and "step_lenght" in message
+    good = tmp_path / "good.toml"
+    good.write_text(design.design_toml({**Gait().params, "t_m": 0.35, "steps": 3}))
+    upload = browser.find_element(By.CSS_SELECTOR, "#load input[type=file]")
+    upload.send_keys(str(good))
+    _wait(lambda: browser.find_element(By.ID, "load-msg").text == "loaded", 20, "the load")
+    _wait(lambda: _field(browser, "input", "t_m").get_attribute("value") == "0.35", 20, "the loaded T_m")
+    _wait(lambda: "(3 steps" in browser.find_element(By.ID, "verdict").text, 20, "the loaded design drawn")
+    browser.find_element(By.ID, "reset").click()
+    _wait(lambda: _field(browser, "input", "t_m").get_attribute("value") == "0.4", 20, "the reset")
+    _wait(lambda: "(10 steps" in browser.find_element(By.ID, "verdict").text, 20, "the defaults drawn")

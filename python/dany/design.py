@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import copy
 import functools
+import json
 import math
 import os
 import pathlib
@@ -375,8 +376,8 @@ def _line(x: Any, y: Any, n: int, name: str, colour: str | None = None, legend: 
     trace = {
         "type": "scatter",
         "mode": "lines",
-        "x": x,
-        "y": y,
+        "x": np.asarray(x, dtype=float),
+        "y": np.asarray(y, dtype=float),
         "name": name,
         "legendgroup": name,
         "showlegend": legend,
@@ -833,20 +834,35 @@ def make_app() -> Any:
                     html.Div(
                         [
                             html.Ul(id="problems"),
-                            dcc.Graph(id="graph-step", config=graph),
-                            dcc.Graph(id="graph-joints", config=graph),
-                            dcc.Graph(id="graph-zmp", config=graph),
-                            dcc.Graph(id="graph-top", config=graph),
-                            dcc.Graph(id="graph-walk", config=graph),
-                            html.Div(
+                            html.Div(id="sim-result", style={"fontWeight": "bold"}),
+                            # One tab at a time: the browser renders only the figures shown.
+                            dcc.Tabs(
                                 [
-                                    dcc.Graph(id="graph-surface", config=graph, style={"flex": "1"}),
-                                    dcc.Graph(id="graph-response", config=graph, style={"flex": "1"}),
-                                ],
-                                style={"display": "flex"},
+                                    dcc.Tab(label="One step", children=[dcc.Graph(id="graph-step", config=graph)]),
+                                    dcc.Tab(label="Joints", children=[dcc.Graph(id="graph-joints", config=graph)]),
+                                    dcc.Tab(
+                                        label="ZMP",
+                                        children=[
+                                            dcc.Graph(id="graph-zmp", config=graph),
+                                            dcc.Graph(id="graph-top", config=graph),
+                                        ],
+                                    ),
+                                    dcc.Tab(label="Whole walk", children=[dcc.Graph(id="graph-walk", config=graph)]),
+                                    dcc.Tab(
+                                        label="Balance loop",
+                                        children=[
+                                            html.Div(
+                                                [
+                                                    dcc.Graph(id="graph-surface", config=graph, style={"flex": "1"}),
+                                                    dcc.Graph(id="graph-response", config=graph, style={"flex": "1"}),
+                                                ],
+                                                style={"display": "flex"},
+                                            )
+                                        ],
+                                    ),
+                                    dcc.Tab(label="Simulation", children=[dcc.Graph(id="graph-sim", config=graph)]),
+                                ]
                             ),
-                            html.Div(id="sim-result"),
-                            dcc.Graph(id="graph-sim", config=graph),
                         ],
                         style={"flex": "1", "padding": "6px", "overflowY": "auto", "height": "92vh"},
                     ),
@@ -862,53 +878,60 @@ def make_app() -> Any:
 
     names = list(PARAMETERS) + list(LOOP)
 
-    @app.callback(
+    # Slider and number box move together in the browser (a clientside callback: no round
+    # trip to the server); only the partner of the control that moved is updated.
+    app.clientside_callback(
+        """
+        function(sliders, inputs) {
+            const nu = window.dash_clientside.no_update;
+            const keepI = inputs.map(() => nu), keepS = sliders.map(() => nu);
+            const trig = (window.dash_clientside.callback_context.triggered || [])[0];
+            if (!trig || !trig.prop_id || trig.prop_id.indexOf('{') !== 0) { return [keepI, keepS]; }
+            const id = JSON.parse(trig.prop_id.slice(0, trig.prop_id.lastIndexOf('.')));
+            const i = NAMES.indexOf(id.name);
+            if (i < 0) { return [keepI, keepS]; }
+            if (id.role === 'slider') { keepI[i] = sliders[i]; }
+            else if (typeof inputs[i] === 'number') { keepS[i] = inputs[i]; }
+            return [keepI, keepS];
+        }
+        """.replace("NAMES", json.dumps(names)),
         Output({"role": "input", "name": ALL}, "value"),
         Output({"role": "slider", "name": ALL}, "value"),
-        Output("first_stance", "value"),
-        Output("load-msg", "children"),
         Input({"role": "slider", "name": ALL}, "value"),
         Input({"role": "input", "name": ALL}, "value"),
-        Input("reset", "n_clicks"),
-        Input("load", "contents"),
-        State("first_stance", "value"),
         prevent_initial_call=True,
     )
-    def sync(sliders, inputs, _reset, upload, stance):
-        trigger = dash.ctx.triggered_id
-        if trigger == "reset":
+
+    @app.callback(
+        Output({"role": "input", "name": ALL}, "value", allow_duplicate=True),
+        Output({"role": "slider", "name": ALL}, "value", allow_duplicate=True),
+        Output("first_stance", "value"),
+        Output("load-msg", "children"),
+        Input("reset", "n_clicks"),
+        Input("load", "contents"),
+        State({"role": "input", "name": ALL}, "value"),
+        prevent_initial_call=True,
+    )
+    def reset_or_load(_reset, upload, inputs):
+        if dash.ctx.triggered_id == "reset":
             values = [start["gait"].get(n, start["loop"].get(n)) for n in names]
             return values, values, start["gait"]["first_stance"], ""
-        if trigger == "load":
-            import base64
+        import base64
 
-            try:
-                text = base64.b64decode(upload.split(",", 1)[1]).decode()
-                with tempfile.TemporaryDirectory() as folder:
-                    path = pathlib.Path(folder) / "loaded.toml"
-                    path.write_text(text)
-                    g = Gait.from_toml(str(path)).params
-                    from dany import config
+        try:
+            text = base64.b64decode(upload.split(",", 1)[1]).decode()
+            with tempfile.TemporaryDirectory() as folder:
+                path = pathlib.Path(folder) / "loaded.toml"
+                path.write_text(text)
+                g = Gait.from_toml(str(path)).params
+                from dany import config
 
-                    fuzzy = config.load(path)["walk"]["fuzzy_pd"]
-            except (DanyError, ValueError, IndexError, UnicodeDecodeError) as e:
-                return [dash.no_update] * len(names), [dash.no_update] * len(names), dash.no_update, f"not loaded: {e}"
-            values = [g.get(n, fuzzy.get(n, inputs[i])) for i, n in enumerate(names)]
-            return values, values, g["first_stance"], "loaded"
-        # Only the partner of the control that moved is updated (re-rendering every slider
-        # costs the browser seconds); a box left empty keeps its text: the model says why.
-        keep = [dash.no_update] * len(names)
-        if not isinstance(trigger, dict):
-            return keep, keep, dash.no_update, dash.no_update
-        i = names.index(trigger["name"])
-        if trigger.get("role") == "slider":
-            new_inputs = list(keep)
-            new_inputs[i] = sliders[i]
-            return new_inputs, keep, dash.no_update, dash.no_update
-        new_sliders = list(keep)
-        if isinstance(inputs[i], (int, float)):
-            new_sliders[i] = inputs[i]
-        return keep, new_sliders, dash.no_update, dash.no_update
+                fuzzy = config.load(path)["walk"]["fuzzy_pd"]
+        except (DanyError, ValueError, IndexError, UnicodeDecodeError) as e:
+            keep = [dash.no_update] * len(names)
+            return keep, keep, dash.no_update, f"not loaded: {e}"
+        values = [g.get(n, fuzzy.get(n, inputs[i])) for i, n in enumerate(names)]
+        return values, values, g["first_stance"], "loaded"
 
     @app.callback(
         Output("design", "data"),
