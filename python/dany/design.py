@@ -461,7 +461,10 @@ def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
     t = pos["t"]
     lift, land, swing = r["supports"][0]
     period = r["gait"].params["period"]
+    # One sample in two (100 per second) is plenty for the cubics, and halves what the
+    # browser draws; the joins are drawn at their exact times.
     window = (t >= lift - 0.1) & (t <= lift + period)
+    window[1::2] = False
     traces = []
     for row, data in enumerate((pos, vel, acc)):
         for col, a in ((0, 0), (1, 2)):
@@ -837,19 +840,35 @@ def make_app() -> Any:
                             html.Div(id="sim-result", style={"fontWeight": "bold"}),
                             # One tab at a time: the browser renders only the figures shown.
                             dcc.Tabs(
-                                [
-                                    dcc.Tab(label="One step", children=[dcc.Graph(id="graph-step", config=graph)]),
-                                    dcc.Tab(label="Joints", children=[dcc.Graph(id="graph-joints", config=graph)]),
+                                id="tabs",
+                                value="step",
+                                children=[
+                                    dcc.Tab(
+                                        label="One step",
+                                        value="step",
+                                        children=[dcc.Graph(id="graph-step", config=graph)],
+                                    ),
+                                    dcc.Tab(
+                                        label="Joints",
+                                        value="joints",
+                                        children=[dcc.Graph(id="graph-joints", config=graph)],
+                                    ),
                                     dcc.Tab(
                                         label="ZMP",
+                                        value="zmp",
                                         children=[
                                             dcc.Graph(id="graph-zmp", config=graph),
                                             dcc.Graph(id="graph-top", config=graph),
                                         ],
                                     ),
-                                    dcc.Tab(label="Whole walk", children=[dcc.Graph(id="graph-walk", config=graph)]),
+                                    dcc.Tab(
+                                        label="Whole walk",
+                                        value="walk",
+                                        children=[dcc.Graph(id="graph-walk", config=graph)],
+                                    ),
                                     dcc.Tab(
                                         label="Balance loop",
+                                        value="loop",
                                         children=[
                                             html.Div(
                                                 [
@@ -860,8 +879,12 @@ def make_app() -> Any:
                                             )
                                         ],
                                     ),
-                                    dcc.Tab(label="Simulation", children=[dcc.Graph(id="graph-sim", config=graph)]),
-                                ]
+                                    dcc.Tab(
+                                        label="Simulation",
+                                        value="sim",
+                                        children=[dcc.Graph(id="graph-sim", config=graph)],
+                                    ),
+                                ],
                             ),
                         ],
                         style={"flex": "1", "padding": "6px", "overflowY": "auto", "height": "92vh"},
@@ -947,16 +970,17 @@ def make_app() -> Any:
         Output("graph-response", "figure"),
         Input({"role": "input", "name": ALL}, "value"),
         Input("first_stance", "value"),
+        Input("tabs", "value"),
     )
-    def redraw(values, stance):
+    def redraw(values, stance, tab):
         started = time.perf_counter()
         try:
-            return _redraw(values, stance)
+            return _redraw(values, stance, tab)
         finally:
             if os.environ.get("DANY_DESIGN_TIMING"):
                 print(f"redraw: {1e3 * (time.perf_counter() - started):.0f} ms", file=sys.stderr, flush=True)
 
-    def _redraw(values, stance):
+    def _redraw(values, stance, tab):
         messages = [""] * len(names)
         gait = {n: v for n, v in zip(names, values) if n in PARAMETERS}
         loop = {n: v for n, v in zip(names, values) if n in LOOP}
@@ -981,14 +1005,13 @@ def make_app() -> Any:
             return dash.no_update, messages, f"Not a valid gait: {text}", *keep
         # Redraw only what changed: the gait's four figures or the loop's two (a figure
         # left alone is not re-rendered by the browser).
-        changed = {k["name"] for k in dash.ctx.triggered_prop_ids.values() if isinstance(k, dict)}
+        # Only the figures of the tab shown are sent (the others are drawn when their tab
+        # is opened): the browser parses and renders a tenth of the data.
         keep = dash.no_update
-        figs = (
-            _figures(r)
-            if not changed or changed - set(LOOP)
-            else dict.fromkeys(("step", "joints", "zmp", "top", "walk"), keep)
-        )
-        lfigs = _loop_figures(loop) if not changed or changed & set(LOOP) else {"surface": keep, "response": keep}
+        shown = {"step": ("step",), "joints": ("joints",), "zmp": ("zmp", "top"), "walk": ("walk",)}.get(tab, ())
+        all_figs = _figures(r) if shown else {}
+        figs = {k: all_figs[k] if k in shown else keep for k in ("step", "joints", "zmp", "top", "walk")}
+        lfigs = _loop_figures(loop) if tab == "loop" else {"surface": keep, "response": keep}
         errors = [q for q in r["problems"] if q["severity"] == "error"]
         walk = f"{gait['steps']} steps, {r['gait'].duration:.1f} s"
         verdict = (
