@@ -42,7 +42,7 @@ def test_a_sweep_of_8_runs_writes_its_table_and_plots(client, tmp_path):
     assert not table[table["angle_deg"] == 5.0]["fell"].any()
     assert table[table["angle_deg"] == 40.0]["fell"].all()
     paths = sweep.write(table, tmp_path, SPEC)
-    for key in ("parquet", "csv", "heatmap", "distributions", "worst"):
+    for key in ("parquet", "csv", "heatmap", "distributions", "worst", "worst_plot"):
         assert paths[key].exists() and paths[key].stat().st_size > 0, key
     assert paths["success_rate"] == pytest.approx(0.5)
     # A row rerun alone equals its sweep row exactly.

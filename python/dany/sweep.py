@@ -527,6 +527,22 @@ def write(table: Any, out: str | os.PathLike[str], spec: str | os.PathLike[str] 
     worst = table.sort_values("min_margin_mm").head(10)
     paths["worst"] = folder / "worst.csv"
     worst.to_csv(paths["worst"], index=False)
+    # The worst runs at a glance: their worst margin, labelled with their swept inputs.
+    fig, ax = plt.subplots(figsize=(7, 0.35 * len(worst) + 1.2))
+    labels = [
+        f"row {int(r['row'])}: " + ", ".join(f"{k} {r[k]:.3g}" for k in swept) + f", seed {int(r['seed'])}"
+        for _, r in worst.iterrows()
+    ]
+    margins = np.clip(worst["min_margin_mm"].to_numpy(dtype=float), -50.0, None)
+    ax.barh(range(len(worst)), margins, color=["tab:red" if f else "tab:blue" for f in worst["fell"]])
+    ax.set_yticks(range(len(worst)), labels, fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlabel("worst ZMP margin [mm] (red: fell; clipped at -50)")
+    ax.set_title("The worst runs (dany sweep --replay ROW reruns one)")
+    fig.tight_layout()
+    paths["worst_plot"] = folder / "worst.png"
+    fig.savefig(paths["worst_plot"], dpi=100)
+    plt.close(fig)
     paths["success_rate"] = float(ok.mean()) if len(table) else float("nan")
     return paths
 

@@ -372,8 +372,10 @@ def run(
                 done += 1
             if progress:
                 rate = done / (time.perf_counter() - started)
+                eta = (n_trials - done) / rate if rate > 0 else float("inf")
                 sys.stderr.write(
-                    f"\r  trial {done}/{n_trials}  best {study.best_value:.3f}  {rate * 60:.1f} trials/min   "
+                    f"\r  trial {done}/{n_trials}  best {study.best_value:.3f}  {rate * 60:.1f} trials/min"
+                    f"  ETA {eta:.0f} s   "
                 )
                 sys.stderr.flush()
         if progress:
