@@ -299,3 +299,20 @@ def test_the_page_loads_a_file_and_resets(page, tmp_path):
     browser.find_element(By.ID, "reset").click()
     _wait(lambda: _field(browser, "input", "t_m").get_attribute("value") == "0.4", 20, "the reset")
     _wait(lambda: "(10 steps" in browser.find_element(By.ID, "verdict").text, 20, "the defaults drawn")
+
+
+def test_dragging_the_t_m_slider_moves_its_box_and_the_plot(page):
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    browser = page
+    _wait(lambda: _swing_z(browser), 60, "the drawing")
+    slider = _field(browser, "slider", "t_m")
+    handle = slider.find_element(By.CSS_SELECTOR, "[role='slider']")
+    browser.execute_script("arguments[0].scrollIntoView({block: 'center'});", handle)
+    box_before = _field(browser, "input", "t_m").get_attribute("value")
+    before = _swing_z(browser)
+    ActionChains(browser).click_and_hold(handle).move_by_offset(-25, 0).release().perform()
+    _wait(lambda: _field(browser, "input", "t_m").get_attribute("value") != box_before, 20, "the box to follow")
+    _wait(lambda: _swing_z(browser) != before, 30, "the plot to follow the slider")
+    assert float(_field(browser, "input", "t_m").get_attribute("value")) < float(box_before)
