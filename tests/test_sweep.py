@@ -13,7 +13,6 @@ import pytest
 pytest.importorskip("dask.distributed", reason="the sweep extra (pip install .[sweep]) is not installed")
 import dany  # noqa: E402
 from dany import cli, sweep  # noqa: E402
-from dask.distributed import Client, LocalCluster  # noqa: E402
 
 # Short tilting-floor runs: 0.1 s settle, 0.3 s ramps, 0.2 s holds (about 1.7 s simulated).
 SPEC = {
@@ -23,15 +22,6 @@ SPEC = {
     "params": {"angle_deg": [5.0, 40.0], "noise_n": {"min": 0.0, "max": 0.1, "n": 2}},
     "fixed": {"ramp_s": 0.3, "hold_s": 0.2, "settle_s": 0.1},
 }
-
-
-@pytest.fixture(scope="module")
-def client():
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
-    c = Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
 
 
 def test_a_sweep_of_8_runs_writes_its_table_and_plots(client, tmp_path):

@@ -11,18 +11,8 @@ pytest.importorskip("dask.distributed", reason="the sweep extra (pip install .[s
 import dany  # noqa: E402
 from dany import cli, tune  # noqa: E402
 from dany.config import tomllib  # noqa: E402
-from dask.distributed import Client, LocalCluster  # noqa: E402
 
 SPEC = {"law": "fuzzy_pd", "imu": True, "scenarios": 2, "scenario_seed": 3}
-
-
-@pytest.fixture(scope="module")
-def client():
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
-    c = Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
 
 
 def test_a_tune_of_6_trials_writes_its_study_plots_and_gains(client, tmp_path):

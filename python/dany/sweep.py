@@ -45,6 +45,7 @@ __all__ = [
     "load_spec",
     "outcomes",
     "plan",
+    "read_spec",
     "replay",
     "run",
     "run_one",
@@ -160,6 +161,31 @@ OUTCOMES = (
 _SPEC_KEYS = {"scenario", "law", "seeds", "sample", "samples", "random_seed", "params", "fixed"}
 
 
+def read_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> tuple[dict[str, Any], str]:
+    """A spec's keys, from a TOML file or a dict, and the name to give it in errors.
+
+    Parameters
+    ----------
+    spec : str, path or mapping
+        The TOML file, or the keys themselves.
+
+    Returns
+    -------
+    tuple
+        (keys, source).
+    """
+    if isinstance(spec, Mapping):
+        return dict(spec), "the spec"
+    from dany.config import tomllib
+
+    source = os.fspath(spec)
+    try:
+        with open(source, "rb") as f:
+            return tomllib.load(f), source
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise DanyError(f"{source}: {e}") from None
+
+
 def load_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> dict[str, Any]:
     """Reads and checks a spec (a TOML path or a dict); errors before any run.
 
@@ -173,20 +199,7 @@ def load_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> dict[str, Any
     dict
         The spec with its defaults filled in.
     """
-    if isinstance(spec, Mapping):
-        data = dict(spec)
-        source = "the spec"
-    else:
-        from dany.config import tomllib
-
-        source = os.fspath(spec)
-        try:
-            with open(source, "rb") as f:
-                data = tomllib.load(f)
-        except OSError as e:
-            raise DanyError(f"{source}: {e}") from None
-        except tomllib.TOMLDecodeError as e:
-            raise DanyError(f"{source}: {e}") from None
+    data, source = read_spec(spec)
     unknown = set(data) - _SPEC_KEYS
     if unknown:
         raise DanyError(f"{source}: unknown key(s) {sorted(unknown)}; accepted: {sorted(_SPEC_KEYS)}")

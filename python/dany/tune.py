@@ -75,17 +75,9 @@ def load_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> dict[str, Any
     dict
         The spec with its defaults filled in and ``"space"``: gain -> (min, max, log).
     """
-    if isinstance(spec, Mapping):
-        data, source = dict(spec), "the spec"
-    else:
-        from dany.config import tomllib
+    from dany.sweep import read_spec
 
-        source = os.fspath(spec)
-        try:
-            with open(source, "rb") as f:
-                data = tomllib.load(f)
-        except (OSError, tomllib.TOMLDecodeError) as e:
-            raise DanyError(f"{source}: {e}") from None
+    data, source = read_spec(spec)
     unknown = set(data) - _SPEC_KEYS
     if unknown:
         raise DanyError(f"{source}: unknown key(s) {sorted(unknown)}; accepted: {sorted(_SPEC_KEYS)}")

@@ -99,11 +99,17 @@ impl LateralSignal {
     /// The combined signal for the sensors of `sim` at its current pose (the feet's
     /// midpoint taken from the mean of the sensor positions).
     pub fn combined_for(sim: &crate::Simulation) -> Self {
+        Self::CombinedCop {
+            sensor_y: Self::sensor_lateral(sim),
+        }
+    }
+
+    /// Each sensor's lateral position relative to the feet's midpoint (the mean of the
+    /// sensor positions) at the current pose of `sim` \[m\].
+    pub fn sensor_lateral(sim: &crate::Simulation) -> Vec<f64> {
         let p = sim.sensor_positions();
         let mid = p.iter().map(|s| s[1]).sum::<f64>() / p.len().max(1) as f64;
-        Self::CombinedCop {
-            sensor_y: p.iter().map(|s| s[1] - mid).collect(),
-        }
+        p.iter().map(|s| s[1] - mid).collect()
     }
 
     /// The measurement from one controller input (None: no load).

@@ -173,9 +173,7 @@ impl BalanceFirmware {
             });
         }
         let local = sim.sensor_foot_points();
-        let LateralSignal::CombinedCop { sensor_y } = LateralSignal::combined_for(&sim) else {
-            unreachable!("combined_for gives the combined centre of pressure")
-        };
+        let sensor_y = LateralSignal::sensor_lateral(&sim);
         let joints = RollJoints::find(&sim.joint_names())?;
         let home = sim.targets();
         let fw = Self {
@@ -315,11 +313,11 @@ impl BalanceFirmware {
             }
         }
         let (math_include, math_funcs) = if export.libm {
-            let (fabs, suffix) = if f32 { ("fabsf", "") } else { ("fabs", "") };
+            let fabs = if f32 { "fabsf" } else { "fabs" };
             (
                 "#include <math.h>".to_string(),
                 format!(
-                    "static {p}_real {p}_abs({p}_real x)\n{{\n    return {fabs}{suffix}(x);\n}}\n\n\
+                    "static {p}_real {p}_abs({p}_real x)\n{{\n    return {fabs}(x);\n}}\n\n\
                      static bool {p}_finite({p}_real x)\n{{\n    return isfinite(x) != 0;\n}}\n"
                 ),
             )
