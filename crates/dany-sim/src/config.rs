@@ -406,6 +406,32 @@ impl Config {
         })
     }
 
+    /// The balance loop of `[balance]` for a law ("off", "fuzzy_pd", "pid"), with the IMU
+    /// term of `[balance.imu]` when `imu` (the limit on |φ| from `[balance]`).
+    ///
+    /// Errors: an unknown law, named with the known ones.
+    pub fn balance_spec(&self, law: &str, imu: bool) -> Result<crate::balance::BalanceSpec> {
+        use crate::balance::BalanceLaw;
+        let dt = self.sim.control_period;
+        let law = match law {
+            "off" => BalanceLaw::Off,
+            "fuzzy_pd" => BalanceLaw::FuzzyPd(self.balance.fuzzy_pd.params(dt)),
+            "pid" => BalanceLaw::Pid(self.pid_params()),
+            other => {
+                return Err(Error::Unknown {
+                    kind: "balance law",
+                    name: other.to_string(),
+                    known: "off, fuzzy_pd, pid".into(),
+                });
+            }
+        };
+        Ok(crate::balance::BalanceSpec {
+            law,
+            imu: if imu { self.imu() } else { ImuFeedback::OFF },
+            phi_limit: self.balance.phi_limit,
+        })
+    }
+
     /// The sensor model of `[sensor]` (no dead sensors).
     pub fn sensor_model(&self) -> SensorModel {
         let s = &self.sensor;

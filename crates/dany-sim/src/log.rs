@@ -158,6 +158,43 @@ impl Log {
         }
     }
 
+    /// Appends one row of values in column order (a log of another source than the
+    /// simulator, e.g. the robot's). Allocates nothing within the reserved rows.
+    ///
+    /// Errors: a row whose length is not the number of columns.
+    pub fn push_values(&mut self, values: &[f64]) -> crate::Result<()> {
+        if values.len() != self.columns.len() {
+            return Err(crate::Error::Value {
+                parameter: "log row".into(),
+                value: format!("{} values", values.len()),
+                accepted: format!("{} (one per column)", self.columns.len()),
+            });
+        }
+        for (c, &v) in self.columns.iter_mut().zip(values) {
+            c.push(v);
+        }
+        Ok(())
+    }
+
+    /// A log of these columns (same lengths, checked).
+    ///
+    /// Errors: the names and columns differ in number, or the columns in length.
+    pub fn from_columns(names: Vec<String>, columns: Vec<Vec<f64>>) -> crate::Result<Self> {
+        let rows = columns.first().map_or(0, Vec::len);
+        if names.len() != columns.len() || columns.iter().any(|c| c.len() != rows) {
+            return Err(crate::Error::Value {
+                parameter: "log".into(),
+                value: format!("{} names, {} columns", names.len(), columns.len()),
+                accepted: "one column per name, all of the same length".into(),
+            });
+        }
+        Ok(Self {
+            names,
+            columns,
+            cursor: 0,
+        })
+    }
+
     pub(crate) fn begin_row(&mut self) {
         self.cursor = 0;
     }
