@@ -38,6 +38,7 @@ MODULES = [
     "dany.config",
     "dany.design",
     "dany.firmware",
+    "dany.robot",
     "dany.sweep",
     "dany.tune",
     "dany.fuzzy",

@@ -1,6 +1,7 @@
 """Type stubs of the extension module ``dany._dany`` (hand-written, checked by stubtest)."""
 
-from collections.abc import Mapping, Sequence
+import os
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, final, overload
 
 import numpy as np
@@ -13,6 +14,13 @@ __all__ = [
     "__version__",
     "DanyError",
     "BalanceFirmware",
+    "VirtualRobot",
+    "board_frame",
+    "board_request",
+    "robot_check",
+    "robot_file_toml",
+    "robot_replay",
+    "robot_run",
     "gait_joint_demand",
     "fuzzy_pd",
     "fuzzy_pd_region",
@@ -2191,3 +2199,108 @@ def walk_sagittal(
     """
 
 # --- end walk_sagittal ---
+
+# --- robot ---
+def robot_file_toml(
+    path: str | os.PathLike[str] | None = None,
+    bus_port: str = "/dev/ttyUSB0",
+    sensor_port: str = "/dev/ttyACM0",
+    offsets: Sequence[float] | None = None,
+    calibration: Sequence[Mapping[str, float]] | None = None,
+) -> str:
+    """The default robot file as TOML on these ports; with ``path``, that file (checked),
+    with new servo ``offsets`` [rad] or sensor ``calibration`` if given. See ``dany.robot``."""
+
+def robot_check(robot: str | os.PathLike[str]) -> dict[str, Any]:
+    """Pings every servo and reads the sensor board. See ``dany.robot.check``."""
+
+def robot_run(
+    robot: str | os.PathLike[str],
+    job: str = "balance",
+    duration: float | None = None,
+    settings: str | os.PathLike[str] | None = None,
+    status: Callable[[int, float, float, float | None, float | None], bool | None] | None = None,
+) -> dict[str, Any]:
+    """Runs a job on the robot of a robot file. See ``dany.robot.run``."""
+
+def robot_replay(
+    log: Mapping[str, NDArray[np.float64]],
+    robot: str | os.PathLike[str],
+    job: str = "balance",
+    settings: str | os.PathLike[str] | None = None,
+) -> dict[str, NDArray[np.float64]]:
+    """Replays a robot log's inputs through the job's controller. See ``dany.robot.replay``."""
+
+def board_frame(
+    seq: int, codes: Sequence[int], flags: int = 0, imu: Sequence[float] | None = None
+) -> bytes:
+    """One sensor-board frame (40 bytes): sequence number, six ADC codes, flags, and the
+    IMU (roll, pitch [rad], gyro x, y, z [rad/s]) or None. See ``docs/hardware.md``."""
+
+def board_request() -> bytes:
+    """The host's 6-byte request for one sensor frame."""
+
+@final
+class VirtualRobot:
+    """The default robot simulated in real time behind two pseudo-terminals: the servo end
+    of the Dynamixel protocol 2.0 bus and the sensor board, wired as the robot file says.
+
+    The simulation starts when a servo's torque is switched on. Use as a context manager,
+    or call :meth:`stop`.
+
+    Parameters
+    ----------
+    robot : str or path
+        The robot file (servo ids, directions, offsets, the sensor order and calibration).
+    floor : str
+        ``"flat"``, ``"slope"`` (fixed, ``angle``) or ``"tilt"`` (the tilting floor: to
+        +angle, hold, to -angle, hold, back to 0).
+    angle : float
+        Slope or largest tilt in [rad].
+    axis : str
+        Tilt axis, ``"x"`` (frontal plane) or ``"y"``.
+    ramp : float
+        Tilt ramp time in [s].
+    hold : float
+        Tilt hold time in [s].
+    settle : float
+        Time before the floor moves in [s].
+    noise_n : float
+        Sensor noise standard deviation in [N] (0: the settings file's).
+    seed : int
+        Noise seed.
+    unplug_board_at : float, optional
+        Simulated time in [s] from which the sensor board stops answering.
+    settings : str or path, optional
+        A settings TOML whose ``[sim]`` and ``[sensor]`` replace the defaults.
+    """
+
+    def __new__(
+        cls,
+        robot: str | os.PathLike[str],
+        floor: str = "flat",
+        angle: float = 0.0,
+        axis: str = "x",
+        ramp: float = 1.0,
+        hold: float = 1.0,
+        settle: float = 0.5,
+        noise_n: float = 0.0,
+        seed: int = 0,
+        unplug_board_at: float | None = None,
+        settings: str | os.PathLike[str] | None = None,
+    ) -> VirtualRobot: ...
+    @property
+    def servo_port(self) -> str:
+        """The servo bus's device path."""
+    @property
+    def sensor_port(self) -> str:
+        """The sensor board's device path."""
+    def status(self) -> dict[str, Any]:
+        """The status: time_s, torque (per servo), fallen, base_m, served, refused, parse_errors,
+        frames, late_steps, error."""
+    def stop(self) -> dict[str, Any]:
+        """Stops the simulation and returns the final status (idempotent)."""
+    def __enter__(self) -> VirtualRobot: ...
+    def __exit__(self, t: object, v: object, tb: object) -> bool: ...
+
+# --- end robot ---

@@ -1012,7 +1012,297 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--log", action="store_true", help="also save the log as walk_log.npz in --out")
     w.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     w.set_defaults(run=_walk)
+
+    ro = sub.add_parser(
+        "robot",
+        help="the real robot: write a robot file, check the servos and sensors, run a job, serve the simulator",
+        description="The Dany walker's hardware: ten XL330 servos on a Dynamixel protocol 2.0 bus and the "
+        "foot-sensor board (six force sensors and the torso IMU) on its own serial port, described by a "
+        "robot file (robot.toml). 'init' writes the default file, 'check' pings every servo and reads the "
+        "board, 'run' runs the simulator's own balance, walk or hold controller against the hardware, "
+        "'sim' serves the 3D simulator as a virtual robot on two pseudo-terminals. See docs/hardware.md.",
+    )
+    rsub = ro.add_subparsers(dest="robot_command", required=True)
+    ri = rsub.add_parser("init", help="write the default robot file", description="Writes the default robot file.")
+    ri.add_argument("file", metavar="FILE.toml", help="the robot file to write (refused if it exists)")
+    ri.add_argument(
+        "--bus-port", default="/dev/ttyUSB0", metavar="ADDRESS", help="servo bus device [default /dev/ttyUSB0]"
+    )
+    ri.add_argument(
+        "--sensor-port", default="/dev/ttyACM0", metavar="ADDRESS", help="sensor board device [default /dev/ttyACM0]"
+    )
+    ri.set_defaults(run=_robot_init, json=False)
+    rc = rsub.add_parser(
+        "check",
+        help="ping every servo and read the sensor board",
+        description="Pings every servo of FILE and prints id, model, position, temperature and voltage, "
+        "then one frame of the sensor board; names whatever does not answer (exit status 1 then).",
+    )
+    rc.add_argument("file", metavar="FILE.toml", help="the robot file")
+    rc.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    rc.set_defaults(run=_robot_check)
+    rr = rsub.add_parser(
+        "run",
+        help="run the balance, walk or hold controller on the robot",
+        description="Runs the simulator's own controller (the Rust one) against the robot of FILE at its "
+        "loop period: a sync read of the servos and a sensor frame per tick, the controller, a sync write "
+        "of the goals. A status line shows tick, jitter, ZMP and margin. Stops on Ctrl-C, a fall (IMU), "
+        "the ZMP far outside the feet, a servo error or the sensor board silent for more than max_missed "
+        "ticks; then the torque is released or held as the file says and the reason is printed.",
+    )
+    rr.add_argument("file", metavar="FILE.toml", help="the robot file")
+    rr.add_argument(
+        "--job", choices=("balance", "walk", "hold"), default="balance", help="what to run [default balance]"
+    )
+    rr.add_argument(
+        "--duration",
+        type=_float_in(0.0, 1e6, "s"),
+        default=None,
+        help="run length in [s] [default: the walk's length; balance and hold until Ctrl-C]",
+    )
+    rr.add_argument(
+        "--gait",
+        "--settings",
+        dest="settings",
+        default=None,
+        metavar="FILE.toml",
+        help="settings file (dany config) whose gait and gains replace the defaults",
+    )
+    rr.add_argument("--log", default=None, metavar="LOG.npz", help="write the log here [default robot_log.npz]")
+    rr.add_argument("--quiet", action="store_true", help="no status line")
+    rr.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    rr.set_defaults(run=_robot_run)
+    rs = rsub.add_parser(
+        "sim",
+        help="serve the 3D simulator as a virtual robot on two pseudo-terminals",
+        description="Simulates the default robot in real time and serves it on two pseudo-terminals: the "
+        "servo end of the Dynamixel bus (one XL330 per joint of FILE) and the sensor board. Prints their "
+        "device paths; with --link, makes FILE's ports symbolic links to them. The simulation starts when "
+        "a servo's torque is switched on. Stops on Ctrl-C or after --duration.",
+    )
+    rs.add_argument("file", metavar="FILE.toml", help="the robot file (ids, directions, offsets, calibration)")
+    rs.add_argument("--link", action="store_true", help="make FILE's bus and sensor ports links to the terminals")
+    rs.add_argument("--floor", choices=("flat", "slope", "tilt"), default="flat", help="the floor [default flat]")
+    rs.add_argument(
+        "--angle-deg",
+        type=_float_in(-60.0, 60.0, "deg"),
+        default=0.0,
+        help="slope angle, or the tilting floor's largest angle, in [deg] [default 0]",
+    )
+    rs.add_argument("--axis", choices=("x", "y"), default="x", help="tilt axis (x: frontal plane) [default x]")
+    rs.add_argument("--ramp", type=_float_in(1e-3, 1e5, "s"), default=1.0, help="tilt ramp time in [s] [default 1]")
+    rs.add_argument("--hold", type=_float_in(1e-3, 1e5, "s"), default=1.0, help="tilt hold time in [s] [default 1]")
+    rs.add_argument(
+        "--settle", type=_float_in(0.0, 1e5, "s"), default=0.5, help="time before the floor moves in [s] [default 0.5]"
+    )
+    rs.add_argument(
+        "--noise-n", type=_float_in(0.0, 100.0, "N"), default=0.0, help="sensor noise std in [N] [default 0]"
+    )
+    rs.add_argument(
+        "--unplug-board-at",
+        type=_float_in(0.0, 1e6, "s"),
+        default=None,
+        help="simulated time in [s] from which the sensor board stops answering [default never]",
+    )
+    rs.add_argument(
+        "--duration",
+        type=_float_in(0.0, 1e6, "s"),
+        default=None,
+        help="wall time to serve in [s] [default until Ctrl-C]",
+    )
+    rs.add_argument("--status", default=None, metavar="STATUS.json", help="write the final status here as JSON")
+    rs.set_defaults(run=_robot_sim, json=False)
+
+    rp = sub.add_parser(
+        "replay",
+        help="replay a robot log through its controller offline",
+        description="Runs the recorded inputs of LOG (dany robot run --log) through a fresh controller of the "
+        "run's job and settings and compares its outputs with the recorded ones (they are equal bit for bit); "
+        "with --plot, writes recorded against replayed outputs and the ZMP margin.",
+    )
+    rp.add_argument("log", metavar="LOG.npz", help="a log written by dany robot run")
+    rp.add_argument("--plot", default=None, metavar="FIG.png", help="write the figure here")
+    rp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    rp.set_defaults(run=_replay)
+
+    ca = sub.add_parser(
+        "calibrate",
+        help="calibrate the servos' home offsets or the foot sensors, into the robot file",
+        description="'servos': with the robot held in its home pose (torque off), records each servo's "
+        "position as its offset. 'sensors': zero with the feet unloaded, then a guided fit with known loads "
+        "on each sensor (linear, or --order 2). Both write the robot file back (--out for another file).",
+    )
+    ca.add_argument("what", choices=("servos", "sensors"), help="what to calibrate")
+    ca.add_argument("file", metavar="FILE.toml", help="the robot file")
+    ca.add_argument(
+        "--loads-n", default="2,5", metavar="N1,N2", help="known loads in [N] placed on each sensor [default 2,5]"
+    )
+    ca.add_argument("--order", type=_int_in(1, 2), default=1, help="fit order [-] (1 or 2) [default 1]")
+    ca.add_argument("--frames", type=_int_in(1, 10000), default=50, help="frames averaged per reading [-] [default 50]")
+    ca.add_argument("--out", default=None, metavar="FILE.toml", help="write here instead of FILE")
+    ca.set_defaults(run=_calibrate, json=False)
     return p
+
+
+def _robot_init(args: argparse.Namespace) -> None:
+    from dany import robot
+
+    path = pathlib.Path(args.file)
+    if path.exists():
+        raise ValueError(f"{path} exists: not overwritten")
+    path.write_text(robot.default_file(args.bus_port, args.sensor_port))
+    print(f"wrote {path}")
+
+
+def _robot_check(args: argparse.Namespace) -> dict[str, Any] | None:
+    from dany import robot
+
+    report = robot.check(args.file)
+    if args.json:
+        return report
+    print(robot.format_check(report))
+    if not report["ok"]:
+        raise SystemExit(1)
+    return None
+
+
+def _robot_run(args: argparse.Namespace) -> dict[str, Any]:
+    from dany import robot
+
+    def status(tick: int, t: float, jitter: float, zmp: float | None, margin: float | None) -> bool:
+        z = "   --   " if zmp is None else f"{1e3 * zmp:+7.2f}"
+        m = "  --  " if margin is None else f"{1e3 * margin:6.2f}"
+        print(
+            f"\rtick {tick:7d}  t {t:7.2f} s  jitter {1e3 * jitter:6.3f} ms  ZMP y {z} mm  margin {m} mm",
+            end="",
+            file=sys.stderr,
+            flush=True,
+        )
+        return True
+
+    result = robot.run(
+        args.file, args.job, duration=args.duration, settings=args.settings, status=None if args.quiet else status
+    )
+    if not args.quiet:
+        print(file=sys.stderr)
+    log = robot.save_run(result, args.log or "robot_log.npz", robot=args.file, job=args.job, settings=args.settings)
+    print(f"stopped: {result['message']}", file=sys.stderr)
+    for w in result["drift_warnings"]:
+        print(f"warning: {w}", file=sys.stderr)
+    summary = {k: v for k, v in result.items() if k != "log"}
+    summary["log"] = str(log)
+    return summary
+
+
+def _robot_sim(args: argparse.Namespace) -> None:
+    import signal
+    import time
+
+    from dany import robot
+
+    def terminate(*_: object) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, terminate)
+    v = robot.VirtualRobot(
+        args.file,
+        floor=args.floor,
+        angle=math.radians(args.angle_deg),
+        axis=args.axis,
+        ramp=args.ramp,
+        hold=args.hold,
+        settle=args.settle,
+        noise_n=args.noise_n,
+        unplug_board_at=args.unplug_board_at,
+    )
+    links = []
+    try:
+        if args.link:
+            import tomllib
+
+            file = tomllib.loads(pathlib.Path(args.file).read_text())
+            for port, target in ((file["bus"]["port"], v.servo_port), (file["sensors"]["port"], v.sensor_port)):
+                p = pathlib.Path(port)
+                if p.is_symlink():
+                    p.unlink()
+                elif p.exists():
+                    raise ValueError(f"{p} exists and is not a symbolic link: not replaced")
+                p.symlink_to(target)
+                links.append(p)
+        print(f"servo bus: {v.servo_port}", flush=True)
+        print(f"sensor board: {v.sensor_port}", flush=True)
+        for link in links:
+            print(f"linked {link} -> {link.readlink()}", flush=True)
+        print("ready", flush=True)
+        end = None if args.duration is None else time.monotonic() + args.duration
+        while end is None or time.monotonic() < end:
+            time.sleep(0.05)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        final = v.stop()
+        for link in links:
+            link.unlink(missing_ok=True)
+        if args.status:
+            pathlib.Path(args.status).write_text(json.dumps(_jsonable(final)))
+        print(
+            f"stopped at t = {final['time_s']:.2f} s; torque on {sum(final['torque'])} of {len(final['torque'])} "
+            f"servos; {final['served']} packets served",
+            flush=True,
+        )
+
+
+def _replay(args: argparse.Namespace) -> dict[str, Any]:
+    from dany import robot
+
+    r = robot.replay(args.log, plot=args.plot)
+    summary = {"job": r["job"], "exact": r["exact"], "max_difference_rad": r["max_difference_rad"]}
+    if args.plot:
+        summary["plot"] = args.plot
+    return summary
+
+
+def _calibrate(args: argparse.Namespace) -> None:
+    import numpy as np
+
+    from dany import robot
+
+    out = pathlib.Path(args.out or args.file)
+    if args.what == "servos":
+        input("Hold the robot in its home pose with the torque off, then press Enter: ")
+        text, offsets = robot.calibrate_servos(args.file)
+        out.write_text(text)
+        print("offsets [deg]: " + ", ".join(f"{math.degrees(o):.2f}" for o in offsets))
+        print(f"wrote {out}")
+        return
+    loads = [float(x) for x in args.loads_n.split(",") if x.strip()]
+    if not loads or min(loads) <= 0:
+        raise ValueError(f"--loads-n {args.loads_n}: accepted positive loads in [N], comma separated")
+    import tomllib
+
+    order = tomllib.loads(pathlib.Path(args.file).read_text())["sensors"]["order"]
+
+    def codes() -> np.ndarray:
+        frames = [robot.check(args.file)["sensors"] for _ in range(args.frames)]
+        bad = [f["error"] for f in frames if f["error"]]
+        if bad:
+            raise ValueError(f"the sensor board: {bad[0]}")
+        return np.mean([f["codes"] for f in frames], axis=0)
+
+    input("Lift the robot so that no foot touches anything, then press Enter: ")
+    zero = codes()
+    fits = []
+    for ch, name in enumerate(order):
+        c, f = [zero[ch]], [0.0]
+        for load in loads:
+            input(f"Put {load:g} N on {name} (channel {ch}) alone, then press Enter: ")
+            c.append(codes()[ch])
+            f.append(load)
+        fit = robot.fit_sensor(c, f, order=args.order)
+        print(f"{name}: zero {fit['zero']:.1f}, gain {fit['gain']:.5f} N/code, residual {fit['residual_n']:.3f} N")
+        fits.append({k: fit[k] for k in ("zero", "gain", "quadratic")})
+    out.write_text(robot.with_changes(args.file, calibration=fits))
+    print(f"wrote {out}")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -17,6 +17,7 @@ mod errors;
 mod firmware;
 mod fuzzy;
 mod kinematics;
+mod robot;
 mod sim;
 mod trajectory;
 mod walk;
@@ -36,6 +37,7 @@ fn _dany(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     config::register(m)?;
     firmware::register(m)?;
+    robot::register(m)?;
     balance::register(m)?;
     walk::register(m)?;
     walk_sagittal::register(m)?;

@@ -138,6 +138,26 @@ impl ServoBus {
             .map_err(|e| self.bus_err(e))
     }
 
+    /// Every servo's torque enable, read back (one sync read).
+    pub fn torque_states(&mut self) -> Result<Vec<bool>> {
+        let answers = self
+            .dph
+            .sync_read(self.port.as_mut(), &self.ids, xl330::TORQUE_ENABLE as u8, 1)
+            .map_err(|e| self.bus_err(e))?;
+        Ok(answers
+            .iter()
+            .map(|a| a.first().is_some_and(|&b| b != 0))
+            .collect())
+    }
+
+    /// Switches the torque off and reads it back: true when every servo says it is off.
+    pub fn release(&mut self) -> bool {
+        self.set_torque(false).is_ok()
+            && self
+                .torque_states()
+                .is_ok_and(|t| t.len() == self.ids.len() && t.iter().all(|on| !on))
+    }
+
     /// Reads every servo's joint angle \[rad\] and velocity \[rad/s\] (one sync read of
     /// present velocity and position).
     pub fn read_state(&mut self, positions: &mut [f64], velocities: &mut [f64]) -> Result<()> {
@@ -253,4 +273,64 @@ impl SensorBoard {
             }
         }
     }
+}
+
+/// One servo's line of [`check`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ServoCheck {
+    /// Bus id.
+    pub id: u8,
+    /// Joint.
+    pub joint: String,
+    /// What it reported, or why not.
+    pub info: core::result::Result<ServoInfo, String>,
+}
+
+/// What [`check`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckReport {
+    /// Every servo of the file, joint order.
+    pub servos: Vec<ServoCheck>,
+    /// The sensor board's frame (forces in model order \[N\] with its frame), or why not.
+    pub sensors: core::result::Result<(Vec<f64>, SensorFrame), String>,
+}
+
+impl CheckReport {
+    /// Whether everything answered.
+    pub fn ok(&self) -> bool {
+        self.servos.iter().all(|s| s.info.is_ok()) && self.sensors.is_ok()
+    }
+}
+
+/// Pings every servo of `file` and reads what it reports (model, position, temperature,
+/// voltage), and reads one frame of the sensor board; whatever does not answer is named
+/// in the report, not an error. Errors: a port that does not open.
+pub fn check(file: &RobotFile) -> Result<CheckReport> {
+    let mut bus = ServoBus::open(file)?;
+    let servos = (0..file.joint.len())
+        .map(|k| ServoCheck {
+            id: file.joint[k].id,
+            joint: file.joint[k].name.clone(),
+            info: if bus.ping(k) {
+                bus.info(k).map_err(|e| e.to_string())
+            } else {
+                Err("does not answer its ping".into())
+            },
+        })
+        .collect();
+    let sensors = match SensorBoard::open(file) {
+        Ok(mut board) => match board.poll() {
+            Ok(Some(f)) => {
+                let ch = file.channel_of_sensor();
+                let forces = (0..crate::board::CHANNELS)
+                    .map(|m| file.sensors.calibration[ch[m]].force(f.codes[ch[m]]))
+                    .collect();
+                Ok((forces, f))
+            }
+            Ok(None) => Err("the sensor board does not answer".into()),
+            Err(e) => Err(e.to_string()),
+        },
+        Err(e) => Err(e.to_string()),
+    };
+    Ok(CheckReport { servos, sensors })
 }

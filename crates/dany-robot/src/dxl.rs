@@ -423,7 +423,7 @@ impl ServoEnd {
                 };
                 let block = 1 + len as usize;
                 let body = &p.params[4..];
-                if len == 0 || body.len() % block != 0 {
+                if len == 0 || !body.len().is_multiple_of(block) {
                     self.refused += 1;
                     return;
                 }

@@ -438,10 +438,15 @@ pub struct RunReport {
     pub missed_frames: u64,
     /// Rejected sensor frames and bytes.
     pub frame_errors: crate::board::FrameErrors,
-    /// Whether the torque was switched off at the end.
+    /// Whether the torque was switched off at the end (read back from every servo).
     pub torque_released: bool,
     /// Servo-bus bytes per tick (computed from the packets sent and answered).
     pub bus_bytes_per_tick: usize,
+    /// Each sensor's smallest reading over the run, model order \[N\].
+    pub sensor_min: Vec<f64>,
+    /// Zero drifts beyond the file's `drift_warning`: a reading below −drift_warning, or,
+    /// in a walk (where each foot swings free), a sensor never below +drift_warning.
+    pub drift_warnings: Vec<String>,
 }
 
 /// Options of [`run`].
@@ -518,6 +523,7 @@ pub fn run(
     bus.set_torque(true)?;
     bus.write_goals(&s.targets)?;
     let (mut missed_in_row, mut missed_total) = (0u32, 0u64);
+    let mut sensor_min = vec![f64::INFINITY; CHANNELS];
     let t0 = Instant::now() + Duration::from_secs_f64(period);
     let mut k: u64 = 0;
     let reason = loop {
@@ -542,6 +548,7 @@ pub fn run(
                 let code = f.codes[channel[m]];
                 adc[m] = code as f64;
                 s.forces[m] = cal[channel[m]].force(code);
+                sensor_min[m] = sensor_min[m].min(s.forces[m]);
             }
             s.imu = if f.has_imu() {
                 imu_of(f.roll as f64, f.pitch as f64, f.gyro.map(|g| g as f64))
@@ -605,10 +612,24 @@ pub fn run(
         }
     };
     let torque_released = match file.control.on_stop {
-        OnStop::Release => bus.set_torque(false).is_ok(),
+        OnStop::Release => bus.release(),
         OnStop::Hold => false,
     };
     let median = |v: &mut Vec<f64>| Jitter::of(v).median;
+    let limit = file.sensors.drift_warning;
+    let mut drift_warnings = Vec::new();
+    for (m, &lo) in sensor_min.iter().enumerate() {
+        let name = &model.sensors[m];
+        if lo < -limit {
+            drift_warnings.push(format!(
+                "{name} read {lo:.2} N: its zero drifted by more than {limit} N (recalibrate)"
+            ));
+        } else if options.job == Job::Walk && k > 0 && lo > limit {
+            drift_warnings.push(format!(
+                "{name} never read below {lo:.2} N while its foot swung: its zero drifted by more than {limit} N"
+            ));
+        }
+    }
     Ok(RunReport {
         reason,
         ticks: k,
@@ -620,6 +641,8 @@ pub fn run(
         frame_errors: board.errors(),
         torque_released,
         bus_bytes_per_tick: ServoBus::bytes_per_tick(file.joint.len()),
+        sensor_min,
+        drift_warnings,
     })
 }
 

@@ -11,7 +11,9 @@
 //! Three threads: physics (one step of `dt` every `dt` of wall-clock time; the simulation
 //! starts when the first servo's torque is switched on, so the host's start is the
 //! simulation's t = 0), the bus and the board. A servo with its torque off follows its own
-//! position (the spring does no work; the damping stays).
+//! position (the spring does no work; the damping stays). Before it is served, the robot
+//! settles on its feet for [`SETTLE`] with held joints, and that pose starts a fresh
+//! simulation at t = 0.
 
 use std::io::{Read, Write};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -44,6 +46,8 @@ pub struct VirtualStatus {
     pub torque: Vec<bool>,
     /// Whether the simulated robot has fallen.
     pub fallen: bool,
+    /// The pelvis frame's position (world) \[m\].
+    pub base: [f64; 3],
     /// Instruction packets served.
     pub served: u64,
     /// Instruction packets refused (unknown instruction, bad parameters).
@@ -57,6 +61,9 @@ pub struct VirtualStatus {
     /// A simulation error, if one stopped the physics.
     pub error: Option<String>,
 }
+
+/// How long the robot settles on its feet before it is served \[s\].
+pub const SETTLE: f64 = 0.3;
 
 struct Shared {
     running: AtomicBool,
@@ -83,7 +90,7 @@ pub struct VirtualRobot {
 }
 
 fn pty() -> Result<(TTYPort, TTYPort, String)> {
-    let (mut master, mut slave) = TTYPort::pair().map_err(|e| Error::port("pty", e))?;
+    let (mut master, slave) = TTYPort::pair().map_err(|e| Error::port("pty", e))?;
     let name = slave
         .name()
         .ok_or_else(|| Error::port("pty", "the pseudo-terminal has no name"))?;
@@ -96,7 +103,15 @@ fn pty() -> Result<(TTYPort, TTYPort, String)> {
 impl VirtualRobot {
     /// Starts the simulation of the default robot wired as `file` says.
     pub fn start(file: &RobotFile, options: VirtualOptions) -> Result<Self> {
+        // The robot stands before the host starts: the pose the simulator settles to in
+        // SETTLE with held joints (feet on the floor, the weight on the sensors), placed in
+        // a fresh simulation at t = 0 so that the floor's script starts with the host.
+        let mut settled = dany_sim::Simulation::dany_walker(options.sim.clone())?;
+        for _ in 0..(SETTLE / settled.config().dt).round() as usize {
+            settled.step()?;
+        }
         let mut sim = dany_sim::Simulation::dany_walker(options.sim.clone())?;
+        sim.set_state(&settled.state(), false)?;
         let (bus_master, bus_slave, servo_path) = pty()?;
         let (board_master, board_slave, sensor_path) = pty()?;
         let directions: Vec<f64> = file.joint.iter().map(|j| j.direction as f64).collect();
@@ -280,6 +295,7 @@ fn physics(mut sim: dany_sim::Simulation, shared: &Shared, dirs: &[f64], offs: &
         st.imu = sim.imu();
         st.status.time = sim.time();
         st.status.fallen = sim.fallen();
+        st.status.base = sim.base_pose().0;
         k += 1;
     }
 }

@@ -7,7 +7,12 @@ use dany_robot::hardware::{Job, RunOptions, StopReason, replay, run};
 use dany_robot::virtual_robot::{VirtualOptions, VirtualRobot};
 use dany_sim::config::Config;
 
-fn start(options: VirtualOptions) -> (VirtualRobot, RobotFile) {
+/// One virtual robot at a time: each runs a real-time physics thread, and several at once
+/// on a small machine (in a debug build) would fall behind real time.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn start(options: VirtualOptions) -> (VirtualRobot, RobotFile, std::sync::MutexGuard<'static, ()>) {
+    let guard = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
     let mut file = RobotFile::dany_walker("", "");
     // A mirrored servo and an offset one: the wire carries servo angles, the loop joint angles.
     file.joint[5].direction = -1;
@@ -15,12 +20,12 @@ fn start(options: VirtualOptions) -> (VirtualRobot, RobotFile) {
     let v = VirtualRobot::start(&file, options).unwrap();
     file.bus.port = v.servo_port().into();
     file.sensors.port = v.sensor_port().into();
-    (v, file)
+    (v, file, guard)
 }
 
 #[test]
 fn rustypot_finds_every_servo_and_reads_the_home_pose() {
-    let (v, file) = start(VirtualOptions::default());
+    let (v, file, _g) = start(VirtualOptions::default());
     let mut bus = ServoBus::open(&file).unwrap();
     let sim = dany_sim::Simulation::dany_walker(dany_sim::SimConfig::default()).unwrap();
     let (mut q, mut qd) = (vec![0.0; 10], vec![0.0; 10]);
@@ -30,9 +35,9 @@ fn rustypot_finds_every_servo_and_reads_the_home_pose() {
         let info = bus.info(k).unwrap();
         assert_eq!(info.model, 1200);
         assert!((info.voltage - 7.4).abs() < 1e-9 && info.temperature == 30.0);
-        // One tick of 4096 per turn: 1.5 mrad.
+        // The settled pose: within 5 mrad of the home pose (the servos sag under the weight).
         assert!(
-            (q[k] - sim.joint_positions()[k]).abs() < 1.6e-3,
+            (q[k] - sim.targets()[k]).abs() < 5e-3,
             "{k}: {} vs {}",
             q[k],
             sim.joint_positions()[k]
@@ -50,7 +55,7 @@ fn rustypot_finds_every_servo_and_reads_the_home_pose() {
 
 #[test]
 fn a_balance_run_on_the_wire_stands_logs_every_tick_and_replays_exactly() {
-    let (v, file) = start(VirtualOptions::default());
+    let (v, file, _g) = start(VirtualOptions::default());
     let options = RunOptions {
         job: Job::Balance,
         duration: Some(1.5),
@@ -94,7 +99,7 @@ fn a_balance_run_on_the_wire_stands_logs_every_tick_and_replays_exactly() {
 
 #[test]
 fn an_unplugged_sensor_board_stops_the_run_safely() {
-    let (v, file) = start(VirtualOptions {
+    let (v, file, _g) = start(VirtualOptions {
         unplug_board_at: Some(0.5),
         ..Default::default()
     });
@@ -113,7 +118,7 @@ fn an_unplugged_sensor_board_stops_the_run_safely() {
 
 #[test]
 fn a_missing_servo_is_named_before_the_first_tick() {
-    let (v, mut file) = start(VirtualOptions::default());
+    let (v, mut file, _g) = start(VirtualOptions::default());
     file.joint[3].id = 42;
     let options = RunOptions {
         job: Job::Hold,
@@ -125,5 +130,19 @@ fn a_missing_servo_is_named_before_the_first_tick() {
         e.contains("servo 42 (left_ankle_pitch)") && e.contains("ping"),
         "{e}"
     );
+    drop(v);
+}
+
+#[test]
+fn check_names_what_does_not_answer() {
+    let (v, mut file, _g) = start(VirtualOptions::default());
+    let r = dany_robot::bus::check(&file).unwrap();
+    assert!(r.ok(), "{r:?}");
+    file.joint[7].id = 77;
+    let r = dany_robot::bus::check(&file).unwrap();
+    assert!(!r.ok());
+    assert_eq!(r.servos[7].info, Err("does not answer its ping".into()));
+    let (forces, _) = r.sensors.unwrap();
+    assert!(forces.iter().sum::<f64>() > 10.0, "{forces:?}");
     drop(v);
 }
