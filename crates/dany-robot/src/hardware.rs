@@ -284,6 +284,12 @@ impl HostModel {
         n
     }
 
+    /// One log row of `s` with zero timing and codes (for tests of the row's cost).
+    #[doc(hidden)]
+    pub fn log_row_for_test(&self, s: &TickState, row: &mut Vec<f64>) {
+        self.log_row(s, [0.0; 6], &[0.0; CHANNELS], row);
+    }
+
     fn log_row(&self, s: &TickState, head: [f64; 6], adc: &[f64], row: &mut Vec<f64>) {
         row.clear();
         row.extend_from_slice(&head);
