@@ -21,6 +21,7 @@ __all__ = [
     "robot_file_toml",
     "robot_replay",
     "robot_run",
+    "robot_sensor_codes",
     "gait_joint_demand",
     "fuzzy_pd",
     "fuzzy_pd_region",
@@ -2231,6 +2232,10 @@ def robot_replay(
 ) -> dict[str, NDArray[np.float64]]:
     """Replays a robot log's inputs through the job's controller. See ``dany.robot.replay``."""
 
+def robot_sensor_codes(robot: str | os.PathLike[str], frames: int = 50) -> list[float]:
+    """The mean ADC codes [-] (board channel order) of ``frames`` frames of the sensor board
+    alone (the servo bus is not opened)."""
+
 def board_frame(
     seq: int, codes: Sequence[int], flags: int = 0, imu: Sequence[float] | None = None
 ) -> bytes:
@@ -2271,6 +2276,8 @@ class VirtualRobot:
         Noise seed.
     unplug_board_at : float, optional
         Simulated time in [s] from which the sensor board stops answering.
+    corrupt_board_every : int, optional
+        Every n-th sensor frame [-] is sent with one byte flipped (a noisy line).
     settings : str or path, optional
         A settings TOML whose ``[sim]`` and ``[sensor]`` replace the defaults.
     """
@@ -2287,6 +2294,7 @@ class VirtualRobot:
         noise_n: float = 0.0,
         seed: int = 0,
         unplug_board_at: float | None = None,
+        corrupt_board_every: int | None = None,
         settings: str | os.PathLike[str] | None = None,
     ) -> VirtualRobot: ...
     @property

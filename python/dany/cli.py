@@ -1105,6 +1105,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="simulated time in [s] from which the sensor board stops answering [default never]",
     )
     rs.add_argument(
+        "--corrupt-board-every",
+        type=_int_in(1),
+        default=None,
+        metavar="N",
+        help="send every N-th sensor frame [-] with one byte flipped (a noisy line) [default never]",
+    )
+    rs.add_argument(
         "--duration",
         type=_float_in(0.0, 1e6, "s"),
         default=None,
@@ -1135,13 +1142,28 @@ def build_parser() -> argparse.ArgumentParser:
     ca.add_argument("what", choices=("servos", "sensors"), help="what to calibrate")
     ca.add_argument("file", metavar="FILE.toml", help="the robot file")
     ca.add_argument(
-        "--loads-n", default="2,5", metavar="N1,N2", help="known loads in [N] placed on each sensor [default 2,5]"
+        "--loads-n",
+        type=_loads,
+        default=[2.0, 5.0],
+        metavar="N1,N2",
+        help="known loads in [N] placed on each sensor, comma separated, each > 0 [default 2,5]",
     )
     ca.add_argument("--order", type=_int_in(1, 2), default=1, help="fit order [-] (1 or 2) [default 1]")
     ca.add_argument("--frames", type=_int_in(1, 10000), default=50, help="frames averaged per reading [-] [default 50]")
     ca.add_argument("--out", default=None, metavar="FILE.toml", help="write here instead of FILE")
     ca.set_defaults(run=_calibrate, json=False)
     return p
+
+
+def _loads(text: str) -> list[float]:
+    """An argparse type: comma-separated loads in [N], each > 0."""
+    try:
+        loads = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: accepted loads in [N], comma separated (e.g. 2,5)") from None
+    if not loads or min(loads) <= 0 or not all(math.isfinite(x) for x in loads):
+        raise argparse.ArgumentTypeError(f"{text!r}: accepted loads > 0 [N], comma separated")
+    return loads
 
 
 def _robot_init(args: argparse.Namespace) -> None:
@@ -1159,8 +1181,9 @@ def _robot_check(args: argparse.Namespace) -> dict[str, Any] | None:
 
     report = robot.check(args.file)
     if args.json:
-        return report
-    print(robot.format_check(report))
+        _print(report, True)
+    else:
+        print(robot.format_check(report))
     if not report["ok"]:
         raise SystemExit(1)
     return None
@@ -1214,6 +1237,7 @@ def _robot_sim(args: argparse.Namespace) -> None:
         settle=args.settle,
         noise_n=args.noise_n,
         unplug_board_at=args.unplug_board_at,
+        corrupt_board_every=args.corrupt_board_every,
     )
     links = []
     try:
@@ -1275,19 +1299,20 @@ def _calibrate(args: argparse.Namespace) -> None:
         print("offsets [deg]: " + ", ".join(f"{math.degrees(o):.2f}" for o in offsets))
         print(f"wrote {out}")
         return
-    loads = [float(x) for x in args.loads_n.split(",") if x.strip()]
-    if not loads or min(loads) <= 0:
-        raise ValueError(f"--loads-n {args.loads_n}: accepted positive loads in [N], comma separated")
+    loads = args.loads_n
+    if len(loads) < args.order:
+        raise ValueError(
+            f"--loads-n: {len(loads)} loads for a fit of --order {args.order}: accepted at least {args.order}"
+        )
     import tomllib
 
+    from dany import _dany
+
+    _dany.robot_file_toml(args.file)  # checks the file before the first prompt
     order = tomllib.loads(pathlib.Path(args.file).read_text())["sensors"]["order"]
 
     def codes() -> np.ndarray:
-        frames = [robot.check(args.file)["sensors"] for _ in range(args.frames)]
-        bad = [f["error"] for f in frames if f["error"]]
-        if bad:
-            raise ValueError(f"the sensor board: {bad[0]}")
-        return np.mean([f["codes"] for f in frames], axis=0)
+        return np.asarray(_dany.robot_sensor_codes(args.file, args.frames))
 
     input("Lift the robot so that no foot touches anything, then press Enter: ")
     zero = codes()

@@ -10,8 +10,8 @@ after a stop.
 
 - :func:`check` pings every servo and reads the sensor board, naming what does not answer;
 - :func:`run` runs the simulator's own balance, walk or hold controller (the Rust one)
-  against the hardware at the file's period, with the stop conditions (fall, ZMP far
-  outside, servo error, sensor board silent for more than ``max_missed`` ticks, Ctrl-C),
+  against the hardware at the file's period, with the stop conditions (fall, tipping over
+  an edge of the feet, servo error, sensor board silent for more than ``max_missed`` ticks, Ctrl-C),
   then releases or holds the torque; its log has the simulator's columns plus the timing;
 - :func:`replay` runs a saved log's inputs through the controller offline (the outputs are
   reproduced bit for bit) and plots recorded against replayed outputs;
@@ -183,13 +183,15 @@ def run(
     Returns
     -------
     dict
-        ``reason`` (``done``, ``interrupted``, ``fall``, ``zmp_outside``, ``servo``,
+        ``reason`` (``done``, ``interrupted``, ``fall``, ``zmp_edge``, ``servo``,
         ``sensors_silent``, ``sensor_port``, ``controller``) and ``message``, ``ticks``,
         the tick start jitter (``jitter_median_s``, ``jitter_p95_s``, ``jitter_p99_s``,
         ``jitter_max_s``, ``within_1ms``: the share within 1 ms of the deadline),
-        ``io_median_s``, ``compute_median_s``, ``missed_frames``, ``frame_errors`` (crc,
-        version, out of order, skipped bytes), ``torque_released``, ``bus_bytes_per_tick``
-        and ``log`` (column name -> array).
+        ``io_median_s``, ``compute_median_s``, ``missed_frames``, ``missed_reads`` (servo sync
+        reads without a valid answer), ``frame_errors`` (crc,
+        version, out of order, skipped bytes), ``torque_released``, ``bus_bytes_per_tick``,
+        ``sensor_min_n`` (each sensor's smallest reading [N]), ``drift_warnings`` (zero
+        drifts beyond the file's ``drift_warning``) and ``log`` (column name -> array).
     """
     return _dany.robot_run(robot, job, duration, settings, status)
 
@@ -275,6 +277,12 @@ def replay(path: str | os.PathLike[str], *, plot: str | os.PathLike[str] | None 
         |recorded - replayed|, 0 for an exact replay), ``exact`` and ``job``.
     """
     log, meta = load_run(path)
+    missing = [k for k in ("job", "robot") if k not in meta]
+    if missing:
+        raise _dany.DanyError(
+            f"{path}: not a robot log (no {', '.join('meta/' + k for k in missing)}): accepted a log written by "
+            "dany robot run --log"
+        )
     with tempfile.TemporaryDirectory() as tmp:
         robot = pathlib.Path(tmp) / "robot.toml"
         robot.write_text(meta["robot"])

@@ -124,7 +124,7 @@ fn reason_name(r: &StopReason) -> &'static str {
         StopReason::Done => "done",
         StopReason::Interrupted => "interrupted",
         StopReason::Fall { .. } => "fall",
-        StopReason::ZmpOutside { .. } => "zmp_outside",
+        StopReason::ZmpAtEdge { .. } => "zmp_edge",
         StopReason::Servo(_) => "servo",
         StopReason::SensorsSilent { .. } => "sensors_silent",
         StopReason::SensorPort(_) => "sensor_port",
@@ -183,6 +183,7 @@ fn robot_run<'py>(
     d.set_item("io_median_s", r.io_median)?;
     d.set_item("compute_median_s", r.compute_median)?;
     d.set_item("missed_frames", r.missed_frames)?;
+    d.set_item("missed_reads", r.missed_reads)?;
     let fe = r.frame_errors;
     d.set_item(
         "frame_errors",
@@ -233,6 +234,31 @@ fn robot_replay<'py>(
         d.set_item(format!("target/{j}"), numpy::PyArray1::from_slice(py, col))?;
     }
     Ok(d)
+}
+
+/// The mean ADC codes (board channel order) of `frames` frames of the sensor board alone
+/// (the servo bus is not opened). See `dany calibrate sensors`.
+#[pyfunction]
+#[pyo3(signature = (robot, frames=50))]
+fn robot_sensor_codes(py: Python<'_>, robot: PathBuf, frames: u32) -> PyResult<Vec<f64>> {
+    let file = load(&robot)?;
+    if frames == 0 {
+        return Err(DanyError::new_err("frames = 0: accepted an integer >= 1"));
+    }
+    py.detach(|| {
+        let mut board = dany_robot::bus::SensorBoard::open(&file)?;
+        let mut sum = [0.0; dany_robot::board::CHANNELS];
+        for _ in 0..frames {
+            let f = board.poll()?.ok_or_else(|| {
+                dany_robot::Error::port(&file.sensors.port, "the sensor board does not answer")
+            })?;
+            for (s, &c) in sum.iter_mut().zip(&f.codes) {
+                *s += c as f64;
+            }
+        }
+        Ok(sum.iter().map(|s| s / frames as f64).collect())
+    })
+    .map_err(robot_err)
 }
 
 /// One sensor-board frame's bytes (the Rust encoder; `board/dany_board.c` is the same in
@@ -295,7 +321,7 @@ fn status_dict<'py>(py: Python<'py>, s: &VirtualStatus) -> PyResult<Bound<'py, P
 #[pymethods]
 impl PyVirtualRobot {
     #[new]
-    #[pyo3(signature = (robot, floor="flat", angle=0.0, axis="x", ramp=1.0, hold=1.0, settle=0.5, noise_n=0.0, seed=0, unplug_board_at=None, settings=None))]
+    #[pyo3(signature = (robot, floor="flat", angle=0.0, axis="x", ramp=1.0, hold=1.0, settle=0.5, noise_n=0.0, seed=0, unplug_board_at=None, corrupt_board_every=None, settings=None))]
     fn new(
         robot: PathBuf,
         floor: &str,
@@ -307,6 +333,7 @@ impl PyVirtualRobot {
         noise_n: f64,
         seed: u64,
         unplug_board_at: Option<f64>,
+        corrupt_board_every: Option<u32>,
         settings: Option<PathBuf>,
     ) -> PyResult<Self> {
         use crate::errors::IntoPy;
@@ -368,6 +395,7 @@ impl PyVirtualRobot {
             VirtualOptions {
                 sim,
                 unplug_board_at,
+                corrupt_board_every,
             },
         )
         .map_err(robot_err)?;
@@ -435,6 +463,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robot_run, m)?)?;
     m.add_function(wrap_pyfunction!(robot_replay, m)?)?;
     m.add_function(wrap_pyfunction!(board_frame, m)?)?;
+    m.add_function(wrap_pyfunction!(robot_sensor_codes, m)?)?;
     m.add_function(wrap_pyfunction!(board_request, m)?)?;
     m.add_class::<PyVirtualRobot>()?;
     Ok(())

@@ -140,12 +140,17 @@ pub struct FrameErrors {
     pub out_of_order: u64,
 }
 
+/// Frames not newer than the last one, in a row, after which the sequence is taken afresh
+/// (the board rebooted).
+pub const RESYNC_AFTER: u32 = 3;
+
 /// A resynchronising frame parser on the host.
 #[derive(Debug, Clone)]
 pub struct FrameParser {
     buf: [u8; 4 * FRAME_LEN],
     len: usize,
     last_seq: Option<u16>,
+    stale_in_row: u32,
     /// What was rejected so far.
     pub errors: FrameErrors,
 }
@@ -156,6 +161,7 @@ impl Default for FrameParser {
             buf: [0; 4 * FRAME_LEN],
             len: 0,
             last_seq: None,
+            stale_in_row: 0,
             errors: FrameErrors::default(),
         }
     }
@@ -205,10 +211,15 @@ impl FrameParser {
                     self.drop_front(FRAME_LEN);
                     if let Some(last) = self.last_seq
                         && f.seq.wrapping_sub(last).wrapping_sub(1) >= u16::MAX / 2
+                        && self.stale_in_row < RESYNC_AFTER
                     {
+                        // Not newer: a repeated or late frame; after RESYNC_AFTER of them in a
+                        // row, the board restarted its count (a reboot) and the next is taken.
                         self.errors.out_of_order += 1;
+                        self.stale_in_row += 1;
                         continue;
                     }
+                    self.stale_in_row = 0;
                     self.last_seq = Some(f.seq);
                     return Some(f);
                 }
@@ -354,15 +365,43 @@ mod tests {
         assert_eq!(c.code(-5.0), (0, true));
     }
 
+    #[test]
+    fn a_rebooted_board_is_followed_after_three_stale_frames() {
+        let mut p = FrameParser::default();
+        let mut got = Vec::new();
+        for s in [500, 501, 0, 1, 2, 3, 4] {
+            p.push(&frame(s).encode());
+            got.extend(p.next_frame().map(|f| f.seq));
+        }
+        assert_eq!(got, vec![500, 501, 3, 4]);
+        assert_eq!(p.errors.out_of_order, 3);
+    }
+
     proptest::proptest! {
-        /// Random bytes never panic the parser and never yield a frame whose CRC fails.
+        /// Valid frames hidden in random noise: exactly those frames come out, unchanged,
+        /// in order, and the parser never panics.
         #[test]
-        fn the_parser_survives_any_bytes(bytes in proptest::collection::vec(proptest::num::u8::ANY, 0..400)) {
+        fn frames_in_noise_come_out_exactly(
+            chunks in proptest::collection::vec(
+                (proptest::collection::vec(proptest::num::u8::ANY, 0..60), proptest::num::u16::ANY),
+                1..8,
+            )
+        ) {
             let mut p = FrameParser::default();
-            p.push(&bytes);
-            while let Some(f) = p.next_frame() {
-                proptest::prop_assert_eq!(SensorFrame::decode(&f.encode()), Ok(f));
+            let mut sent = Vec::new();
+            let mut got = Vec::new();
+            for (k, (noise, imu)) in chunks.iter().enumerate() {
+                // Noise without the sync pair, so that it cannot start a frame of its own.
+                let noise: Vec<u8> = noise.iter().map(|&b| if b == SYNC[0] { 0 } else { b }).collect();
+                let f = SensorFrame { seq: k as u16, roll: *imu as f32, ..frame(0) };
+                sent.push(f);
+                p.push(&noise);
+                p.push(&f.encode());
+                while let Some(g) = p.next_frame() {
+                    got.push(g);
+                }
             }
+            proptest::prop_assert_eq!(got, sent);
         }
     }
 }

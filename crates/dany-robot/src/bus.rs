@@ -172,7 +172,11 @@ impl ServoBus {
             .map_err(|e| self.bus_err(e))?;
         for (k, a) in answers.iter().enumerate().take(positions.len()) {
             if a.len() != 8 {
-                return Err(self.servo_err(k, format!("answered {} bytes, 8 expected", a.len())));
+                return Err(self.bus_err(format!(
+                    "servo {} answered {} bytes, 8 expected",
+                    self.ids[k],
+                    a.len()
+                )));
             }
             let v = i32::from_le_bytes([a[0], a[1], a[2], a[3]]);
             let p = i32::from_le_bytes([a[4], a[5], a[6], a[7]]);
@@ -181,6 +185,14 @@ impl ServoBus {
             velocities[k] = v as f64 * xl330::VELOCITY_UNIT * d;
         }
         Ok(())
+    }
+
+    /// Reads every servo's joint angle \[rad\] (velocities dropped).
+    pub fn read_positions(&mut self) -> Result<Vec<f64>> {
+        let n = self.ids.len();
+        let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
+        self.read_state(&mut q, &mut qd)?;
+        Ok(q)
     }
 
     /// Writes every servo's goal from joint angles \[rad\] (one sync write).

@@ -295,9 +295,16 @@ impl VirtualServo {
             return Err(status_error::ACCESS);
         }
         let goal = xl330::GOAL_POSITION as usize;
-        if a <= goal && a + n >= goal + 4 {
-            let g = i32::from_le_bytes(data[goal - a..goal - a + 4].try_into().unwrap_or([0; 4]));
-            if !(0..=xl330::TICK_MAX).contains(&g) {
+        if a < goal + 4 && a + n > goal {
+            // The goal as it would be after the write (a partial write merges).
+            let mut g = [0u8; 4];
+            g.copy_from_slice(&self.table[goal..goal + 4]);
+            for (i, &b) in data.iter().enumerate() {
+                if (goal..goal + 4).contains(&(a + i)) {
+                    g[a + i - goal] = b;
+                }
+            }
+            if !(0..=xl330::TICK_MAX).contains(&i32::from_le_bytes(g)) {
                 return Err(status_error::DATA_RANGE);
             }
         }

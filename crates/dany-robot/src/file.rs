@@ -27,8 +27,10 @@
 //! period = 0.01              # [s]
 //! on_stop = "release"        # or "hold": the servos' torque after a stop
 //! fall_tilt = 0.6            # [rad] torso tilt that stops the run (IMU)
-//! zmp_outside = 0.03         # [m] ZMP this far outside the support polygon stops the run
+//! zmp_edge = 0.002           # [m] ZMP this close to the support polygon's edge ...
+//! edge_ticks = 5             # ... for more ticks in a row than this stops the run (tipping)
 //! max_missed = 3             # sensor frames that may go missing in a row
+//! ramp = 1.0                 # [s] from the present pose to the home pose before the job
 //! ```
 //!
 //! [`RobotFile::dany_walker`] is the default robot's file ([`RobotFile::to_toml`] writes
@@ -125,12 +127,20 @@ pub struct LoopSection {
     /// Torso tilt (IMU) that stops the run \[rad\].
     #[serde(default = "default_fall_tilt")]
     pub fall_tilt: f64,
-    /// Distance of the ZMP outside the support polygon that stops the run \[m\].
-    #[serde(default = "default_zmp_outside")]
-    pub zmp_outside: f64,
+    /// A ZMP closer than this to the edge of the support polygon (all sensors of the
+    /// loaded feet) counts as tipping \[m\].
+    #[serde(default = "default_zmp_edge")]
+    pub zmp_edge: f64,
+    /// Ticks in a row of tipping that stop the run (balance and hold).
+    #[serde(default = "default_edge_ticks")]
+    pub edge_ticks: u32,
     /// Sensor frames that may be missing in a row before the run stops.
     #[serde(default = "default_max_missed")]
     pub max_missed: u32,
+    /// Time to move from the present pose to the home pose, torque on, before the job
+    /// starts \[s\] (0: none).
+    #[serde(default = "default_ramp")]
+    pub ramp: f64,
 }
 
 impl Default for LoopSection {
@@ -139,8 +149,10 @@ impl Default for LoopSection {
             period: default_period(),
             on_stop: default_on_stop(),
             fall_tilt: default_fall_tilt(),
-            zmp_outside: default_zmp_outside(),
+            zmp_edge: default_zmp_edge(),
+            edge_ticks: default_edge_ticks(),
             max_missed: default_max_missed(),
+            ramp: default_ramp(),
         }
     }
 }
@@ -178,8 +190,14 @@ fn default_on_stop() -> OnStop {
 fn default_fall_tilt() -> f64 {
     0.6
 }
-fn default_zmp_outside() -> f64 {
-    0.03
+fn default_zmp_edge() -> f64 {
+    0.002
+}
+fn default_edge_ticks() -> u32 {
+    5
+}
+fn default_ramp() -> f64 {
+    1.0
 }
 fn default_max_missed() -> u32 {
     3
@@ -298,7 +316,27 @@ impl RobotFile {
         positive("sensors.timeout", self.sensors.timeout, 1.0)?;
         positive("loop.period", self.control.period, 1.0)?;
         positive("loop.fall_tilt", self.control.fall_tilt, 1.5)?;
-        positive("loop.zmp_outside", self.control.zmp_outside, 1.0)?;
+        positive("loop.zmp_edge", self.control.zmp_edge, 0.1)?;
+        if !(self.control.ramp >= 0.0 && self.control.ramp <= 60.0) {
+            return Err(bad(
+                "loop.ramp".into(),
+                format!(
+                    "{} is out of range: accepted [0, 60] [s]",
+                    self.control.ramp
+                ),
+            ));
+        }
+        // The simulator's controllers run at a whole number of its 1 ms physics steps.
+        let steps = self.control.period / 1e-3;
+        if !((steps - steps.round()).abs() < 1e-9 * steps.max(1.0)) {
+            return Err(bad(
+                "loop.period".into(),
+                format!(
+                    "{} s is not a whole number of milliseconds: accepted a multiple of 0.001 s",
+                    self.control.period
+                ),
+            ));
+        }
         positive("sensors.drift_warning", self.sensors.drift_warning, 1e3)?;
         for (k, b) in [
             ("bus.baud", self.bus.baud),

@@ -151,7 +151,7 @@ pub struct TickState {
     pub lateral: Option<f64>,
     /// The combined ZMP in the feet's home frame \[m\].
     pub zmp: Option<[f64; 2]>,
-    /// Its margin inside the home support polygon (loaded sensors) \[m\].
+    /// Its margin inside the home support polygon (every sensor of the loaded feet) \[m\].
     pub margin: Option<f64>,
     /// The IMU.
     pub imu: Imu,
@@ -206,11 +206,23 @@ impl HostModel {
             None
         };
         s.zmp = centre_of_pressure(&self.sensor_home, &s.forces, MIN_FORCE);
+        // The support polygon: every sensor of each loaded foot (the ZMP of non-negative
+        // readings cannot leave it; tipping shows as the ZMP on its edge).
+        let mut load = [0.0; 2];
+        for (k, &f) in s.forces.iter().enumerate() {
+            if let Some(l) = load.get_mut(self.foot_of_sensor[k]) {
+                *l += f.max(0.0);
+            }
+        }
         s.margin = s.zmp.and_then(|z| {
             let mut pts = [[0.0; 2]; CHANNELS];
             let mut n = 0;
-            for (p, &f) in self.sensor_home.iter().zip(&s.forces) {
-                if f > MIN_FORCE && n < CHANNELS {
+            for (k, p) in self.sensor_home.iter().enumerate() {
+                if load
+                    .get(self.foot_of_sensor[k])
+                    .is_some_and(|&l| l > MIN_FORCE)
+                    && n < CHANNELS
+                {
                     pts[n] = *p;
                     n += 1;
                 }
@@ -332,9 +344,10 @@ pub enum StopReason {
         /// The tilt measured \[rad\].
         tilt: f64,
     },
-    /// The ZMP left the support polygon by more than `zmp_outside` \[m\].
-    ZmpOutside {
-        /// The margin measured (negative: outside) \[m\].
+    /// The ZMP stayed within `zmp_edge` of the support polygon's edge for more than
+    /// `edge_ticks` ticks: the robot is tipping over an edge of its feet.
+    ZmpAtEdge {
+        /// The margin measured \[m\].
         margin: f64,
     },
     /// The servo bus failed.
@@ -356,13 +369,11 @@ impl core::fmt::Display for StopReason {
             Self::Done => write!(f, "done: the duration was reached"),
             Self::Interrupted => write!(f, "interrupted"),
             Self::Fall { tilt } => write!(f, "fall: the torso tilted {:.1} deg", tilt.to_degrees()),
-            Self::ZmpOutside { margin } => {
-                write!(
-                    f,
-                    "the ZMP left the support polygon by {:.1} mm",
-                    -margin * 1e3
-                )
-            }
+            Self::ZmpAtEdge { margin } => write!(
+                f,
+                "tipping: the ZMP stayed at the edge of the feet ({:.1} mm inside)",
+                margin * 1e3
+            ),
             Self::Servo(m) => write!(f, "servo bus error: {m}"),
             Self::SensorsSilent { missed } => {
                 write!(
@@ -442,6 +453,8 @@ pub struct RunReport {
     pub compute_median: f64,
     /// Sensor frames that did not come in time.
     pub missed_frames: u64,
+    /// Servo sync reads that got no valid answer in time.
+    pub missed_reads: u64,
     /// Rejected sensor frames and bytes.
     pub frame_errors: crate::board::FrameErrors,
     /// Whether the torque was switched off at the end (read back from every servo).
@@ -464,6 +477,25 @@ pub struct RunOptions {
     pub duration: Option<f64>,
     /// The settings (gait, gains): [`Config::default`] or a settings file.
     pub config: Config,
+}
+
+/// Moves the servos from `from` to `to` \[rad\] over the file's ramp time (smoothstep, one
+/// goal per loop period).
+fn ramp_to_home(bus: &mut ServoBus, from: &[f64], to: &[f64], file: &RobotFile) -> Result<()> {
+    let period = file.control.period;
+    let n = (file.control.ramp / period).round() as u64;
+    let t0 = Instant::now();
+    let mut goal = from.to_vec();
+    for k in 1..=n {
+        sleep_until(t0 + Duration::from_secs_f64(k as f64 * period));
+        let x = k as f64 / n as f64;
+        let w = x * x * (3.0 - 2.0 * x);
+        for j in 0..goal.len() {
+            goal[j] = from[j] + w * (to[j] - from[j]);
+        }
+        bus.write_goals(&goal)?;
+    }
+    Ok(())
 }
 
 /// Sleeps until `deadline` (the last 200 µs spinning, for a sharp start).
@@ -520,15 +552,28 @@ pub fn run(
     let period = file.control.period;
     let ticks = duration.map(|d| (d / period).round() as u64);
     let mut log = Log::new(model.log_names());
-    log.reserve(ticks.unwrap_or(360_000).min(1 << 22) as usize + 1);
+    // A run of unknown length reserves a minute and grows (rarely, amortised) past it.
+    let reserve = ticks.unwrap_or((60.0 / period) as u64).min(1 << 22) as usize;
+    log.reserve(reserve + 1);
     let mut row = Vec::with_capacity(log.names().len());
-    let mut jitters = Vec::with_capacity(ticks.unwrap_or(360_000).min(1 << 22) as usize);
+    let mut jitters = Vec::with_capacity(reserve);
     let (mut io_times, mut compute_times) = (jitters.clone(), jitters.clone());
     let mut s = model.state();
     let mut adc = [0.0; CHANNELS];
+    // Torque on where the servos are (no jump to a stale goal), then a ramp to the home pose.
+    let start_pose = bus.read_positions()?;
+    bus.write_goals(&start_pose)?;
     bus.set_torque(true)?;
-    bus.write_goals(&s.targets)?;
+    if let Err(e) = ramp_to_home(&mut bus, &start_pose, &model.home, file) {
+        let released = file.control.on_stop == OnStop::Release && bus.release();
+        return Err(Error::port(
+            &file.bus.port,
+            format!("{e} (during the ramp to the home pose; torque released: {released})"),
+        ));
+    }
     let (mut missed_in_row, mut missed_total) = (0u32, 0u64);
+    let mut edge_in_row = 0u32;
+    let (mut bus_missed_in_row, mut bus_missed_total) = (0u32, 0u64);
     let mut sensor_min = vec![f64::INFINITY; CHANNELS];
     let t0 = Instant::now() + Duration::from_secs_f64(period);
     let mut k: u64 = 0;
@@ -540,8 +585,18 @@ pub fn run(
         sleep_until(deadline);
         let start = Instant::now();
         let jitter = start.duration_since(deadline).as_secs_f64();
-        if let Err(e) = bus.read_state(&mut s.q, &mut s.qd) {
-            break StopReason::Servo(e.to_string());
+        // A servo's own error stops at once; a lost answer holds the last positions for up to
+        // max_missed ticks in a row (a noisy line), as a lost sensor frame does.
+        match bus.read_state(&mut s.q, &mut s.qd) {
+            Ok(()) => bus_missed_in_row = 0,
+            Err(e @ Error::Servo { .. }) => break StopReason::Servo(e.to_string()),
+            Err(e) => {
+                bus_missed_in_row += 1;
+                bus_missed_total += 1;
+                if bus_missed_in_row > file.control.max_missed {
+                    break StopReason::Servo(format!("{e} ({bus_missed_in_row} ticks in a row)"));
+                }
+            }
         }
         let frame = match board.poll() {
             Ok(f) => f,
@@ -582,7 +637,9 @@ pub fn run(
             fresh as u8 as f64,
         ];
         model.log_row(&s, head, &adc, &mut row);
-        log.push_values(&row)?;
+        if let Err(e) = log.push_values(&row) {
+            break StopReason::Controller(e.to_string());
+        }
         jitters.push(jitter);
         io_times.push(io.as_secs_f64());
         compute_times.push(compute.as_secs_f64());
@@ -599,11 +656,14 @@ pub fn run(
         if tilt > file.control.fall_tilt {
             break StopReason::Fall { tilt };
         }
-        if options.job != Job::Walk
-            && let Some(m) = s.margin
-            && m < -file.control.zmp_outside
-        {
-            break StopReason::ZmpOutside { margin: m };
+        match s.margin {
+            Some(m) if options.job != Job::Walk && m < file.control.zmp_edge => {
+                edge_in_row += 1;
+                if edge_in_row > file.control.edge_ticks {
+                    break StopReason::ZmpAtEdge { margin: m };
+                }
+            }
+            _ => edge_in_row = 0,
         }
         if k.is_multiple_of(10)
             && !status(&Status {
@@ -644,6 +704,7 @@ pub fn run(
         io_median: median(&mut io_times),
         compute_median: median(&mut compute_times),
         missed_frames: missed_total,
+        missed_reads: bus_missed_total,
         frame_errors: board.errors(),
         torque_released,
         bus_bytes_per_tick: ServoBus::bytes_per_tick(file.joint.len()),

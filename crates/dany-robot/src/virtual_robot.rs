@@ -35,6 +35,8 @@ pub struct VirtualOptions {
     pub sim: dany_sim::SimConfig,
     /// The board stops answering from this simulated time on \[s\] (unplugged).
     pub unplug_board_at: Option<f64>,
+    /// Every n-th sensor frame is sent with one byte flipped (a noisy line).
+    pub corrupt_board_every: Option<u32>,
 }
 
 /// What the virtual robot did.
@@ -177,7 +179,10 @@ impl VirtualRobot {
                 })
                 .collect();
             let cal = file.sensors.calibration.clone();
-            let unplug = options.unplug_board_at;
+            let line = BoardLine {
+                unplug_at: options.unplug_board_at,
+                corrupt_every: options.corrupt_board_every.filter(|&n| n > 0),
+            };
             threads.push(std::thread::spawn(move || {
                 serve_board(
                     board_master,
@@ -185,7 +190,7 @@ impl VirtualRobot {
                     &shared,
                     &channel_sensor,
                     &cal,
-                    unplug,
+                    line,
                 )
             }));
         }
@@ -325,14 +330,22 @@ fn serve_bus(mut port: TTYPort, _slave: TTYPort, shared: &Shared) {
     }
 }
 
+/// What goes wrong on the board's line.
+#[derive(Clone, Copy)]
+struct BoardLine {
+    unplug_at: Option<f64>,
+    corrupt_every: Option<u32>,
+}
+
 fn serve_board(
     mut port: TTYPort,
     _slave: TTYPort,
     shared: &Shared,
     channel_sensor: &[usize],
     cal: &[crate::board::Calibration],
-    unplug_at: Option<f64>,
+    line: BoardLine,
 ) {
+    let mut sent: u64 = 0;
     let mut pending: Vec<u8> = Vec::with_capacity(64);
     let mut buf = [0u8; 64];
     let mut seq: u16 = 0;
@@ -350,7 +363,7 @@ fn serve_board(
             pending.drain(..i + REQUEST.len());
             let frame = {
                 let mut st = lock(&shared.state);
-                if unplug_at.is_some_and(|t| st.status.time >= t) {
+                if line.unplug_at.is_some_and(|t| st.status.time >= t) {
                     None
                 } else {
                     let mut f = SensorFrame {
@@ -374,7 +387,15 @@ fn serve_board(
             };
             if let Some(f) = frame {
                 seq = seq.wrapping_add(1);
-                let _ = port.write_all(&f.encode());
+                sent += 1;
+                let mut bytes = f.encode();
+                if line
+                    .corrupt_every
+                    .is_some_and(|n| sent.is_multiple_of(n as u64))
+                {
+                    bytes[10] ^= 0x10;
+                }
+                let _ = port.write_all(&bytes);
             }
         }
         if pending.len() > 256 {
