@@ -749,14 +749,23 @@ def test_cli_every_numeric_flag_states_its_unit() -> None:
 
     from dany.cli import build_parser
 
-    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    def commands(parser: argparse.ArgumentParser, prefix: str = ""):
+        """Every (sub)command's parser, nested ones (``robot run``) included."""
+        for a in parser._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                for name, p in a.choices.items():
+                    yield f"{prefix}{name}", p
+                    yield from commands(p, f"{prefix}{name} ")
+
     missing = []
-    for name, parser in sub.choices.items():
+    for name, parser in commands(build_parser()):
         for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                continue
             if action.nargs == 0 or action.choices is not None or action.dest == "out":
                 continue  # switches, choices and the output folder carry no unit
-            if (action.metavar or "").endswith(".toml"):
-                continue  # a settings file: its keys carry their units
+            if (action.metavar or "").endswith((".toml", ".npz", ".png", ".json")):
+                continue  # a settings, log, figure or status file: not a number
             if action.metavar in ("PREFIX", "ADDRESS"):
                 continue  # a C identifier or a network address, not a number
             text = re.sub(r"\[default[^\]]*\]", "", action.help or "")

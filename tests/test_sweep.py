@@ -157,3 +157,8 @@ def test_sensor_bias_and_friction_reach_the_simulation():
     assert soft["min_margin_mm"] < plain["min_margin_mm"]
     with pytest.raises(dany.DanyError, match="mass_scale"):
         sweep.run_one({**base, "mass_scale": 0.0})
+    # A servo delay of four controller periods: the loop acts on old measurements.
+    late = sweep.run_one({**base, "servo_delay_ms": 40.0})
+    assert late["zmp_error_rms_mm"] > plain["zmp_error_rms_mm"]
+    with pytest.raises(dany.DanyError, match="servo_delay"):
+        sweep.run_one({**base, "servo_delay_ms": 600.0})

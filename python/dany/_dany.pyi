@@ -1711,6 +1711,7 @@ def balance_tilt(
     stiffness_scale: float = 1.0,
     damping_scale: float = 1.0,
     mass_scale: float = 1.0,
+    servo_delay: float = 0.0,
     log: bool = False,
 ) -> dict[str, Any]:
     """The tilting-floor scenario (Figure 5.15) with one balance law.
@@ -1755,6 +1756,9 @@ def balance_tilt(
         Factors on every servo's stiffness and damping [-], in (0, 100].
     mass_scale : float
         Factor on every link's mass and inertia [-], in (0, 100].
+    servo_delay : float
+        Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+        (a bus and a servo's processing), rounded to whole physics steps.
     log : bool
         Also return the run's log (dict of numpy arrays) under "log".
     """
@@ -1781,6 +1785,7 @@ def balance_push(
     stiffness_scale: float = 1.0,
     damping_scale: float = 1.0,
     mass_scale: float = 1.0,
+    servo_delay: float = 0.0,
     log: bool = False,
 ) -> dict[str, Any]:
     """A lateral push on the torso (at its centre of mass) while standing.
@@ -1823,6 +1828,9 @@ def balance_push(
         Factors on every servo's stiffness and damping [-], in (0, 100].
     mass_scale : float
         Factor on every link's mass and inertia [-], in (0, 100].
+    servo_delay : float
+        Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+        (a bus and a servo's processing), rounded to whole physics steps.
     log : bool
         Also return the run's log (dict of numpy arrays) under "log".
     """
@@ -1854,6 +1862,7 @@ def balance_limit(
     stiffness_scale: float = 1.0,
     damping_scale: float = 1.0,
     mass_scale: float = 1.0,
+    servo_delay: float = 0.0,
 ) -> dict[str, Any]:
     """The largest tilt, tilt rate or push survived, by bisection (monotone survival assumed).
 
@@ -1898,6 +1907,9 @@ def balance_limit(
         Factors on every servo's stiffness and damping [-], in (0, 100].
     mass_scale : float
         Factor on every link's mass and inertia [-], in (0, 100].
+    servo_delay : float
+        Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+        (a bus and a servo's processing), rounded to whole physics steps.
     """
 
 # --- walk ---

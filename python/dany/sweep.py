@@ -67,6 +67,7 @@ _COMMON = {
     "stiffness_scale": ("stiffness_scale", 1.0, "[-]"),
     "damping_scale": ("damping_scale", 1.0, "[-]"),
     "mass_scale": ("mass_scale", 1.0, "[-]"),
+    "servo_delay_ms": ("servo_delay", 1e-3, "[ms]"),
 }
 #: The parameters each scenario accepts: name -> unit.
 PARAMETERS: dict[str, dict[str, str]] = {

@@ -140,7 +140,7 @@ fn report_dict<'py>(
 /// Runs the tilting-floor scenario (Figure 5.15) with one balance law and returns the
 /// report as a dict (with the run's log as numpy arrays under "log" if `log`).
 #[pyfunction]
-#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, log=false))]
+#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[allow(clippy::too_many_arguments)]
 fn balance_tilt<'py>(
     py: Python<'py>,
@@ -165,6 +165,7 @@ fn balance_tilt<'py>(
     stiffness_scale: f64,
     damping_scale: f64,
     mass_scale: f64,
+    servo_delay: f64,
     log: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let gains = Gains {
@@ -188,6 +189,7 @@ fn balance_tilt<'py>(
             stiffness_scale,
             damping_scale,
             mass_scale,
+            servo_delay,
         },
     )?;
     let axis = axis_of(axis)?;
@@ -214,7 +216,7 @@ fn balance_tilt<'py>(
 /// A lateral push on the torso while standing: `impulse` [N·s] over `duration` [s]
 /// (positive toward +y). Returns the report as a dict.
 #[pyfunction]
-#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, log=false))]
+#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[allow(clippy::too_many_arguments)]
 fn balance_push<'py>(
     py: Python<'py>,
@@ -238,6 +240,7 @@ fn balance_push<'py>(
     stiffness_scale: f64,
     damping_scale: f64,
     mass_scale: f64,
+    servo_delay: f64,
     log: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let gains = Gains {
@@ -261,6 +264,7 @@ fn balance_push<'py>(
             stiffness_scale,
             damping_scale,
             mass_scale,
+            servo_delay,
         },
     )?;
     let push = PushScenario {
@@ -285,7 +289,7 @@ fn balance_push<'py>(
 /// ("rate", to ±`angle`) or lateral push [N·s] ("push", both directions, the smaller)
 /// survived, by bisection between `low` and `high` to `tol`. Returns a dict.
 #[pyfunction]
-#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0))]
+#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0))]
 #[allow(clippy::too_many_arguments)]
 fn balance_limit<'py>(
     py: Python<'py>,
@@ -314,6 +318,7 @@ fn balance_limit<'py>(
     stiffness_scale: f64,
     damping_scale: f64,
     mass_scale: f64,
+    servo_delay: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let gains = Gains {
         file: gains,
@@ -336,6 +341,7 @@ fn balance_limit<'py>(
             stiffness_scale,
             damping_scale,
             mass_scale,
+            servo_delay,
         },
     )?;
     let bounds = (low, high, tol);

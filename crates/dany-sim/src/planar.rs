@@ -448,6 +448,9 @@ pub struct PlanarSimulation {
     steps_per_tick: usize,
     steps_per_log: usize,
     targets: Vec<f64>,
+    /// The targets as they reach the servos (after [`crate::RobotVariation::servo_delay`]).
+    arrived: Vec<f64>,
+    delay: crate::run::DelayLine,
     motor_targets: Vec<f64>,
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -648,6 +651,7 @@ impl PlanarSimulation {
         let sensor_local = model.sensors.iter().map(|s| s.foot_point).collect();
         let foot_of_sensor = model.sensors.iter().map(|s| s.foot).collect();
         let n_feet = model.feet.len();
+        let delay = crate::run::DelayLine::new(config.robot.servo_delay, config.dt, &home);
         let mut sim = Self {
             robot,
             model,
@@ -661,6 +665,8 @@ impl PlanarSimulation {
             steps_per_tick,
             steps_per_log,
             targets: home.clone(),
+            arrived: home.clone(),
+            delay,
             motor_targets: home,
             q: vec![0.0; n_j],
             qd: vec![0.0; n_j],
@@ -903,6 +909,8 @@ impl PlanarSimulation {
         }
         if hold {
             self.targets.copy_from_slice(&state.joint_positions);
+            self.arrived.copy_from_slice(&state.joint_positions);
+            self.delay.fill(&state.joint_positions);
             self.motor_targets.copy_from_slice(&state.joint_positions);
         }
         self.read_state()
@@ -1022,12 +1030,13 @@ impl PlanarSimulation {
             }
         }
         let mut saturated_any = false;
-        // Servos as in the 3D simulation (`Servo::drive`).
+        // Servos as in the 3D simulation (the delay line, `Servo::drive`).
+        self.delay.step(&self.targets, &mut self.arrived);
         for (k, s) in self.slots.iter().enumerate() {
             let j = &self.model.joints[k];
             let target = j
                 .servo
-                .rate_limited(self.motor_targets[k], self.targets[k], dt);
+                .rate_limited(self.motor_targets[k], self.arrived[k], dt);
             self.motor_targets[k] = target;
             let drive = j
                 .servo

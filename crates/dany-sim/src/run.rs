@@ -8,7 +8,8 @@ use crate::floor::Floor;
 use crate::sensing::SensorModel;
 
 /// Changes to the robot for robustness studies, applied when a simulation is built: every
-/// servo's stiffness and damping, and every link's mass and inertia, scaled by a factor.
+/// servo's stiffness and damping, and every link's mass and inertia, scaled by a factor,
+/// and a transport delay between a target and the servos (a bus and a servo's processing).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotVariation {
     /// Factor on every servo's position stiffness \[-\], in (0, 100] (default 1).
@@ -17,6 +18,9 @@ pub struct RobotVariation {
     pub damping_scale: f64,
     /// Factor on every link's mass and inertia \[-\], in (0, 100] (default 1).
     pub mass_scale: f64,
+    /// Delay between a target and its arrival at the servos \[s\], in \[0, 0.5\] (default
+    /// 0), rounded to whole physics steps.
+    pub servo_delay: f64,
 }
 
 impl RobotVariation {
@@ -25,14 +29,20 @@ impl RobotVariation {
         stiffness_scale: 1.0,
         damping_scale: 1.0,
         mass_scale: 1.0,
+        servo_delay: 0.0,
     };
 
-    /// Checks the factors: each in (0, 100].
+    /// Checks the factors (each in (0, 100]) and the delay (in \[0, 0.5\] s).
     pub fn validate(&self) -> Result<()> {
         let range = dany_core::Interval::open_closed(0.0, 100.0);
         dany_core::error::in_range("stiffness_scale", self.stiffness_scale, range)?;
         dany_core::error::in_range("damping_scale", self.damping_scale, range)?;
         dany_core::error::in_range("mass_scale", self.mass_scale, range)?;
+        dany_core::error::in_range(
+            "servo_delay",
+            self.servo_delay,
+            dany_core::Interval::closed(0.0, 0.5),
+        )?;
         Ok(())
     }
 
@@ -52,6 +62,53 @@ impl RobotVariation {
 impl Default for RobotVariation {
     fn default() -> Self {
         Self::NONE
+    }
+}
+
+/// The servos' transport delay: the targets of `delay` physics steps ago. A ring of
+/// `delay + 1` target vectors, allocated once.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct DelayLine {
+    ring: Vec<f64>,
+    n: usize,
+    slots: usize,
+    head: usize,
+}
+
+impl DelayLine {
+    /// A line of `delay` \[s\] at steps of `dt` \[s\] for `targets` (the line starts full of
+    /// them).
+    pub(crate) fn new(delay: f64, dt: f64, targets: &[f64]) -> Self {
+        let slots = (delay / dt).round() as usize + 1;
+        let mut line = Self {
+            ring: vec![0.0; slots * targets.len()],
+            n: targets.len(),
+            slots,
+            head: 0,
+        };
+        line.fill(targets);
+        line
+    }
+
+    /// Every slot holds `targets` (after a state is set with held targets).
+    pub(crate) fn fill(&mut self, targets: &[f64]) {
+        for c in self.ring.chunks_mut(self.n.max(1)) {
+            c.copy_from_slice(targets);
+        }
+    }
+
+    /// Pushes this step's `targets` and writes those of `delay` steps ago into `out`.
+    /// Allocates nothing.
+    pub(crate) fn step(&mut self, targets: &[f64], out: &mut [f64]) {
+        if self.slots == 1 {
+            out.copy_from_slice(targets);
+            return;
+        }
+        let n = self.n;
+        self.ring[self.head * n..(self.head + 1) * n].copy_from_slice(targets);
+        let oldest = (self.head + 1) % self.slots;
+        out.copy_from_slice(&self.ring[oldest * n..(oldest + 1) * n]);
+        self.head = oldest;
     }
 }
 

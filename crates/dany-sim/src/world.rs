@@ -238,6 +238,9 @@ pub struct Simulation {
     steps_per_log: usize,
     // State, per actuated joint.
     targets: Vec<f64>,
+    /// The targets as they reach the servos (after [`crate::RobotVariation::servo_delay`]).
+    arrived: Vec<f64>,
+    delay: crate::run::DelayLine,
     motor_targets: Vec<f64>,
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -975,6 +978,7 @@ impl Simulation {
         let log = Log::for_robot(&robot);
         let home_height = n0.dot(&link_pose[robot.root].translation.vector);
         let n_feet = robot.feet.len();
+        let delay = crate::run::DelayLine::new(config.robot.servo_delay, config.dt, &home);
         let mut sim = Self {
             robot,
             config,
@@ -991,6 +995,8 @@ impl Simulation {
             steps_per_tick,
             steps_per_log,
             targets: home.clone(),
+            arrived: home.clone(),
+            delay,
             motor_targets: home,
             q: vec![0.0; n_act],
             qd: vec![0.0; n_act],
@@ -1236,6 +1242,8 @@ impl Simulation {
         }
         if hold {
             self.targets.copy_from_slice(&state.joint_positions);
+            self.arrived.copy_from_slice(&state.joint_positions);
+            self.delay.fill(&state.joint_positions);
             self.motor_targets.copy_from_slice(&state.joint_positions);
         }
         self.read_state()
@@ -1374,10 +1382,12 @@ impl Simulation {
                 }
             }
         }
-        // Servo targets, rate-limited to the speed limit.
+        // Servo targets as they arrive after the transport delay, rate-limited to the speed
+        // limit.
+        self.delay.step(&self.targets, &mut self.arrived);
         for (k, s) in self.impulse_slots.iter().enumerate() {
             let servo = self.robot.joints[self.actuated[k]].servo;
-            self.motor_targets[k] = servo.rate_limited(self.motor_targets[k], self.targets[k], dt);
+            self.motor_targets[k] = servo.rate_limited(self.motor_targets[k], self.arrived[k], dt);
             if let Some(joint) = self.world.impulse_joints.get_mut(s.handle, false) {
                 joint.data.set_motor_position(
                     JointAxis::AngX,
@@ -1395,7 +1405,7 @@ impl Simulation {
             let joint = &self.robot.joints[self.actuated[k]];
             let target = joint
                 .servo
-                .rate_limited(self.motor_targets[k], self.targets[k], dt);
+                .rate_limited(self.motor_targets[k], self.arrived[k], dt);
             self.motor_targets[k] = target;
             let (lower, upper) = match joint.kind {
                 JointKind::Revolute => (joint.lower, joint.upper),

@@ -736,3 +736,63 @@ fn a_robot_variation_scales_the_weight_and_the_servos() {
     let msg = Simulation::new(robot, bad).err().unwrap().to_string();
     assert!(msg.contains("damping_scale"), "{msg}");
 }
+
+/// A servo delay of d holds a new target back for exactly d of physics steps (3D and
+/// planar), and is refused beyond its range by name.
+#[test]
+fn a_servo_delay_holds_a_new_target_back_by_whole_steps() {
+    let config = SimConfig {
+        robot: dany_sim::RobotVariation {
+            servo_delay: 0.02,
+            ..Default::default()
+        },
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::dany_walker(config.clone()).unwrap();
+    let mut planar =
+        dany_sim::PlanarSimulation::dany_walker(dany_sim::Plane::Sagittal, config).unwrap();
+    for _ in 0..50 {
+        sim.step().unwrap();
+        planar.step().unwrap();
+    }
+    let k = 2; // left knee
+    let old = sim.motor_targets()[k];
+    let mut t = sim.targets().to_vec();
+    t[k] += 0.05;
+    sim.set_targets(&t).unwrap();
+    let kp = planar
+        .joint_names()
+        .iter()
+        .position(|n| *n == "left_knee")
+        .unwrap();
+    let old_p = planar.motor_targets()[kp];
+    let mut tp = planar.targets().to_vec();
+    tp[kp] += 0.05;
+    planar.set_targets(&tp).unwrap();
+    for _ in 0..20 {
+        sim.step().unwrap();
+        planar.step().unwrap();
+    }
+    assert_eq!(sim.motor_targets()[k], old, "arrived before 20 steps");
+    assert_eq!(
+        planar.motor_targets()[kp],
+        old_p,
+        "planar: arrived before 20 steps"
+    );
+    sim.step().unwrap();
+    planar.step().unwrap();
+    assert!(sim.motor_targets()[k] > old, "not arrived after 21 steps");
+    assert!(
+        planar.motor_targets()[kp] > old_p,
+        "planar: not arrived after 21 steps"
+    );
+    let bad = SimConfig {
+        robot: dany_sim::RobotVariation {
+            servo_delay: 0.6,
+            ..Default::default()
+        },
+        ..SimConfig::default()
+    };
+    let msg = Simulation::dany_walker(bad).err().unwrap().to_string();
+    assert!(msg.contains("servo_delay"), "{msg}");
+}
