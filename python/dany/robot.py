@@ -336,6 +336,18 @@ def plot_replay(
     a.set_ylabel("target [deg]")
     a.set_title("Balance outputs: recorded on the robot and replayed offline")
     a.legend(loc="upper left", fontsize=8, ncol=2)
+    # The support polygon's lateral extent: the sensors of the loaded feet (home pose, the
+    # feet's frame, as the loop computes the ZMP).
+    from dany import sim as _sim
+
+    pos = np.asarray(_sim.Simulation().sensor_positions)
+    y = pos[:, 1] - pos[:, 1].mean()
+    feet = ("left_foot", "right_foot")
+    loaded = np.column_stack([log[f"contact/{f}"] > 0.5 for f in feet])
+    half = len(y) // 2
+    lo = np.where(loaded[:, 1], y[half:].min(), np.where(loaded[:, 0], y[:half].min(), np.nan))
+    hi = np.where(loaded[:, 0], y[:half].max(), np.where(loaded[:, 1], y[half:].max(), np.nan))
+    b.fill_between(t, 1e3 * lo, 1e3 * hi, color="tab:green", alpha=0.15, step="post", label="support polygon (y)")
     b.plot(t, 1e3 * log["zmp_y"], color="k", lw=1, label="lateral ZMP (sensors, feet frame)")
     b.set_ylabel("ZMP y [mm]")
     b.legend(loc="upper left", fontsize=8)
