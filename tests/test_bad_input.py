@@ -764,7 +764,7 @@ def test_cli_every_numeric_flag_states_its_unit() -> None:
                 continue
             if action.nargs == 0 or action.choices is not None or action.dest == "out":
                 continue  # switches, choices and the output folder carry no unit
-            if (action.metavar or "").endswith((".toml", ".npz", ".png", ".json")):
+            if (action.metavar or "").endswith((".toml", ".npz", ".png", ".json", ".urdf")):
                 continue  # a settings, log, figure or status file: not a number
             if action.metavar in ("PREFIX", "ADDRESS"):
                 continue  # a C identifier or a network address, not a number

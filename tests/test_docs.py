@@ -46,6 +46,7 @@ MODULES = [
     "dany.zmp",
     "dany.trajectory",
     "dany.kinematics",
+    "dany.models",
     "dany.sim",
     "dany.walk",
     "dany.walk_sagittal",

@@ -12,6 +12,7 @@ The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 - :mod:`dany.zmp` -- the zero moment point and the support polygon [4.1]-[4.10];
 - :mod:`dany.trajectory` -- polynomial interpolation and the cubic gait [4.45]-[4.61];
 - :mod:`dany.kinematics` -- the leg of the Dany walker;
+- :mod:`dany.models` -- the built-in robot model (URDF) as text or a file;
 - :mod:`dany.robot` -- the real robot: servo bus, sensor board, the simulator as a virtual robot;
 - :mod:`dany.sim` -- the rapier simulator;
 - :mod:`dany.sweep` -- Monte-Carlo sweeps of the balance scenarios on Dask;
@@ -30,6 +31,7 @@ from dany import (
     firmware,
     fuzzy,
     kinematics,
+    models,
     plot,
     robot,
     sim,
@@ -51,6 +53,7 @@ __all__ = [
     "firmware",
     "fuzzy",
     "kinematics",
+    "models",
     "plot",
     "robot",
     "sim",

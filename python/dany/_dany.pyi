@@ -21,6 +21,7 @@ __all__ = [
     "robot_file_toml",
     "robot_replay",
     "robot_run",
+    "model_urdf",
     "robot_sensor_codes",
     "gait_joint_demand",
     "fuzzy_pd",
@@ -1945,6 +1946,7 @@ def walk(
     push_step: int | None = None,
     push_direction: str = "left",
     push_duration: float = 0.05,
+    model: str | os.PathLike[str] | None = None,
 ) -> tuple[dict[str, Any], dict[str, NDArray[np.float64]]]:
     """The default robot walks in the 3D simulator (Figure 5.21).
 
@@ -2021,6 +2023,9 @@ def walk(
         "left" (+y), "right" (-y), "forward" (+x) or "backward" (-x).
     push_duration : float
         Duration of the push in [s] (> 0).
+    model : str or path, optional
+        Another model file of the robot (a URDF with the Dany walker's joint, foot and
+        sensor names, e.g. a changed copy of ``dany.models.path()``); default the built-in.
 
     Returns
     -------
@@ -2243,6 +2248,9 @@ def robot_replay(
     settings: str | os.PathLike[str] | None = None,
 ) -> dict[str, NDArray[np.float64]]:
     """Replays a robot log's inputs through the job's controller. See ``dany.robot.replay``."""
+
+def model_urdf(name: str = "dany_walker") -> str:
+    """The URDF text of a built-in robot model. See ``dany.models``."""
 
 def robot_sensor_codes(robot: str | os.PathLike[str], frames: int = 50) -> list[float]:
     """The mean ADC codes [-] (board channel order) of ``frames`` frames of the sensor board

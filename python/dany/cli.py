@@ -328,6 +328,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
                 ("--push-ns", args.push_ns != 0.0),
                 ("--push-limit", args.push_limit),
                 ("--choose", args.choose),
+                ("--model", args.model is not None),
             )
             if used
         ]
@@ -338,6 +339,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         print(f"dany walk: warning: a {args.slope_deg:g} deg slope is steep for this robot", file=sys.stderr)
     if args.gait and args.push_limit:
         raise ValueError("--gait and --push-limit: the push search walks the default gait (give one of them)")
+    if args.model is not None and (args.push_limit or args.choose):
+        raise ValueError("--model walks one gait: it does not take --push-limit or --choose (the built-in robot)")
     # The settings file (or the defaults) under the flags given.
     cfg = config.load(args.gait) if args.gait else config.defaults()
     if args.steps is None:
@@ -443,7 +446,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
                 progress=progress,
             )
         else:
-            report, log = walk(progress=progress, **common, **disturbances)
+            report, log = walk(progress=progress, model=args.model, **common, **disturbances)
     finally:
         if progress is not None:
             progress.close()
@@ -1010,6 +1013,13 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--no-plots", action="store_true", help="write no plots or animation")
     w.add_argument("--no-animation", action="store_true", help="write the plot but not the GIF")
     w.add_argument("--log", action="store_true", help="also save the log as walk_log.npz in --out")
+    w.add_argument(
+        "--model",
+        default=None,
+        metavar="FILE.urdf",
+        help="another model of the robot (a URDF with the Dany walker's joint, foot and sensor names; "
+        "dany.models.path() writes the built-in one to copy) [default: the built-in]",
+    )
     w.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     w.set_defaults(run=_walk)
 

@@ -882,7 +882,20 @@ impl PySimulation {
     }
 }
 
+/// The text of a built-in robot model (URDF with the Dany extension). See `dany.models`.
+#[pyfunction]
+#[pyo3(signature = (name="dany_walker"))]
+fn model_urdf(name: &str) -> PyResult<&'static str> {
+    match name {
+        "dany_walker" => Ok(dany_sim::model::DANY_WALKER_URDF),
+        other => Err(crate::errors::DanyError::new_err(format!(
+            "model `{other}` is unknown; known: dany_walker"
+        ))),
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(model_urdf, m)?)?;
     m.add_class::<PySimulation>()?;
     m.add_class::<PySnapshot>()?;
     Ok(())

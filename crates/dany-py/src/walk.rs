@@ -5,7 +5,7 @@ use dany_core::kinematics::Side;
 use dany_core::trajectory::{GaitCandidate, GaitParams};
 use dany_sim::walk::{
     BalanceMemory, PushDirection, WalkParams, WalkPush, WalkReport, ZmpFrame, choose_walk,
-    largest_walk_push, tilting_floor, walk_dany_walker_pushed,
+    largest_walk_push, tilting_floor,
 };
 use dany_sim::{Floor, SensorModel, SimConfig, TiltAxis};
 use pyo3::prelude::*;
@@ -347,7 +347,7 @@ fn walk_setup(
     zmp_frame="feet", slope=0.0, seed=0, log_period=None, progress=None, slope_axis="x",
     tilt=0.0, tilt_rate=0.008726646259971648, noise_std=0.0, sensor_cutoff_hz=None,
     dead_sensors=None, raw_sensing=false, push_impulse=0.0, push_time=None, push_step=None,
-    push_direction="left", push_duration=0.05))]
+    push_direction="left", push_duration=0.05, model=None))]
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
     py: Python<'py>,
@@ -380,7 +380,12 @@ fn walk<'py>(
     push_step: Option<usize>,
     push_direction: &str,
     push_duration: f64,
+    model: Option<std::path::PathBuf>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let robot = match &model {
+        Some(p) => dany_sim::Robot::from_file(p).py()?,
+        None => dany_sim::Robot::dany_walker().py()?,
+    };
     let dist = WalkDisturbances {
         slope_axis,
         tilt,
@@ -439,7 +444,7 @@ fn walk<'py>(
     let mut progress = PyProgress::new(progress);
     let result = py.detach(|| {
         let mut cb = |f: f64| progress.report(f);
-        walk_dany_walker_pushed(config, &params, push.as_ref(), Some(&mut cb))
+        dany_sim::walk::walk_robot_pushed(robot, config, &params, push.as_ref(), Some(&mut cb))
     });
     progress.finish()?;
     let (report, sim) = result.py()?;

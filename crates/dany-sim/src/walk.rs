@@ -1308,7 +1308,19 @@ pub fn walk_dany_walker_pushed(
     push: Option<&WalkPush>,
     progress: Option<&mut dyn FnMut(f64) -> bool>,
 ) -> Result<(WalkReport, Simulation)> {
-    let mut sim = Simulation::dany_walker(config)?;
+    walk_robot_pushed(crate::Robot::dany_walker()?, config, params, push, progress)
+}
+
+/// [`walk_dany_walker_pushed`] on another model of the robot (a URDF with the default
+/// robot's joint and foot names, e.g. with other masses or servos).
+pub fn walk_robot_pushed(
+    robot: crate::Robot,
+    config: SimConfig,
+    params: &WalkParams,
+    push: Option<&WalkPush>,
+    progress: Option<&mut dyn FnMut(f64) -> bool>,
+) -> Result<(WalkReport, Simulation)> {
+    let mut sim = Simulation::new(robot, config)?;
     if let Some(p) = push {
         p.schedule(&mut sim, params)?;
     }
