@@ -60,3 +60,31 @@ def test_cli_walk_model(tmp_path: pathlib.Path, capsys: pytest.CaptureFixture[st
     assert rc == 0, capsys.readouterr().err
     rc = main(["walk", "--choose", "--model", str(models.path(folder=tmp_path)), "--json"])
     assert rc == 2 and "--model walks one gait" in capsys.readouterr().err
+
+
+def test_link_masses_and_servos_by_name() -> None:
+    """A heavier pelvis loads the sensors by its extra weight; servos half as stiff sag
+    twice as far (a position servo's static error is torque / stiffness)."""
+    from dany.sim import Simulation
+
+    def settled(**kw):
+        s = Simulation(**kw)
+        s.run(1.0)
+        return s
+
+    plain = settled()
+    heavy = settled(link_masses={"pelvis": 0.8})
+    g = 9.81
+    extra = float(np.sum(heavy.sensor_forces) - np.sum(plain.sensor_forces))
+    assert extra == pytest.approx((0.8 - 0.5) * g, rel=0.02)
+    k = list(plain.joint_names).index("left_knee")
+    stiff = plain.targets[k] - plain.q[k]
+    soft_sim = settled(servos={j: {"stiffness": 15.0} for j in plain.joint_names})
+    soft = soft_sim.targets[k] - soft_sim.q[k]
+    assert soft / stiff == pytest.approx(2.0, rel=0.1)
+    with pytest.raises(dany.DanyError, match="known: stiffness, damping"):
+        Simulation(servos={"left_knee": {"stifness": 15.0}})
+    with pytest.raises(dany.DanyError, match=r'servos\["left_knee"\]\["damping"\]'):
+        Simulation(servos={"left_knee": {"damping": -1.0}})
+    with pytest.raises(dany.DanyError, match="unknown link `torso`"):
+        Simulation(link_masses={"torso": 1.0})

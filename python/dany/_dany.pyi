@@ -593,6 +593,8 @@ class Simulation:
         loads: Sequence[tuple[str, float, tuple[float, float, float]]] = ...,
         torque_limits: dict[str, float] | None = None,
         joints: str = "multibody",
+        link_masses: dict[str, float] | None = None,
+        servos: dict[str, dict[str, float]] | None = None,
     ) -> Simulation: ...
     @property
     def dim(self) -> str:

@@ -157,6 +157,12 @@ class Simulation(_Simulation):
         model.
     torque_limits : dict of str to float, optional
         Per-joint servo torque limits in [N m] replacing the model's.
+    link_masses : dict of str to float, optional
+        Per-link masses in [kg] replacing the model's (the inertia scaled with the mass).
+    servos : dict of str to dict, optional
+        Per-joint servo parameters replacing the model's: ``stiffness`` [N m/rad],
+        ``damping`` [N m s/rad], ``torque_limit`` [N m], ``speed_limit`` [rad/s],
+        ``armature`` [kg m^2], e.g. ``{"left_knee": {"stiffness": 20.0}}``.
     joints : {"multibody", "impulse"}
         How the 3D links are joined in rapier: ``"multibody"`` (reduced coordinates, the
         default: the balance and walking controllers are tuned on it) or ``"impulse"``

@@ -131,7 +131,7 @@ impl PySimulation {
         noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=f64::INFINITY, dead_sensors=None,
         floor="flat", floor_axis="x", floor_angle=0.0, floor_times=None, floor_angles=None,
         friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
-        torque_limits=None, joints="multibody"))]
+        torque_limits=None, joints="multibody", link_masses=None, servos=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         model: Option<std::path::PathBuf>,
@@ -159,6 +159,8 @@ impl PySimulation {
         loads: Vec<(String, f64, [f64; 3])>,
         torque_limits: Option<Bound<'_, PyDict>>,
         joints: &str,
+        link_masses: Option<std::collections::HashMap<String, f64>>,
+        servos: Option<std::collections::HashMap<String, std::collections::HashMap<String, f64>>>,
     ) -> PyResult<Self> {
         let plane = match dim {
             "3d" | "3D" => None,
@@ -203,6 +205,14 @@ impl PySimulation {
                     )));
                 }
                 robot.joints[i].servo.torque_limit = limit;
+            }
+        }
+        for (link, mass) in link_masses.unwrap_or_default() {
+            robot.set_link_mass(&link, mass).py()?;
+        }
+        for (joint, params) in servos.unwrap_or_default() {
+            for (key, value) in params {
+                robot.set_servo(&joint, &key, value).py()?;
             }
         }
         let sensor_names: Vec<String> = match plane {

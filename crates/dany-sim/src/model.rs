@@ -838,6 +838,58 @@ impl Robot {
         Ok(Inertial { mass, com, inertia })
     }
 
+    /// Sets the mass of link `name` to `mass` \[kg\] (> 0, finite), its inertia scaled with it
+    /// (the same shape, a denser or lighter material).
+    ///
+    /// Errors: an unknown link (named with the known ones), a mass out of range.
+    pub fn set_link_mass(&mut self, name: &str, mass: f64) -> Result<()> {
+        let i = self.link_index(name)?;
+        if !(mass > 0.0 && mass.is_finite()) {
+            return Err(Error::Value {
+                parameter: format!("link_masses[{name:?}]"),
+                value: format!("{mass} kg"),
+                accepted: "(0, inf) [kg]".into(),
+            });
+        }
+        let inr = &mut self.links[i].inertial;
+        inr.inertia *= mass / inr.mass;
+        inr.mass = mass;
+        Ok(())
+    }
+
+    /// Sets one parameter of the servo of joint `name`: `key` is `stiffness` \[N·m/rad\],
+    /// `damping` \[N·m·s/rad\], `torque_limit` \[N·m\], `speed_limit` \[rad/s\] (each > 0) or
+    /// `armature` \[kg·m²\] (≥ 0).
+    ///
+    /// Errors: an unknown joint or key (named with the known ones), a value out of range.
+    pub fn set_servo(&mut self, name: &str, key: &str, value: f64) -> Result<()> {
+        let i = self.joint_index(name)?;
+        let s = &mut self.joints[i].servo;
+        let (slot, min_ok, unit) = match key {
+            "stiffness" => (&mut s.stiffness, value > 0.0, "(0, inf) [N m/rad]"),
+            "damping" => (&mut s.damping, value > 0.0, "(0, inf) [N m s/rad]"),
+            "torque_limit" => (&mut s.torque_limit, value > 0.0, "(0, inf) [N m]"),
+            "speed_limit" => (&mut s.speed_limit, value > 0.0, "(0, inf) [rad/s]"),
+            "armature" => (&mut s.armature, value >= 0.0, "[0, inf) [kg m^2]"),
+            other => {
+                return Err(Error::Unknown {
+                    kind: "servo parameter",
+                    name: other.to_string(),
+                    known: "stiffness, damping, torque_limit, speed_limit, armature".into(),
+                });
+            }
+        };
+        if !(min_ok && value.is_finite()) {
+            return Err(Error::Value {
+                parameter: format!("servos[{name:?}][{key:?}]"),
+                value: value.to_string(),
+                accepted: unit.into(),
+            });
+        }
+        *slot = value;
+        Ok(())
+    }
+
     /// Adds a point mass `mass` \[kg\] at `point` \[m\] (link frame) to link `link` (a load, a
     /// battery, a weight on one side): the link's mass, centre of mass and inertia about the
     /// new centre of mass change as the parallel-axis theorem says.
