@@ -1,6 +1,11 @@
 //! The fixed-step loop shared by the 3D and planar simulations: its settings
 //! ([`SimConfig`]), the loop itself (controller ticks at their period, physics every `dt`,
 //! a log row every log period) and its statistics ([`RunStats`]).
+//!
+//! The controller interface ([`controller`]) and the log of a run ([`log`]) live here too.
+
+pub mod controller;
+pub mod log;
 
 use crate::controller::Controller;
 use crate::error::Result;
