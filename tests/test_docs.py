@@ -292,3 +292,25 @@ def test_stubs_match_the_extension():
         [sys.executable, "-m", "mypy.stubtest", *args], capture_output=True, text=True, cwd=root, check=False
     )
     assert stubtest is not None and result.returncode == 0, result.stdout + result.stderr
+
+
+def test_the_extensions_docstrings_are_the_stubs() -> None:
+    """help() shows what the stubs say: every function's, class's and stubbed method's
+    docstring at run time equals its docstring in _dany.pyi (written into the bindings'
+    doc comments by scripts/sync_docstrings.py)."""
+    import ast
+    import inspect
+
+    tree = ast.parse(STUB.read_text())
+    differ = []
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef | ast.ClassDef) and (doc := ast.get_docstring(node)):
+            if inspect.getdoc(getattr(ext, node.name)) != inspect.cleandoc(doc):
+                differ.append(node.name)
+        if isinstance(node, ast.ClassDef):
+            for m in node.body:
+                if isinstance(m, ast.FunctionDef) and not m.name.startswith("__") and (doc := ast.get_docstring(m)):
+                    runtime = inspect.getdoc(getattr(getattr(ext, node.name), m.name))
+                    if runtime != inspect.cleandoc(doc):
+                        differ.append(f"{node.name}.{m.name}")
+    assert not differ, f"run `python scripts/sync_docstrings.py`: {differ}"

@@ -72,7 +72,7 @@ __all__ = [
 __version__: str
 
 class DanyError(ValueError):
-    """A parameter is out of range, not finite, mismatched or malformed."""
+    """A parameter is out of range, not finite, mismatched or malformed. A ValueError."""
 
 # --- fuzzy ---
 @overload

@@ -137,8 +137,53 @@ fn report_dict<'py>(
     Ok(d)
 }
 
-/// Runs the tilting-floor scenario (Figure 5.15) with one balance law and returns the
-/// report as a dict (with the run's log as numpy arrays under "log" if `log`).
+/// The tilting-floor scenario (Figure 5.15) with one balance law.
+///
+/// Parameters
+/// ----------
+/// law : str
+///     "off", "fuzzy_pd" or "pid".
+/// angle : float
+///     Largest floor tilt in [rad], |angle| < 1.
+/// ramp : float
+///     Time between tilt angles in [s].
+/// hold : float
+///     Time held at each angle in [s].
+/// settle : float
+///     Standing time before the floor moves in [s].
+/// axis : str
+///     "x" (frontal plane) or "y" (sagittal).
+/// gu, ge, gr : float, optional
+///     Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+///     [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+/// ki : float, optional
+///     PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+/// phi_limit : float, optional
+///     Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+/// gains : str, optional
+///     A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+///     ``[sensor]`` replace the defaults; the keywords above override it.
+/// imu : bool
+///     Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+/// roll_gain : float, optional
+///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+/// rate_gain : float, optional
+///     IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
+/// noise_n : float
+///     Force-sensor noise standard deviation in [N].
+/// dead : sequence of int
+///     Indices of dead sensors (they read 0).
+/// seed : int
+///     Sensor-noise seed.
+/// stiffness_scale, damping_scale : float
+///     Factors on every servo's stiffness and damping [-], in (0, 100].
+/// mass_scale : float
+///     Factor on every link's mass and inertia [-], in (0, 100].
+/// servo_delay : float
+///     Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+///     (a bus and a servo's processing), rounded to whole physics steps.
+/// log : bool
+///     Also return the run's log (dict of numpy arrays) under "log".
 #[pyfunction]
 #[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[allow(clippy::too_many_arguments)]
@@ -213,8 +258,51 @@ fn balance_tilt<'py>(
     Ok(d)
 }
 
-/// A lateral push on the torso while standing: `impulse` [N·s] over `duration` [s]
-/// (positive toward +y). Returns the report as a dict.
+/// A lateral push on the torso (at its centre of mass) while standing.
+///
+/// Parameters
+/// ----------
+/// law : str
+///     "off", "fuzzy_pd" or "pid".
+/// impulse : float
+///     Impulse in [N s], positive toward +y (the robot's left).
+/// duration : float
+///     Push duration in [s].
+/// settle : float
+///     Standing time before the push in [s].
+/// after : float
+///     Time watched after the push in [s].
+/// gu, ge, gr : float, optional
+///     Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+///     [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+/// ki : float, optional
+///     PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+/// phi_limit : float, optional
+///     Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+/// gains : str, optional
+///     A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+///     ``[sensor]`` replace the defaults; the keywords above override it.
+/// imu : bool
+///     Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+/// roll_gain : float, optional
+///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+/// rate_gain : float, optional
+///     IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
+/// noise_n : float
+///     Force-sensor noise standard deviation in [N].
+/// dead : sequence of int
+///     Indices of dead sensors (they read 0).
+/// seed : int
+///     Sensor-noise seed.
+/// stiffness_scale, damping_scale : float
+///     Factors on every servo's stiffness and damping [-], in (0, 100].
+/// mass_scale : float
+///     Factor on every link's mass and inertia [-], in (0, 100].
+/// servo_delay : float
+///     Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+///     (a bus and a servo's processing), rounded to whole physics steps.
+/// log : bool
+///     Also return the run's log (dict of numpy arrays) under "log".
 #[pyfunction]
 #[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[allow(clippy::too_many_arguments)]
@@ -285,9 +373,52 @@ fn balance_push<'py>(
     Ok(d)
 }
 
-/// The largest tilt angle [rad] ("angle", profile ramp/hold/settle), tilt rate [rad/s]
-/// ("rate", to ±`angle`) or lateral push [N·s] ("push", both directions, the smaller)
-/// survived, by bisection between `low` and `high` to `tol`. Returns a dict.
+/// The largest tilt, tilt rate or push survived, by bisection (monotone survival assumed).
+///
+/// Parameters
+/// ----------
+/// law : str
+///     "off", "fuzzy_pd" or "pid".
+/// what : str
+///     "angle" (tilt in [rad]), "rate" (tilt rate in [rad/s] to +-angle) or "push" (impulse
+///     in [N s], the smaller of both directions).
+/// low, high, tol : float
+///     Search bounds and tolerance, in the unit of `what`.
+/// angle : float
+///     Tilt of the rate search in [rad].
+/// ramp, hold, settle : float
+///     Tilt profile times in [s].
+/// duration : float
+///     Push duration in [s].
+/// gu, ge, gr : float, optional
+///     Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+///     [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+/// ki : float, optional
+///     PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+/// phi_limit : float, optional
+///     Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+/// gains : str, optional
+///     A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+///     ``[sensor]`` replace the defaults; the keywords above override it.
+/// imu : bool
+///     Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+/// roll_gain : float, optional
+///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+/// rate_gain : float, optional
+///     IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
+/// noise_n : float
+///     Force-sensor noise standard deviation in [N].
+/// dead : sequence of int
+///     Indices of dead sensors (they read 0).
+/// seed : int
+///     Sensor-noise seed.
+/// stiffness_scale, damping_scale : float
+///     Factors on every servo's stiffness and damping [-], in (0, 100].
+/// mass_scale : float
+///     Factor on every link's mass and inertia [-], in (0, 100].
+/// servo_delay : float
+///     Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+///     (a bus and a servo's processing), rounded to whole physics steps.
 #[pyfunction]
 #[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0))]
 #[allow(clippy::too_many_arguments)]

@@ -20,8 +20,12 @@ pub(crate) fn load(path: Option<&Path>) -> PyResult<Config> {
     }
 }
 
-/// The default robot's settings as commented TOML; with `path`, that settings file read
-/// over them (checked). See `dany.config`.
+/// The default robot's settings as commented TOML (see `dany.config`).
+///
+/// Parameters
+/// ----------
+/// path : str, optional
+///     A settings file read over the defaults (checked); the defaults when omitted.
 #[pyfunction]
 #[pyo3(signature = (path=None))]
 fn config_toml(path: Option<std::path::PathBuf>) -> PyResult<String> {

@@ -8,7 +8,23 @@ use pyo3::prelude::*;
 use crate::arrays;
 use crate::errors::{DanyError, IntoPy};
 
-/// A discrete PID controller [4.31]-[4.34] with output limits and anti-windup.
+/// Discrete PID [4.31]-[4.34] with output limits and anti-windup.
+///
+/// Parameters
+/// ----------
+/// kp : float
+///     Proportional gain [output unit / error unit], >= 0.
+/// ki : float
+///     Integral gain [output unit / (error unit s)], >= 0.
+/// kd : float
+///     Derivative gain [output unit s / error unit], >= 0.
+/// dt : float
+///     Sampling period in [s], > 0.
+/// output_min : float
+///     Lowest output [output unit] (e.g. [rad]); default -inf.
+/// output_max : float
+///     Highest output [output unit]; default +inf. The integral stops growing while
+///     the output is held at a limit (anti-windup).
 #[pyclass(name = "PID", module = "dany._dany")]
 pub struct PyPid {
     inner: Pid,
@@ -25,7 +41,19 @@ impl PyPid {
         })
     }
 
-    /// One tick: the output for this set point and measurement.
+    /// One tick.
+    ///
+    /// Parameters
+    /// ----------
+    /// setpoint : float
+    ///     Wanted value [error unit] (e.g. the lateral ZMP in [m]).
+    /// measured : float
+    ///     Measured value [error unit]; the error is ``setpoint - measured``.
+    ///
+    /// Returns
+    /// -------
+    /// float
+    ///     The output [output unit], within [output_min, output_max].
     fn step(&mut self, setpoint: f64, measured: f64) -> PyResult<f64> {
         self.inner.step(setpoint, measured).py()
     }
@@ -35,7 +63,7 @@ impl PyPid {
         self.inner.reset();
     }
 
-    /// The error integral [error unit * s].
+    /// The error integral.
     #[getter]
     fn integral(&self) -> f64 {
         self.inner.integral()
@@ -50,7 +78,12 @@ impl PyPid {
     }
 }
 
-/// Full state feedback u = -(k1 x1 + ... + kn xn) [4.35].
+/// u = -(k1 x1 + ... + kn xn) [4.35].
+///
+/// Parameters
+/// ----------
+/// gains : sequence of float
+///     k1..kn [output unit / state unit], one per state variable.
 #[pyclass(name = "StateFeedback", module = "dany._dany")]
 pub struct PyStateFeedback {
     inner: StateFeedback,
@@ -65,7 +98,17 @@ impl PyStateFeedback {
         })
     }
 
-    /// u = -k . x
+    /// u = -k . x.
+    ///
+    /// Parameters
+    /// ----------
+    /// x : sequence of float
+    ///     The state x1..xn [state units], as many as `gains`.
+    ///
+    /// Returns
+    /// -------
+    /// float
+    ///     u [output unit].
     fn control(&self, x: Vec<f64>) -> PyResult<f64> {
         self.inner.control(&x).py()
     }
@@ -101,7 +144,13 @@ fn matrix_to_numpy<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py
     arrays::to_numpy(py, data, &[m.nrows(), m.ncols()])
 }
 
-/// A discrete linear plant x+ = A x + B u, y = C x + D u ([4.24]-[4.27]).
+/// x+ = A x + B u, y = C x + D u [4.24]-[4.27].
+///
+/// Parameters
+/// ----------
+/// a, b, c, d : array_like
+///     System matrices [-] (in the plant's own units of state, input and output):
+///     A (n, n), B (n, p), C (m, n), D (m, p).
 #[pyclass(name = "DiscreteStateSpace", module = "dany._dany")]
 pub struct PyDiscreteStateSpace {
     inner: DiscreteStateSpace,
@@ -126,7 +175,15 @@ impl PyDiscreteStateSpace {
         Ok(Self { inner })
     }
 
-    /// Zero-order-hold discretisation of x' = A x + B u, y = C x + D u at `dt` [s].
+    /// Zero-order-hold discretisation of x' = A x + B u [4.24].
+    ///
+    /// Parameters
+    /// ----------
+    /// a, b, c, d : array_like
+    ///     Continuous system matrices [-] (A in [1/s], B in [state unit / (input unit s)],
+    ///     C and D in the output's units), shapes as for the constructor.
+    /// dt : float
+    ///     Sampling period in [s], > 0.
     #[staticmethod]
     fn from_continuous(
         a: &Bound<'_, PyAny>,
@@ -147,6 +204,13 @@ impl PyDiscreteStateSpace {
     }
 
     /// y_{k+n} = a_0 y_k + ... + a_{n-1} y_{k+n-1} + b u_k [4.26].
+    ///
+    /// Parameters
+    /// ----------
+    /// a : sequence of float
+    ///     a_0..a_{n-1} [-] (dimensionless).
+    /// b : float
+    ///     Input gain [output unit / input unit].
     #[staticmethod]
     fn from_difference_equation(a: Vec<f64>, b: f64) -> PyResult<Self> {
         Ok(Self {
@@ -154,14 +218,24 @@ impl PyDiscreteStateSpace {
         })
     }
 
-    /// One sample: returns y_k and advances the state.
+    /// Returns y_k and advances the state.
+    ///
+    /// Parameters
+    /// ----------
+    /// u : sequence of float
+    ///     Input u_k (length p) [input units].
     fn step(&mut self, u: Vec<f64>) -> PyResult<Vec<f64>> {
         let mut y = vec![0.0; self.inner.outputs()];
         self.inner.step(&u, &mut y).py()?;
         Ok(y)
     }
 
-    /// Simulates an input sequence of shape (T, p); returns outputs (T, m).
+    /// Simulates inputs (T, p); returns outputs (T, m).
+    ///
+    /// Parameters
+    /// ----------
+    /// u : array_like
+    ///     Inputs, shape (T, p) (or (T,) when p = 1) [input units], one row per period.
     fn simulate<'py>(
         &mut self,
         py: Python<'py>,
@@ -195,7 +269,7 @@ impl PyDiscreteStateSpace {
         self.inner.set_state(&x).py()
     }
 
-    /// The matrices (A, B, C, D) as numpy arrays.
+    /// (A, B, C, D).
     #[getter]
     fn matrices<'py>(
         &self,

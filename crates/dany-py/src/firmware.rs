@@ -9,8 +9,16 @@ use pyo3::types::PyDict;
 use crate::arrays;
 use crate::errors::{DanyError, IntoPy};
 
-/// The default robot's balance loop with the `[balance]` gains of a settings file (or the
-/// defaults). See `dany.firmware`.
+/// The default robot's balance loop, as the C export holds it (see `dany.firmware`).
+///
+/// The gains are the ``[balance]`` section (fuzzy PD, IMU term, phi_limit) of a settings
+/// file over the defaults, at its ``[sim]`` control period; the sensor geometry and the
+/// home roll angles are the default robot's.
+///
+/// Parameters
+/// ----------
+/// gains : str, optional
+///     A settings TOML file; the built-in defaults when omitted.
 #[pyclass(name = "BalanceFirmware", module = "dany._dany", frozen)]
 struct PyBalanceFirmware {
     inner: BalanceFirmware,
@@ -55,7 +63,8 @@ impl PyBalanceFirmware {
         })
     }
 
-    /// The parameters as a dict, with the C field names.
+    /// Every parameter with the C field name (``ge`` [1/m], ``dt_s`` [s], ``phi_limit_rad``
+    /// [rad], ``sensor_x_m`` [m], ...).
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let f = &self.inner;
         let d = PyDict::new(py);
@@ -82,7 +91,19 @@ impl PyBalanceFirmware {
         Ok(d)
     }
 
-    /// The C library as (header file name, header, source file name, source).
+    /// The C99 library as (header file name, header text, source file name, source text).
+    ///
+    /// Parameters
+    /// ----------
+    /// name : str
+    ///     Prefix of the files and of every C name, a lowercase C identifier.
+    /// precision : str
+    ///     ``"f32"`` (single precision) or ``"f64"`` (double precision).
+    /// libm : bool
+    ///     Whether the library may include ``<math.h>``.
+    /// lut : int, optional
+    ///     Points per axis (2 to 257) of a look-up table of the control surface that the
+    ///     balance step uses in place of the closed form; the closed form when omitted.
     #[pyo3(signature = (name="dany", precision="f32", libm=true, lut=None))]
     fn c_library(
         &self,
@@ -101,8 +122,27 @@ impl PyBalanceFirmware {
         Ok((lib.header_name, lib.header, lib.source_name, lib.source))
     }
 
-    /// The Rust loop stepped over recorded inputs from rest: forces (n, 6) [N], set point,
-    /// roll [rad] and roll rate [rad/s] (n,). Returns a dict of arrays.
+    /// The Rust loop stepped from rest over recorded inputs, one row per tick.
+    ///
+    /// The same code as the simulated balance controller; the C step equals it (f64 to
+    /// rounding).
+    ///
+    /// Parameters
+    /// ----------
+    /// forces : array_like
+    ///     (n, 6) sensor readings in [N], order `dany.firmware.SENSOR_NAMES`.
+    /// setpoint : array_like
+    ///     (n,) lateral ZMP set points in [m].
+    /// roll : array_like
+    ///     (n,) torso roll from vertical in [rad].
+    /// roll_rate : array_like
+    ///     (n,) gyroscope roll rate in [rad/s].
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``hip_roll``, ``ankle_roll`` (n, 2) [rad] (left, right), ``phi`` (n,) [rad],
+    ///     ``zmp`` (n,) [m] (held without load) and ``measured`` (n,) bool.
     fn replay<'py>(
         &self,
         py: Python<'py>,

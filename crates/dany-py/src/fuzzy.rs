@@ -16,7 +16,21 @@ fn check_l(l: f64) -> PyResult<()> {
     dany_core::error::positive("l", l).map(|_| ()).py()
 }
 
-/// u*(E, R): the closed form [4.44] of the 4-rule fuzzy PD on scaled inputs.
+/// Crisp output u* of the 4-rule fuzzy PD in closed form [4.44].
+///
+/// Parameters
+/// ----------
+/// e : float or array_like
+///     Scaled error E = Ge * error [-] (dimensionless).
+/// r : float or array_like
+///     Scaled rate R = Gr * rate [-] (broadcast against `e`).
+/// l : float
+///     Membership constant L = H > 0 [-] [4.39].
+///
+/// Returns
+/// -------
+/// float or ndarray
+///     u* in [-L, L]; an array when either input is one.
 #[pyfunction]
 fn fuzzy_pd<'py>(
     py: Python<'py>,
@@ -30,7 +44,16 @@ fn fuzzy_pd<'py>(
     })
 }
 
-/// The region IC1..IC20 of [4.44] holding (E, R), as an int (or int array).
+/// The region IC1..IC20 of [4.44] holding (E, R), as 1..20.
+///
+/// Parameters
+/// ----------
+/// e : float or array_like
+///     Scaled error E = Ge * error [-] (dimensionless).
+/// r : float or array_like
+///     Scaled rate R = Gr * rate [-] (broadcast against `e`).
+/// l : float
+///     Membership constant L = H > 0 [-] [4.39].
 #[pyfunction]
 fn fuzzy_pd_region<'py>(
     py: Python<'py>,
@@ -47,7 +70,16 @@ fn fuzzy_pd_region<'py>(
     })
 }
 
-/// u*(E, R) from the four rules through the general engine.
+/// u* from the four rules through the general engine ([4.39]-[4.43]).
+///
+/// Parameters
+/// ----------
+/// e : float or array_like
+///     Scaled error E = Ge * error [-] (dimensionless).
+/// r : float or array_like
+///     Scaled rate R = Gr * rate [-] (broadcast against `e`).
+/// l : float
+///     Membership constant L = H > 0 [-] [4.39].
 #[pyfunction]
 fn fuzzy_pd_rules<'py>(
     py: Python<'py>,
@@ -113,6 +145,31 @@ fn params_dict<'py>(py: Python<'py>, p: &FuzzyPdParams) -> PyResult<Bound<'py, P
 const D: FuzzyPdParams = FuzzyPdParams::DANY_WALKER;
 
 /// The incremental fuzzy PD controller [4.36]-[4.44].
+///
+/// Parameters
+/// ----------
+/// ge : float
+///     Error gain Ge [1/m] (per unit of the measurement), > 0; default 50.
+/// gr : float
+///     Rate gain Gr [s/m], >= 0; default 0.5.
+/// gu : float
+///     Output gain Gu [rad] per tick (the output's unit), > 0; default 0.006.
+/// l : float
+///     Membership constant L = H > 0 [-] (dimensionless) [4.39]; default 1.
+/// dt : float
+///     Sampling period in [s], > 0 (the rate [4.38] divides by it); default 0.01.
+/// theta : float
+///     Error boundary on |E| [-], >= 0 [4.36]; default 0.3.
+/// inc : float
+///     Increment of the incremental gain G_inc per tick [rad] (the unit of `gu`), > 0;
+///     default 0.0005.
+/// restart : bool
+///     Restart the gain ramp each time |E| returns inside theta (erratum E6); default False.
+///
+/// Examples
+/// --------
+/// >>> c = FuzzyPD(ge=50.0, gr=0.5, gu=0.006, dt=0.01)
+/// >>> dphi = c.step(0.0, 0.004)  # set point and measured lateral ZMP [m] -> increment [rad]
 #[pyclass(name = "FuzzyPD", module = "dany._dany")]
 pub struct PyFuzzyPd {
     inner: FuzzyPd,
@@ -139,13 +196,37 @@ impl PyFuzzyPd {
         })
     }
 
-    /// One tick: the output increment for this set point and measurement.
+    /// One tick: the output increment.
+    ///
+    /// Parameters
+    /// ----------
+    /// setpoint : float
+    ///     Wanted value of the measurement (e.g. the lateral ZMP in [m]).
+    /// measured : float
+    ///     Measured plant output y [4.37], in the unit of `setpoint` (e.g. [m]).
+    ///
+    /// Returns
+    /// -------
+    /// float
+    ///     The output increment Gu * u* (e.g. [rad]) [4.36] (erratum E7).
     fn step(&mut self, setpoint: f64, measured: f64) -> PyResult<f64> {
         self.inner.step(setpoint, measured).py()
     }
 
-    /// Runs `step` over arrays of set points and measurements (equal length or one a
-    /// number); returns the increments.
+    /// Runs `step` over arrays, in order; returns the increments.
+    ///
+    /// Parameters
+    /// ----------
+    /// setpoints : array_like
+    ///     Set points, one per tick (e.g. the lateral ZMP in [m]).
+    /// measured : array_like
+    ///     Measurements, one per tick, in the unit of `setpoints` (e.g. [m]); broadcast
+    ///     against `setpoints`.
+    ///
+    /// Returns
+    /// -------
+    /// ndarray
+    ///     The output increments (e.g. [rad]), one per tick.
     fn run<'py>(
         &mut self,
         py: Python<'py>,
@@ -173,7 +254,7 @@ impl PyFuzzyPd {
         self.inner.incremental_gain()
     }
 
-    /// The parameters as a dict.
+    /// The parameters.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         params_dict(py, self.inner.params())
@@ -199,7 +280,18 @@ impl PyFuzzyPd {
     }
 }
 
-/// The incremental fuzzy PD accumulating its increments into a command in [min, max].
+/// The incremental fuzzy PD accumulated into a command kept in [min, max].
+///
+/// Parameters
+/// ----------
+/// ge, gr, gu, l, dt, theta, inc, restart
+///     As for :class:`FuzzyPD` (same defaults).
+/// initial : float
+///     Initial command, in the output's unit (e.g. [rad]); default 0.
+/// min : float
+///     Lowest command (e.g. [rad]); default -inf.
+/// max : float
+///     Highest command (e.g. [rad]); default +inf.
 #[pyclass(name = "FuzzyPDActuator", module = "dany._dany")]
 pub struct PyFuzzyPdActuator {
     inner: FuzzyPdActuator,
@@ -240,6 +332,18 @@ impl PyFuzzyPdActuator {
     }
 
     /// One tick: adds the increment and returns the command.
+    ///
+    /// Parameters
+    /// ----------
+    /// setpoint : float
+    ///     Wanted value of the measurement (e.g. the lateral ZMP in [m]).
+    /// measured : float
+    ///     Measured plant output, in the unit of `setpoint` (e.g. [m]).
+    ///
+    /// Returns
+    /// -------
+    /// float
+    ///     The new command (e.g. [rad]), within [min, max].
     fn step(&mut self, setpoint: f64, measured: f64) -> PyResult<f64> {
         self.inner.step(setpoint, measured).py()
     }
@@ -255,7 +359,7 @@ impl PyFuzzyPdActuator {
         self.inner.command()
     }
 
-    /// The parameters as a dict.
+    /// The parameters.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         params_dict(py, self.inner.controller().params())
@@ -388,7 +492,27 @@ fn choose<T: Copy>(parameter: &str, value: &str, options: &[(&str, T)]) -> PyRes
         })
 }
 
-/// A general fuzzy inference engine.
+/// A general fuzzy inference engine; rules are text.
+///
+/// Parameters
+/// ----------
+/// inputs : dict
+///     ``{name: {"range": (min, max), "terms": {term: ("triangle", a, b, c), ...}}}``;
+///     kinds: ramp_up, ramp_down, triangle, trapezoid, gaussian, singleton.
+/// outputs : dict
+///     Same form; an optional ``"default"`` is returned when no rule fires.
+/// rules : list of str
+///     ``"if error is ep and rate is rn then output is oz [with 0.5]"``.
+/// conjunction : str
+///     AND: "min" (Zadeh), "product", "lukasiewicz".
+/// disjunction : str
+///     OR: "max", "probabilistic_sum", "bounded_sum".
+/// implication : str
+///     "min" (Mamdani) or "product".
+/// aggregation : str
+///     How rules are joined: "max", "probabilistic_sum", "bounded_sum" (Lukasiewicz).
+/// defuzzifier : str
+///     "weighted_average" (centre of gravity over singletons [4.43]) or "centroid".
 #[pyclass(name = "Engine", module = "dany._dany")]
 pub struct PyEngine {
     inner: Engine,
@@ -444,7 +568,12 @@ impl PyEngine {
         Ok(Self { inner: e })
     }
 
-    /// The chapter's 4-rule controller on scaled inputs `error` and `rate`.
+    /// The chapter's 4-rule controller on inputs ``error`` and ``rate``.
+    ///
+    /// Parameters
+    /// ----------
+    /// l : float
+    ///     Membership constant L = H > 0 [-] (dimensionless) [4.39].
     #[staticmethod]
     fn fuzzy_pd(l: f64) -> PyResult<Self> {
         Ok(Self {
@@ -453,6 +582,11 @@ impl PyEngine {
     }
 
     /// Adds a rule written as text.
+    ///
+    /// Parameters
+    /// ----------
+    /// rule : str
+    ///     The rule.
     fn add_rule(&mut self, rule: &str) -> PyResult<()> {
         self.inner.add_rule(rule).py()
     }
@@ -483,7 +617,12 @@ impl PyEngine {
             .collect()
     }
 
-    /// Evaluates for inputs given by name; returns {output name: value}.
+    /// Evaluates for inputs given by name.
+    ///
+    /// Parameters
+    /// ----------
+    /// inputs : dict
+    ///     ``{input name: value}``.
     fn evaluate<'py>(
         &mut self,
         py: Python<'py>,
@@ -499,8 +638,13 @@ impl PyEngine {
         Ok(d)
     }
 
-    /// Evaluates many points: `inputs` of shape (n, n_inputs) in the order of
-    /// `input_names`; returns (n, n_outputs).
+    /// Evaluates many points: (n, n_inputs) in, (n, n_outputs) out.
+    ///
+    /// Parameters
+    /// ----------
+    /// inputs : array_like
+    ///     Shape (n, n_inputs), columns in the order of `input_names`, each in the unit
+    ///     of its variable's range [-].
     fn evaluate_array<'py>(
         &mut self,
         py: Python<'py>,
@@ -527,8 +671,12 @@ impl PyEngine {
         arrays::to_numpy(py, out.py()?, &[shape[0], no])
     }
 
-    /// Evaluates and reports: input term degrees, firing strengths, outputs and each
-    /// output's aggregated set as an (n, 2) array of (x, mu).
+    /// Input degrees, rule firing strengths, outputs and aggregated sets.
+    ///
+    /// Parameters
+    /// ----------
+    /// inputs : dict
+    ///     ``{input name: value}``.
     fn explain<'py>(
         &mut self,
         py: Python<'py>,
@@ -612,6 +760,19 @@ impl PyEngine {
 }
 
 /// The control surface u*(E, R) as a look-up table (section 5.5.1).
+///
+/// Parameters
+/// ----------
+/// l : float
+///     Membership constant L = H > 0 [-] (dimensionless) [4.39].
+/// n_e : int
+///     Points along E, >= 2.
+/// n_r : int
+///     Points along R, >= 2.
+/// e_max : float, optional
+///     Half-span in E [-] (default L; beyond L the surface is saturated).
+/// r_max : float, optional
+///     Half-span in R [-] (default L).
 #[pyclass(name = "ControlSurface", module = "dany._dany")]
 pub struct PyControlSurface {
     inner: ControlSurface,
@@ -633,7 +794,14 @@ impl PyControlSurface {
         Ok(Self { inner })
     }
 
-    /// Bilinear interpolation of the table at (E, R) (floats or arrays).
+    /// Bilinear interpolation of the table.
+    ///
+    /// Parameters
+    /// ----------
+    /// e : float or array_like
+    ///     Scaled error E = Ge * error [-] (dimensionless).
+    /// r : float or array_like
+    ///     Scaled rate R = Gr * rate [-] (broadcast against `e`).
     fn eval<'py>(
         &self,
         py: Python<'py>,
@@ -645,13 +813,23 @@ impl PyControlSurface {
     }
 
     /// Largest |table - closed form| on a grid `oversample` times finer.
+    ///
+    /// Parameters
+    /// ----------
+    /// oversample : int
+    ///     Refinement factor, >= 1.
     #[pyo3(signature = (oversample=4))]
     fn max_error(&self, py: Python<'_>, oversample: usize) -> PyResult<f64> {
         let s = &self.inner;
         py.detach(|| s.max_error(oversample)).py()
     }
 
-    /// The table as a C header with a bilinear evaluator `<name>_eval`.
+    /// The table as a C header with ``<name>_eval(e, r)``.
+    ///
+    /// Parameters
+    /// ----------
+    /// name : str
+    ///     A C identifier.
     #[pyo3(signature = (name="dany_surface"))]
     fn to_c_header(&self, name: &str) -> PyResult<String> {
         self.inner.to_c_header(name).py()
@@ -663,7 +841,7 @@ impl PyControlSurface {
         self.inner.l()
     }
 
-    /// Grid of scaled errors E, shape (n_e,).
+    /// Grid of E, shape (n_e,).
     #[getter]
     fn e_axis<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         arrays::to_numpy(
@@ -673,7 +851,7 @@ impl PyControlSurface {
         )
     }
 
-    /// Grid of scaled rates R, shape (n_r,).
+    /// Grid of R, shape (n_r,).
     #[getter]
     fn r_axis<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         arrays::to_numpy(
@@ -683,7 +861,7 @@ impl PyControlSurface {
         )
     }
 
-    /// The samples u*(E_i, R_j), shape (n_e, n_r).
+    /// Samples, shape (n_e, n_r).
     #[getter]
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         arrays::to_numpy(

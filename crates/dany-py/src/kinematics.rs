@@ -40,7 +40,22 @@ fn rows(name: &str, obj: &Bound<'_, PyAny>, w: usize) -> PyResult<(Vec<f64>, usi
 
 const W: LegGeometry = LegGeometry::DANY_WALKER;
 
-/// The leg's lengths [m].
+/// The leg of the Dany walker: lengths for the kinematics (hip roll, hip pitch, knee,
+/// ankle pitch, ankle roll).
+///
+/// Pelvis frame x forward, y left, z up; hips at (0, +-hip_y, 0); all angles zero is the
+/// straight leg with the sole flat.
+///
+/// Parameters
+/// ----------
+/// hip_y : float
+///     Lateral offset of each hip from the pelvis origin in [m], >= 0; default 0.04.
+/// thigh : float
+///     Thigh length (hip to knee) in [m], > 0; default 0.095.
+/// shank : float
+///     Shank length (knee to ankle) in [m], > 0; default 0.095.
+/// ankle_height : float
+///     Height of the ankle point above the sole in [m], >= 0; default 0.03.
 #[pyclass(name = "LegGeometry", module = "dany._dany", frozen)]
 pub struct PyLegGeometry {
     pub(crate) inner: LegGeometry,
@@ -55,29 +70,47 @@ impl PyLegGeometry {
             inner: LegGeometry::new(hip_y, thigh, shank, ankle_height).py()?,
         })
     }
-    /// Lateral hip offset [m].
+    /// Lateral hip offset in [m].
     #[getter]
     fn hip_y(&self) -> f64 {
         self.inner.hip_y
     }
-    /// Thigh length [m].
+    /// Thigh length in [m].
     #[getter]
     fn thigh(&self) -> f64 {
         self.inner.thigh
     }
-    /// Shank length [m].
+    /// Shank length in [m].
     #[getter]
     fn shank(&self) -> f64 {
         self.inner.shank
     }
-    /// Ankle point height above the sole [m].
+    /// Height of the ankle point above the sole in [m].
     #[getter]
     fn ankle_height(&self) -> f64 {
         self.inner.ankle_height
     }
 
-    /// Inverse kinematics: sole point(s) `foot` (3,) or (n, 3) [m] relative to the
-    /// pelvis (or world, with `pelvis`), sole flat -> angles (5,) or (n, 5) [rad].
+    /// Inverse kinematics with the sole kept flat and the pelvis upright.
+    ///
+    /// Parameters
+    /// ----------
+    /// foot : array_like, shape (3,) or (n, 3)
+    ///     Sole point(s) in [m], in the pelvis frame (or in the world frame with `pelvis`).
+    /// side : {"left", "right"}
+    ///     Which leg.
+    /// pelvis : array_like, shape (3,) or (n, 3), optional
+    ///     Pelvis position(s) in [m], world frame; the pelvis frame's origin when omitted.
+    ///
+    /// Returns
+    /// -------
+    /// ndarray, shape (5,) or (n, 5)
+    ///     hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll in [rad] (knee >= 0).
+    ///
+    /// Raises
+    /// ------
+    /// dany.DanyError
+    ///     An unreachable target, saying how far out of reach it is [m].
     #[pyo3(signature = (foot, side="left", pelvis=None))]
     fn ik<'py>(
         &self,
@@ -127,8 +160,20 @@ impl PyLegGeometry {
         }
     }
 
-    /// Forward kinematics: angles (5,) or (n, 5) [rad] -> (sole position (3,) or
-    /// (n, 3) [m] in the pelvis frame, rotation (3, 3) or (n, 3, 3)).
+    /// Forward kinematics.
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (5,) or (n, 5)
+    ///     hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll in [rad].
+    /// side : {"left", "right"}
+    ///     Which leg.
+    ///
+    /// Returns
+    /// -------
+    /// tuple of ndarray
+    ///     The sole position (3,) or (n, 3) in [m], pelvis frame, and the sole's rotation
+    ///     matrix (3, 3) or (n, 3, 3).
     #[pyo3(signature = (q, side="left"))]
     fn fk<'py>(
         &self,
@@ -159,7 +204,7 @@ impl PyLegGeometry {
         }
     }
 
-    /// Shortest and longest hip-to-ankle distance [m].
+    /// Shortest and longest hip-to-ankle distance in [m].
     fn reach(&self) -> (f64, f64) {
         self.inner.reach()
     }
@@ -175,7 +220,33 @@ impl PyLegGeometry {
 
 const M: BipedMassModel = BipedMassModel::DANY_WALKER;
 
-/// Point-mass model of the biped [kg], [m].
+/// Point masses of the biped's links, for the multibody ZMP [4.5] (inertias left out).
+///
+/// Links: torso, then thigh, shank, foot of the left leg, then of the right leg. The
+/// defaults are the Dany walker's (1.5 kg in all).
+///
+/// Parameters
+/// ----------
+/// torso_mass : float
+///     Torso and pelvis mass in [kg], > 0; default 0.5.
+/// torso_com : tuple of float
+///     Torso/pelvis centre of mass (x, y, z) in the pelvis frame in [m]; default
+///     (0, 0, 0.06).
+/// thigh_mass : float
+///     Mass of each thigh in [kg], > 0; default 0.2.
+/// thigh_com : float
+///     Thigh centre of mass as a fraction of the thigh length from the hip, in [0, 1];
+///     default 0.5.
+/// shank_mass : float
+///     Mass of each shank in [kg], > 0; default 0.15.
+/// shank_com : float
+///     Shank centre of mass as a fraction of the shank length from the knee, in [0, 1];
+///     default 0.5.
+/// foot_mass : float
+///     Mass of each foot (with its ankle servos) in [kg], > 0; default 0.15.
+/// foot_com : tuple of float
+///     Foot centre of mass (x, y, z) in the foot frame, from the ankle point, in [m];
+///     default (0, 0, -0.02).
 #[pyclass(name = "BipedMassModel", module = "dany._dany", frozen)]
 pub struct PyBipedMassModel {
     pub(crate) inner: BipedMassModel,
@@ -212,19 +283,35 @@ impl PyBipedMassModel {
         Ok(Self { inner: m })
     }
 
-    /// Total mass [kg].
+    /// Total mass in [kg].
     #[getter]
     fn total_mass(&self) -> f64 {
         self.inner.total_mass()
     }
 
-    /// Link masses [kg] (torso, left thigh/shank/foot, right thigh/shank/foot).
+    /// Link masses (7,) in [kg]: torso, left thigh, shank, foot, right thigh, shank, foot.
     #[getter]
     fn masses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_numpy(py, self.inner.masses().to_vec(), &[kin::LINKS])
     }
 
-    /// World link COMs (7, 3) [m] for a pelvis position and both legs' angles.
+    /// The links' centres of mass in the world frame.
+    ///
+    /// Parameters
+    /// ----------
+    /// pelvis : sequence of float
+    ///     Pelvis position (x, y, z) in [m], world frame (pelvis upright).
+    /// left : sequence of float
+    ///     The left leg's 5 joint angles in [rad].
+    /// right : sequence of float
+    ///     The right leg's 5 joint angles in [rad].
+    /// geometry : LegGeometry, optional
+    ///     The leg; the Dany walker's by default.
+    ///
+    /// Returns
+    /// -------
+    /// ndarray, shape (7, 3)
+    ///     Centres of mass in [m], in the order of `masses`.
     #[pyo3(signature = (pelvis, left, right, geometry=None))]
     fn link_coms<'py>(
         &self,
@@ -247,7 +334,21 @@ impl PyBipedMassModel {
     }
 }
 
-/// Joint angles of both legs along a gait every `dt` [s].
+/// Joint angles of both legs along a gait, by inverse kinematics.
+///
+/// Parameters
+/// ----------
+/// gait : Gait
+///     The walk.
+/// dt : float
+///     Sampling period in [s], > 0.
+/// geometry : LegGeometry, optional
+///     The leg; the Dany walker's by default.
+///
+/// Returns
+/// -------
+/// dict of str to ndarray
+///     ``t`` (T,) [s], ``left`` (T, 5) and ``right`` (T, 5) [rad].
 #[pyfunction]
 #[pyo3(signature = (gait, dt=0.01, geometry=None))]
 fn gait_joint_angles<'py>(

@@ -22,9 +22,8 @@ fn load(path: &Path) -> PyResult<RobotFile> {
     RobotFile::from_toml(&text, &path.display().to_string()).map_err(robot_err)
 }
 
-/// The default robot's file as TOML on these ports; with `path`, that file read, with
-/// new servo `offsets` \[rad\] or sensor `calibration` (one dict per channel: zero, gain,
-/// quadratic) if given, checked and written back as TOML. See `dany.robot`.
+/// The default robot file as TOML on these ports; with ``path``, that file (checked),
+/// with new servo ``offsets`` [rad] or sensor ``calibration`` if given. See ``dany.robot``.
 #[pyfunction]
 #[pyo3(signature = (path=None, bus_port="/dev/ttyUSB0", sensor_port="/dev/ttyACM0", offsets=None, calibration=None))]
 fn robot_file_toml(
@@ -75,7 +74,7 @@ fn robot_file_toml(
     Ok(file.to_toml())
 }
 
-/// Pings every servo and reads the sensor board. See `dany.robot.check`.
+/// Pings every servo and reads the sensor board. See ``dany.robot.check``.
 #[pyfunction]
 fn robot_check<'py>(py: Python<'py>, robot: PathBuf) -> PyResult<Bound<'py, PyDict>> {
     let file = load(&robot)?;
@@ -132,7 +131,7 @@ fn reason_name(r: &StopReason) -> &'static str {
     }
 }
 
-/// Runs a job on the robot of a file. See `dany.robot.run`.
+/// Runs a job on the robot of a robot file. See ``dany.robot.run``.
 #[pyfunction]
 #[pyo3(signature = (robot, job="balance", duration=None, settings=None, status=None))]
 fn robot_run<'py>(
@@ -204,7 +203,7 @@ fn robot_run<'py>(
     Ok(d)
 }
 
-/// Replays a robot log's inputs through the job's controller. See `dany.robot.replay`.
+/// Replays a robot log's inputs through the job's controller. See ``dany.robot.replay``.
 #[pyfunction]
 #[pyo3(signature = (log, robot, job="balance", settings=None))]
 fn robot_replay<'py>(
@@ -236,8 +235,8 @@ fn robot_replay<'py>(
     Ok(d)
 }
 
-/// The mean ADC codes (board channel order) of `frames` frames of the sensor board alone
-/// (the servo bus is not opened). See `dany calibrate sensors`.
+/// The mean ADC codes [-] (board channel order) of ``frames`` frames of the sensor board
+/// alone (the servo bus is not opened).
 #[pyfunction]
 #[pyo3(signature = (robot, frames=50))]
 fn robot_sensor_codes(py: Python<'_>, robot: PathBuf, frames: u32) -> PyResult<Vec<f64>> {
@@ -261,8 +260,8 @@ fn robot_sensor_codes(py: Python<'_>, robot: PathBuf, frames: u32) -> PyResult<V
     .map_err(robot_err)
 }
 
-/// One sensor-board frame's bytes (the Rust encoder; `board/dany_board.c` is the same in
-/// C). See `docs/hardware.md`.
+/// One sensor-board frame (40 bytes): sequence number, six ADC codes, flags, and the
+/// IMU (roll, pitch [rad], gyro x, y, z [rad/s]) or None. See ``docs/hardware.md``.
 #[pyfunction]
 #[pyo3(signature = (seq, codes, flags=0, imu=None))]
 fn board_frame<'py>(
@@ -288,14 +287,45 @@ fn board_frame<'py>(
     pyo3::types::PyBytes::new(py, &f.encode())
 }
 
-/// The host's request for one sensor frame.
+/// The host's 6-byte request for one sensor frame.
 #[pyfunction]
 fn board_request(py: Python<'_>) -> Bound<'_, pyo3::types::PyBytes> {
     pyo3::types::PyBytes::new(py, &dany_robot::board::REQUEST)
 }
 
-/// The default robot simulated in real time behind two pseudo-terminals. See
-/// `dany.robot.VirtualRobot`.
+/// The default robot simulated in real time behind two pseudo-terminals: the servo end
+/// of the Dynamixel protocol 2.0 bus and the sensor board, wired as the robot file says.
+///
+/// The simulation starts when a servo's torque is switched on. Use as a context manager,
+/// or call :meth:`stop`.
+///
+/// Parameters
+/// ----------
+/// robot : str or path
+///     The robot file (servo ids, directions, offsets, the sensor order and calibration).
+/// floor : str
+///     ``"flat"``, ``"slope"`` (fixed, ``angle``) or ``"tilt"`` (the tilting floor: to
+///     +angle, hold, to -angle, hold, back to 0).
+/// angle : float
+///     Slope or largest tilt in [rad].
+/// axis : str
+///     Tilt axis, ``"x"`` (frontal plane) or ``"y"``.
+/// ramp : float
+///     Tilt ramp time in [s].
+/// hold : float
+///     Tilt hold time in [s].
+/// settle : float
+///     Time before the floor moves in [s].
+/// noise_n : float
+///     Sensor noise standard deviation in [N] (0: the settings file's).
+/// seed : int
+///     Noise seed.
+/// unplug_board_at : float, optional
+///     Simulated time in [s] from which the sensor board stops answering.
+/// corrupt_board_every : int, optional
+///     Every n-th sensor frame [-] is sent with one byte flipped (a noisy line).
+/// settings : str or path, optional
+///     A settings TOML whose ``[sim]`` and ``[sensor]`` replace the defaults.
 #[pyclass(name = "VirtualRobot", module = "dany._dany")]
 struct PyVirtualRobot {
     inner: Option<VirtualRobot>,
@@ -417,7 +447,8 @@ impl PyVirtualRobot {
         self.running().map(|v| v.sensor_port().to_string())
     }
 
-    /// The current status as a dict.
+    /// The status: time_s, torque (per servo), fallen, base_m, served, refused, parse_errors,
+    /// frames, late_steps, error.
     fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         match &self.inner {
             Some(v) => status_dict(py, &v.status()),

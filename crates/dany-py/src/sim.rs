@@ -103,7 +103,7 @@ impl Controller for PyController {
     }
 }
 
-/// The Dany walker simulator (rapier3d), see `dany.sim.Simulation` for the documentation.
+/// The Dany walker simulator (rapier3d); documented in ``dany.sim.Simulation``.
 #[pyclass(name = "Simulation", module = "dany._dany", subclass)]
 pub struct PySimulation {
     sim: Inner,
@@ -362,7 +362,7 @@ impl PySimulation {
         each!(&self.sim, s => s.sensor_names().iter().map(|n| n.to_string()).collect())
     }
 
-    /// Names of the feet (links with sensors).
+    /// Names of the feet.
     #[getter]
     fn foot_names(&self) -> Vec<String> {
         let r = self.robot();
@@ -384,7 +384,7 @@ impl PySimulation {
         self.robot().total_mass()
     }
 
-    /// Leg geometry read from the model: dict hip_y, thigh, shank, ankle_height [m].
+    /// hip_y, thigh, shank, ankle_height [m] from the model.
     fn leg_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let g = self.robot().leg_geometry().py()?;
         let d = PyDict::new(py);
@@ -395,7 +395,7 @@ impl PySimulation {
         Ok(d)
     }
 
-    /// Sensor contact points in their foot frames, shape (n_sensors, 3) [m].
+    /// Sensor contact points in their foot frames, shape (n, 3) [m].
     fn sensor_points_local<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let v: Vec<f64> = match &self.sim {
             Inner::D3(sim) => sim
@@ -435,49 +435,49 @@ impl PySimulation {
         arr(py, each!(&self.sim, s => s.joint_velocities()))
     }
 
-    /// Commanded joint targets [rad].
+    /// Joint targets [rad].
     #[getter]
     fn targets<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr(py, each!(&self.sim, s => s.targets()))
     }
 
-    /// Servo torques from the servo law [N m].
+    /// Servo torques [N m].
     #[getter]
     fn torques<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr(py, each!(&self.sim, s => s.joint_torques()))
     }
 
-    /// Sensor readings after the sensor model [N].
+    /// Sensor readings [N].
     #[getter]
     fn sensor_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr(py, each!(&self.sim, s => s.sensor_forces()))
     }
 
-    /// True normal contact forces at the sensors [N].
+    /// True normal contact forces [N].
     #[getter]
     fn true_sensor_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr(py, each!(&self.sim, s => s.true_sensor_forces()))
     }
 
-    /// True centre of mass (x, y, z) [m].
+    /// True centre of mass [m].
     #[getter]
     fn com(&self) -> [f64; 3] {
         each!(&self.sim, s => s.com())
     }
 
-    /// Combined ZMP (x, y) from the readings [m], or None without load.
+    /// Combined ZMP (x, y) [m].
     #[getter]
     fn zmp(&self) -> Option<[f64; 2]> {
         each!(&self.sim, s => s.zmp())
     }
 
-    /// Lateral total [4.10] [m], or None.
+    /// Lateral total [4.10] [m].
     #[getter]
     fn lateral_total(&self) -> Option<f64> {
         each!(&self.sim, s => s.lateral_total())
     }
 
-    /// Support polygon margin of the ZMP [m] (positive inside), or None.
+    /// ZMP margin inside the support polygon [m].
     #[getter]
     fn support_margin(&self) -> Option<f64> {
         each!(&self.sim, s => s.support_margin())
@@ -489,13 +489,13 @@ impl PySimulation {
         each!(&self.sim, s => s.fallen())
     }
 
-    /// Base position [m] and orientation quaternion (w, x, y, z).
+    /// Base position [m] and quaternion (w, x, y, z).
     #[getter]
     fn base_pose(&self) -> ([f64; 3], [f64; 4]) {
         each!(&self.sim, s => s.base_pose())
     }
 
-    /// Torso IMU: dict orientation (w, x, y, z), roll, pitch, yaw [rad], angular_velocity [rad/s].
+    /// Torso IMU reading.
     fn imu<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let i = each!(&self.sim, s => s.imu());
         let d = PyDict::new(py);
@@ -507,7 +507,13 @@ impl PySimulation {
         Ok(d)
     }
 
-    /// Sets joint targets [rad] from an array of all of them or a dict name -> target.
+    /// Sets the servos' position targets.
+    ///
+    /// Parameters
+    /// ----------
+    /// targets : array_like or dict of str to float
+    ///     All targets in the order of `joint_names`, or some of them by joint name, in
+    ///     [rad]; finite.
     fn set_targets(&mut self, targets: &Bound<'_, PyAny>) -> PyResult<()> {
         if let Ok(map) = targets.cast::<PyDict>() {
             for (k, v) in map.iter() {
@@ -529,8 +535,21 @@ impl PySimulation {
         each!(&mut self.sim, s => s.set_targets(&v)).py()
     }
 
-    /// Schedules a push: `force` (world) [N] at `point` (link frame) [m] of `link`, from
-    /// `start` [s] (default now) for `duration` [s].
+    /// Schedules a push: a constant force on a link for a while.
+    ///
+    /// Parameters
+    /// ----------
+    /// link : str
+    ///     Name of the pushed link (see `link_names`).
+    /// force : sequence of float
+    ///     The force (x, y, z) in [N], world frame.
+    /// duration : float
+    ///     How long it acts, in [s], > 0.
+    /// start : float, optional
+    ///     When it starts, simulated time in [s]; now when omitted.
+    /// point : sequence of float
+    ///     Point of application (x, y, z) in the link frame in [m]; the link's origin by
+    ///     default.
     #[pyo3(signature = (link, force, duration, start=None, point=vec![0.0, 0.0, 0.0]))]
     fn push(
         &mut self,
@@ -564,7 +583,12 @@ impl PySimulation {
         each!(&mut self.sim, s => s.add_push(push)).py()
     }
 
-    /// Advances `n` physics steps without a controller (targets stay as set).
+    /// Advances physics steps without a controller (the targets stay as set).
+    ///
+    /// Parameters
+    /// ----------
+    /// n : int
+    ///     Number of physics steps of `dt` [s] each, >= 0 (0 does nothing).
     #[pyo3(signature = (n=1))]
     fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<()> {
         let n = crate::errors::count("n", n, 0)?;
@@ -578,11 +602,7 @@ impl PySimulation {
         .py()
     }
 
-    /// Runs for `duration` [s]. `controller`: None or "hold" (hold the current targets), or
-    /// a callable taking a dict of the tick's inputs and returning targets (array or dict)
-    /// or None. `progress`: a callable taking the fraction done (0..1), called about 100
-    /// times; returning False stops the run, raising stops it and re-raises. Returns the
-    /// run statistics as a dict.
+    /// Runs for `duration` [s] with a controller.
     #[pyo3(signature = (duration, controller=None, progress=None))]
     fn run<'py>(
         &mut self,
@@ -634,14 +654,33 @@ impl PySimulation {
         Ok(d)
     }
 
-    /// The log as a dict of 1-D numpy arrays (column name -> values).
+    /// The log as a dict of arrays, one row per log period.
+    ///
+    /// Columns: ``time`` [s]; the base pose ``base_x|y|z`` [m], ``base_qw|qx|qy|qz``; the
+    /// IMU ``imu_roll|pitch|yaw`` [rad], ``imu_wx|wy|wz`` [rad/s]; per joint ``q/<joint>``
+    /// [rad], ``qd/<joint>`` [rad/s], ``target/<joint>`` [rad], ``torque/<joint>`` [N m];
+    /// per sensor the force [N]; each foot's centre of pressure [4.9], the lateral total
+    /// [4.10], the combined and the true ZMP, the true COM [m], the support margin [m];
+    /// the floor angle ``floor_roll``, ``floor_pitch`` [rad]; per link its origin
+    /// ``link/<link>/x|y|z`` [m] and orientation ``link/<link>/qw|qx|qy|qz``. In the planar
+    /// models the out-of-plane coordinates are 0, except the link origins, which keep their
+    /// home out-of-plane coordinate. Also per sensor ``sensor_x|y|z/<sensor>`` (contact
+    /// point, world) [m], and ``wrench_zmp_x|y`` (the ZMP [4.1]-[4.4] of the true contact
+    /// forces with friction) [m].
     fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         log_dict(py, each!(&self.sim, s => s.log()))
     }
 
-    /// The robot's physical state: dict of base_position [m], base_orientation (w, x, y, z),
-    /// base_linear_velocity [m/s] (of the base frame's origin), base_angular_velocity
-    /// [rad/s] (world frame), joint_positions [rad], joint_velocities [rad/s].
+    /// The robot's physical state.
+    ///
+    /// Returns
+    /// -------
+    /// dict of str to ndarray
+    ///     ``base_position`` (3,) [m] and ``base_orientation`` (4,) quaternion (w, x, y, z)
+    ///     of the base link's frame; ``base_linear_velocity`` (3,) [m/s], the velocity of
+    ///     that frame's origin, and ``base_angular_velocity`` (3,) [rad/s], world frame;
+    ///     ``joint_positions`` [rad] and ``joint_velocities`` [rad/s] in the order of
+    ///     `joint_names`. In a planar model the out-of-plane components are 0.
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let st = each!(&self.sim, s => s.state());
@@ -655,16 +694,42 @@ impl PySimulation {
         Ok(d)
     }
 
-    /// Places the robot in `state` (a dict as `state` gives; missing keys keep their
-    /// current values); `hold`: the servos' targets become the joint positions.
+    /// Places the robot in a state.
+    ///
+    /// Parameters
+    /// ----------
+    /// state : dict of str to array_like
+    ///     Keys of `state`, values in [m], [m/s], [rad], [rad/s] (missing keys keep their
+    ///     current values). The quaternion must be
+    ///     of unit norm (within 1e-3), the joint positions within the joints' limits; in a
+    ///     planar model the position and velocities must lie in the plane and the rotation
+    ///     turn about its normal.
+    /// hold : bool
+    ///     The servos' targets become the joint positions (otherwise they stay as set).
+    ///
+    /// Raises
+    /// ------
+    /// dany.DanyError
+    ///     Naming the key (and the joint) and the accepted range; the 3D model with
+    ///     ``joints="impulse"`` refuses to have its state set.
     #[pyo3(signature = (state, hold=true))]
     fn set_state(&mut self, state: &Bound<'_, PyDict>, hold: bool) -> PyResult<()> {
         let st = self.state_from(state)?;
         each!(&mut self.sim, s => s.set_state(&st, hold)).py()
     }
 
-    /// Starts over: time 0, an empty log, no pushes, the sensor filters and noise from the
-    /// seed, the robot at home (or in `state`, with `hold` as in `set_state`).
+    /// Starts over with the same model and settings.
+    ///
+    /// Time 0, an empty log, no pushes, the sensor filters and noise from the seed, the
+    /// robot at home, or in `state` (see `set_state`).
+    ///
+    /// Parameters
+    /// ----------
+    /// state : dict of str to array_like, optional
+    ///     The start state, as `set_state` takes it (values in [m], [m/s], [rad],
+    ///     [rad/s]); the home pose when omitted.
+    /// hold : bool
+    ///     As in `set_state`.
     #[pyo3(signature = (state=None, hold=true))]
     fn reset(&mut self, state: Option<&Bound<'_, PyDict>>, hold: bool) -> PyResult<()> {
         let fresh = match &self.sim {
@@ -690,7 +755,13 @@ impl PySimulation {
         Ok(())
     }
 
-    /// Saves everything that evolves (see `restore`): a `Snapshot`.
+    /// Saves everything that evolves, to go back to with `restore`.
+    ///
+    /// Returns
+    /// -------
+    /// Snapshot
+    ///     The rapier world with its contacts, the sensor filters and noise generator, the
+    ///     servos' targets, pushes and the log (not a Python controller's own state).
     fn snapshot(&self) -> PySnapshot {
         PySnapshot(match &self.sim {
             Inner::D3(s) => SnapshotInner::D3(s.snapshot()),
@@ -698,8 +769,12 @@ impl PySimulation {
         })
     }
 
-    /// Goes back to `snapshot` (taken from a simulation of the same model kind): running on
-    /// repeats the saved run bit for bit.
+    /// Goes back to a snapshot: running on repeats the saved run bit for bit.
+    ///
+    /// Parameters
+    /// ----------
+    /// snapshot : Snapshot
+    ///     From `snapshot` of a simulation of the same model kind (3D or planar).
     fn restore(&mut self, snapshot: &PySnapshot) -> PyResult<()> {
         match (&mut self.sim, &snapshot.0) {
             (Inner::D3(s), SnapshotInner::D3(snap)) => s.restore(snap),
@@ -719,14 +794,15 @@ impl PySimulation {
         rows3(py, each!(&self.sim, s => s.sensor_positions()))
     }
 
-    /// The floor's force on each sensor over the last step (normal and friction), world
-    /// frame, shape (n_sensors, 3) [N].
+    /// The floor's force on each sensor over the last step, shape (n_sensors, 3) [N].
+    ///
+    /// World frame: the normal force (`true_sensor_forces` is its size) plus friction.
     #[getter]
     fn contact_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         rows3(py, each!(&self.sim, s => s.contact_forces()))
     }
 
-    /// The foot of each sensor (names from `foot_names`), in the order of `sensor_names`.
+    /// The foot (a name of `foot_names`) of each sensor, in the order of `sensor_names`.
     #[getter]
     fn sensor_feet(&self) -> Vec<String> {
         let feet = self.foot_names();
@@ -736,8 +812,13 @@ impl PySimulation {
             .collect()
     }
 
-    /// Each foot's ground-reaction wrench from its sensors' contact forces: dict foot name
-    /// -> (force [N], moment about the world origin [N m]), world frame.
+    /// Each foot's ground-reaction wrench from its sensors' contact forces.
+    ///
+    /// Returns
+    /// -------
+    /// dict of str to (ndarray, ndarray)
+    ///     Foot name -> (force (3,) [N], moment about the world origin (3,) [N m]), world
+    ///     frame.
     fn foot_wrenches<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for (k, name) in self.foot_names().iter().enumerate() {
@@ -747,14 +828,25 @@ impl PySimulation {
         Ok(d)
     }
 
-    /// The ZMP [4.1]-[4.4] of the true contact forces (with friction) on the plane z = 0,
-    /// (x, y) [m], or None without load.
+    /// The ZMP [4.1]-[4.4] on the plane z = 0 of the true contact forces with friction.
+    ///
+    /// (x, y) [m], or None without load; on a flat floor the true centre of pressure.
     #[getter]
     fn wrench_zmp(&self) -> Option<[f64; 2]> {
         each!(&self.sim, s => s.wrench_zmp())
     }
 
-    /// The pose now of link `name`: position [m] and quaternion (w, x, y, z), world frame.
+    /// The pose of a link now.
+    ///
+    /// Parameters
+    /// ----------
+    /// name : str
+    ///     A name of `link_names`.
+    ///
+    /// Returns
+    /// -------
+    /// (list of float, list of float)
+    ///     Position (x, y, z) [m] and quaternion (w, x, y, z), world frame.
     fn link_pose(&self, name: &str) -> PyResult<([f64; 3], [f64; 4])> {
         let i = self.robot().link_index(name).py()?;
         let p = each!(&self.sim, s => s.link_pose(i));
@@ -768,7 +860,9 @@ fn rows3<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>>
     crate::arrays::to_numpy(py, v, &[rows.len(), 3])
 }
 
-/// A saved state of a `Simulation` (`Simulation.snapshot()`, `Simulation.restore()`).
+/// A saved state of a `Simulation` (`Simulation.snapshot`, `Simulation.restore`).
+///
+/// Not built directly: calling ``Snapshot()`` raises TypeError.
 #[pyclass(name = "Snapshot", module = "dany._dany", frozen)]
 pub struct PySnapshot(SnapshotInner);
 
@@ -892,7 +986,7 @@ impl PySimulation {
     }
 }
 
-/// The text of a built-in robot model (URDF with the Dany extension). See `dany.models`.
+/// The URDF text of a built-in robot model. See ``dany.models``.
 #[pyfunction]
 #[pyo3(signature = (name="dany_walker"))]
 fn model_urdf(name: &str) -> PyResult<&'static str> {

@@ -63,7 +63,23 @@ fn side_name(s: Side) -> &'static str {
     }
 }
 
-/// Coefficients a_0..a_n of the polynomial through (x[i], y[i]) [4.45]-[4.51].
+/// Coefficients a_0..a_n of the polynomial through the points (x[i], y[i]) [4.45]-[4.51].
+///
+/// Solved by Newton divided differences (not by inverting the Vandermonde matrix [4.48]).
+/// The chapter's example [4.50]: ``interpolate([0, 1, 2, 3], [2, 1, 0, 5])`` gives
+/// ``[2, 1, -3, 1]``.
+///
+/// Parameters
+/// ----------
+/// x : sequence of float
+///     The n+1 nodes, e.g. times in [s]; distinct and finite.
+/// y : sequence of float
+///     The values at the nodes, e.g. positions in [m]; as many as `x`.
+///
+/// Returns
+/// -------
+/// ndarray, shape (n+1,)
+///     a_0..a_n, lowest degree first (units of y / x^k).
 #[pyfunction]
 fn interpolate<'py>(py: Python<'py>, x: Vec<f64>, y: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
     let a = tr::interpolate_vec(&x, &y).py()?;
@@ -71,7 +87,19 @@ fn interpolate<'py>(py: Python<'py>, x: Vec<f64>, y: Vec<f64>) -> PyResult<Bound
     to_numpy(py, a, &[n])
 }
 
-/// Evaluates the polynomial with coefficients a_0..a_n at x (Horner).
+/// Horner evaluation of a_0 + a_1 x + ... + a_n x^n.
+///
+/// Parameters
+/// ----------
+/// coefficients : sequence of float
+///     a_0..a_n, lowest degree first (as from :func:`interpolate`) [units of y / x^k].
+/// x : float or array_like
+///     Where to evaluate, in the unit of the nodes (e.g. [s]).
+///
+/// Returns
+/// -------
+/// float or ndarray
+///     The polynomial's values, shaped like `x`.
 #[pyfunction]
 fn polyval<'py>(
     py: Python<'py>,
@@ -82,7 +110,32 @@ fn polyval<'py>(
     map_t(py, x, move |v| tr::evaluate(&coefficients, v))
 }
 
-/// Hip height z_h(t) [4.55].
+/// Hip height over the single-support phase, a cubic [4.52]-[4.55].
+///
+/// [4.53]'s printed "z_zhs, z_zhe" are the end velocities v_zhs, v_zhe. Held constant
+/// outside [0, t_s].
+///
+/// Parameters
+/// ----------
+/// t : float or array_like
+///     Time from the start of the step (the chapter's t - kT) in [s].
+/// z_hs : float
+///     Hip height at lift-off (t = 0) in [m].
+/// z_he : float
+///     Hip height at touch-down (t = t_s) in [m].
+/// v_zhs : float
+///     Vertical hip velocity at lift-off in [m/s].
+/// v_zhe : float
+///     Vertical hip velocity at touch-down in [m/s].
+/// t_s : float
+///     Single-support period T_s in [s], > 0.
+/// derivative : int
+///     0 position [m], 1 velocity [m/s], 2 acceleration [m/s^2].
+///
+/// Returns
+/// -------
+/// float or ndarray
+///     z_h (or its derivative), shaped like `t`.
 #[pyfunction]
 #[pyo3(signature = (t, *, z_hs, z_he, v_zhs, v_zhe, t_s, derivative=0))]
 #[allow(clippy::too_many_arguments)]
@@ -108,7 +161,40 @@ fn hip_z<'py>(
     map_t(py, t, move |x| c.eval(x, d))
 }
 
-/// Hip forward position x_h(t) [4.56]-[4.57] (E8).
+/// Hip forward position, two cubic pieces joined at T_1 [4.56]-[4.57].
+///
+/// The first piece starts at (x_hs, v_xhs, a0) and reaches x_hl at T_1; the second is
+/// the cubic Hermite from (x_hl, v_xhl) at T_1 to (x_he, v_xhe) at T_p, v_xhl being the
+/// first piece's velocity at T_1 (erratum E8: the printed [4.57] misses the end-velocity
+/// term and fails its own end conditions). Held constant outside [0, t_p].
+///
+/// Parameters
+/// ----------
+/// t : float or array_like
+///     Time from the start of the step in [s].
+/// x_hs : float
+///     Hip x at lift-off in [m].
+/// x_hl : float
+///     Hip x at T_1 in [m].
+/// x_he : float
+///     Hip x at T_p in [m].
+/// v_xhs : float
+///     Hip forward velocity at lift-off in [m/s].
+/// v_xhe : float
+///     Hip forward velocity at T_p in [m/s].
+/// a0 : float
+///     Hip forward acceleration at lift-off in [m/s^2].
+/// t1 : float
+///     End of the first piece T_1 in [s], in (0, t_p).
+/// t_p : float
+///     End of the second piece T_p in [s], > 0.
+/// derivative : int
+///     0 position [m], 1 velocity [m/s], 2 acceleration [m/s^2].
+///
+/// Returns
+/// -------
+/// float or ndarray
+///     x_h (or its derivative), shaped like `t`.
 #[pyfunction]
 #[pyo3(signature = (t, *, x_hs, x_hl, x_he, v_xhs, v_xhe, a0, t1, t_p, derivative=0))]
 #[allow(clippy::too_many_arguments)]
@@ -140,7 +226,25 @@ fn hip_x<'py>(
     map_t(py, t, move |x| c.eval(x, d))
 }
 
-/// Swing-foot forward position x_f(t) [4.60].
+/// Swing-foot forward position, a cubic at rest at both ends [4.58]-[4.60].
+///
+/// Parameters
+/// ----------
+/// t : float or array_like
+///     Time from the start of the step in [s].
+/// x_fs : float
+///     Foot x at lift-off in [m].
+/// x_fe : float
+///     Foot x at touch-down in [m].
+/// t_s : float
+///     Single-support period T_s in [s], > 0.
+/// derivative : int
+///     0 position [m], 1 velocity [m/s], 2 acceleration [m/s^2].
+///
+/// Returns
+/// -------
+/// float or ndarray
+///     x_f (or its derivative), shaped like `t`.
 #[pyfunction]
 #[pyo3(signature = (t, *, x_fs, x_fe, t_s, derivative=0))]
 fn foot_x<'py>(
@@ -156,7 +260,29 @@ fn foot_x<'py>(
     map_t(py, t, move |x| c.eval(x, d))
 }
 
-/// Swing-foot height z_f(t) [4.61].
+/// Swing-foot height, two cubic pieces with the apex z_fm at T_m [4.61].
+///
+/// Parameters
+/// ----------
+/// t : float or array_like
+///     Time from the start of the step in [s].
+/// z_fs : float
+///     Foot height at lift-off in [m].
+/// z_fm : float
+///     Apex height in [m].
+/// z_fe : float
+///     Foot height at touch-down in [m].
+/// t_m : float
+///     Time of the apex T_m in [s], in (0, t_s).
+/// t_s : float
+///     Single-support period T_s in [s], > 0.
+/// derivative : int
+///     0 position [m], 1 velocity [m/s], 2 acceleration [m/s^2].
+///
+/// Returns
+/// -------
+/// float or ndarray
+///     z_f (or its derivative), shaped like `t`.
 #[pyfunction]
 #[pyo3(signature = (t, *, z_fs, z_fm, z_fe, t_m, t_s, derivative=0))]
 #[allow(clippy::too_many_arguments)]
@@ -185,7 +311,66 @@ fn foot_z<'py>(
 /// The default gait of `Gait()`: the walk's (the `[gait]` of `dany config`), one source for both.
 const G: GaitParams = dany_sim::walk::WalkParams::DANY_WALKER_GAIT;
 
-/// A planned walk (see dany_core::trajectory::Gait).
+/// A planned walk: N alternating steps with double-support joins (section 5.6).
+///
+/// Each step is a single support of T_s with the chapter's cubics ([4.55]-[4.61]) and a
+/// double support of T - T_s that shifts the weight sideways onto the next stance foot
+/// and holds. The defaults are the default walk of the Dany walker (10 steps of 3 cm), the
+/// ``[gait]`` of ``dany config`` (`dany.config.defaults()`).
+///
+/// Parameters
+/// ----------
+/// step_length : float
+///     Step length L_s in [m], > 0 (distance between successive foot placements);
+///     default 0.03.
+/// period : float
+///     Step period T in [s], > 0; default 1.8.
+/// t_s : float
+///     Single-support period T_s in [s], in (0, T); default 0.8.
+/// t_p : float
+///     End of the hip's second forward piece T_p in [s], in (0, T] [4.56]; default 0.8.
+/// t1 : float
+///     End of the hip's first forward piece T_1 in [s], in (0, T_p); default 0.4.
+/// t_m : float
+///     Time of the swing foot's apex T_m in [s], in (0, T_s) [4.61]; default 0.4.
+/// z_fm : float
+///     Apex height of the swing foot in [m], > 0; default 0.012.
+/// v_xhs : float
+///     Hip forward velocity at lift-off in [m/s]; default 0.02.
+/// v_xhe : float
+///     Hip forward velocity at T_p in [m/s]; default 0.02.
+/// a0 : float
+///     Hip forward acceleration at lift-off in [m/s^2]; default 0.
+/// hip_x_start : float
+///     Hip x ahead of the stance foot at lift-off (x_hs - x_stance) in [m]; default 0.015.
+/// hip_x_mid : float
+///     Hip x ahead of the stance foot at T_1 (x_hl - x_stance) in [m]; default 0.02.
+/// hip_x_end : float
+///     Hip x ahead of the stance foot at T_p (x_he - x_stance) in [m]; default 0.025.
+/// hip_height : float
+///     Hip (pelvis origin) height above the ground in [m], > 0, constant ([4.55] with
+///     z_hs = z_he and zero end velocities); default 0.19.
+/// lateral_shift : float
+///     In single support the pelvis is at this multiple of the stance foot's y [-], in
+///     [0, 3]; default 1.5.
+/// foot_spacing : float
+///     Distance between the feet's centre lines in y in [m], > 0; default 0.08.
+/// steps : int
+///     Number of steps N >= 1; default 10.
+/// first_stance : {"left", "right"}
+///     The foot that stands during the first step; default "left".
+/// t_start : float
+///     Initial double support (the first weight shift) in [s], > `t_hold`; default 1.
+/// t_end : float
+///     Final double support after the last step in [s], > 0; default 0.5.
+/// t_hold : float
+///     Hold at the end of each weight shift, before lift-off, in [s], in
+///     [0, min(t_start, T - T_s)); default 0.2.
+///
+/// Raises
+/// ------
+/// dany.DanyError
+///     A parameter out of its range (the message names it and the range).
 #[pyclass(name = "Gait", module = "dany._dany", frozen)]
 pub struct PyGait {
     pub(crate) inner: Gait,
@@ -330,7 +515,12 @@ impl PyGait {
         })
     }
 
-    /// The `[gait]` of a settings file (TOML, read over the defaults and checked).
+    /// The ``[gait]`` of a settings file (read over the defaults and checked).
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str
+    ///     The TOML file (the format of ``dany config``; ``dany design`` saves it).
     #[staticmethod]
     fn from_toml(path: std::path::PathBuf) -> PyResult<Self> {
         let config = crate::config::load(Some(&path))?;
@@ -339,8 +529,12 @@ impl PyGait {
         })
     }
 
-    /// A settings file with this gait as its `[gait]` (the other sections the defaults),
-    /// written to `path` if given; returns the text.
+    /// A settings file with this gait as its ``[gait]``, the other sections the defaults.
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str, optional
+    ///     Where to write it; the text is returned either way.
     #[pyo3(signature = (path=None))]
     fn to_toml(&self, path: Option<std::path::PathBuf>) -> PyResult<String> {
         let config = dany_sim::config::Config {
@@ -355,19 +549,34 @@ impl PyGait {
         Ok(text)
     }
 
-    /// Total duration [s].
+    /// Total duration of the walk in [s].
     #[getter]
     fn duration(&self) -> f64 {
         self.inner.duration()
     }
 
-    /// The parameters as a dict.
+    /// The parameters as a dict (the constructor's keywords).
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         params_dict(py, self.inner.params())
     }
 
-    /// Samples at the times `t` [s] (a float or a 1-D array).
+    /// Samples the walk at given times.
+    ///
+    /// Parameters
+    /// ----------
+    /// t : float or array_like, shape (T,)
+    ///     Times from the start of the walk in [s].
+    /// derivative : int
+    ///     0 positions [m], 1 velocities [m/s], 2 accelerations [m/s^2].
+    ///
+    /// Returns
+    /// -------
+    /// dict of str to ndarray
+    ///     ``t`` (T,) [s]; ``hip``, ``left_foot``, ``right_foot`` (T, 3) [m] (world
+    ///     frame); ``phase`` (T,) (0 double support, 1 left foot standing, 2 right foot
+    ///     standing); ``zmp_ref`` (T, 2) [m], the planned ZMP set point; ``step`` (T,),
+    ///     the step index (-1 before the first).
     #[pyo3(signature = (t, derivative=0))]
     fn sample<'py>(
         &self,
@@ -379,7 +588,19 @@ impl PyGait {
         samples_dict(py, &self.inner, time_vec(t)?, d)
     }
 
-    /// Samples every `dt` [s] from 0 to the duration.
+    /// Samples the walk every `dt` from 0 to its duration.
+    ///
+    /// Parameters
+    /// ----------
+    /// dt : float
+    ///     Sampling period in [s], > 0.
+    /// derivative : int
+    ///     0 positions [m], 1 velocities [m/s], 2 accelerations [m/s^2].
+    ///
+    /// Returns
+    /// -------
+    /// dict of str to ndarray
+    ///     As for :meth:`sample`.
     #[pyo3(signature = (dt, derivative=0))]
     fn grid<'py>(&self, py: Python<'py>, dt: f64, derivative: u32) -> PyResult<Bound<'py, PyDict>> {
         let d = self::derivative(derivative)?;
@@ -434,7 +655,38 @@ fn model_of(m: Option<PyRef<'_, crate::kinematics::PyBipedMassModel>>) -> BipedM
     m.map_or(BipedMassModel::DANY_WALKER, |m| m.inner)
 }
 
-/// Chooses among candidate gaits by the ZMP criterion (section 5.6 step 3).
+/// Chooses the gaits that keep the ZMP criterion [4.8] (section 5.6, step 3).
+///
+/// Each candidate's multibody ZMP [4.5]-[4.6] (point-mass links through the leg's
+/// inverse kinematics) is computed along the whole walk and compared with the support
+/// polygon of the feet in contact.
+///
+/// Parameters
+/// ----------
+/// candidates : sequence of dict of str to float
+///     Each a dict of some of ``period``, ``t_s``, ``t_p``, ``t1``, ``t_m`` [s],
+///     ``z_fm``, ``step_length`` [m], ``v_xhs``, ``v_xhe`` [m/s]; the rest from `base`.
+/// base : Gait, optional
+///     The gait whose other parameters the candidates share; the default :class:`Gait`.
+/// geometry : LegGeometry, optional
+///     The leg; the Dany walker's by default.
+/// model : BipedMassModel, optional
+///     The link masses; the Dany walker's by default.
+/// dt : float
+///     Sampling period of the check in [s], > 0.
+/// foot_length : float
+///     Sole length in [m], > 0.
+/// foot_width : float
+///     Sole width in [m], > 0.
+/// min_margin : float
+///     Smallest accepted distance of the ZMP inside the polygon in [m].
+///
+/// Returns
+/// -------
+/// dict
+///     ``accepted``: list of dicts ``index``, ``params``, ``worst_margin`` [m],
+///     ``worst_time`` [s], best worst-case margin first; ``rejected``: the same plus
+///     ``reason``.
 #[pyfunction]
 #[pyo3(signature = (candidates, base=None, *, geometry=None, model=None, dt=0.01, foot_length=0.10, foot_width=0.06, min_margin=0.0))]
 #[allow(clippy::too_many_arguments)]
@@ -496,7 +748,27 @@ fn choose_gait<'py>(
     Ok(out)
 }
 
-/// The multibody ZMP of a gait over its walk, with the support-polygon margin.
+/// The multibody ZMP [4.5]-[4.6] of a gait and its support-polygon margin.
+///
+/// Parameters
+/// ----------
+/// gait : Gait
+///     The walk.
+/// geometry : LegGeometry, optional
+///     The leg; the Dany walker's by default.
+/// model : BipedMassModel, optional
+///     The link masses; the Dany walker's by default.
+/// dt : float
+///     Sampling period in [s], > 0.
+/// foot_length : float
+///     Sole length in [m], > 0.
+/// foot_width : float
+///     Sole width in [m], > 0.
+///
+/// Returns
+/// -------
+/// dict of str to ndarray
+///     ``t`` (T,) [s], ``zmp`` (T, 2) [m], ``margin`` (T,) [m] (positive inside).
 #[pyfunction]
 #[pyo3(signature = (gait, *, geometry=None, model=None, dt=0.01, foot_length=0.10, foot_width=0.06))]
 fn gait_zmp<'py>(

@@ -340,7 +340,91 @@ fn walk_setup(
     Ok((p, config))
 }
 
-/// Walks the default robot (Figure 5.21); returns (report dict, log dict of arrays).
+/// The default robot walks in the 3D simulator (Figure 5.21).
+///
+/// The gait's cubics [4.55]-[4.61] through the leg inverse kinematics drive the pitch
+/// joints (with a gravity feed-forward), and the incremental fuzzy PD tracks the lateral
+/// ZMP set point of the gait phase on the roll joints (parallelogram correction).
+///
+/// Parameters
+/// ----------
+/// steps : int, optional
+///     Number of steps (default 10).
+/// step_length : float, optional
+///     Step length in [m] (default 0.03).
+/// balance : bool, optional
+///     Run the balance loop (False: roll joints from the lateral geometry alone); default
+///     from ``[walk]`` (on).
+/// gait : dict, optional
+///     Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
+///     ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``) over ``[gait]``.
+/// gu : float, optional
+///     Fuzzy PD output gain Gu in [rad] per tick (given, inc = Gu / 10); default from
+///     ``[walk.fuzzy_pd]`` (0.004; see ``dany config``).
+/// ge : float, optional
+///     Fuzzy PD error gain Ge in [1/m]; default from ``[walk.fuzzy_pd]`` (50).
+/// gr : float, optional
+///     Fuzzy PD rate gain Gr in [s/m]; default from ``[walk.fuzzy_pd]`` (0.5).
+/// phi_limit : float, optional
+///     Limit of the roll correction in [rad]; default from ``[walk]`` (0.3).
+/// gravity_feedforward : float, optional
+///     Gain of the gravity feed-forward in [-] (0 off, 1 full static torque / stiffness);
+///     default from ``[walk]`` (1).
+/// settle : float, optional
+///     Time to move from the home pose to the gait's first pose in [s]; default from
+///     ``[walk]`` (0.5).
+/// config : str, optional
+///     A settings file (TOML, see `dany.config`) whose ``[gait]``, ``[walk]``, ``[sim]``
+///     and ``[sensor]`` replace the defaults; the keywords above override it.
+/// memory : str
+///     "per_support" (one correction per stance foot, default) or "single".
+/// zmp_frame : str
+///     "feet" (measured relative to the feet, default) or "world".
+/// slope : float
+///     Frontal-plane floor slope in [rad] (0: flat).
+/// seed : int
+///     Sensor-noise seed.
+/// log_period : float, optional
+///     Log period in [s] (default: the controller period, 0.01 s).
+/// progress : callable, optional
+///     Called with the fraction done in [-] about 100 times; returning False stops.
+/// slope_axis : str
+///     Axis of ``slope`` or ``tilt``: "x" (frontal plane, default) or "y" (sagittal).
+/// tilt : float
+///     Amplitude of a slowly tilting floor in [rad] (0: none): 0 -> +tilt -> -tilt -> 0,
+///     starting 1 s after the settle. Exclusive with ``slope``.
+/// tilt_rate : float
+///     Rate of the tilting floor in [rad/s] (default 0.5 deg/s).
+/// noise_std : float
+///     Standard deviation of the force sensors' Gaussian noise in [N] (per 1 ms sample).
+/// sensor_cutoff_hz : float, optional
+///     Cut-off of the sensors' first-order low-pass in [Hz] (None: no filter).
+/// dead_sensors : list of str, optional
+///     Names of sensors that read 0 (e.g. ``["left_toe_out", "right_toe_out"]``).
+/// raw_sensing : bool
+///     Use the raw readings in the balance loop (no swing-foot gating, no dead-sensor
+///     detection), for comparison.
+/// push_impulse : float
+///     Impulse of a horizontal push at the torso's centre of mass in [N s] (0: none).
+/// push_time : float, optional
+///     Start of the push in gait time in [s] (default: mid single support of ``push_step``).
+/// push_step : int, optional
+///     Step whose mid single support is pushed when ``push_time`` is None, in
+///     [0, steps - 1] (default: step 2, or the last step of a shorter walk).
+/// push_direction : str
+///     "left" (+y), "right" (-y), "forward" (+x) or "backward" (-x).
+/// push_duration : float
+///     Duration of the push in [s] (> 0).
+/// model : str or path, optional
+///     Another model file of the robot (a URDF with the Dany walker's joint, foot and
+///     sensor names, e.g. a changed copy of ``dany.models.path()``); default the built-in.
+///
+/// Returns
+/// -------
+/// tuple of (dict, dict)
+///     The report (steps, distance [m], planned_distance [m], fell, fall_time [s],
+///     single_support_inside_share, worst_margin [m], real_time_factor, ...) and the log
+///     (column name -> numpy array).
 #[pyfunction]
 #[pyo3(signature = (*, steps=None, step_length=None, balance=None, gait=None, gu=None, ge=None,
     gr=None, phi_limit=None, gravity_feedforward=None, settle=None, config=None, memory="per_support",
@@ -457,9 +541,53 @@ fn walk<'py>(
     Ok((d, log_dict(py, sim.log())?))
 }
 
-/// Chooses the gait in the loop: walks every candidate (a dict of overrides of period,
-/// t_s, t_p, t1, t_m, z_fm, v_xhs, v_xhe, step_length) and keeps the best worst-case
-/// true-ZMP margin in single support.
+/// Chooses the gait in the loop (section 5.6, step 3).
+///
+/// Every candidate is walked in simulation; among those that do not fall, the one with
+/// the largest worst-case margin of the true ZMP in single support is kept.
+///
+/// Parameters
+/// ----------
+/// candidates : list of dict
+///     Overrides of period [s], t_s [s], t_p [s], t1 [s], t_m [s], z_fm [m],
+///     v_xhs [m/s], v_xhe [m/s], step_length [m].
+/// steps : int, optional
+///     Number of steps of each trial walk (default 10).
+/// step_length : float, optional
+///     Base step length in [m].
+/// balance : bool, optional
+///     Run the balance loop; default from ``[walk]``.
+/// gait : dict, optional
+///     Overrides of the base gait parameters by name.
+/// gu : float, optional
+///     Fuzzy PD output gain Gu in [rad] per tick; default from ``[walk.fuzzy_pd]``.
+/// ge : float, optional
+///     Fuzzy PD error gain Ge in [1/m]; default from ``[walk.fuzzy_pd]``.
+/// gr : float, optional
+///     Fuzzy PD rate gain Gr in [s/m]; default from ``[walk.fuzzy_pd]``.
+/// phi_limit : float, optional
+///     Limit of the roll correction in [rad]; default from ``[walk]``.
+/// gravity_feedforward : float, optional
+///     Gain of the gravity feed-forward in [-]; default from ``[walk]``.
+/// settle : float, optional
+///     Settle time before each walk in [s]; default from ``[walk]``.
+/// config : str, optional
+///     A settings file (TOML, see `dany.config`) replacing the defaults.
+/// memory : str
+///     "per_support" or "single".
+/// zmp_frame : str
+///     "feet" or "world".
+/// slope : float
+///     Frontal-plane floor slope in [rad].
+/// seed : int
+///     Sensor-noise seed.
+///
+/// Returns
+/// -------
+/// dict
+///     ``chosen`` (index or None) and ``results``: per candidate its ``index``,
+///     ``candidate``, ``report`` (as from :func:`walk`, None if invalid) and
+///     ``rejected`` (why, None for the chosen one).
 #[pyfunction]
 #[pyo3(signature = (candidates, *, steps=None, step_length=None, balance=None, gait=None,
     gu=None, ge=None, gr=None, phi_limit=None, gravity_feedforward=None, settle=None, config=None,
@@ -526,8 +654,44 @@ fn walk_choose<'py>(
     Ok(out)
 }
 
-/// The largest push survived while walking: bisection of the impulse of a push at a
-/// fixed time of the gait (the middle of single support of `push_step` by default).
+/// The largest push survived while walking (issue 5), by bisection of the impulse.
+///
+/// Parameters
+/// ----------
+/// steps : int
+///     Steps of each trial walk.
+/// balance : bool
+///     Run the balance loop.
+/// push_step : int
+///     Step whose mid single support is pushed (when ``push_time`` is None).
+/// push_time : float, optional
+///     Start of the push in gait time in [s].
+/// push_direction : str
+///     "left", "right", "forward" or "backward".
+/// push_duration : float
+///     Duration of the push in [s].
+/// low : float
+///     Lower bound of the impulse in [N s].
+/// high : float
+///     Upper bound of the impulse in [N s].
+/// tol : float
+///     Tolerance of the bisection in [N s].
+/// noise_std : float
+///     Sensor noise in [N].
+/// dead_sensors : list of str, optional
+///     Names of dead sensors.
+/// slope : float
+///     Floor slope in [rad].
+/// slope_axis : str
+///     "x" or "y".
+/// seed : int
+///     Sensor-noise seed.
+///
+/// Returns
+/// -------
+/// dict
+///     ``survived`` and ``fell`` [N s], ``survived_low``, ``fell_high``, ``runs``,
+///     ``push_time`` [s], ``balance``.
 #[pyfunction]
 #[pyo3(signature = (*, steps=5, balance=true, push_step=2, push_time=None, push_direction="left",
     push_duration=0.05, low=0.0, high=1.5, tol=0.01, noise_std=0.0, dead_sensors=None,
@@ -588,8 +752,24 @@ fn walk_push_limit<'py>(
     Ok(d)
 }
 
-/// What a gait asks of the default robot's ten leg joints, every `dt` [s]: angles, their
-/// velocities, static torques, reachability, and the URDF limits. See `dany.design`.
+/// What a gait asks of the default robot's ten leg joints, every `dt`.
+///
+/// Parameters
+/// ----------
+/// gait : Gait
+///     The walk.
+/// dt : float
+///     Sampling period in [s], > 0.
+///
+/// Returns
+/// -------
+/// dict
+///     ``t`` (T,) [s]; ``names`` (10 joints, left leg then right: hip roll, hip pitch,
+///     knee, ankle pitch, ankle roll); ``angles`` (T, 10) [rad] through the leg inverse
+///     kinematics (NaN where out of reach), ``velocities`` (T, 10) [rad/s] (central
+///     differences), ``torques`` (T, 10) [N m] (static, under gravity), ``reachable`` (T,);
+///     the URDF limits ``lower``, ``upper`` [rad], ``effort`` [N m], ``velocity_limit``
+///     [rad/s].
 #[pyfunction]
 #[pyo3(signature = (gait, dt=0.005))]
 fn gait_joint_demand<'py>(

@@ -55,7 +55,44 @@ fn sagittal_report_dict<'py>(
     Ok(d)
 }
 
-/// Walks the default robot in the 2D sagittal model; returns (report dict, log dict).
+/// The default robot walks in the 2D sagittal model (x-z plane, rapier2d).
+///
+/// The same gait as :func:`walk` (cubics [4.55]-[4.61] through the leg inverse
+/// kinematics, with a gravity feed-forward) drives the hip-pitch, knee and ankle-pitch
+/// servos; the roll joints are frozen and there is no lateral loop (the robot cannot fall
+/// sideways in this plane). The ZMP criterion [4.8] is checked on the stance foot's
+/// support interval (heel to toe contact).
+///
+/// Parameters
+/// ----------
+/// steps : int, optional
+///     Number of steps (default 10).
+/// step_length : float, optional
+///     Step length in [m] (default 0.03).
+/// gait : dict, optional
+///     Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
+///     ...; see ``dany.trajectory.Gait``); the lateral ones have no effect in this plane.
+/// gravity_feedforward : float
+///     Gain of the gravity feed-forward in [-] (0 off, 1 full static torque / stiffness).
+/// settle : float
+///     Time to move from the home pose to the gait's first pose in [s].
+/// slope : float
+///     Sagittal floor slope in [rad], a rotation about +y (positive: downhill ahead).
+/// seed : int
+///     Sensor-noise seed.
+/// log_period : float, optional
+///     Log period in [s] (default: the controller period, 0.01 s).
+/// progress : callable, optional
+///     Called with the fraction done in [-] about 100 times; returning False stops.
+///
+/// Returns
+/// -------
+/// tuple of (dict, dict)
+///     The report (steps, planned_steps, distance [m], planned_distance [m], fell,
+///     fall_time [s], single_support_time [s], single_support_inside_share, min_margin
+///     [m], worst_margin [m], worst_margin_all [m], zmp_error_rms [m], max_torso_pitch
+///     [rad], sim_time [s], wall_time [s], real_time_factor, step_length [m], period
+///     [s], plane) and the log (column name -> numpy array).
 #[pyfunction]
 #[pyo3(signature = (*, steps=None, step_length=None, gait=None, gravity_feedforward=1.0,
     settle=0.5, slope=0.0, seed=0, log_period=None, progress=None))]

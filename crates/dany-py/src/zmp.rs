@@ -193,7 +193,7 @@ fn points3(data: &[f64]) -> &[[f64; 3]] {
     data.as_chunks::<3>().0
 }
 
-/// ZMP of forces at points plus free torques [4.1]-[4.4] (E1, E2). See `dany.zmp.from_wrenches`.
+/// ZMP of forces at points plus free torques [4.1]-[4.4] (see dany.zmp.from_wrenches).
 #[pyfunction]
 #[pyo3(signature = (points, forces, torques=None, min_force=core::DEFAULT_MIN_FORCE))]
 fn zmp_from_wrenches<'py>(
@@ -223,7 +223,7 @@ fn zmp_from_wrenches<'py>(
     })
 }
 
-/// ZMP of a multibody [4.5]-[4.6] (E3). See `dany.zmp.from_multibody`.
+/// ZMP of a multibody [4.5]-[4.6] (see dany.zmp.from_multibody).
 #[pyfunction]
 #[pyo3(signature = (masses, positions, accelerations, inertias=None, angular_accelerations=None, g=core::STANDARD_GRAVITY, min_force=core::DEFAULT_MIN_FORCE))]
 #[allow(clippy::too_many_arguments)]
@@ -291,7 +291,7 @@ fn vector3<'a>(name: &str, arr: &'a PyReadonlyArrayDyn<'_, f64>) -> PyResult<Row
     })
 }
 
-/// Cart-table ZMP from the whole-body centre of mass. See `dany.zmp.from_com`.
+/// Cart-table ZMP from the centre of mass (see dany.zmp.from_com).
 #[pyfunction]
 #[pyo3(signature = (com, com_acceleration, mass, g=core::STANDARD_GRAVITY, min_force=core::DEFAULT_MIN_FORCE))]
 fn zmp_from_com<'py>(
@@ -366,7 +366,7 @@ fn scalar_or_array<'py>(
     }
 }
 
-/// Sagittal ZMP from the ankle pitch torque [4.7] (E4). See `dany.zmp.from_ankle_torque`.
+/// Sagittal ZMP from the ankle pitch torque [4.7] (see dany.zmp.from_ankle_torque).
 #[pyfunction]
 #[pyo3(signature = (ankle_torque, vertical_force, horizontal_force=None, ankle_height=None, min_force=core::DEFAULT_MIN_FORCE))]
 fn zmp_from_ankle_torque<'py>(
@@ -396,7 +396,7 @@ fn zmp_from_ankle_torque<'py>(
     scalar_or_array(py, out, shape)
 }
 
-/// Chapter's lateral total P1 - P2 [4.10] (E5). See `dany.zmp.lateral_total`.
+/// The chapter's lateral total P1 - P2 [4.10] (see dany.zmp.lateral_total).
 #[pyfunction]
 fn zmp_lateral_total<'py>(
     py: Python<'py>,
@@ -424,7 +424,7 @@ fn zmp_lateral_total<'py>(
     scalar_or_array(py, out, shape)
 }
 
-/// Centre of pressure of force sensors [4.9]. See `dany.zmp.from_sensors`.
+/// Centre of pressure of force sensors [4.9] (see dany.zmp.from_sensors).
 #[pyfunction]
 #[pyo3(signature = (forces, positions, min_force=core::DEFAULT_MIN_FORCE))]
 fn zmp_from_sensors<'py>(
@@ -470,7 +470,7 @@ fn zmp_from_sensors<'py>(
     }
 }
 
-/// Force-weighted ZMP of both feet, world frame. See `dany.zmp.combined`.
+/// Force-weighted ZMP of both feet, world frame (see dany.zmp.combined).
 #[pyfunction]
 #[pyo3(signature = (cop1, force1, cop2, force2, min_force=core::DEFAULT_MIN_FORCE))]
 fn zmp_combined<'py>(
@@ -533,7 +533,7 @@ fn zmp_combined<'py>(
     })
 }
 
-/// The four corners of a rectangular foot sole. See `dany.zmp.foot_corners`.
+/// The four corners (4, 2) [m] of a rectangular sole (see dany.zmp.foot_corners).
 #[pyfunction]
 fn zmp_foot_corners<'py>(
     py: Python<'py>,
@@ -562,7 +562,17 @@ fn ground_points(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<(Vec<[f64; 2]>,
     Ok((pts, shape[..shape.len() - 1].to_vec()))
 }
 
-/// The support polygon [4.8]: convex hull of ground contact points. See `dany.zmp.SupportPolygon`.
+/// The support polygon [4.8]: the convex hull of ground contact points (x, y) [m].
+///
+/// Built from points of shape (n, 2) or (n, 3) (z dropped), any number; the hull keeps
+/// at most 64 vertices. Degenerate hulls (one point, a segment) have no inside: their
+/// margin is minus the distance to them.
+///
+/// Parameters
+/// ----------
+/// points : array_like, shape (n, 2) or (n, 3)
+///     Ground contact points (sensor points, sole corners of the feet in contact) in
+///     [m], world frame; n >= 1, finite.
 #[pyclass(name = "SupportPolygon", module = "dany._dany", frozen)]
 struct PySupportPolygon {
     inner: Polygon,
@@ -581,7 +591,16 @@ impl PySupportPolygon {
         })
     }
 
-    /// Whether p (shape (2,) or (3,), or (T, 2) / (T, 3)) is inside, boundary included.
+    /// Whether a point is inside (boundary included): the ZMP criterion [4.8].
+    ///
+    /// Parameters
+    /// ----------
+    /// p : array_like, shape (2,), (3,), (T, 2) or (T, 3)
+    ///     Point(s) (x, y[, z]) in [m]; z is ignored.
+    ///
+    /// Returns
+    /// -------
+    /// bool or ndarray of bool, shape (T,)
     fn contains<'py>(&self, py: Python<'py>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let (pts, lead) = ground_points("p", p)?;
         if lead.is_empty() {
@@ -596,7 +615,17 @@ impl PySupportPolygon {
         )
     }
 
-    /// Signed distance [m] to the boundary: positive inside, negative outside.
+    /// Signed distance from p to the boundary (the stability margin).
+    ///
+    /// Parameters
+    /// ----------
+    /// p : array_like, shape (2,), (3,), (T, 2) or (T, 3)
+    ///     Point(s) (x, y[, z]) in [m]; z is ignored.
+    ///
+    /// Returns
+    /// -------
+    /// float or ndarray, shape (T,)
+    ///     Distance in [m]: positive inside, negative outside.
     fn margin<'py>(&self, py: Python<'py>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let (pts, lead) = ground_points("p", p)?;
         if lead.is_empty() {
@@ -611,14 +640,14 @@ impl PySupportPolygon {
         )
     }
 
-    /// The hull's vertices, counter-clockwise, shape (k, 2) [m].
+    /// The hull's vertices (k, 2) [m], counter-clockwise.
     #[getter]
     fn vertices<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let v = self.inner.vertices();
         to_numpy(py, v.as_flattened().to_vec(), &[v.len(), 2])
     }
 
-    /// True for a point or a segment (no inside).
+    /// True for a point or a segment.
     #[getter]
     fn is_degenerate(&self) -> bool {
         self.inner.is_degenerate()
@@ -633,7 +662,14 @@ impl PySupportPolygon {
     }
 }
 
-/// The sagittal support interval [4.8], (min, max) = (-x_a, x_b). See `dany.zmp.SupportInterval`.
+/// The sagittal ZMP criterion [4.8]: x in (min, max) = (-x_a, x_b) [m].
+///
+/// Parameters
+/// ----------
+/// min : float
+///     Rear end -x_a in [m].
+/// max : float
+///     Front end x_b in [m], >= `min`.
 #[pyclass(name = "SupportInterval", module = "dany._dany", frozen)]
 struct PySupportInterval {
     inner: core::SupportInterval,
@@ -648,7 +684,16 @@ impl PySupportInterval {
         })
     }
 
-    /// Whether x (a number or an array) is inside, ends included.
+    /// Whether x is inside, ends included.
+    ///
+    /// Parameters
+    /// ----------
+    /// x : float or array_like
+    ///     Sagittal ZMP position(s) in [m].
+    ///
+    /// Returns
+    /// -------
+    /// bool or ndarray of bool
     fn contains<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let arr = as_f64_array(x)?;
         let data = flat(&arr);
@@ -665,7 +710,17 @@ impl PySupportInterval {
         )
     }
 
-    /// Signed distance [m] to the nearer end: positive inside.
+    /// Signed distance to the nearer end.
+    ///
+    /// Parameters
+    /// ----------
+    /// x : float or array_like
+    ///     Sagittal ZMP position(s) in [m].
+    ///
+    /// Returns
+    /// -------
+    /// float or ndarray
+    ///     Distance in [m]: positive inside, negative outside.
     fn margin<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let arr = as_f64_array(x)?;
         let data = flat(&arr);

@@ -1,0 +1,129 @@
+"""Writes the NumPy-style docstrings of the type stubs (python/dany/_dany.pyi, the one
+source) into the doc comments of the bindings (crates/dany-py/src/*.rs), so that help(),
+IDEs and the stubs say the same thing. tests/test_docs.py checks that they agree.
+
+    python scripts/sync_docstrings.py        # rewrite the doc comments
+    python scripts/sync_docstrings.py --check  # exit 1 if any would change
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import inspect
+import pathlib
+import re
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+STUB = ROOT / "python" / "dany" / "_dany.pyi"
+SOURCES = sorted((ROOT / "crates" / "dany-py" / "src").glob("*.rs"))
+
+
+def stub_docs() -> tuple[dict[str, str], dict[str, str], dict[str, dict[str, str]]]:
+    """(function docs, class docs, class -> method docs) from the stub."""
+    tree = ast.parse(STUB.read_text())
+    funcs: dict[str, str] = {}
+    classes: dict[str, str] = {}
+    methods: dict[str, dict[str, str]] = {}
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef) and (doc := ast.get_docstring(node)):
+            funcs[node.name] = doc
+        elif isinstance(node, ast.ClassDef):
+            if doc := ast.get_docstring(node):
+                classes[node.name] = doc
+            methods[node.name] = {
+                m.name: d
+                for m in node.body
+                if isinstance(m, ast.FunctionDef) and (d := ast.get_docstring(m)) and not m.name.startswith("__")
+            }
+    return funcs, classes, methods
+
+
+def doc_lines(doc: str, indent: str) -> list[str]:
+    return [f"{indent}///{' ' + line if line else ''}" for line in inspect.cleandoc(doc).splitlines()]
+
+
+PYCLASS = re.compile(r'#\[pyclass\(name = "(\w+)"')
+FN = re.compile(r"^\s*(?:pub(?:\(crate\))? )?fn (\w+)")
+
+
+def _continues(lines: list[str], i: int) -> bool:
+    """Whether line i continues a multi-line attribute (`#[pyo3(signature = (a,` ...)."""
+    if i == 0 or FN.match(lines[i]) or re.match(r"\s*(pub )?struct ", lines[i]):
+        return False
+    return lines[i - 1].rstrip().endswith((",", "(")) and not lines[i - 1].lstrip().startswith("///")
+
+
+def rewrite(text: str, funcs: dict[str, str], classes: dict[str, str], methods: dict[str, dict[str, str]]) -> str:
+    lines = text.splitlines()
+    out: list[str] = []
+    i = 0
+    current_class: str | None = None
+    impl_of: dict[str, str] = {}  # Rust struct -> Python class
+    # Map Rust struct names to Python class names first.
+    for k, line in enumerate(lines):
+        m = PYCLASS.search(line)
+        if m:
+            for nxt in lines[k + 1 : k + 4]:
+                s = re.search(r"struct (\w+)", nxt)
+                if s:
+                    impl_of[s.group(1)] = m.group(1)
+                    break
+    while i < len(lines):
+        line = lines[i]
+        impl = re.match(r"^impl (\w+) \{", line)
+        if impl:
+            current_class = impl_of.get(impl.group(1)) if out and out[-1].strip() == "#[pymethods]" else None
+        elif line.startswith("}"):
+            current_class = None
+        # A block of attributes (and doc comments) before an item.
+        if line.lstrip().startswith("#[") or line.lstrip().startswith("///"):
+            start = i
+            while i < len(lines) and (lines[i].lstrip().startswith(("#[", "///")) or _continues(lines, i)):
+                i += 1
+            block = lines[start:i]
+            item = lines[i] if i < len(lines) else ""
+            indent = re.match(r"\s*", block[0]).group(0)
+            attrs = [b for b in block if not b.lstrip().startswith("///")]
+            joined = " ".join(attrs)
+            doc = None
+            if "#[pyfunction]" in joined and (m := FN.match(item)):
+                name = re.search(r'name = "(\w+)"', joined)
+                doc = funcs.get(name.group(1) if name else m.group(1))
+            elif (m := PYCLASS.search(joined)) is not None:
+                doc = classes.get(m.group(1))
+            elif current_class and (m := FN.match(item)) and "#[new]" not in joined:
+                name = re.search(r'name = "(\w+)"', joined) or re.search(r"#\[getter\((\w+)\)\]", joined)
+                doc = methods.get(current_class, {}).get(name.group(1) if name else m.group(1))
+            if doc is not None:
+                out.extend(doc_lines(doc, indent))
+                out.extend(attrs)
+            else:
+                out.extend(block)
+            continue
+        out.append(line)
+        i += 1
+    return "\n".join(out) + ("\n" if text.endswith("\n") else "")
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--check", action="store_true", help="exit 1 if a doc comment differs from the stub")
+    args = p.parse_args()
+    funcs, classes, methods = stub_docs()
+    changed = []
+    for path in SOURCES:
+        text = path.read_text()
+        new = rewrite(text, funcs, classes, methods)
+        if new != text:
+            changed.append(path)
+            if not args.check:
+                path.write_text(new)
+    for path in changed:
+        print(("differs: " if args.check else "rewrote: ") + str(path.relative_to(ROOT)))
+    return 1 if args.check and changed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
