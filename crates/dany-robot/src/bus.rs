@@ -109,11 +109,10 @@ impl ServoBus {
                 id,
                 joint: String::new(),
                 model: u16::from_le_bytes([m[0], m[1]]),
-                position: 0.0,
+                position: xl330::angle_of(ticks),
                 temperature: t[0] as f64,
                 voltage: u16::from_le_bytes([v[0], v[1]]) as f64 * 0.1,
-            }
-            .with_ticks(ticks))
+            })
         })();
         match r {
             Ok(mut info) => {
@@ -218,13 +217,6 @@ impl ServoBus {
         let sync_read = 7 + 1 + 4 + n + 2;
         let status = n * (7 + 1 + 1 + 8 + 2);
         sync_write + sync_read + status
-    }
-}
-
-impl ServoInfo {
-    fn with_ticks(mut self, ticks: i32) -> Self {
-        self.position = xl330::angle_of(ticks);
-        self
     }
 }
 

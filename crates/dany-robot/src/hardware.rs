@@ -81,8 +81,8 @@ pub struct HostModel {
     pub period: f64,
 }
 
-/// Builds the job's controller (the simulator's own) and the host model, for `config`
-/// at the controller period `period` \[s\].
+/// Builds the job's controller (the simulator's own) and the host model, for the settings
+/// `config` at the robot file's loop period.
 pub fn controller(
     job: Job,
     config: &Config,

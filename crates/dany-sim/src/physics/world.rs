@@ -2,7 +2,7 @@
 //! force sensors, the floor's body, pushes, the IMU, the state and snapshots. The floor's
 //! geometry is [`crate::floor`], the fixed-step loop and its settings [`crate::run`].
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
 use crate::controller::Imu;
@@ -707,19 +707,7 @@ impl Simulation {
 
         // Forward kinematics at the home pose, pelvis at the origin.
         let n_links = robot.links.len();
-        let mut link_pose = vec![Isometry3::<f64>::identity(); n_links];
-        for j in &robot.joints {
-            let rot = if j.kind == JointKind::Fixed {
-                UnitQuaternion::identity()
-            } else {
-                UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(j.axis), j.home)
-            };
-            let local = Isometry3::from_parts(
-                Translation3::from(j.origin_xyz),
-                UnitQuaternion::from_rotation_matrix(&j.origin_rot) * rot,
-            );
-            link_pose[j.child] = link_pose[j.parent] * local;
-        }
+        let mut link_pose = robot.home_link_poses();
         // The robot stands aligned with the floor as it is at t = 0: on a slope (or a tilt
         // profile that starts tilted) the home pose is turned with the floor about its axis,
         // feet flat on it, as held joints stand on a floor ramped to that angle. (An upright
