@@ -18,30 +18,44 @@ from dany.sim import Simulation
 
 URDF = Path(__file__).resolve().parents[1] / "crates/dany-sim/models/dany_walker.urdf"
 DT = 1e-3
-STEPS = 20000
+ROUNDS = 40
+STEPS = 2000
 
 
-def dany_rate(dim: str) -> float:
-    """Physics steps per second of dany's model `dim` standing, dt = 1 ms."""
+def median(xs: list[float]) -> float:
+    """The median of `xs`."""
+    ys = sorted(xs)
+    mid = len(ys) // 2
+    return ys[mid] if len(ys) % 2 else 0.5 * (ys[mid - 1] + ys[mid])
+
+
+class Peer:
+    """One simulator, standing, that can be timed for `STEPS` steps at a time."""
+
+    def __init__(self, name: str, step, steps_per_call: int) -> None:
+        self.name = name
+        self._step = step
+        self._per_call = steps_per_call
+        self.rates: list[float] = []
+
+    def time_round(self) -> None:
+        """Time `STEPS` physics steps and record the rate [steps/s]."""
+        t0 = time.perf_counter()
+        self._step()
+        self.rates.append(STEPS / (time.perf_counter() - t0))
+
+
+def dany_peer(dim: str) -> Peer:
+    """dany's model `dim` standing at dt = 1 ms; one call steps `STEPS` times in Rust."""
     sim = Simulation(str(URDF), dim=dim, dt=DT)
     sim.run(0.2)
-    t0 = time.perf_counter()
-    sim.step(STEPS)
-    return STEPS / (time.perf_counter() - t0)
+    return Peer(f"dany {dim}", lambda: sim.step(STEPS), STEPS)
 
 
-def dany_closed_loop_rtf() -> float:
-    """Real-time factor of a 5 s closed loop (hold controller at 100 Hz in Rust), 3D."""
-    sim = Simulation(str(URDF), dt=DT, control_period=0.01)
-    t0 = time.perf_counter()
-    sim.run(5.0)
-    return 5.0 / (time.perf_counter() - t0)
-
-
-def mujoco_rate(stick: bool) -> float | None:
-    """MuJoCo steps per second on the same URDF with the same servos, the robot standing
-    (the model of tests/mujoco_model.py; `stick`: elliptic cones and impratio 100 as in the
-    cross-checks, else MuJoCo's defaults), dt = 1 ms, mj_step in a plain loop."""
+def mujoco_peer(stick: bool) -> Peer | None:
+    """MuJoCo on the same URDF with the same servos, the robot standing (the model of
+    tests/mujoco_model.py; `stick`: elliptic cones and impratio 100 as in the cross-checks,
+    else MuJoCo's defaults), dt = 1 ms, mj_step in a plain Python loop."""
     try:
         import mujoco
     except ImportError:
@@ -53,33 +67,52 @@ def mujoco_rate(stick: bool) -> float | None:
     model, data = servoed_model(mujoco, Simulation(str(URDF), dt=DT), stick=stick)
     for _ in range(200):
         mujoco.mj_step(model, data)
+
+    def run() -> None:
+        for _ in range(STEPS):
+            mujoco.mj_step(model, data)
+        assert data.qpos[2] > 0.15, "the MuJoCo robot fell: not the same work"
+
+    name = "MuJoCo, elliptic cones + impratio 100" if stick else "MuJoCo, defaults"
+    return Peer(name, run, STEPS)
+
+
+def dany_closed_loop_rtf() -> float:
+    """Real-time factor of a 2 s closed loop (hold controller at 100 Hz in Rust), 3D."""
+    sim = Simulation(str(URDF), dt=DT, control_period=0.01)
     t0 = time.perf_counter()
-    for _ in range(STEPS):
-        mujoco.mj_step(model, data)
-    rate = STEPS / (time.perf_counter() - t0)
-    assert data.qpos[2] > 0.15, "the MuJoCo robot fell: not the same work"
-    return rate
+    sim.run(2.0)
+    return 2.0 / (time.perf_counter() - t0)
 
 
 def main() -> None:
-    rates = {dim: dany_rate(dim) for dim in ("3d", "sagittal", "frontal")}
-    for dim, r in rates.items():
-        print(f"dany {dim:9s} standing, dt = 1 ms: {r / 1e3:7.1f} k steps/s")
+    peers = [dany_peer(dim) for dim in ("3d", "sagittal", "frontal")]
+    peers += [p for p in (mujoco_peer(False), mujoco_peer(True)) if p is not None]
+    rtf: list[float] = []
+    # Interleaved rounds: this shared machine's speed swings by 2x within a minute, and
+    # every peer of a round sees about the same machine, so per-round ratios are fair.
+    for _ in range(ROUNDS):
+        for p in peers:
+            p.time_round()
+        rtf.append(dany_closed_loop_rtf())
+    three_d = peers[0]
+    print(f"{ROUNDS} interleaved rounds of {STEPS} standing steps each, dt = 1 ms:")
+    for p in peers:
+        print(f"  {p.name:38s} median {median(p.rates) / 1e3:7.1f} k steps/s (best {max(p.rates) / 1e3:.1f} k)")
+
+    def ratio(p: Peer, q: Peer) -> float:
+        return median([a / b for a, b in zip(p.rates, q.rates, strict=True)])
+
     print(
-        f"dany planar / 3D: sagittal {rates['sagittal'] / rates['3d']:.1f}x, "
-        f"frontal {rates['frontal'] / rates['3d']:.1f}x (target >= 5x)"
+        f"dany planar / 3D (median per round): sagittal {ratio(peers[1], three_d):.1f}x, "
+        f"frontal {ratio(peers[2], three_d):.1f}x (target >= 5x)"
     )
     print(
-        f"dany closed loop (1 kHz physics + 100 Hz controller): "
-        f"real-time factor {dany_closed_loop_rtf():.0f} (target >= 30)"
+        f"dany closed loop (1 kHz physics + 100 Hz controller): real-time factor "
+        f"median {median(rtf):.0f} (best {max(rtf):.0f})"
     )
-    for stick, name in ((False, "defaults"), (True, "elliptic cones, impratio 100")):
-        m = mujoco_rate(stick)
-        if m is not None:
-            print(
-                f"MuJoCo ({name}) {m / 1e3:.1f} k steps/s (python loop over mj_step); "
-                f"dany 3D / MuJoCo = {rates['3d'] / m:.2f} (target >= 0.5, goal >= 1)"
-            )
+    for p in peers[3:]:
+        print(f"dany 3D / {p.name} (median per round) = {ratio(three_d, p):.2f} (target >= 0.5, goal >= 1)")
 
 
 if __name__ == "__main__":

@@ -309,3 +309,122 @@ fn a_moving_free_tree_keeps_its_momentum() {
         );
     }
 }
+
+/// Patch 3: the mass matrices' in-place factorizations against nalgebra's own LU.
+mod mass_factorization {
+    use rapier3d::dynamics::MassMatrixFactorization;
+    use rapier3d::na::{DMatrix, DVector};
+
+    /// A reproducible pseudo-random matrix with entries in [-0.5, 0.5).
+    fn matrix(n: usize, seed: u64) -> DMatrix<f32> {
+        let mut s = seed;
+        DMatrix::from_fn(n, n, |_, _| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 40) as f32 / (1u64 << 24) as f32) - 0.5
+        })
+    }
+
+    /// max |A·x − b| / max |b|.
+    fn residual(a: &DMatrix<f32>, x: &DVector<f32>, b: &DVector<f32>) -> f32 {
+        (a * x - b).amax() / b.amax()
+    }
+
+    #[test]
+    fn a_symmetric_positive_definite_system_is_solved_as_nalgebra_solves_it() {
+        // 16 is the Dany walker's size; 70 is past the explicit inverse's 64.
+        for n in [1, 2, 6, 16, 23, 70] {
+            let g = matrix(n, n as u64);
+            let a = &g * g.transpose() + DMatrix::identity(n, n) * 0.5;
+            let b = DVector::from_fn(n, |i, _| i as f32 - 3.0);
+            let mut f = MassMatrixFactorization::default();
+            f.factorize_symmetric(&a, n);
+            assert_eq!(f.dim(), n);
+            let mut x = b.clone();
+            assert!(f.solve_mut(&mut x));
+            let reference = a.clone().lu().solve(&b).unwrap();
+            assert!(residual(&a, &x, &b) < 1e-4, "n = {n}: residual");
+            assert!(
+                (&x - &reference).amax() < 1e-3 * reference.amax(),
+                "n = {n}: {x} vs {reference}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_general_system_is_solved_with_row_swaps() {
+        for n in [2, 3, 16, 20] {
+            let mut a = matrix(n, 7 + n as u64) + DMatrix::identity(n, n);
+            // A zero leading entry needs a row swap.
+            a[(0, 0)] = 0.0;
+            let b = DVector::from_fn(n, |i, _| 1.0 + i as f32);
+            let mut f = MassMatrixFactorization::default();
+            f.factorize(&a, n);
+            let mut x = b.clone();
+            assert!(f.solve_mut(&mut x), "n = {n}");
+            let reference = a.clone().lu().solve(&b).unwrap();
+            assert!(residual(&a, &x, &b) < 1e-4, "n = {n}: residual");
+            assert!((&x - &reference).amax() < 1e-3 * reference.amax(), "n = {n}");
+        }
+    }
+
+    #[test]
+    fn only_the_leading_block_is_factorized_and_several_columns_are_solved() {
+        // The kinematic degrees of freedom are moved to the end and left out.
+        let mut a = DMatrix::<f32>::identity(5, 5) * 2.0;
+        a[(0, 1)] = 0.5;
+        a[(1, 0)] = 0.5;
+        a[(4, 4)] = f32::NAN; // outside the block: never read
+        let mut f = MassMatrixFactorization::default();
+        f.factorize_symmetric(&a, 3);
+        assert_eq!(f.dim(), 3);
+        let block = a.view((0, 0), (3, 3)).into_owned();
+        let b = DMatrix::from_fn(3, 2, |i, j| (i + 2 * j) as f32 + 1.0);
+        let mut x = b.clone();
+        assert!(f.solve_mut(&mut x));
+        assert!((&block * &x - &b).amax() < 1e-5);
+        // A strided right-hand side (a row of a matrix) is solved too.
+        let mut rows = DMatrix::from_fn(2, 3, |i, j| (i * 3 + j) as f32);
+        let expected = block.clone().lu().solve(&rows.row(1).transpose()).unwrap();
+        let mut row = rows.row_mut(1).transpose();
+        assert!(f.solve_mut(&mut row));
+        rows.row_mut(1).copy_from(&row.transpose());
+        assert!((rows.row(1).transpose() - expected).amax() < 1e-5);
+    }
+
+    #[test]
+    fn an_indefinite_symmetric_matrix_falls_back_to_lu() {
+        // Cholesky fails at the second pivot (1 − 4 < 0); LU solves it.
+        let a = DMatrix::from_row_slice(2, 2, &[1.0f32, 2.0, 2.0, 1.0]);
+        let mut f = MassMatrixFactorization::default();
+        f.factorize_symmetric(&a, 2);
+        let b = DVector::from_row_slice(&[3.0f32, 3.0]);
+        let mut x = b.clone();
+        assert!(f.solve_mut(&mut x));
+        assert!(residual(&a, &x, &b) < 1e-6, "{x}");
+    }
+
+    #[test]
+    fn a_singular_matrix_is_reported() {
+        let a = DMatrix::from_row_slice(2, 2, &[1.0f32, 2.0, 2.0, 4.0]);
+        let mut f = MassMatrixFactorization::default();
+        f.factorize(&a, 2);
+        let mut x = DVector::from_row_slice(&[1.0f32, 1.0]);
+        assert!(!f.solve_mut(&mut x));
+        f.factorize_symmetric(&a, 2);
+        let mut x = DVector::from_row_slice(&[1.0f32, 1.0]);
+        assert!(!f.solve_mut(&mut x));
+    }
+
+    #[test]
+    fn refactorizing_reuses_the_buffers() {
+        let mut f = MassMatrixFactorization::default();
+        f.factorize_symmetric(&(DMatrix::<f32>::identity(8, 8) * 2.0), 8);
+        f.factorize_symmetric(&(DMatrix::<f32>::identity(3, 3) * 4.0), 3);
+        assert_eq!(f.dim(), 3);
+        let mut x = DVector::from_element(3, 8.0f32);
+        assert!(f.solve_mut(&mut x));
+        assert!(x.iter().all(|v| (v - 2.0).abs() < 1e-6));
+    }
+}

@@ -87,3 +87,33 @@ fn the_counter_sees_allocations() {
     });
     assert!(n > 0);
 }
+
+/// Allocations per physics step, a regression guard: the multibody dynamics allocate
+/// nothing since patch 3 of PATCHES.md (the two `LU::new` per step made four); what is left
+/// is rapier's general pipeline (the solver's per-step vectors), 8 per 3D step and 6 per
+/// planar step.
+#[test]
+fn a_physics_step_allocates_no_more_than_rapiers_pipeline_does() {
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    for _ in 0..50 {
+        sim.step().unwrap();
+    }
+    let n = common::allocations_in(|| {
+        for _ in 0..200 {
+            sim.step().unwrap();
+        }
+    });
+    assert!(n <= 8 * 200, "{n} allocations in 200 3D physics steps");
+    for plane in [dany_sim::Plane::Sagittal, dany_sim::Plane::Frontal] {
+        let mut sim = dany_sim::PlanarSimulation::dany_walker(plane, SimConfig::default()).unwrap();
+        for _ in 0..50 {
+            sim.step().unwrap();
+        }
+        let n = common::allocations_in(|| {
+            for _ in 0..200 {
+                sim.step().unwrap();
+            }
+        });
+        assert!(n <= 6 * 200, "{n} allocations in 200 {plane:?} physics steps");
+    }
+}
