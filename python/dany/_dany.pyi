@@ -1706,6 +1706,7 @@ def balance_tilt(
     phi_limit: float | None = None,
     gains: str | None = None,
     imu: bool = True,
+    keep_vertical: bool = False,
     roll_gain: float | None = None,
     rate_gain: float | None = None,
     noise_n: float = 0.0,
@@ -1745,6 +1746,13 @@ def balance_tilt(
         ``[sensor]`` replace the defaults; the keywords above override it.
     imu : bool
         Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+    keep_vertical : bool
+        Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+        with the floor estimated from the IMU and the joint encoders, the uphill leg is
+        shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+        H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+        gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
+        `roll_gain` or `rate_gain` is given.
     roll_gain : float, optional
         IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
     rate_gain : float, optional
@@ -1780,6 +1788,7 @@ def balance_push(
     phi_limit: float | None = None,
     gains: str | None = None,
     imu: bool = True,
+    keep_vertical: bool = False,
     roll_gain: float | None = None,
     rate_gain: float | None = None,
     noise_n: float = 0.0,
@@ -1817,6 +1826,13 @@ def balance_push(
         ``[sensor]`` replace the defaults; the keywords above override it.
     imu : bool
         Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+    keep_vertical : bool
+        Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+        with the floor estimated from the IMU and the joint encoders, the uphill leg is
+        shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+        H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+        gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
+        `roll_gain` or `rate_gain` is given.
     roll_gain : float, optional
         IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
     rate_gain : float, optional
@@ -1850,6 +1866,7 @@ def balance_limit(
     hold: float = 1.0,
     settle: float = 0.5,
     duration: float = 0.05,
+    max_torso_tilt: float = 0.05235987755982988,
     gu: float | None = None,
     ge: float | None = None,
     gr: float | None = None,
@@ -1857,6 +1874,7 @@ def balance_limit(
     phi_limit: float | None = None,
     gains: str | None = None,
     imu: bool = True,
+    keep_vertical: bool = False,
     roll_gain: float | None = None,
     rate_gain: float | None = None,
     noise_n: float = 0.0,
@@ -1874,8 +1892,9 @@ def balance_limit(
     law : str
         "off", "fuzzy_pd" or "pid".
     what : str
-        "angle" (tilt in [rad]), "rate" (tilt rate in [rad/s] to +-angle) or "push" (impulse
-        in [N s], the smaller of both directions).
+        "angle" (tilt in [rad]), "rate" (tilt rate in [rad/s] to +-angle), "push" (impulse
+        in [N s], the smaller of both directions) or "vertical" (tilt in [rad] stood with the
+        torso within `max_torso_tilt` of vertical throughout; use with ``keep_vertical``).
     low, high, tol : float
         Search bounds and tolerance, in the unit of `what`.
     angle : float
@@ -1884,6 +1903,8 @@ def balance_limit(
         Tilt profile times in [s].
     duration : float
         Push duration in [s].
+    max_torso_tilt : float
+        Largest torso tilt from vertical of the "vertical" search in [rad] (default 3 deg).
     gu, ge, gr : float, optional
         Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
         [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
@@ -1896,6 +1917,13 @@ def balance_limit(
         ``[sensor]`` replace the defaults; the keywords above override it.
     imu : bool
         Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+    keep_vertical : bool
+        Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+        with the floor estimated from the IMU and the joint encoders, the uphill leg is
+        shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+        H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+        gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
+        `roll_gain` or `rate_gain` is given.
     roll_gain : float, optional
         IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
     rate_gain : float, optional

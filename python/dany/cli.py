@@ -158,6 +158,7 @@ def _balance_common(args: argparse.Namespace) -> dict[str, Any]:
         gr=args.gr,
         ki=args.ki,
         imu=not args.no_imu,
+        keep_vertical=args.keep_vertical,
         roll_gain=args.roll_gain,
         rate_gain=args.rate_gain,
         gains=args.gains,
@@ -184,10 +185,11 @@ def _plot_balance(log: dict[str, Any], title: str, path: pathlib.Path) -> None:
     axs[0].plot(t, np.degrees(log["imu_roll"]), label="torso roll (IMU)")
     axs[0].set_ylabel("[deg]")
     axs[0].legend(fontsize="small")
-    axs[1].plot(t, log["target/left_hip_roll"], label="phi (hip roll target)")
-    axs[1].axhline(0.5, color="k", lw=0.5, ls=":")
+    for joint in ("left_hip_roll", "left_ankle_roll", "right_ankle_roll"):
+        axs[1].plot(t, log[f"target/{joint}"], label=f"{joint} target")
+    axs[1].axhline(0.5, color="k", lw=0.5, ls=":", label="roll joints' range")
     axs[1].axhline(-0.5, color="k", lw=0.5, ls=":")
-    axs[1].set_ylabel("phi [rad]")
+    axs[1].set_ylabel("roll targets [rad]")
     axs[1].legend(fontsize="small")
     lo = np.full(len(t), np.nan)
     hi = np.full(len(t), np.nan)
@@ -265,6 +267,26 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
             p = balance_limit(law, "push", low=0.0, high=1.5, tol=0.01, **common)
             if not args.json:
                 print(f"{law}: largest push {p['survived']:.3f} N s ({p['runs']} runs)", file=sys.stderr, flush=True)
+            vertical = None
+            if args.keep_vertical:
+                vertical = balance_limit(
+                    law,
+                    "vertical",
+                    low=0.0,
+                    high=math.radians(40),
+                    tol=math.radians(0.25),
+                    ramp=args.ramp,
+                    hold=args.hold,
+                    settle=args.settle,
+                    **common,
+                )
+                if not args.json:
+                    print(
+                        f"{law}: torso within 3 deg of vertical up to {math.degrees(vertical['survived']):.1f} deg "
+                        f"({vertical['runs']} runs)",
+                        file=sys.stderr,
+                        flush=True,
+                    )
             rows[law] = {
                 "law": law,
                 "max_tilt_deg": math.degrees(a["survived"]),
@@ -273,6 +295,9 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
                 "max_push_ns": p["survived"],
                 "runs": a["runs"] + r["runs"] + p["runs"],
             }
+            if vertical is not None:
+                rows[law]["max_vertical_tilt_deg"] = math.degrees(vertical["survived"])
+                rows[law]["runs"] += vertical["runs"]
         return rows if len(rows) > 1 else rows[laws[0]]
     out = pathlib.Path(args.out)
     plots = []
@@ -829,6 +854,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     b.add_argument(
         "--no-imu", action="store_true", help="drive phi from the centre of pressure alone (no torso IMU term)"
+    )
+    b.add_argument(
+        "--keep-vertical",
+        action="store_true",
+        help="keep the torso vertical (Figure 5.15 as drawn): roll the ankles with the floor, shorten the "
+        "uphill leg, phi moves the pelvis sideways [rad of leg swing]; the fuzzy PD then uses Gu 0.0003 [rad] "
+        "per tick and no IMU term unless given; with --find-limits also the largest tilt [deg] stood with "
+        "the torso within 3 deg",
     )
     b.add_argument(
         "--roll-gain",

@@ -9,6 +9,16 @@ use proptest::prelude::*;
 const G: LegGeometry = LegGeometry::DANY_WALKER;
 
 #[test]
+fn an_unrolled_sole_is_the_flat_ik_bit_for_bit() {
+    let target = Vector3::new(0.01, 0.05, -0.19);
+    assert_eq!(
+        G.ik(Side::Left, &target).unwrap(),
+        G.ik_rolled(Side::Left, &target, 0.0).unwrap()
+    );
+    assert!(G.ik_rolled(Side::Left, &target, f64::NAN).is_err());
+}
+
+#[test]
 fn fk_by_hand() {
     // Hip pitch +90°: the straight leg points backward (−x).
     let f = G.fk(
@@ -41,6 +51,25 @@ fn fk_by_hand() {
 }
 
 proptest! {
+    /// A sole rolled with the floor: the forward kinematics of the answer put the sole at
+    /// the target, turned by rot_x(roll) (the foot flat on a floor rolled by that angle).
+    #[test]
+    fn fk_of_rolled_ik_is_the_rolled_sole(
+        right in any::<bool>(),
+        x in -0.06f64..0.06, y in -0.03f64..0.03, z in -0.2f64..-0.12,
+        roll in -0.6f64..0.6,
+    ) {
+        let side = if right { Side::Right } else { Side::Left };
+        let target = Vector3::new(x, side.sign() * 0.04 + y, z);
+        let q = G.ik_rolled(side, &target, roll).unwrap();
+        let f = G.fk(side, &q);
+        prop_assert!((f.position - target).norm() < 1e-12, "{:?}", f.position - target);
+        prop_assert!((f.rotation - rot_x(roll)).norm() < 1e-12);
+        // The sum of the roll joints is the sole's roll; the pitch joints cancel.
+        prop_assert!((q[HIP_ROLL] + q[ANKLE_ROLL] - roll).abs() < 1e-12);
+        prop_assert!((q[HIP_PITCH] + q[KNEE] + q[ANKLE_PITCH]).abs() < 1e-12);
+    }
+
     #[test]
     fn fk_of_ik_is_identity(
         right in any::<bool>(),

@@ -2,8 +2,9 @@
 //! law, and the searches for the largest tilt, tilt rate and push survived.
 
 use dany_sim::balance::{
-    BalanceLaw, BalanceReport, BalanceSpec, ImuFeedback, Limit, PushScenario, TiltScenario,
-    largest_push, largest_tilt, largest_tilt_rate, run_push, run_tilt,
+    BalanceLaw, BalanceReport, BalanceSpec, FUZZY_VERTICAL_TUNED, ImuFeedback, Limit, PushScenario,
+    TiltScenario, VerticalTorso, largest_push, largest_tilt, largest_tilt_rate,
+    largest_vertical_tilt, run_push, run_tilt,
 };
 use dany_sim::{SensorModel, SimConfig, Simulation, TiltAxis};
 use pyo3::prelude::*;
@@ -29,10 +30,15 @@ struct Gains {
     rate_gain: Option<f64>,
 }
 
+/// Builds the spec and the simulation settings. `keep_vertical`: the torso kept vertical
+/// ([`VerticalTorso::TUNED`]), with the vertical fuzzy PD's output gain unless `gu` is
+/// given and no IMU term unless a gain of it is given.
+#[allow(clippy::too_many_arguments)]
 fn options(
     law: &str,
     gains: Gains,
     imu: bool,
+    keep_vertical: bool,
     noise_n: f64,
     dead: Vec<usize>,
     seed: u64,
@@ -48,6 +54,9 @@ fn options(
             if let Some(gu) = gains.gu {
                 p.gu = gu;
                 p.inc = gu / 12.0;
+            } else if keep_vertical {
+                p.gu = FUZZY_VERTICAL_TUNED.gu;
+                p.inc = FUZZY_VERTICAL_TUNED.inc;
             }
             p.ge = gains.ge.unwrap_or(p.ge);
             p.gr = gains.gr.unwrap_or(p.gr);
@@ -69,7 +78,8 @@ fn options(
         gains.rate_gain.unwrap_or(config.balance.imu.rate_gain),
     );
     let phi_limit = gains.phi_limit.unwrap_or(config.balance.phi_limit);
-    let imu = if imu {
+    let explicit_imu = gains.roll_gain.is_some() || gains.rate_gain.is_some();
+    let imu = if imu && (!keep_vertical || explicit_imu) {
         ImuFeedback {
             roll_gain,
             rate_gain,
@@ -84,6 +94,7 @@ fn options(
             law,
             imu,
             phi_limit,
+            vertical: keep_vertical.then_some(VerticalTorso::TUNED),
         },
         base: SimConfig {
             sensor: SensorModel {
@@ -165,6 +176,13 @@ fn report_dict<'py>(
 ///     ``[sensor]`` replace the defaults; the keywords above override it.
 /// imu : bool
 ///     Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+/// keep_vertical : bool
+///     Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+///     with the floor estimated from the IMU and the joint encoders, the uphill leg is
+///     shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+///     H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+///     gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
+///     `roll_gain` or `rate_gain` is given.
 /// roll_gain : float, optional
 ///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
 /// rate_gain : float, optional
@@ -185,7 +203,7 @@ fn report_dict<'py>(
 /// log : bool
 ///     Also return the run's log (dict of numpy arrays) under "log".
 #[pyfunction]
-#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
+#[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[allow(clippy::too_many_arguments)]
 fn balance_tilt<'py>(
     py: Python<'py>,
@@ -202,6 +220,7 @@ fn balance_tilt<'py>(
     phi_limit: Option<f64>,
     gains: Option<std::path::PathBuf>,
     imu: bool,
+    keep_vertical: bool,
     roll_gain: Option<f64>,
     rate_gain: Option<f64>,
     noise_n: f64,
@@ -227,6 +246,7 @@ fn balance_tilt<'py>(
         law,
         gains,
         imu,
+        keep_vertical,
         noise_n,
         dead,
         seed,
@@ -284,6 +304,13 @@ fn balance_tilt<'py>(
 ///     ``[sensor]`` replace the defaults; the keywords above override it.
 /// imu : bool
 ///     Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+/// keep_vertical : bool
+///     Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+///     with the floor estimated from the IMU and the joint encoders, the uphill leg is
+///     shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+///     H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+///     gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
+///     `roll_gain` or `rate_gain` is given.
 /// roll_gain : float, optional
 ///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
 /// rate_gain : float, optional
@@ -304,7 +331,7 @@ fn balance_tilt<'py>(
 /// log : bool
 ///     Also return the run's log (dict of numpy arrays) under "log".
 #[pyfunction]
-#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
+#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[allow(clippy::too_many_arguments)]
 fn balance_push<'py>(
     py: Python<'py>,
@@ -320,6 +347,7 @@ fn balance_push<'py>(
     phi_limit: Option<f64>,
     gains: Option<std::path::PathBuf>,
     imu: bool,
+    keep_vertical: bool,
     roll_gain: Option<f64>,
     rate_gain: Option<f64>,
     noise_n: f64,
@@ -345,6 +373,7 @@ fn balance_push<'py>(
         law,
         gains,
         imu,
+        keep_vertical,
         noise_n,
         dead,
         seed,
@@ -380,8 +409,9 @@ fn balance_push<'py>(
 /// law : str
 ///     "off", "fuzzy_pd" or "pid".
 /// what : str
-///     "angle" (tilt in [rad]), "rate" (tilt rate in [rad/s] to +-angle) or "push" (impulse
-///     in [N s], the smaller of both directions).
+///     "angle" (tilt in [rad]), "rate" (tilt rate in [rad/s] to +-angle), "push" (impulse
+///     in [N s], the smaller of both directions) or "vertical" (tilt in [rad] stood with the
+///     torso within `max_torso_tilt` of vertical throughout; use with ``keep_vertical``).
 /// low, high, tol : float
 ///     Search bounds and tolerance, in the unit of `what`.
 /// angle : float
@@ -390,6 +420,8 @@ fn balance_push<'py>(
 ///     Tilt profile times in [s].
 /// duration : float
 ///     Push duration in [s].
+/// max_torso_tilt : float
+///     Largest torso tilt from vertical of the "vertical" search in [rad] (default 3 deg).
 /// gu, ge, gr : float, optional
 ///     Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
 ///     [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
@@ -402,6 +434,13 @@ fn balance_push<'py>(
 ///     ``[sensor]`` replace the defaults; the keywords above override it.
 /// imu : bool
 ///     Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+/// keep_vertical : bool
+///     Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+///     with the floor estimated from the IMU and the joint encoders, the uphill leg is
+///     shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+///     H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+///     gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
+///     `roll_gain` or `rate_gain` is given.
 /// roll_gain : float, optional
 ///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
 /// rate_gain : float, optional
@@ -420,7 +459,7 @@ fn balance_push<'py>(
 ///     Delay between a target and its arrival at the servos in [s], in [0, 0.5]
 ///     (a bus and a servo's processing), rounded to whole physics steps.
 #[pyfunction]
-#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0))]
+#[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, max_torso_tilt=0.05235987755982988, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0))]
 #[allow(clippy::too_many_arguments)]
 fn balance_limit<'py>(
     py: Python<'py>,
@@ -434,6 +473,7 @@ fn balance_limit<'py>(
     hold: f64,
     settle: f64,
     duration: f64,
+    max_torso_tilt: f64,
     gu: Option<f64>,
     ge: Option<f64>,
     gr: Option<f64>,
@@ -441,6 +481,7 @@ fn balance_limit<'py>(
     phi_limit: Option<f64>,
     gains: Option<std::path::PathBuf>,
     imu: bool,
+    keep_vertical: bool,
     roll_gain: Option<f64>,
     rate_gain: Option<f64>,
     noise_n: f64,
@@ -465,6 +506,7 @@ fn balance_limit<'py>(
         law,
         gains,
         imu,
+        keep_vertical,
         noise_n,
         dead,
         seed,
@@ -482,6 +524,11 @@ fn balance_limit<'py>(
             .py()?,
         "rate" => py
             .detach(|| largest_tilt_rate(&o.spec, angle, hold, settle, bounds, &o.base))
+            .py()?,
+        "vertical" => py
+            .detach(|| {
+                largest_vertical_tilt(&o.spec, ramp, hold, settle, max_torso_tilt, bounds, &o.base)
+            })
             .py()?,
         "push" => py
             .detach(|| -> dany_sim::Result<Limit> {
@@ -502,7 +549,7 @@ fn balance_limit<'py>(
             .py()?,
         other => {
             return Err(DanyError::new_err(format!(
-                "what = `{other}` is unknown; known: angle, rate, push"
+                "what = `{other}` is unknown; known: angle, rate, push, vertical"
             )));
         }
     };

@@ -1,16 +1,19 @@
 //! The tilting-floor scenario (Figure 5.15) for each balance law:
-//! `cargo run --release -p dany-sim --example balance_tilt -- [angle_deg] [ramp_s]`.
+//! `cargo run --release -p dany-sim --example balance_tilt -- [angle_deg] [ramp_s]`, or
+//! `-- angle|rate|push+|push-` for the limits, `-- vertical` for the largest tilt stood
+//! with the torso kept vertical.
 //!
 //! Tuning knobs as environment variables (defaults: the tuned constants of
 //! `dany_sim::balance`): `GU`, `GE`, `GR`, `INC`, `THETA` (fuzzy PD), `KP`, `KI`, `KD`
-//! (PID), `KR`, `KW` (IMU roll and rate gains), `TRACE=1` prints φ, the CoP and the torso
-//! roll every 0.1 s.
+//! (PID), `KR`, `KW` (IMU roll and rate gains), `VERTICAL=1` keeps the torso vertical
+//! (`VerticalTorso`, filter time `TAU` [s], rate limit `RATE` [rad/s]), `TRACE=1` prints φ, the CoP and the torso roll
+//! every 0.1 s.
 
 use dany_core::control::PidParams;
 use dany_core::fuzzy::FuzzyPdParams;
 use dany_sim::balance::{
     BalanceLaw, BalanceSpec, FUZZY_TUNED, IMU_TUNED, ImuFeedback, PID_TUNED, TiltScenario,
-    largest_push, largest_tilt, largest_tilt_rate, run_tilt,
+    VerticalTorso, largest_push, largest_tilt, largest_tilt_rate, largest_vertical_tilt, run_tilt,
 };
 use dany_sim::{SimConfig, TiltAxis};
 
@@ -19,6 +22,14 @@ fn env(name: &str, default: f64) -> f64 {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(default)
+}
+
+/// `VERTICAL=1`: the torso kept vertical (filter time `TAU` [s]).
+fn vertical() -> Option<VerticalTorso> {
+    std::env::var("VERTICAL").is_ok().then(|| VerticalTorso {
+        filter_time: env("TAU", VerticalTorso::TUNED.filter_time),
+        max_rate: env("RATE", VerticalTorso::TUNED.max_rate),
+    })
 }
 
 fn specs() -> Vec<(&'static str, BalanceSpec)> {
@@ -41,13 +52,20 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
         0.01,
     );
     vec![
-        ("off", BalanceSpec::OFF),
+        (
+            "off",
+            BalanceSpec {
+                vertical: vertical(),
+                ..BalanceSpec::OFF
+            },
+        ),
         (
             "fuzzy_pd+imu",
             BalanceSpec {
                 law: BalanceLaw::FuzzyPd(fuzzy),
                 imu,
                 phi_limit: 0.5,
+                vertical: vertical(),
             },
         ),
         (
@@ -56,6 +74,7 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
                 law: BalanceLaw::Pid(pid),
                 imu,
                 phi_limit: 0.5,
+                vertical: vertical(),
             },
         ),
         (
@@ -64,6 +83,7 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
                 law: BalanceLaw::FuzzyPd(FuzzyPdParams::DANY_WALKER),
                 imu: ImuFeedback::OFF,
                 phi_limit: 0.5,
+                vertical: vertical(),
             },
         ),
         (
@@ -72,12 +92,75 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
                 law: BalanceLaw::Pid(PidParams::new(0.0, 8.0, 0.0, 0.01)),
                 imu: ImuFeedback::OFF,
                 phi_limit: 0.5,
+                vertical: vertical(),
             },
         ),
     ]
 }
 
+/// `vertical`: the largest tilt stood with the torso within 3° of vertical, for the tuned
+/// vertical fuzzy PD and for the vertical posture with held φ, and the joints' largest
+/// excursions at the first tilt past it (which range binds).
+fn vertical_limits() -> dany_sim::Result<()> {
+    let base = SimConfig::default();
+    let names = dany_sim::JOINT_NAMES;
+    let robot = dany_sim::Robot::dany_walker()?;
+    for (name, spec) in [
+        ("fuzzy_pd vertical", BalanceSpec::FUZZY_VERTICAL),
+        (
+            "off vertical",
+            BalanceSpec {
+                vertical: Some(VerticalTorso::TUNED),
+                ..BalanceSpec::OFF
+            },
+        ),
+    ] {
+        let l = largest_vertical_tilt(
+            &spec,
+            1.0,
+            1.0,
+            0.5,
+            3f64.to_radians(),
+            (0.0, 40f64.to_radians(), 0.25f64.to_radians()),
+            &base,
+        )?;
+        println!(
+            "{name:>18}: torso within 3 deg up to {:.2} deg (past it at {:.2} deg, {} runs)",
+            l.survived.to_degrees(),
+            l.fell.to_degrees(),
+            l.runs
+        );
+        let s = TiltScenario {
+            angle: l.fell,
+            ramp: 1.0,
+            hold: 1.0,
+            settle: 0.5,
+        };
+        let (r, sim) = run_tilt(&spec, &s, TiltAxis::X, &base)?;
+        println!(
+            "    at {:.2} deg: fell {}, torso tilt {:.1} deg; largest |q| / range per joint:",
+            l.fell.to_degrees(),
+            r.fell,
+            r.max_torso_tilt.to_degrees()
+        );
+        for (j, n) in names.iter().enumerate() {
+            let q = sim.log().column(&format!("q/{n}")).unwrap_or(&[]);
+            let (lo, hi) = (robot.joints[j].lower, robot.joints[j].upper);
+            let (qmin, qmax) = q
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            println!("      {n:>18}: [{qmin:7.3}, {qmax:7.3}] rad of [{lo:6.2}, {hi:6.2}]");
+        }
+    }
+    Ok(())
+}
+
 fn limits(what: &str) -> dany_sim::Result<()> {
+    if what == "vertical" {
+        return vertical_limits();
+    }
     let base = SimConfig::default();
     let only = std::env::var("SPEC").ok();
     for (name, spec) in specs() {
@@ -164,16 +247,21 @@ fn main() -> dany_sim::Result<()> {
     };
     let only = std::env::var("LAW").ok();
     for spec in [
-        BalanceSpec::OFF,
+        BalanceSpec {
+            vertical: vertical(),
+            ..BalanceSpec::OFF
+        },
         BalanceSpec {
             law: BalanceLaw::FuzzyPd(fuzzy),
             imu,
             phi_limit: 0.5,
+            vertical: vertical(),
         },
         BalanceSpec {
             law: BalanceLaw::Pid(pid),
             imu,
             phi_limit: 0.5,
+            vertical: vertical(),
         },
     ] {
         if only.as_deref().is_some_and(|l| l != spec.law.name()) {

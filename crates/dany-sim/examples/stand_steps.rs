@@ -16,7 +16,7 @@ fn main() -> dany_sim::Result<()> {
         "3d" => {
             let mut sim = Simulation::dany_walker(SimConfig::default())?;
             let mut hold = HoldPose::new(sim.targets().to_vec());
-            sim.control_tick(&mut hold, &mut vec![0.0; 10])?;
+            sim.control_tick(&mut hold, &mut [0.0; 10])?;
             for _ in 0..steps {
                 sim.step()?;
             }
@@ -29,7 +29,7 @@ fn main() -> dany_sim::Result<()> {
             };
             let mut sim = PlanarSimulation::dany_walker(plane, SimConfig::default())?;
             let mut hold = HoldPose::new(sim.targets().to_vec());
-            sim.control_tick(&mut hold, &mut vec![0.0; 10])?;
+            sim.control_tick(&mut hold, &mut [0.0; 10])?;
             for _ in 0..steps {
                 sim.step()?;
             }

@@ -429,6 +429,7 @@ impl Config {
             law,
             imu: if imu { self.imu() } else { ImuFeedback::OFF },
             phi_limit: self.balance.phi_limit,
+            vertical: None,
         })
     }
 

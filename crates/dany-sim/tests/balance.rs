@@ -30,6 +30,7 @@ fn tilt(law: BalanceLaw, deg: f64) -> BalanceReport {
         law,
         imu: ImuFeedback::OFF,
         phi_limit: 0.5,
+        vertical: None,
     };
     run_tilt(&spec, &scenario(deg), TiltAxis::X, &SimConfig::default())
         .unwrap()
@@ -275,4 +276,100 @@ fn the_imu_term_has_the_sign_that_rolls_the_legs_against_the_tilt() {
         ..Default::default()
     };
     assert_eq!(c.update_with_imu(None, &imu).unwrap(), -0.5);
+}
+
+/// The default ±angle profile of `dany balance` (1 s ramps and holds, 0.5 s settle).
+fn cli_profile(deg: f64) -> TiltScenario {
+    TiltScenario {
+        angle: deg.to_radians(),
+        ramp: 1.0,
+        hold: 1.0,
+        settle: 0.5,
+    }
+}
+
+/// Figure 5.15 as drawn: on a floor tilting to ±25° the torso stays within 3° of vertical
+/// (measured 1.7°), the robot does not fall and the true ZMP is inside the support polygon
+/// ≥ 95 % of the time (measured 98.8 %); following the floor, the same tilt tips the torso
+/// by the floor's angle.
+#[test]
+fn the_vertical_torso_stays_vertical_on_a_25_degree_tilt() {
+    let base = SimConfig::default();
+    let (r, sim) = run_tilt(
+        &BalanceSpec::FUZZY_VERTICAL,
+        &cli_profile(25.0),
+        TiltAxis::X,
+        &base,
+    )
+    .unwrap();
+    assert!(!r.fell, "{r:?}");
+    assert!(r.max_torso_tilt < 2.5f64.to_radians(), "{r:?}");
+    assert!(r.inside_share >= 0.97, "{r:?}");
+    // It is the posture that does it: the ankles rolled with the floor, the knees unequal.
+    let log = sim.log();
+    let col = |n: &str| log.column(n).unwrap();
+    let ankle = col("q/left_ankle_roll");
+    assert!(ankle.iter().fold(0.0f64, |m, q| m.max(q.abs())) > 0.4);
+    let (kl, kr) = (col("q/left_knee"), col("q/right_knee"));
+    let spread = kl
+        .iter()
+        .zip(kr)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(spread > 0.5, "knee difference {spread} rad");
+    // Following the floor (the chapter's loop with the IMU term) the torso tilts with it.
+    let follow = tilt_spec(&BalanceSpec::FUZZY, 25.0, &base);
+    assert!(follow.max_torso_tilt > 20f64.to_radians(), "{follow:?}");
+}
+
+/// The floor-roll estimate (IMU × the feet's forward kinematics of the measured joints)
+/// converges to the floor's true angle on a held tilt.
+#[test]
+fn the_floor_roll_estimate_measures_the_floor() {
+    let s = TiltScenario {
+        angle: 12f64.to_radians(),
+        ramp: 1.0,
+        hold: 1.0,
+        settle: 0.3,
+    };
+    let (times, angles) = s.profile();
+    let config = SimConfig {
+        floor: Floor::Tilt {
+            axis: TiltAxis::X,
+            times,
+            angles,
+        },
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::dany_walker(config).unwrap();
+    let mut c = BalanceSpec::FUZZY_VERTICAL.build(&sim).unwrap();
+    // Settle, ramp to +12° and hold for 0.8 s.
+    run_balance(&mut sim, &mut c, 0.3 + 1.0 + 0.8).unwrap();
+    let estimate = c.floor_roll_estimate().unwrap();
+    assert!(
+        (estimate - 12f64.to_radians()).abs() < 0.5f64.to_radians(),
+        "estimate {} deg",
+        estimate.to_degrees()
+    );
+}
+
+/// The ankle roll's range (±0.5 rad) binds: the torso stays within 3° up to about 28°
+/// (measured 28.4°), not past 30°.
+#[test]
+fn the_largest_vertical_tilt_is_the_ankle_rolls_range() {
+    let l = dany_sim::balance::largest_vertical_tilt(
+        &BalanceSpec::FUZZY_VERTICAL,
+        1.0,
+        1.0,
+        0.5,
+        3f64.to_radians(),
+        (26f64.to_radians(), 32f64.to_radians(), 0.5f64.to_radians()),
+        &SimConfig::default(),
+    )
+    .unwrap();
+    assert!(l.survived_low && l.fell_high, "{l:?}");
+    assert!(
+        (27.0..30.0).contains(&l.survived.to_degrees()),
+        "{} deg",
+        l.survived.to_degrees()
+    );
 }

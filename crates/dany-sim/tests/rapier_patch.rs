@@ -365,7 +365,10 @@ mod mass_factorization {
             assert!(f.solve_mut(&mut x), "n = {n}");
             let reference = a.clone().lu().solve(&b).unwrap();
             assert!(residual(&a, &x, &b) < 1e-4, "n = {n}: residual");
-            assert!((&x - &reference).amax() < 1e-3 * reference.amax(), "n = {n}");
+            assert!(
+                (&x - &reference).amax() < 1e-3 * reference.amax(),
+                "n = {n}"
+            );
         }
     }
 

@@ -114,6 +114,29 @@ fn a_physics_step_allocates_no_more_than_rapiers_pipeline_does() {
                 sim.step().unwrap();
             }
         });
-        assert!(n <= 6 * 200, "{n} allocations in 200 {plane:?} physics steps");
+        assert!(
+            n <= 6 * 200,
+            "{n} allocations in 200 {plane:?} physics steps"
+        );
     }
+}
+
+#[test]
+fn the_vertical_torso_tick_allocates_nothing() {
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let mut c = dany_sim::balance::BalanceSpec::FUZZY_VERTICAL
+        .build(&sim)
+        .unwrap();
+    let mut scratch = vec![0.0; 10];
+    for _ in 0..50 {
+        sim.step().unwrap();
+    }
+    let n = common::allocations_in(|| {
+        for _ in 0..200 {
+            sim.process_sensors();
+            sim.control_tick(&mut c, &mut scratch).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 200 ticks");
+    assert!(c.floor_roll_estimate().is_some());
 }

@@ -187,10 +187,26 @@ impl LegGeometry {
     /// than thigh + shank from the hip point are [`Error::Unreachable`].
     /// Allocation-free.
     pub fn ik(&self, side: Side, foot: &Vector3<f64>) -> Result<LegAngles> {
+        self.ik_rolled(side, foot, 0.0)
+    }
+
+    /// Inverse kinematics for a sole rolled by `sole_roll` [rad] about the pelvis's x axis
+    /// (a foot flat on a floor that rolls by that angle under an upright pelvis): the 5
+    /// angles [rad] that put the sole point at `foot` [m] (pelvis frame) with the foot's
+    /// orientation `rot_x(sole_roll)`.
+    ///
+    /// The ankle point is then `foot + rot_x(sole_roll)·(0, 0, ankle_height)`; the hip roll,
+    /// hip pitch and knee reach it as in [`LegGeometry::ik`]; the ankle pitch cancels the
+    /// leg's pitch (`−(hip_pitch + knee)`) and the ankle roll makes up the rest of the
+    /// roll (`sole_roll − hip_roll`). `sole_roll` = 0 is [`LegGeometry::ik`]. Errors: a
+    /// non-finite input, or [`Error::Unreachable`]. Allocation-free.
+    pub fn ik_rolled(&self, side: Side, foot: &Vector3<f64>, sole_roll: f64) -> Result<LegAngles> {
         finite("foot x", foot.x)?;
         finite("foot y", foot.y)?;
         finite("foot z", foot.z)?;
-        let d = foot + Vector3::new(0.0, -side.sign() * self.hip_y, self.ankle_height);
+        finite("sole roll", sole_roll)?;
+        let up = rot_x(sole_roll) * Vector3::new(0.0, 0.0, self.ankle_height);
+        let d = foot + up - Vector3::new(0.0, side.sign() * self.hip_y, 0.0);
         let q_roll = atan2(d.y, -d.z);
         let r = hypot(d.y, d.z);
         let dist = hypot(d.x, r);
@@ -215,7 +231,13 @@ impl LegGeometry {
         let c2 = ((dist * dist - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let q_knee = acos(c2);
         let q_pitch = atan2(-l2 * sin(q_knee), l1 + l2 * cos(q_knee)) - atan2(d.x, r);
-        Ok([q_roll, q_pitch, q_knee, -(q_pitch + q_knee), -q_roll])
+        Ok([
+            q_roll,
+            q_pitch,
+            q_knee,
+            -(q_pitch + q_knee),
+            sole_roll - q_roll,
+        ])
     }
 
     /// [`LegGeometry::ik`] from world positions: the pelvis origin `pelvis` [m] (upright,

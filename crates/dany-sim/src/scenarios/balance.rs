@@ -11,12 +11,18 @@
 //! a soft-servo prototype of this loop). φ > 0 rolls the legs so the pelvis, and with it
 //! the centre of mass, moves to the right (−y): it lowers the lateral total.
 //!
+//! With [`VerticalTorso`] the robot does what Figure 5.15 draws instead: it keeps its torso
+//! vertical on the rolling floor by rolling the ankles with the floor and shortening the
+//! uphill leg (the leg inverse kinematics), and φ moves the pelvis sideways over the feet.
+//!
 //! The laws: the incremental fuzzy PD accumulated into φ within ±`phi_limit` (erratum E7:
 //! the output is an increment; clamping the accumulated command means no wind-up), a PID
 //! with anti-windup as the baseline, or none (joints held at home).
 
 use dany_core::control::{Pid, PidParams};
 use dany_core::fuzzy::{FuzzyPdActuator, FuzzyPdParams};
+use dany_core::kinematics::{LegAngles, LegGeometry, Side};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
@@ -176,6 +182,174 @@ impl ImuFeedback {
     }
 }
 
+/// Keeping the torso vertical on a floor that rolls (Figure 5.15 as the chapter draws it).
+///
+/// Each tick the floor's roll is estimated from what the robot measures, with the feet
+/// flat on the floor: the torso's orientation (IMU) composed with each foot's orientation
+/// relative to the pelvis (forward kinematics of the measured joint angles), the roll of
+/// that product averaged over both feet, low-passed with `filter_time` and rate-limited
+/// to `max_rate` (a robot tipping over a foot's edge turns its feet too, faster than a
+/// floor; following it would roll the ankles with the fall). The legs then put
+/// the soles where a level pelvis finds them on a floor rolled by the estimate: the feet,
+/// which keep their distance along the floor, are `2·y·cos α` apart across and `2·y·sin α`
+/// apart in height (the uphill leg shortened by all of it, the downhill one at its home
+/// length: the home pose is within millimetres of full stretch), each sole rolled by α (ankle roll with the floor), through
+/// [`LegGeometry::ik_rolled`]; the change from the home pose's angles is added to the home
+/// targets. The balance law's φ no longer rolls the legs as a parallelogram: it moves the
+/// pelvis sideways over the feet by `H·sin φ` (H the home hip-to-sole height), the same
+/// shift the parallelogram gives, without tilting the pelvis when the legs differ in length.
+///
+/// The joint ranges are the limit: the ankle roll carries the floor angle (plus the small
+/// hip roll of the narrowing stance and φ), so the ankle roll's range (±0.5 rad on the
+/// default robot) binds first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerticalTorso {
+    /// Time constant of the first-order low-pass filter on the floor-roll estimate \[s\]
+    /// (0: unfiltered).
+    pub filter_time: f64,
+    /// Largest rate of change of the floor-roll estimate \[rad/s\] (> 0).
+    pub max_rate: f64,
+}
+
+impl VerticalTorso {
+    /// The tuned filter: 20 ms, at most 0.5 rad/s (29°/s, above the 25°/s of a ±25° tilt
+    /// with 1 s ramps). The rate limit is what tells a rolling floor from a push: a robot
+    /// tipping over a foot's edge turns its feet faster, and rolling the ankles with it
+    /// speeds the fall (a 50 ms push survived: 0.19 N·s unlimited, 0.29 N·s at 0.5 rad/s,
+    /// 0.34 N·s at 0.45 rad/s, with φ held).
+    pub const TUNED: Self = Self {
+        filter_time: 0.02,
+        max_rate: 0.5,
+    };
+
+    /// Checks the filter time (finite, in \[0, 10\] \[s\]) and the rate (finite, > 0).
+    pub fn validate(&self) -> Result<()> {
+        dany_core::error::in_range(
+            "filter_time",
+            self.filter_time,
+            dany_core::Interval::closed(0.0, 10.0),
+        )?;
+        dany_core::error::positive("max_rate", self.max_rate)?;
+        dany_core::error::finite("max_rate", self.max_rate)?;
+        Ok(())
+    }
+}
+
+/// The running state of [`VerticalTorso`] inside a [`BalanceController`].
+#[derive(Debug, Clone)]
+struct Posture {
+    settings: VerticalTorso,
+    geometry: LegGeometry,
+    legs: [[usize; 5]; 2],
+    /// The home sole points in the pelvis frame (left, right) \[m\].
+    home_sole: [Vector3<f64>; 2],
+    /// The inverse kinematics of the home soles, flat: the reference of the changes.
+    home_ik: [LegAngles; 2],
+    /// Home hip-to-sole height \[m\] (the lever of φ).
+    height: f64,
+    /// The floor-roll estimate \[rad\] (None before the first tick).
+    floor_roll: Option<f64>,
+}
+
+impl Posture {
+    fn new(
+        settings: VerticalTorso,
+        geometry: LegGeometry,
+        legs: [[usize; 5]; 2],
+        home: &[f64],
+    ) -> Result<Self> {
+        settings.validate()?;
+        let mut home_sole = [Vector3::zeros(); 2];
+        let mut home_ik = [[0.0; 5]; 2];
+        for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
+            let q: LegAngles = core::array::from_fn(|j| home[legs[k][j]]);
+            home_sole[k] = geometry.fk(side, &q).position;
+            home_ik[k] = geometry.ik_rolled(side, &home_sole[k], 0.0)?;
+        }
+        let height = -0.5 * (home_sole[0].z + home_sole[1].z);
+        Ok(Self {
+            settings,
+            geometry,
+            legs,
+            home_sole,
+            home_ik,
+            height,
+            floor_roll: None,
+        })
+    }
+
+    /// The floor's roll \[rad\] as the feet measure it: torso orientation × each foot's
+    /// orientation in the pelvis frame (measured joints), the roll of the product, averaged.
+    fn measure_floor_roll(&self, input: &ControlInput<'_>) -> Option<f64> {
+        let [w, x, y, z] = input.imu.orientation;
+        let torso = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+        let mut sum = 0.0;
+        for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
+            let q: LegAngles = core::array::from_fn(|j| input.joint_positions[self.legs[k][j]]);
+            let foot = torso.to_rotation_matrix().matrix() * self.geometry.fk(side, &q).rotation;
+            sum += dany_core::math::atan2(foot[(2, 1)], foot[(2, 2)]);
+        }
+        let roll = 0.5 * sum;
+        roll.is_finite().then_some(roll)
+    }
+
+    /// Updates the estimate from one tick's measurement.
+    fn update(&mut self, input: &ControlInput<'_>) {
+        let Some(measured) = self.measure_floor_roll(input) else {
+            return;
+        };
+        let tau = self.settings.filter_time;
+        self.floor_roll = Some(match self.floor_roll {
+            Some(prev) => {
+                let filtered = if tau > 0.0 {
+                    prev + input.period / (tau + input.period) * (measured - prev)
+                } else {
+                    measured
+                };
+                // A floor turns slowly; a robot tipping over a foot's edge turns its feet fast.
+                let step = self.settings.max_rate * input.period;
+                prev + (filtered - prev).clamp(-step, step)
+            }
+            None => measured,
+        });
+    }
+
+    /// Writes the leg targets for the current estimate and a sideways pelvis correction φ
+    /// \[rad\] into `targets`. An unreachable pose leaves the targets as they are.
+    fn apply(&self, home: &[f64], phi: f64, targets: &mut [f64]) {
+        let alpha = self.floor_roll.unwrap_or(0.0);
+        let (c, s) = (dany_core::math::cos(alpha), dany_core::math::sin(alpha));
+        // The feet keep their distance along the floor: across c·(2y), in height s·(2y).
+        let half = 0.5 * (self.home_sole[0].y - self.home_sole[1].y);
+        let mid_y = 0.5 * (self.home_sole[0].y + self.home_sole[1].y);
+        let mid_z = 0.5 * (self.home_sole[0].z + self.home_sole[1].z);
+        // φ > 0 moves the pelvis toward −y over the feet: the feet move +y in its frame.
+        let shift = self.height * dany_core::math::sin(phi);
+        let mut legs = [[0.0; 5]; 2];
+        for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
+            let sign = side.sign();
+            let foot = Vector3::new(
+                self.home_sole[k].x,
+                mid_y + sign * half * c + shift,
+                // The downhill leg keeps its home length (the home pose is within a few
+                // millimetres of full stretch); the uphill one is shortened by the whole
+                // height difference, and the pelvis sinks by half of it.
+                mid_z + sign * half * s + half * s.abs(),
+            );
+            match self.geometry.ik_rolled(side, &foot, alpha) {
+                Ok(q) => legs[k] = q,
+                Err(_) => return,
+            }
+        }
+        for k in 0..2 {
+            for j in 0..5 {
+                let i = self.legs[k][j];
+                targets[i] = home[i] + (legs[k][j] - self.home_ik[k][j]);
+            }
+        }
+    }
+}
+
 /// The balance controller: tracks a lateral ZMP set point with the roll joints.
 #[derive(Debug, Clone)]
 pub struct BalanceController {
@@ -189,6 +363,7 @@ pub struct BalanceController {
     phi_law: f64,
     phi_limit: f64,
     imu: ImuFeedback,
+    posture: Option<Posture>,
 }
 
 impl BalanceController {
@@ -219,7 +394,28 @@ impl BalanceController {
             phi_law: 0.0,
             phi_limit,
             imu: ImuFeedback::OFF,
+            posture: None,
         })
+    }
+
+    /// The same controller keeping the torso vertical (see [`VerticalTorso`]): `geometry`
+    /// the robot's legs, `legs` the indices of each leg's five joints (left, right, in the
+    /// order of [`LegAngles`]). Errors: a bad filter time, or a home pose whose soles the
+    /// inverse kinematics cannot reach.
+    pub fn keeping_vertical(
+        mut self,
+        settings: VerticalTorso,
+        geometry: LegGeometry,
+        legs: [[usize; 5]; 2],
+    ) -> Result<Self> {
+        self.posture = Some(Posture::new(settings, geometry, legs, &self.home)?);
+        Ok(self)
+    }
+
+    /// The floor-roll estimate of the vertical-torso posture \[rad\] (None: the torso
+    /// follows the floor, or no tick yet).
+    pub fn floor_roll_estimate(&self) -> Option<f64> {
+        self.posture.as_ref().and_then(|p| p.floor_roll)
     }
 
     /// The same controller with a torso (IMU) term added to φ (see [`ImuFeedback`]).
@@ -313,8 +509,13 @@ impl BalanceController {
         self.joints
     }
 
-    /// Writes the parallelogram correction into `targets`.
+    /// Writes the correction into `targets`: the parallelogram φ on the roll joints, or,
+    /// keeping the torso vertical, the legs' pose for the floor and the pelvis shift φ.
     pub fn apply(&self, targets: &mut [f64]) {
+        if let Some(posture) = &self.posture {
+            posture.apply(&self.home, self.phi, targets);
+            return;
+        }
         for leg in 0..2 {
             let (h, a) = (self.joints.hip[leg], self.joints.ankle[leg]);
             targets[h] = self.home[h] + self.phi;
@@ -332,11 +533,17 @@ impl Controller for BalanceController {
         }
         self.phi = 0.0;
         self.phi_law = 0.0;
+        if let Some(p) = &mut self.posture {
+            p.floor_roll = None;
+        }
     }
 
     fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<()> {
         let measured = self.signal.measure(input);
         self.update_with_imu(measured, &input.imu)?;
+        if let Some(p) = &mut self.posture {
+            p.update(input);
+        }
         self.apply(targets);
         Ok(())
     }
@@ -509,6 +716,18 @@ pub const FUZZY_TUNED: FuzzyPdParams = FuzzyPdParams {
     ..FuzzyPdParams::DANY_WALKER
 };
 
+/// Fuzzy PD gains for the vertical torso ([`VerticalTorso`]): the law only trims the
+/// pelvis's sideways position over the feet, slowly: Gu = 0.0003 rad per tick (a tenth of
+/// [`FUZZY_TUNED`]'s), inc = Gu / 12. Tilts of 5–28° scanned on the ±angle profile (1 s
+/// ramps and holds): Gu = 0.0003 stands all of them with the torso within 2.5°; 0.0005
+/// falls over at 28°, and 0.001 falls from 20° (it rocks the robot off its feet when the
+/// floor stops).
+pub const FUZZY_VERTICAL_TUNED: FuzzyPdParams = FuzzyPdParams {
+    gu: 0.0003,
+    inc: 0.0003 / 12.0,
+    ..FUZZY_TUNED
+};
+
 /// The IMU term used with the tuned controllers.
 pub const IMU_TUNED: ImuFeedback = ImuFeedback {
     roll_gain: 0.8,
@@ -529,6 +748,8 @@ pub struct BalanceSpec {
     pub imu: ImuFeedback,
     /// Limit on |φ| \[rad\] (> 0), the roll joints' range by default (0.5).
     pub phi_limit: f64,
+    /// Keep the torso vertical (None: the torso follows the floor, the chapter's loop).
+    pub vertical: Option<VerticalTorso>,
 }
 
 impl BalanceSpec {
@@ -537,18 +758,31 @@ impl BalanceSpec {
         law: BalanceLaw::Off,
         imu: ImuFeedback::OFF,
         phi_limit: 0.5,
+        vertical: None,
     };
     /// The tuned fuzzy PD with the IMU term.
     pub const FUZZY: Self = Self {
         law: BalanceLaw::FuzzyPd(FUZZY_TUNED),
         imu: IMU_TUNED,
         phi_limit: 0.5,
+        vertical: None,
     };
     /// The tuned PID baseline with the same IMU term.
     pub const PID: Self = Self {
         law: BalanceLaw::Pid(PID_TUNED),
         imu: IMU_TUNED,
         phi_limit: 0.5,
+        vertical: None,
+    };
+
+    /// The tuned fuzzy PD keeping the torso vertical ([`VerticalTorso::TUNED`]). No IMU
+    /// term: with the torso level its roll is the posture's residual, not the floor's, and
+    /// feeding it to φ as well makes the two loops fight (falls at 25°).
+    pub const FUZZY_VERTICAL: Self = Self {
+        law: BalanceLaw::FuzzyPd(FUZZY_VERTICAL_TUNED),
+        imu: ImuFeedback::OFF,
+        phi_limit: 0.5,
+        vertical: Some(VerticalTorso::TUNED),
     };
 
     /// The tuned spec for a law name ("off", "fuzzy_pd", "pid").
@@ -579,9 +813,16 @@ impl BalanceSpec {
             BalanceLaw::Pid(p) => BalanceLaw::Pid(PidParams { dt, ..p }),
         };
         let c = BalanceController::new(law, joints, signal, &home, self.phi_limit)?;
-        match self.law {
-            BalanceLaw::Off => Ok(c),
-            _ => c.with_imu(self.imu),
+        let c = match self.law {
+            BalanceLaw::Off => c,
+            _ => c.with_imu(self.imu)?,
+        };
+        match self.vertical {
+            None => Ok(c),
+            Some(v) => {
+                let legs = crate::walk::LegJoints::find(&sim.joint_names())?;
+                c.keeping_vertical(v, sim.robot().leg_geometry()?, [legs.left, legs.right])
+            }
         }
     }
 }
@@ -788,6 +1029,31 @@ pub fn largest_tilt(
             settle,
         };
         Ok(!run_tilt(spec, &s, crate::TiltAxis::X, base)?.0.fell)
+    })
+}
+
+/// The largest tilt angle \[rad\] in \[`low`, `high`\] that `spec` stands with its torso
+/// within `max_torso_tilt` \[rad\] of vertical throughout and without falling (bisection
+/// to `tol` \[rad\]), on the profile of [`largest_tilt`].
+pub fn largest_vertical_tilt(
+    spec: &BalanceSpec,
+    ramp: f64,
+    hold: f64,
+    settle: f64,
+    max_torso_tilt: f64,
+    (low, high, tol): (f64, f64, f64),
+    base: &crate::SimConfig,
+) -> Result<Limit> {
+    dany_core::error::positive("max_torso_tilt", max_torso_tilt)?;
+    bisect_limit(low, high, tol, |angle| {
+        let s = TiltScenario {
+            angle,
+            ramp,
+            hold,
+            settle,
+        };
+        let r = run_tilt(spec, &s, crate::TiltAxis::X, base)?.0;
+        Ok(!r.fell && r.max_torso_tilt <= max_torso_tilt)
     })
 }
 
