@@ -103,3 +103,45 @@ def test_the_report_has_the_largest_servo_torque_within_its_limit():
     r = balance_tilt("fuzzy_pd", angle=math.radians(15), settle=0.3, ramp=0.5, hold=0.3)
     # Standing and tilting loads the servos, never beyond their 1.5 N m <limit effort>.
     assert 0.05 < r["max_torque_nm"] <= 1.5 + 1e-9
+
+
+def test_keep_vertical_holds_the_torso_level_on_a_25_degree_tilt():
+    # Figure 5.15 as drawn: the torso within 3 deg of vertical (measured 1.7), no fall,
+    # the true ZMP inside >= 95 % of the time (measured 99 %); following the floor, the
+    # torso tilts with it.
+    r = balance_tilt("fuzzy_pd", angle=math.radians(25), keep_vertical=True, log=True)
+    assert not r["fell"]
+    assert r["max_torso_tilt_deg"] < 2.5
+    assert r["inside_share"] > 0.97
+    follow = balance_tilt("fuzzy_pd", angle=math.radians(25))
+    assert follow["max_torso_tilt_deg"] > 20
+    log = r["log"]
+    # The ankles rolled with the floor at the holds: by its angle and the hip roll of the
+    # narrower stance, up to their 0.5 rad stops.
+    floor = log["floor_angle"]
+    held = np.abs(np.abs(floor) - math.radians(25)) < 1e-9
+    ankle = np.abs(log["q/left_ankle_roll"][held])
+    assert np.all((ankle > math.radians(25) - 0.01) & (ankle < 0.5 + 0.002))
+
+
+def test_keep_vertical_largest_tilt_is_the_ankle_rolls_range():
+    r = balance_limit(
+        "fuzzy_pd",
+        "vertical",
+        low=math.radians(26),
+        high=math.radians(32),
+        tol=math.radians(0.5),
+        keep_vertical=True,
+    )
+    assert r["survived_low"] and r["fell_high"]
+    assert 27 < math.degrees(r["survived"]) < 30
+    with pytest.raises(Exception, match="max_torso_tilt"):
+        balance_limit("fuzzy_pd", "vertical", low=0.0, high=0.5, tol=0.01, keep_vertical=True, max_torso_tilt=0.0)
+
+
+def test_cli_balance_keep_vertical(capsys, tmp_path):
+    args = ["balance", "--keep-vertical", "--law", "fuzzy_pd", "--tilt-deg", "20", "--json", "--out", str(tmp_path)]
+    assert cli.main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert not out["fell"] and out["max_torso_tilt_deg"] < 2.5
+    assert (tmp_path / "balance_fuzzy_pd.png").exists()

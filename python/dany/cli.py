@@ -228,17 +228,8 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
         for law in laws:
             if not args.json:
                 print(f"{law}: searching the largest tilt ...", file=sys.stderr, flush=True)
-            a = balance_limit(
-                law,
-                "angle",
-                low=0.0,
-                high=math.radians(40),
-                tol=math.radians(0.5),
-                ramp=args.ramp,
-                hold=args.hold,
-                settle=args.settle,
-                **common,
-            )
+            profile = dict(ramp=args.ramp, hold=args.hold, settle=args.settle, **common)
+            a = balance_limit(law, "angle", low=0.0, high=math.radians(40), tol=math.radians(0.5), **profile)
             if not args.json:
                 print(
                     f"{law}: largest tilt {math.degrees(a['survived']):.1f} deg ({a['runs']} runs); "
@@ -270,15 +261,7 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
             vertical = None
             if args.keep_vertical:
                 vertical = balance_limit(
-                    law,
-                    "vertical",
-                    low=0.0,
-                    high=math.radians(40),
-                    tol=math.radians(0.25),
-                    ramp=args.ramp,
-                    hold=args.hold,
-                    settle=args.settle,
-                    **common,
+                    law, "vertical", low=0.0, high=math.radians(40), tol=math.radians(0.25), **profile
                 )
                 if not args.json:
                     print(

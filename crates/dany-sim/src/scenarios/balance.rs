@@ -1018,18 +1018,10 @@ pub fn largest_tilt(
     ramp: f64,
     hold: f64,
     settle: f64,
-    (low, high, tol): (f64, f64, f64),
+    bounds: (f64, f64, f64),
     base: &crate::SimConfig,
 ) -> Result<Limit> {
-    bisect_limit(low, high, tol, |angle| {
-        let s = TiltScenario {
-            angle,
-            ramp,
-            hold,
-            settle,
-        };
-        Ok(!run_tilt(spec, &s, crate::TiltAxis::X, base)?.0.fell)
-    })
+    largest_tilt_where(spec, (ramp, hold, settle), bounds, base, |r| !r.fell)
 }
 
 /// The largest tilt angle \[rad\] in \[`low`, `high`\] that `spec` stands with its torso
@@ -1041,10 +1033,24 @@ pub fn largest_vertical_tilt(
     hold: f64,
     settle: f64,
     max_torso_tilt: f64,
-    (low, high, tol): (f64, f64, f64),
+    bounds: (f64, f64, f64),
     base: &crate::SimConfig,
 ) -> Result<Limit> {
     dany_core::error::positive("max_torso_tilt", max_torso_tilt)?;
+    largest_tilt_where(spec, (ramp, hold, settle), bounds, base, |r| {
+        !r.fell && r.max_torso_tilt <= max_torso_tilt
+    })
+}
+
+/// The largest tilt angle of the ±angle profile with (ramp, hold, settle) \[s\] whose
+/// report passes `ok`, by bisection over (low, high, tol) \[rad\].
+fn largest_tilt_where(
+    spec: &BalanceSpec,
+    (ramp, hold, settle): (f64, f64, f64),
+    (low, high, tol): (f64, f64, f64),
+    base: &crate::SimConfig,
+    ok: impl Fn(&BalanceReport) -> bool,
+) -> Result<Limit> {
     bisect_limit(low, high, tol, |angle| {
         let s = TiltScenario {
             angle,
@@ -1052,8 +1058,7 @@ pub fn largest_vertical_tilt(
             hold,
             settle,
         };
-        let r = run_tilt(spec, &s, crate::TiltAxis::X, base)?.0;
-        Ok(!r.fell && r.max_torso_tilt <= max_torso_tilt)
+        Ok(ok(&run_tilt(spec, &s, crate::TiltAxis::X, base)?.0))
     })
 }
 
