@@ -106,7 +106,7 @@ def test_the_report_has_the_largest_servo_torque_within_its_limit():
 
 
 def test_keep_vertical_holds_the_torso_level_on_a_25_degree_tilt():
-    # Figure 5.15 as drawn: the torso within 3 deg of vertical (measured 1.7), no fall,
+    # Figure 5.15 as drawn: the torso within 3 deg of vertical (measured 1.8), no fall,
     # the true ZMP inside >= 95 % of the time (measured 99 %); following the floor, the
     # torso tilts with it.
     r = balance_tilt("fuzzy_pd", angle=math.radians(25), keep_vertical=True, log=True)

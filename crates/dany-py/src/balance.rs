@@ -181,8 +181,8 @@ fn report_dict<'py>(
 ///     with the floor estimated from the IMU and the joint encoders, the uphill leg is
 ///     shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
 ///     H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
-///     gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
-///     `roll_gain` or `rate_gain` is given.
+///     gains (Gu 0.0003 [rad] per tick unless `gu` is given; a `gains` file's Gu is
+///     replaced too) and no IMU term unless `roll_gain` or `rate_gain` is given.
 /// roll_gain : float, optional
 ///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
 /// rate_gain : float, optional
@@ -309,8 +309,8 @@ fn balance_tilt<'py>(
 ///     with the floor estimated from the IMU and the joint encoders, the uphill leg is
 ///     shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
 ///     H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
-///     gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
-///     `roll_gain` or `rate_gain` is given.
+///     gains (Gu 0.0003 [rad] per tick unless `gu` is given; a `gains` file's Gu is
+///     replaced too) and no IMU term unless `roll_gain` or `rate_gain` is given.
 /// roll_gain : float, optional
 ///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
 /// rate_gain : float, optional
@@ -439,8 +439,8 @@ fn balance_push<'py>(
 ///     with the floor estimated from the IMU and the joint encoders, the uphill leg is
 ///     shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
 ///     H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
-///     gains (Gu 0.0003 [rad] per tick unless `gu` is given) and no IMU term unless
-///     `roll_gain` or `rate_gain` is given.
+///     gains (Gu 0.0003 [rad] per tick unless `gu` is given; a `gains` file's Gu is
+///     replaced too) and no IMU term unless `roll_gain` or `rate_gain` is given.
 /// roll_gain : float, optional
 ///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
 /// rate_gain : float, optional

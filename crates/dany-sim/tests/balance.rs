@@ -289,7 +289,7 @@ fn cli_profile(deg: f64) -> TiltScenario {
 }
 
 /// Figure 5.15 as drawn: on a floor tilting to ±25° the torso stays within 3° of vertical
-/// (measured 1.7°), the robot does not fall and the true ZMP is inside the support polygon
+/// (measured 1.8°), the robot does not fall and the true ZMP is inside the support polygon
 /// ≥ 95 % of the time (measured 98.8 %); following the floor, the same tilt tips the torso
 /// by the floor's angle.
 #[test]
@@ -353,7 +353,7 @@ fn the_floor_roll_estimate_measures_the_floor() {
 }
 
 /// The ankle roll's range (±0.5 rad) binds: the torso stays within 3° up to about 28°
-/// (measured 28.4°), not past 30°.
+/// (measured 28.1°), not past 30°.
 #[test]
 fn the_largest_vertical_tilt_is_the_ankle_rolls_range() {
     let l = dany_sim::balance::largest_vertical_tilt(

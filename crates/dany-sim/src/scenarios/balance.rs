@@ -192,16 +192,19 @@ impl ImuFeedback {
 /// floor; following it would roll the ankles with the fall). The legs then put
 /// the soles where a level pelvis finds them on a floor rolled by the estimate: the feet,
 /// which keep their distance along the floor, are `2·y·cos α` apart across and `2·y·sin α`
-/// apart in height (the uphill leg shortened by all of it, the downhill one at its home
-/// length: the home pose is within millimetres of full stretch), each sole rolled by α (ankle roll with the floor), through
-/// [`LegGeometry::ik_rolled`]; the change from the home pose's angles is added to the home
-/// targets. The balance law's φ no longer rolls the legs as a parallelogram: it moves the
-/// pelvis sideways over the feet by `H·sin φ` (H the home hip-to-sole height), the same
-/// shift the parallelogram gives, without tilting the pelvis when the legs differ in length.
+/// apart in height (the uphill leg shortened by all of it; the downhill ankle kept at its
+/// home height, the home pose being within millimetres of full stretch; the pelvis sinks,
+/// and sinks further if a leg is still out of reach), each sole rolled by α (ankle roll with
+/// the floor), through [`LegGeometry::ik_rolled`]; the change from the home pose's angles is
+/// added to the home targets. The balance law's φ no longer rolls the legs as a
+/// parallelogram: it moves the pelvis sideways over the feet by `H·sin φ` (H the home
+/// hip-to-sole height, 1.16 times the parallelogram's hip-to-ankle lever on the default
+/// robot), without tilting the pelvis when the legs differ in length.
 ///
-/// The joint ranges are the limit: the ankle roll carries the floor angle (plus the small
-/// hip roll of the narrowing stance and φ), so the ankle roll's range (±0.5 rad on the
-/// default robot) binds first.
+/// The joint ranges are the limit: the ankle roll carries the floor angle plus the hip roll
+/// of the narrowing stance (about 6° at a 25° floor), so the ankle roll's range (±0.5 rad on
+/// the default robot) binds first: the uphill ankle's target passes its stop from about 23°,
+/// where φ's sideways shift and the servo's stop take up the rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VerticalTorso {
     /// Time constant of the first-order low-pass filter on the floor-roll estimate \[s\]
@@ -322,30 +325,40 @@ impl Posture {
         // The feet keep their distance along the floor: across c·(2y), in height s·(2y).
         let half = 0.5 * (self.home_sole[0].y - self.home_sole[1].y);
         let mid_y = 0.5 * (self.home_sole[0].y + self.home_sole[1].y);
-        let mid_z = 0.5 * (self.home_sole[0].z + self.home_sole[1].z);
         // φ > 0 moves the pelvis toward −y over the feet: the feet move +y in its frame.
         let shift = self.height * dany_core::math::sin(phi);
+        // The downhill ankle stays at its home height under the pelvis (the home pose is
+        // within a few millimetres of full stretch): a rolled sole is h·cos α below its
+        // ankle, not h, and the uphill foot is 2y·sin α higher. The pelvis sinks by both.
+        let sink = self.geometry.ankle_height * (1.0 - c) + half * s.abs();
         let mut legs = [[0.0; 5]; 2];
-        for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
-            let sign = side.sign();
-            let foot = Vector3::new(
-                self.home_sole[k].x,
-                mid_y + sign * half * c + shift,
-                // The downhill leg keeps its home length (the home pose is within a few
-                // millimetres of full stretch); the uphill one is shortened by the whole
-                // height difference, and the pelvis sinks by half of it.
-                mid_z + sign * half * s + half * s.abs(),
-            );
-            match self.geometry.ik_rolled(side, &foot, alpha) {
-                Ok(q) => legs[k] = q,
-                Err(_) => return,
+        // Still out of reach (a large φ on top): sink the pelvis by the excess, once.
+        let mut extra = 0.0;
+        for _attempt in 0..2 {
+            let mut excess: f64 = 0.0;
+            for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
+                let sign = side.sign();
+                let foot = Vector3::new(
+                    self.home_sole[k].x,
+                    mid_y + sign * half * c + shift,
+                    self.home_sole[k].z + sign * half * s + sink + extra,
+                );
+                match self.geometry.ik_rolled(side, &foot, alpha) {
+                    Ok(q) => legs[k] = q,
+                    Err(dany_core::Error::Unreachable { excess: e, .. }) => excess = excess.max(e),
+                    Err(_) => return,
+                }
             }
-        }
-        for k in 0..2 {
-            for j in 0..5 {
-                let i = self.legs[k][j];
-                targets[i] = home[i] + (legs[k][j] - self.home_ik[k][j]);
+            if excess == 0.0 {
+                for k in 0..2 {
+                    for j in 0..5 {
+                        let i = self.legs[k][j];
+                        targets[i] = home[i] + (legs[k][j] - self.home_ik[k][j]);
+                    }
+                }
+                return;
             }
+            extra += excess + 1e-4;
         }
     }
 }
