@@ -1,11 +1,12 @@
-"""Side by side: dany's simulator vs MuJoCo on the same model file, same dt, one run.
+"""Side by side: dany's simulator vs MuJoCo on the same model file, same dt, interleaved.
 
 Run: ``python benches/bench_sim.py`` (after ``pip install .[mujoco]``; without MuJoCo its
 side is skipped with a message). MuJoCo loads the same URDF with the same servos and floor
 contacts (tests/mujoco_model.py), standing, as dany's robot. Prints physics steps per
 second of the standing robot at dt = 1 ms (3D, sagittal, frontal), the closed loop's
 real-time factor (physics 1 kHz + a controller at 100 Hz inside the Rust loop), and the
-ratio to MuJoCo.
+ratio to MuJoCo: 40 interleaved rounds (the peers of a round see about the same machine),
+each peer's median and best rate, and the median of the per-round ratios.
 """
 
 from __future__ import annotations
