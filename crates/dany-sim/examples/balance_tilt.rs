@@ -6,9 +6,9 @@
 //! Tuning knobs as environment variables (defaults: the tuned constants of
 //! `dany_sim::balance`): `GU`, `GE`, `GR`, `INC`, `THETA` (fuzzy PD), `KP`, `KI`, `KD`
 //! (PID), `KR`, `KW` (IMU roll and rate gains), `LAW=off|fuzzy_pd|pid` runs one law,
-//! `SPEC=<name>` one spec of the limits, `VERTICAL` (set to anything) keeps the torso vertical
-//! (`VerticalTorso`, filter time `TAU` [s], rate limit `RATE` [rad/s]), `TRACE=1` prints φ, the CoP and the torso roll
-//! every 0.1 s.
+//! `SPEC=<name>` one spec of the limits, `VERTICAL` (set to anything) keeps the torso
+//! vertical (`VerticalTorso`, filter time `TAU` [s], rate limit `RATE` [rad/s]), `TRACE=1`
+//! prints φ, the CoP and the torso roll every 0.1 s.
 
 use dany_core::control::PidParams;
 use dany_core::fuzzy::FuzzyPdParams;
