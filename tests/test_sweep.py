@@ -162,3 +162,25 @@ def test_sensor_bias_and_friction_reach_the_simulation():
     assert late["zmp_error_rms_mm"] > plain["zmp_error_rms_mm"]
     with pytest.raises(dany.DanyError, match="servo_delay"):
         sweep.run_one({**base, "servo_delay_ms": 600.0})
+
+
+def test_the_vertical_torso_is_a_sweep_parameter():
+    base = {
+        "scenario": "tilt",
+        "law": "fuzzy_pd",
+        "angle_deg": 20.0,
+        "seed": 0,
+        "row": 0,
+    }
+    follow = sweep.run_one({**base, "keep_vertical": 0.0})
+    vertical = sweep.run_one({**base, "keep_vertical": 1.0})
+    assert follow["max_torso_tilt_deg"] > 15 and not follow["fell"]
+    assert vertical["max_torso_tilt_deg"] < 3 and not vertical["fell"]
+    assert "keep_vertical" in sweep.PARAMETERS["tilt"]
+    with pytest.raises(dany.DanyError, match="keep_vertical"):
+        sweep.run_one({**base, "keep_vertical": 0.5})
+    # In a spec it is a switch, given as booleans, checked before any run.
+    spec = {"scenario": "tilt", "law": "fuzzy_pd", "seeds": 1, "params": {"keep_vertical": [False, True]}}
+    assert [r["keep_vertical"] for r in sweep.plan(spec)] == [0.0, 1.0]
+    with pytest.raises(dany.DanyError, match="keep_vertical"):
+        sweep.plan({**spec, "params": {"keep_vertical": [0, 0.5]}})

@@ -17,6 +17,7 @@ A spec, as a TOML file or a dict::
     [params]                   # swept: a list of values, or {min, max, n}
     angle_deg = [10, 20, 30]
     noise_n = {min = 0.0, max = 0.2, n = 3}
+    keep_vertical = [false, true]   # a switch: the torso following the floor, or vertical
     [fixed]                    # held for every run
     ramp_s = 1.0
 
@@ -69,6 +70,10 @@ _COMMON = {
     "mass_scale": ("mass_scale", 1.0, "[-]"),
     "servo_delay_ms": ("servo_delay", 1e-3, "[ms]"),
 }
+# Switches of a balance run, 0 or 1 in a spec: name -> (keyword of the Rust scenario, unit).
+_FLAGS = {
+    "keep_vertical": ("keep_vertical", "[-] 0 or 1"),
+}
 #: The parameters each scenario accepts: name -> unit.
 PARAMETERS: dict[str, dict[str, str]] = {
     "tilt": {
@@ -76,12 +81,14 @@ PARAMETERS: dict[str, dict[str, str]] = {
         "ramp_s": "[s]",
         "hold_s": "[s]",
         **{k: v[2] for k, v in _COMMON.items()},
+        **{k: v[1] for k, v in _FLAGS.items()},
     },
     "push": {
         "impulse_ns": "[N s]",
         "duration_s": "[s]",
         "after_s": "[s]",
         **{k: v[2] for k, v in _COMMON.items()},
+        **{k: v[1] for k, v in _FLAGS.items()},
     },
 }
 # Settings of the simulator and of the sensors, given to a balance run as a settings file:
@@ -296,7 +303,15 @@ def plan(spec: str | os.PathLike[str] | Mapping[str, Any]) -> list[dict[str, Any
             rows.append({**{k: float(v) if isinstance(v, (int, float)) and k != "seed" else v for k, v in row.items()}})
     for i, row in enumerate(rows):
         row["row"] = i
+        _check_flags(row)
     return rows
+
+
+def _check_flags(row: Mapping[str, Any]) -> None:
+    """A switch (:data:`PARAMETERS` with unit ``[-] 0 or 1``) must be 0 or 1."""
+    for name in _FLAGS:
+        if name in row and float(row[name]) not in (0.0, 1.0):
+            raise DanyError(f"{name} = {row[name]!r}: accepted 0 or 1 (false or true)")
 
 
 def run_one(row: Mapping[str, Any], log: bool = False) -> dict[str, Any]:
@@ -323,6 +338,9 @@ def run_one(row: Mapping[str, Any], log: bool = False) -> dict[str, Any]:
         if name in _KEYWORDS:
             keyword, scale = _KEYWORDS[name]
             kwargs[keyword] = float(value) * scale
+        elif name in _FLAGS:
+            _check_flags(row)
+            kwargs[_FLAGS[name][0]] = float(value) == 1.0
     fn = balance_tilt if row["scenario"] == "tilt" else balance_push
     settings = [(k, v) for k, v in row.items() if k in _SETTINGS]
     if settings:
