@@ -33,10 +33,9 @@ def median(xs: list[float]) -> float:
 class Peer:
     """One simulator, standing, that can be timed for `STEPS` steps at a time."""
 
-    def __init__(self, name: str, step, steps_per_call: int) -> None:
+    def __init__(self, name: str, step) -> None:
         self.name = name
         self._step = step
-        self._per_call = steps_per_call
         self.rates: list[float] = []
 
     def time_round(self) -> None:
@@ -50,7 +49,7 @@ def dany_peer(dim: str) -> Peer:
     """dany's model `dim` standing at dt = 1 ms; one call steps `STEPS` times in Rust."""
     sim = Simulation(str(URDF), dim=dim, dt=DT)
     sim.run(0.2)
-    return Peer(f"dany {dim}", lambda: sim.step(STEPS), STEPS)
+    return Peer(f"dany {dim}", lambda: sim.step(STEPS))
 
 
 def mujoco_peer(stick: bool) -> Peer | None:
@@ -75,7 +74,7 @@ def mujoco_peer(stick: bool) -> Peer | None:
         assert data.qpos[2] > 0.15, "the MuJoCo robot fell: not the same work"
 
     name = "MuJoCo, elliptic cones + impratio 100" if stick else "MuJoCo, defaults"
-    return Peer(name, run, STEPS)
+    return Peer(name, run)
 
 
 def dany_closed_loop_rtf() -> float:

@@ -285,11 +285,12 @@ impl Posture {
     /// orientation in the pelvis frame (measured joints), the roll of the product, averaged.
     fn measure_floor_roll(&self, input: &ControlInput<'_>) -> Option<f64> {
         let [w, x, y, z] = input.imu.orientation;
-        let torso = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+        let torso =
+            UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)).to_rotation_matrix();
         let mut sum = 0.0;
         for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
             let q: LegAngles = core::array::from_fn(|j| input.joint_positions[self.legs[k][j]]);
-            let foot = torso.to_rotation_matrix().matrix() * self.geometry.fk(side, &q).rotation;
+            let foot = torso.matrix() * self.geometry.fk(side, &q).rotation;
             sum += dany_core::math::atan2(foot[(2, 1)], foot[(2, 2)]);
         }
         let roll = 0.5 * sum;
