@@ -29,6 +29,12 @@ unary! {
     asin => asin;
     /// Exponential.
     exp => exp;
+    /// Largest integer not above.
+    floor => floor;
+    /// Smallest integer not below.
+    ceil => ceil;
+    /// Nearest integer, half away from zero.
+    round => round;
 }
 
 /// Four-quadrant arc tangent of `y / x` [rad].

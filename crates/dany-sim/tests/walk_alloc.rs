@@ -56,8 +56,15 @@ impl Standing {
 
 #[test]
 fn walk_tick_allocates_nothing() {
+    for params in [WalkParams::DANY_WALKER, WalkParams::DANY_WALKER_PREVIEW] {
+        walk_tick_of(params);
+    }
+}
+
+/// The cubic walk and the preview walk (its plan is made once, in `new`).
+fn walk_tick_of(params: WalkParams) {
     let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
-    let mut c = WalkController::new(WalkParams::DANY_WALKER, &sim).unwrap();
+    let mut c = WalkController::new(params, &sim).unwrap();
     let standing = Standing {
         q: sim.joint_positions().to_vec(),
         targets: sim.targets().to_vec(),

@@ -7,6 +7,8 @@
 //!   (erratum E8), swing-foot forward \[4.60\] and height \[4.61\];
 //! - [`gait`]: a whole walk of N alternating steps with double-support joins, lateral
 //!   weight shift and the planned ZMP set point;
+//! - `preview` (feature `alloc`): a dynamic walk from the ZMP, the cart-table model with
+//!   preview control (beyond the chapter);
 //! - `choose` (feature `alloc`): choosing among candidate gaits by the ZMP criterion
 //!   (section 5.6, implementation step 3).
 //!
@@ -17,6 +19,8 @@ pub mod choose;
 pub mod cubic;
 pub mod gait;
 pub mod interpolate;
+#[cfg(feature = "alloc")]
+pub mod preview;
 pub mod single_support;
 
 #[cfg(feature = "alloc")]
@@ -29,6 +33,8 @@ pub use gait::{Gait, GaitParams, GaitSample, MAX_GRID_SAMPLES, Phase};
 #[cfg(feature = "alloc")]
 pub use interpolate::interpolate_vec;
 pub use interpolate::{evaluate, interpolate};
+#[cfg(feature = "alloc")]
+pub use preview::{CartTable, PreviewController, PreviewGait, PreviewGaitParams, PreviewParams};
 pub use single_support::{
     FootForward, FootForwardParams, FootHeight, FootHeightParams, HipForward, HipForwardParams,
     HipHeight, HipHeightParams,

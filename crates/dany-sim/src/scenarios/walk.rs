@@ -29,8 +29,10 @@ use dany_core::kinematics::{
     ANKLE_PITCH, ANKLE_ROLL, BipedMassModel, HIP_PITCH, HIP_ROLL, KNEE, LegAngles, LegGeometry,
     Side,
 };
-use dany_core::trajectory::{Gait, GaitCandidate, GaitParams, GaitSample, Phase};
-use nalgebra::Vector3;
+use dany_core::trajectory::{
+    Gait, GaitCandidate, GaitParams, GaitSample, Phase, PreviewGait, PreviewGaitParams,
+};
+use nalgebra::{Vector2, Vector3};
 
 use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
@@ -117,6 +119,145 @@ pub struct WalkParams {
     /// How the balance loop reads the force sensors (swing-foot gating, dead sensors,
     /// filtering).
     pub sensing: WalkSensing,
+    /// Which walking pattern makes the targets: the chapter's cubic gait (`gait`), or a
+    /// dynamic walk planned from the ZMP by preview control.
+    pub pattern: WalkPattern,
+    /// The joint targets are taken from the plan this far ahead \[s\], in \[0, 0.2\]: a
+    /// position servo of finite stiffness lags its target, and a dynamic walk's fast
+    /// lateral sway needs the lead (0 for the cubic gait; 0.04 s for the preview walk).
+    pub target_lead: f64,
+    /// Foot force control: the legs' lengths trimmed so that the measured load of each
+    /// foot follows the plan's (`None`: off).
+    pub force_control: Option<ForceControl>,
+}
+
+/// Foot force control (after Kajita et al., 2010): in double support the share of the
+/// vertical load on each foot is set by the legs' lengths, not by the plan, because two
+/// feet on the ground over-constrain the position servos. The controller measures the
+/// left foot's share s = F_left / (F_left + F_right) from the force sensors, compares it
+/// with the share the planned ZMP asks for (the lever rule between the soles; 1 or 0 in
+/// single support) and integrates a leg-length difference Δ (left minus right),
+/// Δ' = k·(s_plan − s) − Δ/τ, |Δ| ≤ limit: the left sole target is lowered by Δ/2 and
+/// the right raised by Δ/2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceControl {
+    /// Gain k \[m/s per unit of share\] (> 0).
+    pub gain: f64,
+    /// Leak time constant τ \[s\] (> 0): Δ returns to 0 without an error.
+    pub time_constant: f64,
+    /// Largest |Δ| \[m\] (> 0).
+    pub limit: f64,
+}
+
+impl ForceControl {
+    /// The preview walk's setting: k = 0.05 m/s, τ = 0.1 s, ±10 mm.
+    pub const DEFAULT: Self = Self {
+        gain: 0.05,
+        time_constant: 0.1,
+        limit: 0.01,
+    };
+}
+
+/// The walking pattern of a walk.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum WalkPattern {
+    /// The chapter's quasi-static cubic gait \[4.55\]–\[4.61\] of [`WalkParams::gait`]
+    /// (the default).
+    #[default]
+    Cubic,
+    /// A dynamic walk: the centre of mass planned from the footsteps by preview control
+    /// of the ZMP on the cart-table model ([`PreviewGait`]); `gait` is not used.
+    Preview(PreviewGaitParams),
+}
+
+/// A planned walk of either pattern, sampled without allocating.
+// One plan per walk, built once: the size of the cubic gait's variant costs nothing.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+pub enum Plan {
+    /// The chapter's cubic gait.
+    Cubic(Gait),
+    /// The preview-control walk.
+    Preview(PreviewGait),
+}
+
+impl Plan {
+    /// Plans `params` for the robot of leg `geometry` and `mass`.
+    pub fn new(params: &WalkParams, geometry: &LegGeometry, mass: &BipedMassModel) -> Result<Self> {
+        Ok(match params.pattern {
+            WalkPattern::Cubic => Self::Cubic(Gait::new(params.gait)?),
+            WalkPattern::Preview(p) => Self::Preview(PreviewGait::new(p, geometry, mass)?),
+        })
+    }
+
+    /// The walk at time `t` \[s\].
+    pub fn sample(&self, t: f64) -> GaitSample {
+        match self {
+            Self::Cubic(g) => g.sample(t),
+            Self::Preview(g) => g.sample(t),
+        }
+    }
+
+    /// Total time \[s\].
+    pub fn duration(&self) -> f64 {
+        match self {
+            Self::Cubic(g) => g.duration(),
+            Self::Preview(g) => g.duration(),
+        }
+    }
+
+    /// Time at which step `k` lifts its swing foot \[s\].
+    pub fn step_start(&self, k: usize) -> f64 {
+        match self {
+            Self::Cubic(g) => g.step_start(k),
+            Self::Preview(g) => g.step_start(k),
+        }
+    }
+
+    /// Steps planned.
+    pub fn steps(&self) -> usize {
+        match self {
+            Self::Cubic(g) => g.params().steps,
+            Self::Preview(g) => g.params().steps,
+        }
+    }
+
+    /// Planned displacement of the feet's centre (x, y) \[m\].
+    pub fn planned_displacement(&self) -> [f64; 2] {
+        match self {
+            Self::Cubic(g) => [
+                (g.params().steps as f64 - 1.0) * g.params().step_length,
+                0.0,
+            ],
+            Self::Preview(g) => g.planned_displacement().into(),
+        }
+    }
+
+    /// Distance between the feet's centre lines \[m\].
+    pub fn foot_spacing(&self) -> f64 {
+        match self {
+            Self::Cubic(g) => g.params().foot_spacing,
+            Self::Preview(g) => g.params().foot_spacing,
+        }
+    }
+
+    /// The planned acceleration of the centre of mass (x, y) at time `t` \[m/s²\]: the
+    /// preview walk's; zero for the quasi-static cubic gait (and before the start).
+    pub fn com_acceleration(&self, t: f64) -> Vector2<f64> {
+        match self {
+            Self::Cubic(_) => Vector2::zeros(),
+            Self::Preview(g) if t >= 0.0 => g.com(t)[2],
+            Self::Preview(_) => Vector2::zeros(),
+        }
+    }
+
+    /// The cubic gait, if this is one.
+    pub fn cubic(&self) -> Option<&Gait> {
+        match self {
+            Self::Cubic(g) => Some(g),
+            Self::Preview(_) => None,
+        }
+    }
 }
 
 /// How the walk's balance loop reads the force sensors (issue 5, robustness: noise and a
@@ -229,11 +370,33 @@ impl WalkParams {
         zmp_frame: ZmpFrame::Feet,
         memory: BalanceMemory::PerSupport,
         sensing: WalkSensing::DEFAULT,
+        pattern: WalkPattern::Cubic,
+        target_lead: 0.0,
+        force_control: None,
+    };
+
+    /// The dynamic walk of the Dany walker: [`PreviewGaitParams::DANY_WALKER`] (8 cm/s),
+    /// the feed-forward of the planned ground force, the targets 40 ms ahead and the foot
+    /// force control; the chapter's lateral fuzzy PD is off (its gains are those of the
+    /// slow walk, whose single support lasts 0.8 s, and it fights this walk's sway).
+    pub const DANY_WALKER_PREVIEW: WalkParams = WalkParams {
+        pattern: WalkPattern::Preview(PreviewGaitParams::DANY_WALKER),
+        balance: None,
+        target_lead: 0.04,
+        force_control: Some(ForceControl::DEFAULT),
+        ..Self::DANY_WALKER
     };
 
     /// Total time of the walk, settle included \[s\].
     pub fn duration(&self) -> Result<f64> {
-        Ok(self.settle + Gait::new(self.gait)?.duration())
+        let walk = match self.pattern {
+            WalkPattern::Cubic => Gait::new(self.gait)?.duration(),
+            WalkPattern::Preview(p) => {
+                p.validate()?;
+                p.t_start + p.steps as f64 * p.step_time + p.t_end
+            }
+        };
+        Ok(self.settle + walk)
     }
 }
 
@@ -265,7 +428,7 @@ pub struct WalkTick {
 #[derive(Debug, Clone)]
 pub struct WalkController {
     params: WalkParams,
-    gait: Gait,
+    plan: Plan,
     geometry: LegGeometry,
     mass: BipedMassModel,
     joints: LegJoints,
@@ -287,6 +450,8 @@ pub struct WalkController {
     cops: Vec<Option<[f64; 2]>>,
     /// The filtered measurement \[m\].
     filtered: Option<f64>,
+    /// The leg-length difference of the foot force control, left minus right \[m\].
+    leg_difference: f64,
 }
 
 /// Smooth 0 -> 1 with zero end slopes, for `s` in \[0, 1\].
@@ -297,7 +462,7 @@ pub(crate) fn smoothstep(s: f64) -> f64 {
 
 /// Static joint torques \[N·m\] that the servos of one leg apply (on the foot side of each
 /// joint, about the joint's axis) to hold the planned pose (pelvis upright) when that
-/// foot carries the vertical force `load` \[N\] at `cop` (pelvis frame) \[m\]: minus the
+/// foot carries the ground force `ground` \[N\] at `cop` (pelvis frame) \[m\]: minus the
 /// moment about the joint of gravity on the links below it and of the ground force.
 fn leg_static_torques(
     geometry: &LegGeometry,
@@ -305,7 +470,7 @@ fn leg_static_torques(
     side: Side,
     q: &LegAngles,
     coms: &[Vector3<f64>; 3],
-    load: f64,
+    ground: Vector3<f64>,
     cop: &Vector3<f64>,
 ) -> [f64; 5] {
     let p = geometry.points(side, q);
@@ -316,7 +481,6 @@ fn leg_static_torques(
     // Links on the foot side of each joint: thigh (0), shank (1), foot (2).
     let first_link = [0, 0, 1, 2, 2];
     let masses = [mass.thigh_mass, mass.shank_mass, mass.foot_mass];
-    let ground = Vector3::new(0.0, 0.0, load);
     let mut tau = [0.0; 5];
     for j in 0..5 {
         let mut m = (cop - points[j]).cross(&ground);
@@ -337,8 +501,9 @@ impl WalkController {
     /// <= 0, feed-forward gain outside \[0, 2\], settle < 0, missing joints.
     pub fn new(params: WalkParams, sim: &Simulation) -> Result<Self> {
         let robot = sim.robot();
-        let gait = Gait::new(params.gait)?;
         let geometry = robot.leg_geometry()?;
+        let mass = BipedMassModel::DANY_WALKER;
+        let plan = Plan::new(&params, &geometry, &mass)?;
         let names = sim.joint_names();
         let joints = LegJoints::find(&names)?;
         dany_core::error::positive("phi_limit", params.phi_limit)?;
@@ -350,6 +515,16 @@ impl WalkController {
         dany_core::error::non_negative("settle", params.settle)?;
         dany_core::error::non_negative("dead_sensor_time", params.sensing.dead_sensor_time)?;
         dany_core::error::non_negative("zmp_filter", params.sensing.zmp_filter)?;
+        dany_core::error::in_range(
+            "target_lead",
+            params.target_lead,
+            dany_core::Interval::closed(0.0, 0.2),
+        )?;
+        if let Some(fc) = params.force_control {
+            dany_core::error::positive("force_control gain", fc.gain)?;
+            dany_core::error::positive("force_control time_constant", fc.time_constant)?;
+            dany_core::error::positive("force_control limit", fc.limit)?;
+        }
         // The fuzzy PD's sampling period is the simulation's controller period.
         let dt = sim.config().control_period;
         let fuzzy = match params.balance {
@@ -371,9 +546,9 @@ impl WalkController {
         let nf = robot.feet.len();
         Ok(Self {
             params,
-            gait,
+            plan,
             geometry,
-            mass: BipedMassModel::DANY_WALKER,
+            mass,
             joints,
             stiffness,
             foot_of_sensor,
@@ -395,12 +570,13 @@ impl WalkController {
             dead: vec![false; ns],
             cops: vec![None; nf],
             filtered: None,
+            leg_difference: 0.0,
         })
     }
 
     /// The planned walk.
-    pub fn gait(&self) -> &Gait {
-        &self.gait
+    pub fn plan(&self) -> &Plan {
+        &self.plan
     }
 
     /// The settings.
@@ -426,12 +602,23 @@ impl WalkController {
     /// The pose of both legs \[rad\] of the plan at gait time `t` \[s\] with the gravity
     /// feed-forward (no balance correction). Allocation-free.
     pub fn planned_targets(&self, s: &GaitSample) -> Result<(LegAngles, LegAngles)> {
+        self.planned_targets_at(s, Vector2::zeros())
+    }
+
+    /// [`WalkController::planned_targets`] with the planned acceleration of the centre
+    /// of mass `com_acc` (x, y) \[m/s²\] in the feed-forward (see
+    /// [`WalkController::loaded_torques`]).
+    pub fn planned_targets_at(
+        &self,
+        s: &GaitSample,
+        com_acc: Vector2<f64>,
+    ) -> Result<(LegAngles, LegAngles)> {
         let g = &self.geometry;
         let mut l = g.ik_world(Side::Left, &s.hip, &s.left_foot)?;
         let mut r = g.ik_world(Side::Right, &s.hip, &s.right_foot)?;
         let ff = self.params.gravity_feedforward;
         if ff > 0.0 {
-            let (tl, tr) = self.static_torques(s, &l, &r);
+            let (tl, tr) = self.loaded_torques(s, &l, &r, com_acc);
             for k in 0..5 {
                 l[k] += ff * tl[k] / self.stiffness[self.joints.left[k]];
                 r[k] += ff * tr[k] / self.stiffness[self.joints.right[k]];
@@ -451,6 +638,21 @@ impl WalkController {
         l: &LegAngles,
         r: &LegAngles,
     ) -> ([f64; 5], [f64; 5]) {
+        self.loaded_torques(s, l, r, Vector2::zeros())
+    }
+
+    /// The joint torques \[N·m\] (left, right) that hold the planned pose while the centre
+    /// of mass accelerates horizontally by `com_acc` (x, y) \[m/s²\]: the ground force
+    /// m·(g + a) acts at the cart-table ZMP, COM − (z_c/g)·a, instead of under the COM
+    /// (the gravity of the links and the ground force; the links' own inertial forces
+    /// are left out). With `com_acc` = 0 this is [`WalkController::static_torques`].
+    pub fn loaded_torques(
+        &self,
+        s: &GaitSample,
+        l: &LegAngles,
+        r: &LegAngles,
+        com_acc: Vector2<f64>,
+    ) -> ([f64; 5], [f64; 5]) {
         let zero = Vector3::zeros();
         let coms = self.mass.link_coms(&self.geometry, &zero, l, r);
         let masses = self.mass.masses();
@@ -462,23 +664,24 @@ impl WalkController {
         com /= self.mass.total_mass();
         let sole_l = s.left_foot - s.hip;
         let sole_r = s.right_foot - s.hip;
-        let share_l = match s.phase {
-            Phase::LeftSupport => 1.0,
-            Phase::RightSupport => 0.0,
-            Phase::DoubleSupport => {
-                let d = sole_l.y - sole_r.y;
-                if d.abs() < 1e-9 {
-                    0.5
-                } else {
-                    ((com.y - sole_r.y) / d).clamp(0.0, 1.0)
-                }
-            }
+        // The cart-table ZMP (the COM itself when not accelerating), the COM's height
+        // taken over the lower sole.
+        let lever = -(com.z - sole_l.z.min(sole_r.z)) / G;
+        let zmp = Vector2::new(com.x + lever * com_acc.x, com.y + lever * com_acc.y);
+        let mass = self.mass.total_mass();
+        let force = |share: f64| {
+            Vector3::new(
+                share * mass * com_acc.x,
+                share * mass * com_acc.y,
+                share * weight,
+            )
         };
+        let share_l = Self::share_of(s, &sole_l, &sole_r, zmp.y);
         let cop = |sole: &Vector3<f64>, single: bool| -> Vector3<f64> {
             if single {
-                Vector3::new(com.x, com.y, sole.z)
+                Vector3::new(zmp.x, zmp.y, sole.z)
             } else {
-                Vector3::new(com.x, sole.y, sole.z)
+                Vector3::new(zmp.x, sole.y, sole.z)
             }
         };
         let single = s.phase != Phase::DoubleSupport;
@@ -488,7 +691,7 @@ impl WalkController {
             Side::Left,
             l,
             &[coms[1], coms[2], coms[3]],
-            share_l * weight,
+            force(share_l),
             &cop(&sole_l, single),
         );
         let tr = leg_static_torques(
@@ -497,10 +700,29 @@ impl WalkController {
             Side::Right,
             r,
             &[coms[4], coms[5], coms[6]],
-            (1.0 - share_l) * weight,
+            force(1.0 - share_l),
             &cop(&sole_r, single),
         );
         (tl, tr)
+    }
+
+    /// The share of the vertical load the left foot carries when the ZMP is at the
+    /// lateral position `zmp_y` \[m\] between the soles `sole_l`, `sole_r` (any common
+    /// frame): all of it on the stance foot in single support, by the lever rule in
+    /// double support \[-\].
+    fn share_of(s: &GaitSample, sole_l: &Vector3<f64>, sole_r: &Vector3<f64>, zmp_y: f64) -> f64 {
+        match s.phase {
+            Phase::LeftSupport => 1.0,
+            Phase::RightSupport => 0.0,
+            Phase::DoubleSupport => {
+                let d = sole_l.y - sole_r.y;
+                if d.abs() < 1e-9 {
+                    0.5
+                } else {
+                    ((zmp_y - sole_r.y) / d).clamp(0.0, 1.0)
+                }
+            }
+        }
     }
 
     /// The weights of the three supports' φ (both feet, left, right) at one sample: see
@@ -509,7 +731,7 @@ impl WalkController {
         match self.params.memory {
             BalanceMemory::Single => [1.0, 0.0, 0.0],
             BalanceMemory::PerSupport => {
-                let half = 0.5 * self.params.gait.foot_spacing;
+                let half = 0.5 * self.plan.foot_spacing();
                 let wl = (s.zmp_ref.y / half).clamp(0.0, 1.0);
                 let wr = (-s.zmp_ref.y / half).clamp(0.0, 1.0);
                 [1.0 - wl - wr, wl, wr]
@@ -637,6 +859,7 @@ impl Controller for WalkController {
         self.low_ticks.fill(0);
         self.dead.fill(false);
         self.filtered = None;
+        self.leg_difference = 0.0;
     }
 
     fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<()> {
@@ -646,9 +869,32 @@ impl Controller for WalkController {
             self.home[..n].copy_from_slice(&input.joint_targets[..n]);
         }
         let t = self.gait_time(input.time);
-        let s = self.gait.sample(t.max(0.0));
-        let (mut l, mut r) = self.planned_targets(&s)?;
+        let s = self.plan.sample(t.max(0.0));
+        let lead = self.params.target_lead;
+        let mut ahead = self.plan.sample((t + lead).max(0.0));
         self.condition(input);
+        if let Some(fc) = self.params.force_control
+            && t >= 0.0
+        {
+            let mut load = [0.0; 2];
+            for (i, &f) in self.forces.iter().enumerate() {
+                if let Some(l) = load.get_mut(self.foot_of_sensor[i]) {
+                    *l += f;
+                }
+            }
+            let total = load[0] + load[1];
+            let want = Self::share_of(&ahead, &ahead.left_foot, &ahead.right_foot, ahead.zmp_ref.y);
+            if total > MIN_FORCE {
+                let e = want - load[0] / total;
+                self.leg_difference +=
+                    input.period * (fc.gain * e - self.leg_difference / fc.time_constant);
+                self.leg_difference = self.leg_difference.clamp(-fc.limit, fc.limit);
+            }
+            ahead.left_foot.z -= 0.5 * self.leg_difference;
+            ahead.right_foot.z += 0.5 * self.leg_difference;
+        }
+        let (mut l, mut r) =
+            self.planned_targets_at(&ahead, self.plan.com_acceleration(t + lead))?;
         let mut measured = self.measure(input, &s);
         let tau = self.params.sensing.zmp_filter;
         if let Some(y) = measured
@@ -741,7 +987,7 @@ pub struct JointDemand {
 pub fn joint_demand(params: &WalkParams, sim: &Simulation, dt: f64) -> Result<JointDemand> {
     let c = WalkController::new(*params, sim)?;
     dany_core::error::positive("dt", dt)?;
-    let duration = c.gait.duration();
+    let duration = c.plan.duration();
     let n = (duration / dt).floor() as usize + 1;
     if n > 1_000_000 {
         return Err(crate::Error::Value {
@@ -774,7 +1020,7 @@ pub fn joint_demand(params: &WalkParams, sim: &Simulation, dt: f64) -> Result<Jo
     };
     for i in 0..n {
         let t = i as f64 * dt;
-        let s = c.gait.sample(t);
+        let s = c.plan.sample(t);
         let g = &c.geometry;
         let ik = g
             .ik_world(Side::Left, &s.hip, &s.left_foot)
@@ -824,6 +1070,16 @@ pub struct WalkReport {
     pub planned_distance: f64,
     /// Lateral drift of the feet (end minus start) \[m\].
     pub lateral_drift: f64,
+    /// Planned lateral displacement of the feet (0 but for a sideways walk) \[m\].
+    pub planned_lateral: f64,
+    /// Largest joint speed as a share of its URDF `<limit velocity>` \[-\].
+    pub peak_speed_use: f64,
+    /// The joint of `peak_speed_use` (index in the actuated-joint order).
+    pub peak_speed_joint: usize,
+    /// Largest servo torque as a share of its URDF `<limit effort>` \[-\] (1: saturated).
+    pub peak_torque_use: f64,
+    /// The joint of `peak_torque_use` (index in the actuated-joint order).
+    pub peak_torque_joint: usize,
     /// Whether the robot fell.
     pub fell: bool,
     /// When it fell \[s\] (simulated time).
@@ -853,12 +1109,12 @@ pub struct WalkReport {
 /// The plan's phase of the controller tick that ended at gait time `t` \[s\] (the state
 /// read after a tick is judged by the phase the tick ran in: a tick ending exactly on a
 /// phase boundary belongs to the phase before it); double support while settling.
-pub(crate) fn plan_phase(gait: &Gait, t: f64) -> Phase {
+pub(crate) fn plan_phase(sample: impl Fn(f64) -> GaitSample, t: f64) -> Phase {
     let t = t - 1e-9;
     if t < 0.0 {
         Phase::DoubleSupport
     } else {
-        gait.sample(t).phase
+        sample(t).phase
     }
 }
 
@@ -1050,12 +1306,18 @@ pub fn run_walk(
     let t_begin = sim.time();
     let end = t_begin + duration;
     let start_feet = feet_centre(sim);
+    let planned = c.plan().planned_displacement();
     let mut report = WalkReport {
         steps: 0,
-        planned_steps: params.gait.steps,
+        planned_steps: c.plan().steps(),
         distance: 0.0,
-        planned_distance: (params.gait.steps as f64 - 1.0) * params.gait.step_length,
+        planned_distance: planned[0],
         lateral_drift: 0.0,
+        planned_lateral: planned[1],
+        peak_speed_use: 0.0,
+        peak_speed_joint: 0,
+        peak_torque_use: 0.0,
+        peak_torque_joint: 0,
         fell: false,
         fall_time: None,
         single_support_time: 0.0,
@@ -1075,12 +1337,31 @@ pub fn run_walk(
         foot_by_side(foot_names(), Side::Left),
         foot_by_side(foot_names(), Side::Right),
     ];
+    let limits: Vec<(f64, f64)> = r
+        .actuated()
+        .map(|j| (j.servo.speed_limit, j.servo.torque_limit))
+        .collect();
     let mut tally = WalkTally::new();
     while sim.time() < end - 1e-9 {
         let stats = sim.run(period, &mut c, None)?;
         let tick = *c.last_tick();
+        let speeds = sim.joint_velocities().iter();
+        for (k, (v, tau)) in speeds.zip(sim.joint_torques()).enumerate() {
+            let (vmax, tmax) = limits
+                .get(k)
+                .copied()
+                .unwrap_or((f64::INFINITY, f64::INFINITY));
+            if v.abs() / vmax > report.peak_speed_use {
+                report.peak_speed_use = v.abs() / vmax;
+                report.peak_speed_joint = k;
+            }
+            if tau.abs() / tmax > report.peak_torque_use {
+                report.peak_torque_use = tau.abs() / tmax;
+                report.peak_torque_joint = k;
+            }
+        }
         // The state is read at the end of the tick: so is the phase it is judged by.
-        let phase = plan_phase(c.gait(), c.gait_time(sim.time()));
+        let phase = plan_phase(|t| c.plan().sample(t), c.gait_time(sim.time()));
         if !stats.fell {
             tally.phase(phase);
         }
@@ -1117,6 +1398,44 @@ pub fn run_walk(
     report.wall_time = s.wall_time;
     report.real_time_factor = s.real_time_factor;
     Ok(report)
+}
+
+/// Whether a dynamic walk meets the issue's bar: no fall, every step, the true ZMP at
+/// least [`INSIDE_MARGIN`] inside for [`CHOICE_INSIDE_SHARE`] of single support, and the
+/// distance (forward and sideways) within 10 % of the plan.
+pub fn walk_meets_criterion(r: &WalkReport) -> bool {
+    let planned = r.planned_distance.hypot(r.planned_lateral);
+    let off = (r.distance - r.planned_distance).hypot(r.lateral_drift - r.planned_lateral);
+    !r.fell
+        && r.steps == r.planned_steps
+        && r.single_support_inside_share >= CHOICE_INSIDE_SHARE
+        && off <= 0.1 * planned
+}
+
+/// The fastest preview walk of `params` (its step length kept, the step time T = L / v)
+/// that meets [`walk_meets_criterion`], by bisection of the speed v \[m/s\] in
+/// \[`low`, `high`\] to within `tol`. Errors: `params` not a preview walk, a bad range.
+pub fn fastest_preview_walk(
+    config: &SimConfig,
+    params: &WalkParams,
+    (low, high, tol): (f64, f64, f64),
+) -> Result<crate::balance::Limit> {
+    let WalkPattern::Preview(p) = params.pattern else {
+        return Err(dany_core::Error::Invalid {
+            parameter: "pattern",
+            message: "the speed search needs a preview walk",
+        }
+        .into());
+    };
+    dany_core::error::positive("low", low)?;
+    crate::balance::bisect_limit(low, high, tol, |v| {
+        let walk = WalkParams {
+            pattern: WalkPattern::Preview(p.at_speed(v * p.step_length.signum())?),
+            ..*params
+        };
+        let (r, _) = walk_dany_walker(config.clone(), &walk, None)?;
+        Ok(walk_meets_criterion(&r))
+    })
 }
 
 /// Share of single support the ZMP criterion asks of a gait chosen in the loop (the
@@ -1538,6 +1857,11 @@ mod tests {
             distance: 0.26,
             planned_distance: 0.27,
             lateral_drift: 0.0,
+            planned_lateral: 0.0,
+            peak_speed_use: 0.0,
+            peak_speed_joint: 0,
+            peak_torque_use: 0.0,
+            peak_torque_joint: 0,
             fell: false,
             fall_time: None,
             single_support_time: 8.0,
@@ -1631,7 +1955,7 @@ mod tests {
         // everything above the joint (torso, the swing leg, the links between), by statics.
         let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
         let c = WalkController::new(WalkParams::DANY_WALKER, &sim).unwrap();
-        let g = c.gait();
+        let g = c.plan();
         let t = g.step_start(0) + 0.3;
         let s = g.sample(t);
         assert_eq!(s.phase, Phase::LeftSupport);
@@ -1671,7 +1995,7 @@ mod tests {
     fn support_weights_follow_the_zmp_set_point() {
         let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
         let c = WalkController::new(WalkParams::DANY_WALKER, &sim).unwrap();
-        let g = *c.gait();
+        let g = c.plan().cubic().unwrap();
         let w = c.support_weights(&g.sample(0.0));
         assert_eq!(w, [1.0, 0.0, 0.0]);
         let w = c.support_weights(&g.sample(g.step_start(0) + 0.1));

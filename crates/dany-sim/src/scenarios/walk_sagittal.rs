@@ -495,7 +495,7 @@ pub fn run_walk_sagittal(
         let stats = sim.run(period, &mut c, None)?;
         let tick = *c.last_tick();
         // The state is read at the end of the tick: so is the phase it is judged by.
-        let phase = plan_phase(c.gait(), c.gait_time(sim.time()));
+        let phase = plan_phase(|t| c.gait().sample(t), c.gait_time(sim.time()));
         if !stats.fell {
             tally.phase(phase);
         }

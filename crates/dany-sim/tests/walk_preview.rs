@@ -1,0 +1,133 @@
+//! The dynamic walk (preview control of the ZMP on the cart-table model) in the 3D
+//! simulator on the default robot: 20 steps at 8 cm/s with the true ZMP in the support
+//! polygon, backward and sideways, and what each of its parts contributes.
+
+use dany_core::kinematics::Side;
+use dany_core::trajectory::PreviewGaitParams;
+use dany_sim::walk::{
+    ForceControl, WalkParams, WalkPattern, WalkReport, fastest_preview_walk, walk_dany_walker,
+    walk_meets_criterion,
+};
+use dany_sim::{SimConfig, Simulation};
+
+fn walk(params: &WalkParams) -> WalkReport {
+    walk_dany_walker(SimConfig::default(), params, None)
+        .unwrap()
+        .0
+}
+
+fn preview(p: PreviewGaitParams) -> WalkParams {
+    WalkParams {
+        pattern: WalkPattern::Preview(p),
+        ..WalkParams::DANY_WALKER_PREVIEW
+    }
+}
+
+#[test]
+fn twenty_steps_at_8_cm_per_s_keep_the_true_zmp_inside_within_the_servo_limits() {
+    let WalkPattern::Preview(p) = WalkParams::DANY_WALKER_PREVIEW.pattern else {
+        unreachable!()
+    };
+    assert_eq!(p.steps, 20);
+    assert!((p.speed() - 0.08).abs() < 1e-12);
+    let r = walk(&WalkParams::DANY_WALKER_PREVIEW);
+    assert!(!r.fell, "{r:?}");
+    assert_eq!(r.steps, 20);
+    assert!(r.single_support_inside_share >= 0.95, "{r:?}");
+    assert!(r.worst_margin > 0.0, "{r:?}");
+    assert!(
+        (r.distance - r.planned_distance).abs() <= 0.1 * r.planned_distance,
+        "{r:?}"
+    );
+    assert!((r.planned_distance - 0.76).abs() < 1e-12);
+    assert!(walk_meets_criterion(&r));
+    // Every joint within its URDF speed and torque limits.
+    assert!(r.peak_speed_use < 1.0 && r.peak_torque_use < 1.0, "{r:?}");
+}
+
+#[test]
+fn the_walk_goes_backward_and_sideways() {
+    let base = PreviewGaitParams {
+        steps: 10,
+        ..PreviewGaitParams::DANY_WALKER
+    };
+    let back = walk(&preview(PreviewGaitParams {
+        step_length: -0.04,
+        ..base
+    }));
+    assert!(!back.fell && back.steps == 10, "{back:?}");
+    assert!((back.distance + 0.36).abs() <= 0.036, "{back:?}");
+    let left = walk(&preview(PreviewGaitParams {
+        step_length: 0.0,
+        lateral_step: 0.02,
+        first_stance: Side::Right,
+        ..base
+    }));
+    assert!(!left.fell && left.steps == 10, "{left:?}");
+    assert!((left.planned_lateral - 0.1).abs() < 1e-12);
+    assert!((left.lateral_drift - 0.1).abs() <= 0.01, "{left:?}");
+    assert!(left.distance.abs() < 0.01, "{left:?}");
+    assert!(left.single_support_inside_share >= 0.9, "{left:?}");
+}
+
+#[test]
+fn without_the_force_control_or_the_lead_the_zmp_criterion_is_lost() {
+    let p = PreviewGaitParams {
+        steps: 10,
+        ..PreviewGaitParams::DANY_WALKER
+    };
+    let full = walk(&preview(p));
+    assert!(walk_meets_criterion(&full), "{full:?}");
+    let no_force = walk(&WalkParams {
+        force_control: None,
+        ..preview(p)
+    });
+    let no_lead = walk(&WalkParams {
+        target_lead: 0.0,
+        ..preview(p)
+    });
+    for r in [no_force, no_lead] {
+        assert!(!r.fell, "{r:?}");
+        assert!(r.single_support_inside_share < full.single_support_inside_share - 0.02);
+    }
+}
+
+#[test]
+fn bad_settings_are_named() {
+    let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let err = |p: WalkParams| {
+        dany_sim::walk::WalkController::new(p, &sim)
+            .unwrap_err()
+            .to_string()
+    };
+    let p = WalkParams::DANY_WALKER_PREVIEW;
+    assert!(
+        err(WalkParams {
+            target_lead: 0.5,
+            ..p
+        })
+        .contains("target_lead")
+    );
+    assert!(
+        err(WalkParams {
+            force_control: Some(ForceControl {
+                gain: 0.0,
+                ..ForceControl::DEFAULT
+            }),
+            ..p
+        })
+        .contains("force_control gain")
+    );
+    let bad = preview(PreviewGaitParams {
+        swing_height: 0.0,
+        ..PreviewGaitParams::DANY_WALKER
+    });
+    assert!(err(bad).contains("swing_height"));
+    assert!(bad.duration().is_err());
+    let cubic = fastest_preview_walk(
+        &SimConfig::default(),
+        &WalkParams::DANY_WALKER,
+        (0.05, 0.1, 0.01),
+    );
+    assert!(cubic.unwrap_err().to_string().contains("preview walk"));
+}
