@@ -69,6 +69,7 @@ def test_a_gains_file_is_the_same_as_the_keywords(tmp_path: Path) -> None:
     a = balance_tilt("pid", angle=math.radians(10), gains=str(f))
     b = balance_tilt("pid", angle=math.radians(10), ki=5.0, roll_gain=0.5)
     c = balance_tilt("pid", angle=math.radians(10))
+
     def physics(r: dict) -> dict:
         return {k: v for k, v in r.items() if k not in ("real_time_factor", "wall_time")}
 

@@ -70,9 +70,7 @@ def test_time_series_broadcasts_and_matches_each_sample():
     z = zmp.from_wrenches(points, forces, torques)
     assert z.shape == (T, 2)
     for k in (0, 17, T - 1):
-        np.testing.assert_allclose(
-            z[k], zmp.from_wrenches(points, forces[k], torques[k]), atol=1e-15
-        )
+        np.testing.assert_allclose(z[k], zmp.from_wrenches(points, forces[k], torques[k]), atol=1e-15)
     # Non-contiguous and integer inputs are accepted.
     z2 = zmp.from_wrenches(np.asfortranarray(np.broadcast_to(points, (T, n, 3))), forces, torques)
     np.testing.assert_allclose(z, z2, atol=1e-15)
@@ -154,9 +152,7 @@ def test_ankle_torque_sign_from_statics():
     # torque on the foot of d * W about +y; the ZMP is under the centre of mass.
     w, d = 14.7, 0.02
     assert zmp.from_ankle_torque(d * w, w) == pytest.approx(d, abs=1e-15)
-    x = zmp.from_ankle_torque(
-        [d * w, -d * w, 0.0], [w, w, 0.0], horizontal_force=1.0, ankle_height=0.03
-    )
+    x = zmp.from_ankle_torque([d * w, -d * w, 0.0], [w, w, 0.0], horizontal_force=1.0, ankle_height=0.03)
     np.testing.assert_allclose(x[:2], [d - 0.03 / w, -d - 0.03 / w], atol=1e-15)
     assert np.isnan(x[2])
     assert zmp.from_ankle_torque(0.1, 0.0) is None

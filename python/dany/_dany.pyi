@@ -1977,6 +1977,9 @@ def walk(
     push_direction: str = "left",
     push_duration: float = 0.05,
     model: str | os.PathLike[str] | None = None,
+    pattern: str = "cubic",
+    speed: float | None = None,
+    direction: str = "forward",
 ) -> tuple[dict[str, Any], dict[str, NDArray[np.float64]]]:
     """The default robot walks in the 3D simulator (Figure 5.21).
 
@@ -2056,13 +2059,31 @@ def walk(
     model : str or path, optional
         Another model file of the robot (a URDF with the Dany walker's joint, foot and
         sensor names, e.g. a changed copy of ``dany.models.path()``); default the built-in.
+    pattern : str
+        "cubic" (the chapter's quasi-static gait, default) or "preview": a dynamic walk
+        whose centre of mass is planned from the footsteps by preview control of the ZMP
+        on the cart-table model, with the planned ground force in the feed-forward, the
+        targets 40 ms ahead and foot force control from the sensors (20 steps of 0.04 m
+        at 0.08 m/s by default; ``steps`` and ``step_length`` apply, the ``gait``
+        overrides do not; the lateral fuzzy PD runs only with ``balance=True``; no
+        pushes).
+    speed : float, optional
+        Preview walk only: mean speed in [m/s] (> 0; the step time is step_length /
+        speed, in [0.2, 5] s); default 0.08.
+    direction : str
+        Preview walk only: "forward" (default), "backward", or "left" / "right"
+        (sideways steps of ``step_length``, at most 0.05 m; the robot has no hip yaw,
+        so it cannot turn).
 
     Returns
     -------
     tuple of (dict, dict)
-        The report (steps, distance [m], planned_distance [m], fell, fall_time [s],
-        single_support_inside_share, worst_margin [m], real_time_factor, ...) and the log
-        (column name -> numpy array).
+        The report (steps, distance [m], planned_distance [m], lateral_drift [m],
+        planned_lateral [m], fell, fall_time [s], single_support_inside_share,
+        worst_margin [m], peak_speed_use and peak_torque_use [-] (the largest share of a
+        joint's URDF speed and effort limit, with the joint's name in peak_speed_joint and
+        peak_torque_joint), real_time_factor, ...) and the log (column name -> numpy
+        array).
     """
 
 def walk_choose(
@@ -2286,9 +2307,7 @@ def robot_sensor_codes(robot: str | os.PathLike[str], frames: int = 50) -> list[
     """The mean ADC codes [-] (board channel order) of ``frames`` frames of the sensor board
     alone (the servo bus is not opened)."""
 
-def board_frame(
-    seq: int, codes: Sequence[int], flags: int = 0, imu: Sequence[float] | None = None
-) -> bytes:
+def board_frame(seq: int, codes: Sequence[int], flags: int = 0, imu: Sequence[float] | None = None) -> bytes:
     """One sensor-board frame (40 bytes): sequence number, six ADC codes, flags, and the
     IMU (roll, pitch [rad], gyro x, y, z [rad/s]) or None. See ``docs/hardware.md``."""
 

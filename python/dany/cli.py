@@ -343,6 +343,32 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
         if ignored:
             raise ValueError(f"--dim sagittal does not take {', '.join(ignored)} (3D only)")
 
+    preview = args.gait == "preview"
+    if preview:
+        refused = [
+            flag
+            for flag, used in (
+                ("--dim sagittal", args.dim == "sagittal"),
+                ("--choose", args.choose),
+                ("--push-limit", args.push_limit),
+                ("--push-ns", args.push_ns != 0.0),
+                ("--period", args.period is not None),
+                ("--lateral-shift", args.lateral_shift is not None),
+                ("--hip-height", args.hip_height is not None),
+            )
+            if used
+        ]
+        if refused:
+            raise ValueError(f"--gait preview does not take {', '.join(refused)} (the cubic gait's)")
+        args.gait = None
+        if args.steps is None:
+            args.steps = 20
+        if args.step_length_mm is None:
+            args.step_length_mm = 40.0
+        if args.balance is None:
+            args.balance = False
+    elif args.speed is not None or args.direction != "forward":
+        raise ValueError("--speed and --direction are the preview walk's: give --gait preview")
     if abs(args.slope_deg) > 45.0 and not args.json:
         print(f"dany walk: warning: a {args.slope_deg:g} deg slope is steep for this robot", file=sys.stderr)
     if args.gait and args.push_limit:
@@ -430,11 +456,14 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
                 common["step_length"] = v
             else:
                 gait[k] = v
+    if preview:
+        disturbances.update(pattern="preview", speed=args.speed, direction=args.direction)
     progress = None
     if not args.json:
         progress = _Progress()
+        what = f"preview walk {args.direction}, {args.speed or 0.08:g} m/s" if preview else "cubic gait"
         print(
-            f"walking {args.steps} steps of {args.step_length_mm:g} mm, balance loop "
+            f"walking {args.steps} steps of {args.step_length_mm:g} mm ({what}), lateral fuzzy PD "
             f"{'on' if args.balance else 'off'} ...",
             file=sys.stderr,
             flush=True,
@@ -903,10 +932,27 @@ def build_parser() -> argparse.ArgumentParser:
     )
     w.add_argument(
         "--gait",
-        metavar="FILE.toml",
+        metavar="FILE.toml|preview",
         default=None,
         help="a settings file (the format of `dany config`) whose [gait], [walk], [sim] and [sensor] "
-        "replace the defaults (the sagittal walk reads [gait] and [walk]); the flags below override it",
+        "replace the defaults (the sagittal walk reads [gait] and [walk]); the flags below override it. "
+        "`--gait preview`: the dynamic walk instead of the chapter's cubic gait, its centre of mass "
+        "planned from the footsteps by preview control of the ZMP (20 steps of 40 mm at 0.08 m/s "
+        "unless --steps, --step-length-mm, --speed say otherwise; 3D only, no pushes)",
+    )
+    w.add_argument(
+        "--speed",
+        type=float,
+        default=None,
+        help="with --gait preview: mean walking speed in [m/s] (> 0; step time = step length / "
+        "speed, 0.2 to 5 s) [default 0.08]",
+    )
+    w.add_argument(
+        "--direction",
+        choices=("forward", "backward", "left", "right"),
+        default="forward",
+        help="with --gait preview: walk forward, backward, or step sideways (left/right; steps of "
+        "--step-length-mm, at most 50 mm) [default forward]",
     )
     w.add_argument(
         "--steps",

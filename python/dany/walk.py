@@ -51,15 +51,31 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
     """
     r = report
     fell = f"yes, at t = {r['fall_time']:.2f} s" if r["fell"] else "no"
-    return [
-        f"steps taken        {r['steps']} of {r['planned_steps']}",
-        f"distance           {1e3 * r['distance']:.1f} mm of {1e3 * r['planned_distance']:.1f} mm planned",
-        f"fell               {fell}",
-        f"ZMP inside (>=2mm) {100 * r['single_support_inside_share']:.1f} % of single support",
-        f"worst margin       {1e3 * r['worst_margin']:.2f} mm (single support)",
-        f"real-time factor   {r['real_time_factor']:.1f}",
-    ] + (
-        [f"push               {r['push_impulse']:.3f} N s at gait time {r['push_time']:.2f} s"]
-        if r.get("push_impulse")
-        else []
+    return (
+        [
+            f"steps taken        {r['steps']} of {r['planned_steps']}",
+            f"distance           {1e3 * r['distance']:.1f} mm of {1e3 * r['planned_distance']:.1f} mm planned",
+            f"fell               {fell}",
+            f"ZMP inside (>=2mm) {100 * r['single_support_inside_share']:.1f} % of single support",
+            f"worst margin       {1e3 * r['worst_margin']:.2f} mm (single support)",
+            f"real-time factor   {r['real_time_factor']:.1f}",
+        ]
+        + (
+            [f"sideways           {1e3 * r['lateral_drift']:.1f} mm of {1e3 * r['planned_lateral']:.1f} mm planned"]
+            if r.get("planned_lateral")
+            else []
+        )
+        + (
+            [
+                f"peak joint speed   {100 * r['peak_speed_use']:.0f} % of its limit ({r['peak_speed_joint']})",
+                f"peak servo torque  {100 * r['peak_torque_use']:.0f} % of its limit ({r['peak_torque_joint']})",
+            ]
+            if "peak_speed_use" in r
+            else []
+        )
+        + (
+            [f"push               {r['push_impulse']:.3f} N s at gait time {r['push_time']:.2f} s"]
+            if r.get("push_impulse")
+            else []
+        )
     )

@@ -4,8 +4,8 @@
 use dany_core::kinematics::Side;
 use dany_core::trajectory::{GaitCandidate, GaitParams};
 use dany_sim::walk::{
-    BalanceMemory, PushDirection, WalkParams, WalkPush, WalkReport, ZmpFrame, choose_walk,
-    largest_walk_push, tilting_floor,
+    BalanceMemory, PushDirection, WalkParams, WalkPattern, WalkPush, WalkReport, ZmpFrame,
+    choose_walk, largest_walk_push, tilting_floor,
 };
 use dany_sim::{Floor, SensorModel, SimConfig, TiltAxis};
 use pyo3::prelude::*;
@@ -135,6 +135,17 @@ fn walk_report_dict<'py>(py: Python<'py>, r: &WalkReport) -> PyResult<Bound<'py,
     d.set_item("distance", r.distance)?;
     d.set_item("planned_distance", r.planned_distance)?;
     d.set_item("lateral_drift", r.lateral_drift)?;
+    d.set_item("planned_lateral", r.planned_lateral)?;
+    d.set_item("peak_speed_use", r.peak_speed_use)?;
+    d.set_item(
+        "peak_speed_joint",
+        dany_sim::JOINT_NAMES.get(r.peak_speed_joint),
+    )?;
+    d.set_item("peak_torque_use", r.peak_torque_use)?;
+    d.set_item(
+        "peak_torque_joint",
+        dany_sim::JOINT_NAMES.get(r.peak_torque_joint),
+    )?;
     d.set_item("fell", r.fell)?;
     d.set_item("fall_time", r.fall_time)?;
     d.set_item("single_support_time", r.single_support_time)?;
@@ -418,20 +429,39 @@ fn walk_setup(
 /// model : str or path, optional
 ///     Another model file of the robot (a URDF with the Dany walker's joint, foot and
 ///     sensor names, e.g. a changed copy of ``dany.models.path()``); default the built-in.
+/// pattern : str
+///     "cubic" (the chapter's quasi-static gait, default) or "preview": a dynamic walk
+///     whose centre of mass is planned from the footsteps by preview control of the ZMP
+///     on the cart-table model, with the planned ground force in the feed-forward, the
+///     targets 40 ms ahead and foot force control from the sensors (20 steps of 0.04 m
+///     at 0.08 m/s by default; ``steps`` and ``step_length`` apply, the ``gait``
+///     overrides do not; the lateral fuzzy PD runs only with ``balance=True``; no
+///     pushes).
+/// speed : float, optional
+///     Preview walk only: mean speed in [m/s] (> 0; the step time is step_length /
+///     speed, in [0.2, 5] s); default 0.08.
+/// direction : str
+///     Preview walk only: "forward" (default), "backward", or "left" / "right"
+///     (sideways steps of ``step_length``, at most 0.05 m; the robot has no hip yaw,
+///     so it cannot turn).
 ///
 /// Returns
 /// -------
 /// tuple of (dict, dict)
-///     The report (steps, distance [m], planned_distance [m], fell, fall_time [s],
-///     single_support_inside_share, worst_margin [m], real_time_factor, ...) and the log
-///     (column name -> numpy array).
+///     The report (steps, distance [m], planned_distance [m], lateral_drift [m],
+///     planned_lateral [m], fell, fall_time [s], single_support_inside_share,
+///     worst_margin [m], peak_speed_use and peak_torque_use [-] (the largest share of a
+///     joint's URDF speed and effort limit, with the joint's name in peak_speed_joint and
+///     peak_torque_joint), real_time_factor, ...) and the log (column name -> numpy
+///     array).
 #[pyfunction]
 #[pyo3(signature = (*, steps=None, step_length=None, balance=None, gait=None, gu=None, ge=None,
     gr=None, phi_limit=None, gravity_feedforward=None, settle=None, config=None, memory="per_support",
     zmp_frame="feet", slope=0.0, seed=0, log_period=None, progress=None, slope_axis="x",
     tilt=0.0, tilt_rate=0.008726646259971648, noise_std=0.0, sensor_cutoff_hz=None,
     dead_sensors=None, raw_sensing=false, push_impulse=0.0, push_time=None, push_step=None,
-    push_direction="left", push_duration=0.05, model=None))]
+    push_direction="left", push_duration=0.05, model=None, pattern="cubic", speed=None,
+    direction="forward"))]
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
     py: Python<'py>,
@@ -465,6 +495,9 @@ fn walk<'py>(
     push_direction: &str,
     push_duration: f64,
     model: Option<std::path::PathBuf>,
+    pattern: &str,
+    speed: Option<f64>,
+    direction: &str,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
     let robot = match &model {
         Some(p) => dany_sim::Robot::from_file(p).py()?,
@@ -499,6 +532,30 @@ fn walk<'py>(
         log_period,
         &dist,
     )?;
+    let mut params = params;
+    match pattern {
+        "cubic" => {
+            if speed.is_some() || direction != "forward" {
+                return Err(DanyError::new_err(
+                    "speed and direction are the preview walk's: give pattern=\"preview\"",
+                ));
+            }
+        }
+        "preview" => {
+            preview_walk(&mut params, steps, step_length, speed, direction, balance)?;
+            if push_impulse != 0.0 {
+                return Err(DanyError::new_err(
+                    "push_impulse: pushes are scheduled on the cubic gait's steps (pattern=\"cubic\")",
+                ));
+            }
+        }
+        other => {
+            return Err(DanyError::new_err(format!(
+                "pattern = {other:?}: accepted \"cubic\" (the chapter's gait) or \"preview\" \
+                 (the dynamic walk planned from the ZMP)"
+            )));
+        }
+    }
     let push = if push_impulse != 0.0 {
         let steps = params.gait.steps;
         // Default: step 2, or the last one of a shorter walk; a step asked for must exist
@@ -533,12 +590,82 @@ fn walk<'py>(
     progress.finish()?;
     let (report, sim) = result.py()?;
     let d = walk_report_dict(py, &report)?;
-    d.set_item("balance", balance)?;
-    d.set_item("step_length", params.gait.step_length)?;
-    d.set_item("period", params.gait.period)?;
+    d.set_item("balance", params.balance.is_some())?;
+    match params.pattern {
+        WalkPattern::Cubic => {
+            d.set_item("pattern", "cubic")?;
+            d.set_item("step_length", params.gait.step_length)?;
+            d.set_item("period", params.gait.period)?;
+        }
+        WalkPattern::Preview(g) => {
+            d.set_item("pattern", "preview")?;
+            d.set_item("step_length", g.step_length)?;
+            d.set_item("lateral_step", g.lateral_step)?;
+            d.set_item("period", g.step_time)?;
+            d.set_item("speed", g.speed())?;
+        }
+    }
     d.set_item("push_impulse", push.map_or(0.0, |p| p.impulse))?;
     d.set_item("push_time", push.map(|p| p.at))?;
     Ok((d, log_dict(py, sim.log())?))
+}
+
+/// Turns `p` into the preview walk of the Dany walker: `steps` (default 20), `step_length`
+/// \[m\] (default 0.04; its size only, `direction` gives the sign or the side), `speed`
+/// \[m/s\] (default 0.08: T = L / v), the balance loop only if asked for.
+fn preview_walk(
+    p: &mut WalkParams,
+    steps: Option<i64>,
+    step_length: Option<f64>,
+    speed: Option<f64>,
+    direction: &str,
+    balance: Option<bool>,
+) -> PyResult<()> {
+    let base = WalkParams::DANY_WALKER_PREVIEW;
+    let WalkPattern::Preview(mut g) = base.pattern else {
+        unreachable!("the preview default is a preview walk")
+    };
+    if let Some(n) = steps {
+        g.steps = crate::errors::count("steps", n, 1)?;
+    }
+    if let Some(l) = step_length {
+        if l.is_nan() || l <= 0.0 || l > 0.1 {
+            return Err(DanyError::new_err(format!(
+                "step_length = {l} m is out of range: accepted (0, 0.1] m (the direction gives the sign)"
+            )));
+        }
+        g.step_length = l;
+    }
+    if let Some(v) = speed
+        && (v.is_nan() || v <= 0.0)
+    {
+        return Err(DanyError::new_err(format!(
+            "speed = {v} m/s is out of range: accepted > 0 m/s (the direction gives the sign)"
+        )));
+    }
+    g = g.at_speed(speed.unwrap_or(g.speed())).py()?;
+    match direction {
+        "forward" => {}
+        "backward" => g.step_length = -g.step_length,
+        "left" | "right" => {
+            let left = direction == "left";
+            g.lateral_step = if left { 1.0 } else { -1.0 } * g.step_length.min(0.05);
+            g.first_stance = if left { Side::Right } else { Side::Left };
+            g.step_length = 0.0;
+        }
+        other => {
+            return Err(DanyError::new_err(format!(
+                "direction = {other:?}: accepted \"forward\", \"backward\", \"left\" or \"right\""
+            )));
+        }
+    }
+    p.pattern = WalkPattern::Preview(g);
+    p.target_lead = base.target_lead;
+    p.force_control = base.force_control;
+    if balance != Some(true) {
+        p.balance = None;
+    }
+    Ok(())
 }
 
 /// Chooses the gait in the loop (section 5.6, step 3).

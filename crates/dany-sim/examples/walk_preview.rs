@@ -12,7 +12,9 @@ use dany_core::kinematics::Side;
 use dany_core::trajectory::PreviewGaitParams;
 use dany_sim::SimConfig;
 use dany_sim::Simulation;
-use dany_sim::walk::{Plan, WalkController, WalkParams, WalkPattern, walk_dany_walker};
+use dany_sim::walk::{
+    Plan, WalkController, WalkParams, WalkPattern, fastest_preview_walk, walk_dany_walker,
+};
 
 fn env(name: &str) -> Option<f64> {
     std::env::var(name).ok().and_then(|v| v.parse().ok())
@@ -80,6 +82,21 @@ fn main() -> dany_sim::Result<()> {
         p.double_support,
         p.steps
     );
+    if std::env::var("FASTEST").is_ok() {
+        let lim = fastest_preview_walk(
+            &SimConfig::default(),
+            &params,
+            (p.speed().abs(), p.step_length.abs() / 0.25, 0.002),
+        )?;
+        println!(
+            "fastest speed meeting the criterion at L = {:.0} mm: {:.3} m/s (fails at {:.3}; {} runs)",
+            p.step_length.abs() * 1e3,
+            lim.survived,
+            lim.fell,
+            lim.runs
+        );
+        return Ok(());
+    }
     if std::env::var("DIAG").is_ok() {
         return diagnose(&params);
     }

@@ -1414,7 +1414,8 @@ pub fn walk_meets_criterion(r: &WalkReport) -> bool {
 
 /// The fastest preview walk of `params` (its step length kept, the step time T = L / v)
 /// that meets [`walk_meets_criterion`], by bisection of the speed v \[m/s\] in
-/// \[`low`, `high`\] to within `tol`. Errors: `params` not a preview walk, a bad range.
+/// \[`low`, `high`\] to within `tol` (a speed whose plan the legs cannot reach fails).
+/// Errors: `params` not a preview walk, a bad range, a step time outside its range.
 pub fn fastest_preview_walk(
     config: &SimConfig,
     params: &WalkParams,
@@ -1433,8 +1434,12 @@ pub fn fastest_preview_walk(
             pattern: WalkPattern::Preview(p.at_speed(v * p.step_length.signum())?),
             ..*params
         };
-        let (r, _) = walk_dany_walker(config.clone(), &walk, None)?;
-        Ok(walk_meets_criterion(&r))
+        match walk_dany_walker(config.clone(), &walk, None) {
+            Ok((r, _)) => Ok(walk_meets_criterion(&r)),
+            // A sway too wide for the legs at this speed: a failure of the speed.
+            Err(crate::Error::Core(dany_core::Error::Unreachable { .. })) => Ok(false),
+            Err(e) => Err(e),
+        }
     })
 }
 

@@ -1,0 +1,83 @@
+"""The dynamic walk from Python and the CLI: ``walk(pattern="preview")`` and
+``dany walk --gait preview``, the preview-control walk of issue 14 (8 cm/s)."""
+
+from __future__ import annotations
+
+import json
+
+import dany
+import pytest
+from dany import cli
+from dany.walk import summary_lines, walk
+
+
+@pytest.fixture(scope="module")
+def preview_walk() -> tuple[dict, dict]:
+    return walk(pattern="preview", steps=10)
+
+
+def test_ten_steps_at_8_cm_per_s_keep_the_zmp_criterion(preview_walk: tuple[dict, dict]) -> None:
+    r, log = preview_walk
+    assert r["pattern"] == "preview" and r["speed"] == pytest.approx(0.08)
+    assert r["period"] == pytest.approx(0.5) and r["step_length"] == pytest.approx(0.04)
+    assert r["fell"] is False and r["steps"] == 10
+    assert r["single_support_inside_share"] >= 0.95
+    assert r["planned_distance"] == pytest.approx(0.36)
+    assert abs(r["distance"] - 0.36) <= 0.1 * 0.36
+    # Every joint inside its URDF speed and effort limits, the joint named.
+    assert 0 < r["peak_speed_use"] < 1 and 0 < r["peak_torque_use"] < 1
+    assert r["peak_speed_joint"] in dany.sim.Simulation().joint_names
+    assert r["balance"] is False
+    # The log covers the walk: 1.5 s start + 10 x 0.5 s + 1 s end + 0.5 s settle.
+    assert log["time"][-1] == pytest.approx(8.0, abs=0.02)
+    lines = summary_lines(r)
+    assert any("peak joint speed" in x for x in lines)
+
+
+def test_backward_and_sideways() -> None:
+    back, _ = walk(pattern="preview", steps=6, direction="backward")
+    assert back["fell"] is False and back["steps"] == 6
+    assert back["planned_distance"] == pytest.approx(-0.2)
+    assert abs(back["distance"] + 0.2) <= 0.1 * 0.2
+    left, _ = walk(pattern="preview", steps=6, step_length=0.02, speed=0.04, direction="left")
+    assert left["fell"] is False and left["steps"] == 6
+    assert left["planned_lateral"] == pytest.approx(0.06)
+    assert abs(left["lateral_drift"] - 0.06) <= 0.1 * 0.06
+    assert any("sideways" in x for x in summary_lines(left))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"pattern": "fast"}, "pattern"),
+        ({"pattern": "preview", "speed": -0.1}, "speed"),
+        ({"pattern": "preview", "speed": 1.0}, "step_time"),
+        ({"pattern": "preview", "step_length": 0.2}, "step_length"),
+        ({"pattern": "preview", "direction": "up"}, "direction"),
+        ({"pattern": "preview", "steps": -1}, "steps"),
+        ({"pattern": "preview", "push_impulse": 0.1}, "push_impulse"),
+        ({"speed": 0.05}, "preview"),
+        ({"direction": "left"}, "preview"),
+    ],
+)
+def test_bad_preview_settings_are_named(kwargs: dict, message: str) -> None:
+    with pytest.raises(dany.DanyError, match=message):
+        walk(**kwargs)
+
+
+def test_cli_preview_walk(tmp_path, capsys) -> None:
+    args = ["walk", "--gait", "preview", "--steps", "4", "--speed", "0.06", "--json", "--no-animation"]
+    assert cli.main([*args, "--out", str(tmp_path)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["pattern"] == "preview" and out["speed"] == pytest.approx(0.06)
+    assert out["steps"] == 4 and out["fell"] is False
+    assert (tmp_path / "walk.png").exists()
+
+
+@pytest.mark.parametrize(
+    "flags",
+    [["--gait", "preview", "--period", "1"], ["--gait", "preview", "--dim", "sagittal"], ["--speed", "0.1"]],
+)
+def test_cli_refuses_flags_of_the_other_pattern(flags: list[str], capsys) -> None:
+    assert cli.main(["walk", "--no-plots", *flags]) == 2
+    assert "preview" in capsys.readouterr().err
