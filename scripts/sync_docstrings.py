@@ -2,6 +2,11 @@
 source) into the doc comments of the bindings (crates/dany-py/src/*.rs), so that help(),
 IDEs and the stubs say the same thing. tests/test_docs.py checks that they agree.
 
+Where a binding's default is a Rust constant (``ge=D.ge``, ``f64::INFINITY``), pyo3 can only
+show ``...`` in the signature; for those the stub's signature, with its literal defaults, is
+written as the binding's ``text_signature`` (and tests/test_docs.py checks that the stub's
+defaults are the values the runtime uses).
+
     python scripts/sync_docstrings.py        # rewrite the doc comments
     python scripts/sync_docstrings.py --check  # exit 1 if any would change
 """
@@ -40,6 +45,63 @@ def stub_docs() -> tuple[dict[str, str], dict[str, str], dict[str, dict[str, str
     return funcs, classes, methods
 
 
+def _text(args: ast.arguments, drop_first: bool, prefix: str = "") -> str:
+    """The signature text of `args` without annotations (pyo3's text_signature form)."""
+    a = ast.arguments(
+        posonlyargs=[ast.arg(x.arg) for x in args.posonlyargs],
+        args=[ast.arg(x.arg) for x in args.args],
+        vararg=args.vararg and ast.arg(args.vararg.arg),
+        kwonlyargs=[ast.arg(x.arg) for x in args.kwonlyargs],
+        kw_defaults=list(args.kw_defaults),
+        kwarg=args.kwarg and ast.arg(args.kwarg.arg),
+        defaults=list(args.defaults),
+    )
+    if drop_first:
+        (a.posonlyargs if a.posonlyargs else a.args).pop(0)
+    body = ast.unparse(a)
+    return "(" + prefix + (", " if prefix and body else "") + body + ")"
+
+
+def stub_signatures() -> tuple[dict[str, str], dict[str, str], dict[str, dict[str, str]]]:
+    """(function, class constructor, class -> method) signature texts from the stub."""
+    tree = ast.parse(STUB.read_text())
+    funcs: dict[str, str] = {}
+    news: dict[str, str] = {}
+    methods: dict[str, dict[str, str]] = {}
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            funcs[node.name] = _text(node.args, drop_first=False)
+        elif isinstance(node, ast.ClassDef):
+            methods[node.name] = {}
+            for m in node.body:
+                if not isinstance(m, ast.FunctionDef):
+                    continue
+                if m.name == "__new__":
+                    news[node.name] = _text(m.args, drop_first=True)
+                elif not m.name.startswith("__"):
+                    methods[node.name][m.name] = _text(m.args, drop_first=True, prefix="$self")
+    return funcs, news, methods
+
+
+# A default that pyo3 cannot print: a constant's path, a macro, a call, a tuple.
+CONSTANT_DEFAULT = re.compile(r"=\s*(?:[A-Za-z_]\w*\s*(?:\.|::|!)|\()")
+
+
+def with_text_signature(attrs: list[str], text: str | None) -> list[str]:
+    """`attrs` with a `#[pyo3(text_signature = ...)]` of `text` after the signature
+    attribute when that has a constant default (and any old one removed)."""
+    attrs = [a for a in attrs if "text_signature" not in a]
+    joined = " ".join(attrs)
+    start = joined.find("signature = (")
+    if text is None or start < 0 or not CONSTANT_DEFAULT.search(joined[start + len("signature = (") :]):
+        return attrs
+    first = next(k for k, a in enumerate(attrs) if "signature = (" in a)
+    last = next(k for k in range(first, len(attrs)) if attrs[k].rstrip().endswith(")]"))
+    indent = re.match(r"\s*", attrs[first]).group(0)
+    escaped = text.replace("\\", "\\\\").replace('"', '\\"')
+    return [*attrs[: last + 1], f'{indent}#[pyo3(text_signature = "{escaped}")]', *attrs[last + 1 :]]
+
+
 def doc_lines(doc: str, indent: str) -> list[str]:
     return [f"{indent}///{' ' + line if line else ''}" for line in inspect.cleandoc(doc).splitlines()]
 
@@ -55,7 +117,13 @@ def _continues(lines: list[str], i: int) -> bool:
     return lines[i - 1].rstrip().endswith((",", "(")) and not lines[i - 1].lstrip().startswith("///")
 
 
-def rewrite(text: str, funcs: dict[str, str], classes: dict[str, str], methods: dict[str, dict[str, str]]) -> str:
+def rewrite(
+    text: str,
+    funcs: dict[str, str],
+    classes: dict[str, str],
+    methods: dict[str, dict[str, str]],
+    signatures: tuple[dict[str, str], dict[str, str], dict[str, dict[str, str]]] = ({}, {}, {}),
+) -> str:
     lines = text.splitlines()
     out: list[str] = []
     i = 0
@@ -88,17 +156,27 @@ def rewrite(text: str, funcs: dict[str, str], classes: dict[str, str], methods: 
             attrs = [b for b in block if not b.lstrip().startswith("///")]
             joined = " ".join(attrs)
             doc = None
+            sig = None
+            sig_funcs, sig_news, sig_methods = signatures
             if "#[pyfunction]" in joined and (m := FN.match(item)):
                 name = re.search(r'name = "(\w+)"', joined)
                 doc = funcs.get(name.group(1) if name else m.group(1))
+                sig = sig_funcs.get(name.group(1) if name else m.group(1))
             elif (m := PYCLASS.search(joined)) is not None:
                 doc = classes.get(m.group(1))
-            elif current_class and (m := FN.match(item)) and "#[new]" not in joined:
+            elif current_class and FN.match(item) and "#[new]" in joined:
+                sig = sig_news.get(current_class)
+            elif current_class and (m := FN.match(item)):
                 name = re.search(r'name = "(\w+)"', joined) or re.search(r"#\[getter\((\w+)\)\]", joined)
                 doc = methods.get(current_class, {}).get(name.group(1) if name else m.group(1))
+                sig = sig_methods.get(current_class, {}).get(name.group(1) if name else m.group(1))
+            plain = attrs
+            attrs = with_text_signature(attrs, sig)
             if doc is not None:
                 out.extend(doc_lines(doc, indent))
                 out.extend(attrs)
+            elif attrs != plain:
+                out.extend([b for b in block if b.lstrip().startswith("///")] + attrs)
             else:
                 out.extend(block)
             continue
@@ -112,10 +190,11 @@ def main() -> int:
     p.add_argument("--check", action="store_true", help="exit 1 if a doc comment differs from the stub")
     args = p.parse_args()
     funcs, classes, methods = stub_docs()
+    signatures = stub_signatures()
     changed = []
     for path in SOURCES:
         text = path.read_text()
-        new = rewrite(text, funcs, classes, methods)
+        new = rewrite(text, funcs, classes, methods, signatures)
         if new != text:
             changed.append(path)
             if not args.check:

@@ -314,3 +314,89 @@ def test_the_extensions_docstrings_are_the_stubs() -> None:
                     if runtime != inspect.cleandoc(doc):
                         differ.append(f"{node.name}.{m.name}")
     assert not differ, f"run `python scripts/sync_docstrings.py`: {differ}"
+
+
+def _stub_signatures() -> dict[str, list[tuple[str, str, Any]]]:
+    """Qualified name -> [(parameter, kind, default)] of every stubbed function, class
+    constructor and method (self and cls left out; `inspect.Parameter.empty` for none)."""
+    import math
+
+    def params(args: ast.arguments, drop_first: bool) -> list[tuple[str, str, Any]]:
+        out: list[tuple[str, str, Any]] = []
+        positional = [*args.posonlyargs, *args.args]
+        defaults = [None] * (len(positional) - len(args.defaults)) + list(args.defaults)
+        for k, (a, d) in enumerate(zip(positional, defaults, strict=True)):
+            kind = "POSITIONAL_ONLY" if k < len(args.posonlyargs) else "POSITIONAL_OR_KEYWORD"
+            value = inspect.Parameter.empty if d is None else eval(ast.unparse(d), {"math": math})  # noqa: S307
+            out.append((a.arg, kind, value))
+        if args.vararg:
+            out.append((args.vararg.arg, "VAR_POSITIONAL", inspect.Parameter.empty))
+        for a, d in zip(args.kwonlyargs, args.kw_defaults, strict=True):
+            value = inspect.Parameter.empty if d is None else eval(ast.unparse(d), {"math": math})  # noqa: S307
+            out.append((a.arg, "KEYWORD_ONLY", value))
+        if args.kwarg:
+            out.append((args.kwarg.arg, "VAR_KEYWORD", inspect.Parameter.empty))
+        return out[1:] if drop_first else out
+
+    sigs: dict[str, list[tuple[str, str, Any]]] = {}
+    for node in ast.parse(STUB.read_text()).body:
+        if isinstance(node, ast.FunctionDef):
+            sigs[node.name] = params(node.args, False)
+        elif isinstance(node, ast.ClassDef):
+            for m in node.body:
+                if isinstance(m, ast.FunctionDef) and m.name == "__new__":
+                    sigs[node.name] = params(m.args, True)
+                elif isinstance(m, ast.FunctionDef) and not m.name.startswith("_") and not m.decorator_list:
+                    sigs[f"{node.name}.{m.name}"] = params(m.args, True)
+    return sigs
+
+
+def test_the_runtime_signatures_are_the_stubs_with_real_defaults() -> None:
+    """inspect.signature (help(), IDEs at run time) shows the stub's parameters and real
+    default values, never `...`: a binding whose default is a Rust constant carries the
+    stub's signature as its text_signature (scripts/sync_docstrings.py)."""
+    differ = []
+    checked = 0
+    for name, want in _stub_signatures().items():
+        obj: Any = ext
+        for part in name.split("."):
+            obj = getattr(obj, part, None)
+        if obj is None or not callable(obj):
+            continue
+        try:
+            sig = inspect.signature(obj)
+        except (TypeError, ValueError):
+            continue
+        got = [
+            (p.name, p.kind.name, p.default)
+            for p in sig.parameters.values()
+            if p.name not in ("self", "cls") and not p.name.startswith("$")
+        ]
+        checked += 1
+        if got != want or any(d is Ellipsis for _, _, d in got):
+            differ.append(f"{name}: runtime {got} vs stub {want}")
+    assert checked > 60, checked
+    assert not differ, "\n".join(differ)
+
+
+def test_the_constant_defaults_are_the_values_used() -> None:
+    """The literal defaults that the stubs (and so the signatures) show for Rust constants
+    are the ones the extension applies."""
+    import math
+
+    a = ext.FuzzyPDActuator()
+    assert a.params == ext.FuzzyPD().params
+    # Unbounded by default (min=-inf, max=inf): a huge command is not clipped.
+    big = ext.FuzzyPDActuator(gu=1e6, inc=1e6)
+    assert max(abs(big.step(1.0, 0.0)) for _ in range(4)) > 1e3
+    clipped = ext.FuzzyPDActuator(gu=1e6, inc=1e6, min=-1.0, max=1.0)
+    assert max(abs(clipped.step(1.0, 0.0)) for _ in range(4)) == 1.0
+    # zmp_*(min_force=1e-3): 0.9 mN of load is no ZMP, 1.1 mN is one.
+    pts = [[0.0, 0.0, 0.0]]
+    assert ext.zmp_from_sensors([0.0009], pts) is None
+    assert ext.zmp_from_sensors([0.0011], pts) is not None
+    # g = 9.81 in the cart-table ZMP: x - z/g * a.
+    z = ext.zmp_from_com([0.0, 0.0, 0.981], [1.0, 0.0, 0.0], 1.0)
+    assert z[0] == pytest.approx(-0.1)
+    sig = inspect.signature(ext.PID)
+    assert sig.parameters["output_min"].default == -math.inf

@@ -1,5 +1,6 @@
 """Type stubs of the extension module ``dany._dany`` (hand-written, checked by stubtest)."""
 
+import math
 import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, final, overload
@@ -161,13 +162,13 @@ class FuzzyPD:
     def __new__(
         cls,
         *,
-        ge: float = ...,
-        gr: float = ...,
-        gu: float = ...,
-        l: float = ...,
-        dt: float = ...,
-        theta: float = ...,
-        inc: float = ...,
+        ge: float = 50.0,
+        gr: float = 0.5,
+        gu: float = 0.006,
+        l: float = 1.0,
+        dt: float = 0.01,
+        theta: float = 0.3,
+        inc: float = 0.0005,
         restart: bool = False,
     ) -> FuzzyPD: ...
     def step(self, setpoint: float, measured: float) -> float:
@@ -229,17 +230,17 @@ class FuzzyPDActuator:
     def __new__(
         cls,
         *,
-        ge: float = ...,
-        gr: float = ...,
-        gu: float = ...,
-        l: float = ...,
-        dt: float = ...,
-        theta: float = ...,
-        inc: float = ...,
+        ge: float = 50.0,
+        gr: float = 0.5,
+        gu: float = 0.006,
+        l: float = 1.0,
+        dt: float = 0.01,
+        theta: float = 0.3,
+        inc: float = 0.0005,
         restart: bool = False,
         initial: float = 0.0,
-        min: float = ...,
-        max: float = ...,
+        min: float = -math.inf,
+        max: float = math.inf,
     ) -> FuzzyPDActuator: ...
     def step(self, setpoint: float, measured: float) -> float:
         """One tick: adds the increment and returns the command.
@@ -446,8 +447,8 @@ class PID:
         kd: float = 0.0,
         *,
         dt: float,
-        output_min: float = ...,
-        output_max: float = ...,
+        output_min: float = -math.inf,
+        output_max: float = math.inf,
     ) -> PID: ...
     def step(self, setpoint: float, measured: float) -> float:
         """One tick.
@@ -578,7 +579,7 @@ class Simulation:
         bias: float = 0.0,
         cutoff_hz: float | None = None,
         adc_step: float = 0.0,
-        full_scale: float = ...,
+        full_scale: float = math.inf,
         dead_sensors: str | Sequence[str] | None = None,
         floor: str = "flat",
         floor_axis: str = "x",
@@ -590,7 +591,7 @@ class Simulation:
         fall_tilt: float = 1.0,
         stop_on_fall: bool = True,
         realtime: bool = False,
-        loads: Sequence[tuple[str, float, tuple[float, float, float]]] = ...,
+        loads: Sequence[tuple[str, float, tuple[float, float, float]]] = (),
         torque_limits: dict[str, float] | None = None,
         joints: str = "multibody",
         link_masses: dict[str, float] | None = None,
@@ -683,7 +684,7 @@ class Simulation:
         force: Sequence[float],
         duration: float,
         start: float | None = None,
-        point: Sequence[float] = ...,
+        point: Sequence[float] = (0.0, 0.0, 0.0),
     ) -> None:
         """Schedules a push: a constant force on a link for a while.
 
@@ -1183,27 +1184,27 @@ class Gait:
     def __new__(
         cls,
         *,
-        step_length: float = ...,
-        period: float = ...,
-        t_s: float = ...,
-        t_p: float = ...,
-        t1: float = ...,
-        t_m: float = ...,
-        z_fm: float = ...,
-        v_xhs: float = ...,
-        v_xhe: float = ...,
-        a0: float = ...,
-        hip_x_start: float = ...,
-        hip_x_mid: float = ...,
-        hip_x_end: float = ...,
-        hip_height: float = ...,
-        lateral_shift: float = ...,
-        foot_spacing: float = ...,
-        steps: int = ...,
+        step_length: float = 0.03,
+        period: float = 1.8,
+        t_s: float = 0.8,
+        t_p: float = 0.8,
+        t1: float = 0.4,
+        t_m: float = 0.4,
+        z_fm: float = 0.012,
+        v_xhs: float = 0.02,
+        v_xhe: float = 0.02,
+        a0: float = 0.0,
+        hip_x_start: float = 0.015,
+        hip_x_mid: float = 0.02,
+        hip_x_end: float = 0.025,
+        hip_height: float = 0.19,
+        lateral_shift: float = 1.5,
+        foot_spacing: float = 0.08,
+        steps: int = 10,
         first_stance: str = "left",
-        t_start: float = ...,
-        t_end: float = ...,
-        t_hold: float = ...,
+        t_start: float = 1.0,
+        t_end: float = 0.5,
+        t_hold: float = 0.2,
     ) -> Gait: ...
     @staticmethod
     def from_toml(path: str) -> Gait:
@@ -1384,7 +1385,7 @@ class LegGeometry:
     """
 
     def __new__(
-        cls, *, hip_y: float = ..., thigh: float = ..., shank: float = ..., ankle_height: float = ...
+        cls, *, hip_y: float = 0.04, thigh: float = 0.095, shank: float = 0.095, ankle_height: float = 0.03
     ) -> LegGeometry: ...
     @property
     def hip_y(self) -> float:
@@ -1473,14 +1474,14 @@ class BipedMassModel:
     def __new__(
         cls,
         *,
-        torso_mass: float = ...,
-        torso_com: tuple[float, float, float] = ...,
-        thigh_mass: float = ...,
-        thigh_com: float = ...,
-        shank_mass: float = ...,
-        shank_com: float = ...,
-        foot_mass: float = ...,
-        foot_com: tuple[float, float, float] = ...,
+        torso_mass: float = 0.5,
+        torso_com: tuple[float, float, float] = (0.0, 0.0, 0.06),
+        thigh_mass: float = 0.2,
+        thigh_com: float = 0.5,
+        shank_mass: float = 0.15,
+        shank_com: float = 0.5,
+        foot_mass: float = 0.15,
+        foot_com: tuple[float, float, float] = (0.0, 0.0, -0.02),
     ) -> BipedMassModel: ...
     @property
     def total_mass(self) -> float:
@@ -1540,7 +1541,7 @@ def gait_joint_angles(
 ZMP_DEFAULT_MIN_FORCE: float
 
 def zmp_from_wrenches(
-    points: ArrayLike, forces: ArrayLike, torques: ArrayLike | None = None, min_force: float = ...
+    points: ArrayLike, forces: ArrayLike, torques: ArrayLike | None = None, min_force: float = 1e-3
 ) -> Any:
     """ZMP of forces at points plus free torques [4.1]-[4.4] (see dany.zmp.from_wrenches)."""
 
@@ -1550,13 +1551,13 @@ def zmp_from_multibody(
     accelerations: ArrayLike,
     inertias: ArrayLike | None = None,
     angular_accelerations: ArrayLike | None = None,
-    g: float = ...,
-    min_force: float = ...,
+    g: float = 9.81,
+    min_force: float = 1e-3,
 ) -> Any:
     """ZMP of a multibody [4.5]-[4.6] (see dany.zmp.from_multibody)."""
 
 def zmp_from_com(
-    com: ArrayLike, com_acceleration: ArrayLike, mass: float, g: float = ..., min_force: float = ...
+    com: ArrayLike, com_acceleration: ArrayLike, mass: float, g: float = 9.81, min_force: float = 1e-3
 ) -> Any:
     """Cart-table ZMP from the centre of mass (see dany.zmp.from_com)."""
 
@@ -1565,14 +1566,14 @@ def zmp_from_ankle_torque(
     vertical_force: ArrayLike,
     horizontal_force: ArrayLike | None = None,
     ankle_height: ArrayLike | None = None,
-    min_force: float = ...,
+    min_force: float = 1e-3,
 ) -> Any:
     """Sagittal ZMP from the ankle pitch torque [4.7] (see dany.zmp.from_ankle_torque)."""
 
 def zmp_lateral_total(p1: Any, p2: Any) -> Any:
     """The chapter's lateral total P1 - P2 [4.10] (see dany.zmp.lateral_total)."""
 
-def zmp_from_sensors(forces: ArrayLike, positions: ArrayLike, min_force: float = ...) -> Any:
+def zmp_from_sensors(forces: ArrayLike, positions: ArrayLike, min_force: float = 1e-3) -> Any:
     """Centre of pressure of force sensors [4.9] (see dany.zmp.from_sensors)."""
 
 def zmp_combined(
@@ -1580,7 +1581,7 @@ def zmp_combined(
     force1: ArrayLike,
     cop2: ArrayLike | None,
     force2: ArrayLike,
-    min_force: float = ...,
+    min_force: float = 1e-3,
 ) -> Any:
     """Force-weighted ZMP of both feet, world frame (see dany.zmp.combined)."""
 
@@ -1710,7 +1711,7 @@ def balance_tilt(
     roll_gain: float | None = None,
     rate_gain: float | None = None,
     noise_n: float = 0.0,
-    dead: Sequence[int] = ...,
+    dead: Sequence[int] = (),
     seed: int = 0,
     stiffness_scale: float = 1.0,
     damping_scale: float = 1.0,
@@ -1792,7 +1793,7 @@ def balance_push(
     roll_gain: float | None = None,
     rate_gain: float | None = None,
     noise_n: float = 0.0,
-    dead: Sequence[int] = ...,
+    dead: Sequence[int] = (),
     seed: int = 0,
     stiffness_scale: float = 1.0,
     damping_scale: float = 1.0,
@@ -1878,7 +1879,7 @@ def balance_limit(
     roll_gain: float | None = None,
     rate_gain: float | None = None,
     noise_n: float = 0.0,
-    dead: Sequence[int] = ...,
+    dead: Sequence[int] = (),
     seed: int = 0,
     stiffness_scale: float = 1.0,
     damping_scale: float = 1.0,

@@ -65,6 +65,7 @@ pub struct PyLegGeometry {
 impl PyLegGeometry {
     #[new]
     #[pyo3(signature = (*, hip_y=W.hip_y, thigh=W.thigh, shank=W.shank, ankle_height=W.ankle_height))]
+    #[pyo3(text_signature = "(*, hip_y=0.04, thigh=0.095, shank=0.095, ankle_height=0.03)")]
     fn new(hip_y: f64, thigh: f64, shank: f64, ankle_height: f64) -> PyResult<Self> {
         Ok(Self {
             inner: LegGeometry::new(hip_y, thigh, shank, ankle_height).py()?,
@@ -258,6 +259,7 @@ impl PyBipedMassModel {
     #[pyo3(signature = (*, torso_mass=M.torso_mass, torso_com=(M.torso_com.x, M.torso_com.y, M.torso_com.z),
         thigh_mass=M.thigh_mass, thigh_com=M.thigh_com, shank_mass=M.shank_mass, shank_com=M.shank_com,
         foot_mass=M.foot_mass, foot_com=(M.foot_com.x, M.foot_com.y, M.foot_com.z)))]
+    #[pyo3(text_signature = "(*, torso_mass=0.5, torso_com=(0.0, 0.0, 0.06), thigh_mass=0.2, thigh_com=0.5, shank_mass=0.15, shank_com=0.5, foot_mass=0.15, foot_com=(0.0, 0.0, -0.02))")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         torso_mass: f64,

@@ -132,6 +132,7 @@ impl PySimulation {
         floor="flat", floor_axis="x", floor_angle=0.0, floor_times=None, floor_angles=None,
         friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
         torque_limits=None, joints="multibody", link_masses=None, servos=None))]
+    #[pyo3(text_signature = "(model=None, *, dim='3d', dt=0.001, control_period=0.01, log_period=None, seed=0, noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=math.inf, dead_sensors=None, floor='flat', floor_axis='x', floor_angle=0.0, floor_times=None, floor_angles=None, friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=True, realtime=False, loads=(), torque_limits=None, joints='multibody', link_masses=None, servos=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         model: Option<std::path::PathBuf>,
@@ -551,6 +552,7 @@ impl PySimulation {
     ///     Point of application (x, y, z) in the link frame in [m]; the link's origin by
     ///     default.
     #[pyo3(signature = (link, force, duration, start=None, point=vec![0.0, 0.0, 0.0]))]
+    #[pyo3(text_signature = "($self, link, force, duration, start=None, point=(0.0, 0.0, 0.0))")]
     fn push(
         &mut self,
         link: &str,

@@ -196,6 +196,7 @@ fn points3(data: &[f64]) -> &[[f64; 3]] {
 /// ZMP of forces at points plus free torques [4.1]-[4.4] (see dany.zmp.from_wrenches).
 #[pyfunction]
 #[pyo3(signature = (points, forces, torques=None, min_force=core::DEFAULT_MIN_FORCE))]
+#[pyo3(text_signature = "(points, forces, torques=None, min_force=0.001)")]
 fn zmp_from_wrenches<'py>(
     py: Python<'py>,
     points: &Bound<'py, PyAny>,
@@ -226,6 +227,7 @@ fn zmp_from_wrenches<'py>(
 /// ZMP of a multibody [4.5]-[4.6] (see dany.zmp.from_multibody).
 #[pyfunction]
 #[pyo3(signature = (masses, positions, accelerations, inertias=None, angular_accelerations=None, g=core::STANDARD_GRAVITY, min_force=core::DEFAULT_MIN_FORCE))]
+#[pyo3(text_signature = "(masses, positions, accelerations, inertias=None, angular_accelerations=None, g=9.81, min_force=0.001)")]
 #[allow(clippy::too_many_arguments)]
 fn zmp_from_multibody<'py>(
     py: Python<'py>,
@@ -294,6 +296,7 @@ fn vector3<'a>(name: &str, arr: &'a PyReadonlyArrayDyn<'_, f64>) -> PyResult<Row
 /// Cart-table ZMP from the centre of mass (see dany.zmp.from_com).
 #[pyfunction]
 #[pyo3(signature = (com, com_acceleration, mass, g=core::STANDARD_GRAVITY, min_force=core::DEFAULT_MIN_FORCE))]
+#[pyo3(text_signature = "(com, com_acceleration, mass, g=9.81, min_force=0.001)")]
 fn zmp_from_com<'py>(
     py: Python<'py>,
     com: &Bound<'py, PyAny>,
@@ -369,6 +372,7 @@ fn scalar_or_array<'py>(
 /// Sagittal ZMP from the ankle pitch torque [4.7] (see dany.zmp.from_ankle_torque).
 #[pyfunction]
 #[pyo3(signature = (ankle_torque, vertical_force, horizontal_force=None, ankle_height=None, min_force=core::DEFAULT_MIN_FORCE))]
+#[pyo3(text_signature = "(ankle_torque, vertical_force, horizontal_force=None, ankle_height=None, min_force=0.001)")]
 fn zmp_from_ankle_torque<'py>(
     py: Python<'py>,
     ankle_torque: &Bound<'py, PyAny>,
@@ -427,6 +431,7 @@ fn zmp_lateral_total<'py>(
 /// Centre of pressure of force sensors [4.9] (see dany.zmp.from_sensors).
 #[pyfunction]
 #[pyo3(signature = (forces, positions, min_force=core::DEFAULT_MIN_FORCE))]
+#[pyo3(text_signature = "(forces, positions, min_force=0.001)")]
 fn zmp_from_sensors<'py>(
     py: Python<'py>,
     forces: &Bound<'py, PyAny>,
@@ -473,6 +478,7 @@ fn zmp_from_sensors<'py>(
 /// Force-weighted ZMP of both feet, world frame (see dany.zmp.combined).
 #[pyfunction]
 #[pyo3(signature = (cop1, force1, cop2, force2, min_force=core::DEFAULT_MIN_FORCE))]
+#[pyo3(text_signature = "(cop1, force1, cop2, force2, min_force=0.001)")]
 fn zmp_combined<'py>(
     py: Python<'py>,
     cop1: &Bound<'py, PyAny>,
