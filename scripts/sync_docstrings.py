@@ -90,7 +90,16 @@ CONSTANT_DEFAULT = re.compile(r"=\s*(?:[A-Za-z_]\w*\s*(?:\.|::|!)|\()")
 def with_text_signature(attrs: list[str], text: str | None) -> list[str]:
     """`attrs` with a `#[pyo3(text_signature = ...)]` of `text` after the signature
     attribute when that has a constant default (and any old one removed)."""
-    attrs = [a for a in attrs if "text_signature" not in a]
+    # An old one, also as rustfmt may have wrapped it: `#[pyo3(`, the text, `)]`.
+    drop = set()
+    for k, a in enumerate(attrs):
+        if "text_signature" in a:
+            drop.add(k)
+            if not a.lstrip().startswith("#[") and k > 0 and attrs[k - 1].strip() == "#[pyo3(":
+                drop.add(k - 1)
+            if not a.rstrip().endswith(")]") and k + 1 < len(attrs) and attrs[k + 1].strip() == ")]":
+                drop.add(k + 1)
+    attrs = [a for k, a in enumerate(attrs) if k not in drop]
     joined = " ".join(attrs)
     start = joined.find("signature = (")
     if text is None or start < 0 or not CONSTANT_DEFAULT.search(joined[start + len("signature = (") :]):
@@ -99,7 +108,12 @@ def with_text_signature(attrs: list[str], text: str | None) -> list[str]:
     last = next(k for k in range(first, len(attrs)) if attrs[k].rstrip().endswith(")]"))
     indent = re.match(r"\s*", attrs[first]).group(0)
     escaped = text.replace("\\", "\\\\").replace('"', '\\"')
-    return [*attrs[: last + 1], f'{indent}#[pyo3(text_signature = "{escaped}")]', *attrs[last + 1 :]]
+    line = f'{indent}#[pyo3(text_signature = "{escaped}")]'
+    # As rustfmt writes it: on one line if it fits in 100 columns, else wrapped.
+    attr = (
+        [line] if len(line) <= 100 else [f"{indent}#[pyo3(", f'{indent}    text_signature = "{escaped}"', f"{indent})]"]
+    )
+    return [*attrs[: last + 1], *attr, *attrs[last + 1 :]]
 
 
 def doc_lines(doc: str, indent: str) -> list[str]:
@@ -114,6 +128,8 @@ def _continues(lines: list[str], i: int) -> bool:
     """Whether line i continues a multi-line attribute (`#[pyo3(signature = (a,` ...)."""
     if i == 0 or FN.match(lines[i]) or re.match(r"\s*(pub )?struct ", lines[i]):
         return False
+    if lines[i].strip() == ")]" and lines[i - 1].lstrip().startswith("text_signature = "):
+        return True  # the end of a text_signature attribute as rustfmt wraps it
     return lines[i - 1].rstrip().endswith((",", "(")) and not lines[i - 1].lstrip().startswith("///")
 
 

@@ -258,3 +258,33 @@ def test_cli_walk_disturbance_flags(tmp_path, capsys) -> None:
     ):
         assert flag in text
     assert "[N]" in text and "[N s]" in text and "[deg/s]" in text
+
+
+def test_the_gravity_feedforward_of_a_pose_of_ones_own() -> None:
+    """Simulation.pose_feedforward: the servos end at the pose's angles under the load
+    when their targets carry the feed-forward (without it they sag)."""
+    from dany.sim import Simulation
+
+    pitch = ("hip_pitch", "knee", "ankle_pitch")
+    errors = {}
+    for gain in (0.0, 1.0):
+        sim = Simulation()
+        ff = sim.pose_feedforward([0.0, 0.0, 0.18], [0.0, 0.04, 0.0], [0.0, -0.04, 0.0], gain=gain)
+        assert set(ff) == {"targets", "torques", "angles"}
+        sim.set_targets(ff["targets"])
+        sim.step(1500)
+        legs = [i for i, n in enumerate(sim.joint_names) if n.endswith(pitch)]
+        errors[gain] = max(abs(sim.q[i] - ff["angles"][i]) for i in legs)
+        # Standing on both feet, the knees carry the weight.
+        knee = sim.joint_names.index("left_knee")
+        assert abs(ff["torques"][knee]) > 0.05
+    assert errors[1.0] < 0.3 * errors[0.0], errors
+    sim = Simulation()
+    with pytest.raises(dany.DanyError, match="support"):
+        sim.pose_feedforward([0, 0, 0.18], [0, 0.04, 0], [0, -0.04, 0], support="up")
+    with pytest.raises(dany.DanyError, match="hip"):
+        sim.pose_feedforward([0, 0.18], [0, 0.04, 0], [0, -0.04, 0])
+    with pytest.raises(dany.DanyError, match="out of reach"):
+        sim.pose_feedforward([0, 0, 0.3], [0, 0.04, 0], [0, -0.04, 0])
+    with pytest.raises(dany.DanyError, match="3D"):
+        Simulation(dim="sagittal").pose_feedforward([0, 0, 0.18], [0, 0.04, 0], [0, -0.04, 0])

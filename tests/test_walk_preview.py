@@ -34,6 +34,12 @@ def test_ten_steps_at_8_cm_per_s_keep_the_zmp_criterion(preview_walk: tuple[dict
     assert any("peak joint speed" in x for x in lines)
 
 
+def test_the_speed_sets_the_step_time_at_any_step_length() -> None:
+    r, _ = walk(pattern="preview", steps=4, step_length=0.03)
+    assert r["speed"] == pytest.approx(0.08) and r["period"] == pytest.approx(0.375)
+    assert r["fell"] is False
+
+
 def test_backward_and_sideways() -> None:
     back, _ = walk(pattern="preview", steps=6, direction="backward")
     assert back["fell"] is False and back["steps"] == 6
@@ -41,6 +47,8 @@ def test_backward_and_sideways() -> None:
     assert abs(back["distance"] + 0.2) <= 0.1 * 0.2
     left, _ = walk(pattern="preview", steps=6, step_length=0.02, speed=0.04, direction="left")
     assert left["fell"] is False and left["steps"] == 6
+    # Sideways the feet move out every other step: half of L / T.
+    assert left["period"] == pytest.approx(0.5) and left["speed"] == pytest.approx(0.02)
     assert left["planned_lateral"] == pytest.approx(0.06)
     assert abs(left["lateral_drift"] - 0.06) <= 0.1 * 0.06
     assert any("sideways" in x for x in summary_lines(left))
@@ -58,6 +66,8 @@ def test_backward_and_sideways() -> None:
         ({"pattern": "preview", "push_impulse": 0.1}, "push_impulse"),
         ({"speed": 0.05}, "preview"),
         ({"direction": "left"}, "preview"),
+        ({"pattern": "preview", "direction": "left", "step_length": 0.06}, "sideways"),
+        ({"pattern": "preview", "gait": {"period": 1.0}}, "cubic"),
     ],
 )
 def test_bad_preview_settings_are_named(kwargs: dict, message: str) -> None:
@@ -76,7 +86,12 @@ def test_cli_preview_walk(tmp_path, capsys) -> None:
 
 @pytest.mark.parametrize(
     "flags",
-    [["--gait", "preview", "--period", "1"], ["--gait", "preview", "--dim", "sagittal"], ["--speed", "0.1"]],
+    [
+        ["--gait", "preview", "--period", "1"],
+        ["--gait", "preview", "--dim", "sagittal"],
+        ["--gait", "preview", "--push-step", "3"],
+        ["--speed", "0.1"],
+    ],
 )
 def test_cli_refuses_flags_of_the_other_pattern(flags: list[str], capsys) -> None:
     assert cli.main(["walk", "--no-plots", *flags]) == 2

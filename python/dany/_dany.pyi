@@ -702,6 +702,48 @@ class Simulation:
             Point of application (x, y, z) in the link frame in [m]; the link's origin by
             default.
         """
+    def pose_feedforward(
+        self,
+        hip: Sequence[float],
+        left_foot: Sequence[float],
+        right_foot: Sequence[float],
+        *,
+        support: str = "double",
+        com_acceleration: tuple[float, float] = (0.0, 0.0),
+        gain: float = 1.0,
+    ) -> dict[str, NDArray[np.float64]]:
+        """The walk's gravity feed-forward for a pose of one's own (3D model).
+
+        The pelvis and both sole points go through the leg inverse kinematics (pelvis
+        upright); the torques that hold that pose are those of gravity on the legs and of
+        the ground force m (g + a) at the cart-table ZMP, COM - (z_c / g) a (under the COM
+        when ``com_acceleration`` is zero), all on the standing foot in single support,
+        shared by the lever rule in double support; each servo's target is the angle plus
+        ``gain`` x torque / stiffness, so that a position servo of finite stiffness ends at
+        the angle under that load. This is what ``walk`` does on every tick.
+
+        Parameters
+        ----------
+        hip : sequence of float
+            Pelvis origin (x, y, z), world frame, in [m].
+        left_foot : sequence of float
+            Left sole point (x, y, z), world frame, in [m].
+        right_foot : sequence of float
+            Right sole point (x, y, z), world frame, in [m].
+        support : str
+            "double" (both feet down, default), "left" or "right" (the standing foot).
+        com_acceleration : tuple of float
+            Horizontal acceleration (x, y) of the centre of mass in [m/s^2] (0: statics).
+        gain : float
+            Feed-forward gain in [0, 2] (0: the inverse kinematics alone, 1: full).
+
+        Returns
+        -------
+        dict
+            ``targets`` (servo targets [rad]), ``torques`` (holding torques [N m]) and
+            ``angles`` (inverse-kinematics angles [rad]), each one value per joint in the
+            order of `joint_names` (joints outside the legs keep their current targets).
+        """
     def step(self, n: int = 1) -> None:
         """Advances physics steps without a controller (the targets stay as set).
 

@@ -352,6 +352,9 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
                 ("--choose", args.choose),
                 ("--push-limit", args.push_limit),
                 ("--push-ns", args.push_ns != 0.0),
+                ("--push-time-s", args.push_time_s is not None),
+                ("--push-step", args.push_step is not None),
+                ("--push-direction", args.push_direction != "left"),
                 ("--period", args.period is not None),
                 ("--lateral-shift", args.lateral_shift is not None),
                 ("--hip-height", args.hip_height is not None),
@@ -457,14 +460,22 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
             else:
                 gait[k] = v
     if preview:
+        common["gait"] = None
         disturbances.update(pattern="preview", speed=args.speed, direction=args.direction)
     progress = None
     if not args.json:
         progress = _Progress()
-        what = f"preview walk {args.direction}, {args.speed or 0.08:g} m/s" if preview else "cubic gait"
+        if preview:
+            speed = 0.08 if args.speed is None else args.speed
+            what = f"the preview walk {args.direction}, steps at {speed:g} m/s"
+        else:
+            what = "the cubic gait"
+        if args.dim == "sagittal":
+            loop = "sagittal model, no lateral loop"
+        else:
+            loop = f"lateral fuzzy PD {'on' if args.balance else 'off'}"
         print(
-            f"walking {args.steps} steps of {args.step_length_mm:g} mm ({what}), lateral fuzzy PD "
-            f"{'on' if args.balance else 'off'} ...",
+            f"walking {args.steps} steps of {args.step_length_mm:g} mm ({what}; {loop}) ...",
             file=sys.stderr,
             flush=True,
         )
@@ -944,8 +955,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--speed",
         type=float,
         default=None,
-        help="with --gait preview: mean walking speed in [m/s] (> 0; step time = step length / "
-        "speed, 0.2 to 5 s) [default 0.08]",
+        help="with --gait preview: walking speed in [m/s] (> 0): the step time is step length / "
+        "speed, 0.2 to 5 s (sideways the feet move out every other step: half that speed) [default 0.08]",
     )
     w.add_argument(
         "--direction",

@@ -11,6 +11,11 @@ support polygon, worst margin, real-time factor) and the log.
 :func:`walk_choose` walks several candidate gaits and keeps the one with the best
 worst-case margin (section 5.6, step 3).
 
+``walk(pattern="preview", speed=..., direction=...)`` walks the dynamic walk instead of the
+chapter's gait: the centre of mass planned from the footsteps by preview control of the
+ZMP on the cart-table model (20 steps of 4 cm at 8 cm/s by default; forward, backward or
+sideways; see docs/dynamic-walk.md in the repository).
+
 Robustness (issue 5): :func:`walk` takes sensor noise (``noise_std`` [N]), dead sensors
 (``dead_sensors``, by name), a push on the torso (``push_impulse`` [N s], ``push_time`` [s]
 or ``push_step``, ``push_direction``), a fixed slope (``slope`` [rad] about ``slope_axis``)

@@ -204,7 +204,9 @@ fn report_dict<'py>(
 ///     Also return the run's log (dict of numpy arrays) under "log".
 #[pyfunction]
 #[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
-#[pyo3(text_signature = "(law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis='x', gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)")]
+#[pyo3(
+    text_signature = "(law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis='x', gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)"
+)]
 #[allow(clippy::too_many_arguments)]
 fn balance_tilt<'py>(
     py: Python<'py>,
@@ -333,7 +335,9 @@ fn balance_tilt<'py>(
 ///     Also return the run's log (dict of numpy arrays) under "log".
 #[pyfunction]
 #[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
-#[pyo3(text_signature = "(law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)")]
+#[pyo3(
+    text_signature = "(law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)"
+)]
 #[allow(clippy::too_many_arguments)]
 fn balance_push<'py>(
     py: Python<'py>,
@@ -462,7 +466,9 @@ fn balance_push<'py>(
 ///     (a bus and a servo's processing), rounded to whole physics steps.
 #[pyfunction]
 #[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, max_torso_tilt=0.05235987755982988, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0))]
-#[pyo3(text_signature = "(law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, max_torso_tilt=0.05235987755982988, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0)")]
+#[pyo3(
+    text_signature = "(law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, max_torso_tilt=0.05235987755982988, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0)"
+)]
 #[allow(clippy::too_many_arguments)]
 fn balance_limit<'py>(
     py: Python<'py>,

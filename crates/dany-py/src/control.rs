@@ -34,7 +34,9 @@ pub struct PyPid {
 impl PyPid {
     #[new]
     #[pyo3(signature = (kp, ki=0.0, kd=0.0, *, dt, output_min=f64::NEG_INFINITY, output_max=f64::INFINITY))]
-    #[pyo3(text_signature = "(kp, ki=0.0, kd=0.0, *, dt, output_min=-math.inf, output_max=math.inf)")]
+    #[pyo3(
+        text_signature = "(kp, ki=0.0, kd=0.0, *, dt, output_min=-math.inf, output_max=math.inf)"
+    )]
     fn new(kp: f64, ki: f64, kd: f64, dt: f64, output_min: f64, output_max: f64) -> PyResult<Self> {
         let params = PidParams::new(kp, ki, kd, dt).with_limits(output_min, output_max);
         Ok(Self {

@@ -179,7 +179,9 @@ pub struct PyFuzzyPd {
 impl PyFuzzyPd {
     #[new]
     #[pyo3(signature = (*, ge=D.ge, gr=D.gr, gu=D.gu, l=D.l, dt=D.dt, theta=D.theta, inc=D.inc, restart=false))]
-    #[pyo3(text_signature = "(*, ge=50.0, gr=0.5, gu=0.006, l=1.0, dt=0.01, theta=0.3, inc=0.0005, restart=False)")]
+    #[pyo3(
+        text_signature = "(*, ge=50.0, gr=0.5, gu=0.006, l=1.0, dt=0.01, theta=0.3, inc=0.0005, restart=False)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn new(
         ge: f64,
@@ -302,7 +304,9 @@ pub struct PyFuzzyPdActuator {
 impl PyFuzzyPdActuator {
     #[new]
     #[pyo3(signature = (*, ge=D.ge, gr=D.gr, gu=D.gu, l=D.l, dt=D.dt, theta=D.theta, inc=D.inc, restart=false, initial=0.0, min=f64::NEG_INFINITY, max=f64::INFINITY))]
-    #[pyo3(text_signature = "(*, ge=50.0, gr=0.5, gu=0.006, l=1.0, dt=0.01, theta=0.3, inc=0.0005, restart=False, initial=0.0, min=-math.inf, max=math.inf)")]
+    #[pyo3(
+        text_signature = "(*, ge=50.0, gr=0.5, gu=0.006, l=1.0, dt=0.01, theta=0.3, inc=0.0005, restart=False, initial=0.0, min=-math.inf, max=math.inf)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn new(
         ge: f64,

@@ -259,7 +259,9 @@ impl PyBipedMassModel {
     #[pyo3(signature = (*, torso_mass=M.torso_mass, torso_com=(M.torso_com.x, M.torso_com.y, M.torso_com.z),
         thigh_mass=M.thigh_mass, thigh_com=M.thigh_com, shank_mass=M.shank_mass, shank_com=M.shank_com,
         foot_mass=M.foot_mass, foot_com=(M.foot_com.x, M.foot_com.y, M.foot_com.z)))]
-    #[pyo3(text_signature = "(*, torso_mass=0.5, torso_com=(0.0, 0.0, 0.06), thigh_mass=0.2, thigh_com=0.5, shank_mass=0.15, shank_com=0.5, foot_mass=0.15, foot_com=(0.0, 0.0, -0.02))")]
+    #[pyo3(
+        text_signature = "(*, torso_mass=0.5, torso_com=(0.0, 0.0, 0.06), thigh_mass=0.2, thigh_com=0.5, shank_mass=0.15, shank_com=0.5, foot_mass=0.15, foot_com=(0.0, 0.0, -0.02))"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn new(
         torso_mass: f64,

@@ -1,7 +1,8 @@
 //! Bindings of the simulator: `dany._dany.Simulation` (conversion only; the physics is
 //! dany-sim's).
 
-use numpy::{PyArray1, PyUntypedArrayMethods};
+use dany_core::trajectory::{GaitSample, Phase};
+use numpy::{IntoPyArray, PyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -132,7 +133,9 @@ impl PySimulation {
         floor="flat", floor_axis="x", floor_angle=0.0, floor_times=None, floor_angles=None,
         friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
         torque_limits=None, joints="multibody", link_masses=None, servos=None))]
-    #[pyo3(text_signature = "(model=None, *, dim='3d', dt=0.001, control_period=0.01, log_period=None, seed=0, noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=math.inf, dead_sensors=None, floor='flat', floor_axis='x', floor_angle=0.0, floor_times=None, floor_angles=None, friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=True, realtime=False, loads=(), torque_limits=None, joints='multibody', link_masses=None, servos=None)")]
+    #[pyo3(
+        text_signature = "(model=None, *, dim='3d', dt=0.001, control_period=0.01, log_period=None, seed=0, noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=math.inf, dead_sensors=None, floor='flat', floor_axis='x', floor_angle=0.0, floor_times=None, floor_angles=None, friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=True, realtime=False, loads=(), torque_limits=None, joints='multibody', link_masses=None, servos=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn new(
         model: Option<std::path::PathBuf>,
@@ -583,6 +586,92 @@ impl PySimulation {
             duration,
         };
         each!(&mut self.sim, s => s.add_push(push)).py()
+    }
+
+    /// The walk's gravity feed-forward for a pose of one's own (3D model).
+    ///
+    /// The pelvis and both sole points go through the leg inverse kinematics (pelvis
+    /// upright); the torques that hold that pose are those of gravity on the legs and of
+    /// the ground force m (g + a) at the cart-table ZMP, COM - (z_c / g) a (under the COM
+    /// when ``com_acceleration`` is zero), all on the standing foot in single support,
+    /// shared by the lever rule in double support; each servo's target is the angle plus
+    /// ``gain`` x torque / stiffness, so that a position servo of finite stiffness ends at
+    /// the angle under that load. This is what ``walk`` does on every tick.
+    ///
+    /// Parameters
+    /// ----------
+    /// hip : sequence of float
+    ///     Pelvis origin (x, y, z), world frame, in [m].
+    /// left_foot : sequence of float
+    ///     Left sole point (x, y, z), world frame, in [m].
+    /// right_foot : sequence of float
+    ///     Right sole point (x, y, z), world frame, in [m].
+    /// support : str
+    ///     "double" (both feet down, default), "left" or "right" (the standing foot).
+    /// com_acceleration : tuple of float
+    ///     Horizontal acceleration (x, y) of the centre of mass in [m/s^2] (0: statics).
+    /// gain : float
+    ///     Feed-forward gain in [0, 2] (0: the inverse kinematics alone, 1: full).
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``targets`` (servo targets [rad]), ``torques`` (holding torques [N m]) and
+    ///     ``angles`` (inverse-kinematics angles [rad]), each one value per joint in the
+    ///     order of `joint_names` (joints outside the legs keep their current targets).
+    #[pyo3(signature = (hip, left_foot, right_foot, *, support="double", com_acceleration=(0.0, 0.0), gain=1.0))]
+    #[pyo3(
+        text_signature = "($self, hip, left_foot, right_foot, *, support='double', com_acceleration=(0.0, 0.0), gain=1.0)"
+    )]
+    fn pose_feedforward<'py>(
+        &self,
+        py: Python<'py>,
+        hip: Vec<f64>,
+        left_foot: Vec<f64>,
+        right_foot: Vec<f64>,
+        support: &str,
+        com_acceleration: (f64, f64),
+        gain: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let Inner::D3(sim) = &self.sim else {
+            return Err(DanyError::new_err(
+                "pose_feedforward: the feed-forward is the 3D walk's (dim=\"3d\")",
+            ));
+        };
+        let point = |name: &str, v: &[f64]| -> PyResult<dany_core::nalgebra::Vector3<f64>> {
+            let a = <[f64; 3]>::try_from(v).map_err(|_| {
+                DanyError::new_err(format!(
+                    "{name}: expected (x, y, z) in [m], got {} values",
+                    v.len()
+                ))
+            })?;
+            Ok(dany_core::nalgebra::Vector3::from(a))
+        };
+        let phase = match support {
+            "double" => Phase::DoubleSupport,
+            "left" => Phase::LeftSupport,
+            "right" => Phase::RightSupport,
+            other => {
+                return Err(DanyError::new_err(format!(
+                    "support = {other:?}: accepted \"double\", \"left\" or \"right\" (the foot standing)"
+                )));
+            }
+        };
+        let sample = GaitSample {
+            hip: point("hip", &hip)?,
+            left_foot: point("left_foot", &left_foot)?,
+            right_foot: point("right_foot", &right_foot)?,
+            phase,
+            zmp_ref: dany_core::nalgebra::Vector2::zeros(),
+            step: None,
+        };
+        let acc = [com_acceleration.0, com_acceleration.1];
+        let f = dany_sim::walk::pose_feedforward(sim, &sample, acc, gain).py()?;
+        let d = PyDict::new(py);
+        d.set_item("targets", f.targets.into_pyarray(py))?;
+        d.set_item("torques", f.torques.into_pyarray(py))?;
+        d.set_item("angles", f.angles.into_pyarray(py))?;
+        Ok(d)
     }
 
     /// Advances physics steps without a controller (the targets stay as set).

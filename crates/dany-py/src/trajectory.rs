@@ -463,7 +463,9 @@ impl PyGait {
         z_fm=G.z_fm, v_xhs=G.v_xhs, v_xhe=G.v_xhe, a0=G.a0, hip_x_start=G.hip_x_start, hip_x_mid=G.hip_x_mid,
         hip_x_end=G.hip_x_end, hip_height=G.hip_height, lateral_shift=G.lateral_shift, foot_spacing=G.foot_spacing,
         steps=G.steps, first_stance="left", t_start=G.t_start, t_end=G.t_end, t_hold=G.t_hold))]
-    #[pyo3(text_signature = "(*, step_length=0.03, period=1.8, t_s=0.8, t_p=0.8, t1=0.4, t_m=0.4, z_fm=0.012, v_xhs=0.02, v_xhe=0.02, a0=0.0, hip_x_start=0.015, hip_x_mid=0.02, hip_x_end=0.025, hip_height=0.19, lateral_shift=1.5, foot_spacing=0.08, steps=10, first_stance='left', t_start=1.0, t_end=0.5, t_hold=0.2)")]
+    #[pyo3(
+        text_signature = "(*, step_length=0.03, period=1.8, t_s=0.8, t_p=0.8, t1=0.4, t_m=0.4, z_fm=0.012, v_xhs=0.02, v_xhe=0.02, a0=0.0, hip_x_start=0.015, hip_x_mid=0.02, hip_x_end=0.025, hip_height=0.19, lateral_shift=1.5, foot_spacing=0.08, steps=10, first_stance='left', t_start=1.0, t_end=0.5, t_hold=0.2)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn new(
         step_length: f64,

@@ -2,7 +2,7 @@
 //! the gait in the loop (section 5.6, step 3). Conversion only.
 
 use dany_core::kinematics::Side;
-use dany_core::trajectory::{GaitCandidate, GaitParams};
+use dany_core::trajectory::{GaitCandidate, GaitParams, PreviewGaitParams};
 use dany_sim::walk::{
     BalanceMemory, PushDirection, WalkParams, WalkPattern, WalkPush, WalkReport, ZmpFrame,
     choose_walk, largest_walk_push, tilting_floor,
@@ -128,7 +128,11 @@ fn walk_candidate_dict<'py>(py: Python<'py>, c: &GaitCandidate) -> PyResult<Boun
 }
 
 /// The report as a dict (SI units: m, s, rad).
-fn walk_report_dict<'py>(py: Python<'py>, r: &WalkReport) -> PyResult<Bound<'py, PyDict>> {
+fn walk_report_dict<'py>(
+    py: Python<'py>,
+    r: &WalkReport,
+    joint_names: &[&str],
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("steps", r.steps)?;
     d.set_item("planned_steps", r.planned_steps)?;
@@ -137,15 +141,9 @@ fn walk_report_dict<'py>(py: Python<'py>, r: &WalkReport) -> PyResult<Bound<'py,
     d.set_item("lateral_drift", r.lateral_drift)?;
     d.set_item("planned_lateral", r.planned_lateral)?;
     d.set_item("peak_speed_use", r.peak_speed_use)?;
-    d.set_item(
-        "peak_speed_joint",
-        dany_sim::JOINT_NAMES.get(r.peak_speed_joint),
-    )?;
+    d.set_item("peak_speed_joint", joint_names.get(r.peak_speed_joint))?;
     d.set_item("peak_torque_use", r.peak_torque_use)?;
-    d.set_item(
-        "peak_torque_joint",
-        dany_sim::JOINT_NAMES.get(r.peak_torque_joint),
-    )?;
+    d.set_item("peak_torque_joint", joint_names.get(r.peak_torque_joint))?;
     d.set_item("fell", r.fell)?;
     d.set_item("fall_time", r.fall_time)?;
     d.set_item("single_support_time", r.single_support_time)?;
@@ -499,6 +497,7 @@ fn walk<'py>(
     speed: Option<f64>,
     direction: &str,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let cubic_settings = gait.is_some() || config.is_some();
     let robot = match &model {
         Some(p) => dany_sim::Robot::from_file(p).py()?,
         None => dany_sim::Robot::dany_walker().py()?,
@@ -542,6 +541,12 @@ fn walk<'py>(
             }
         }
         "preview" => {
+            if cubic_settings {
+                return Err(DanyError::new_err(
+                    "gait and config set the cubic gait: the preview walk takes steps, \
+                     step_length, speed and direction",
+                ));
+            }
             preview_walk(&mut params, steps, step_length, speed, direction, balance)?;
             if push_impulse != 0.0 {
                 return Err(DanyError::new_err(
@@ -589,7 +594,7 @@ fn walk<'py>(
     });
     progress.finish()?;
     let (report, sim) = result.py()?;
-    let d = walk_report_dict(py, &report)?;
+    let d = walk_report_dict(py, &report, &sim.joint_names())?;
     d.set_item("balance", params.balance.is_some())?;
     match params.pattern {
         WalkPattern::Cubic => {
@@ -602,7 +607,10 @@ fn walk<'py>(
             d.set_item("step_length", g.step_length)?;
             d.set_item("lateral_step", g.lateral_step)?;
             d.set_item("period", g.step_time)?;
-            d.set_item("speed", g.speed())?;
+            // The steps' speed: |L| / T, or sideways |lateral step| / 2T (only every
+            // other step moves the feet out).
+            let speed = g.step_length.abs().max(0.5 * g.lateral_step.abs()) / g.step_time;
+            d.set_item("speed", speed)?;
         }
     }
     d.set_item("push_impulse", push.map_or(0.0, |p| p.impulse))?;
@@ -643,13 +651,22 @@ fn preview_walk(
             "speed = {v} m/s is out of range: accepted > 0 m/s (the direction gives the sign)"
         )));
     }
-    g = g.at_speed(speed.unwrap_or(g.speed())).py()?;
+    // The default walk's speed (8 cm/s) at any step length: T = L / v.
+    g = g
+        .at_speed(speed.unwrap_or(PreviewGaitParams::DANY_WALKER.speed()))
+        .py()?;
     match direction {
         "forward" => {}
         "backward" => g.step_length = -g.step_length,
         "left" | "right" => {
+            if g.step_length > 0.05 {
+                return Err(DanyError::new_err(format!(
+                    "step_length = {} m is out of range for a sideways walk: accepted (0, 0.05] m",
+                    g.step_length
+                )));
+            }
             let left = direction == "left";
-            g.lateral_step = if left { 1.0 } else { -1.0 } * g.step_length.min(0.05);
+            g.lateral_step = if left { 1.0 } else { -1.0 } * g.step_length;
             g.first_stance = if left { Side::Right } else { Side::Left };
             g.step_length = 0.0;
         }
@@ -662,6 +679,7 @@ fn preview_walk(
     p.pattern = WalkPattern::Preview(g);
     p.target_lead = base.target_lead;
     p.force_control = base.force_control;
+    p.planned_ground_force = base.planned_ground_force;
     if balance != Some(true) {
         p.balance = None;
     }
@@ -771,7 +789,9 @@ fn walk_choose<'py>(
         d.set_item("index", r.index)?;
         d.set_item("candidate", walk_candidate_dict(py, &r.candidate)?)?;
         match &r.report {
-            Some(rep) => d.set_item("report", walk_report_dict(py, rep)?)?,
+            Some(rep) => {
+                d.set_item("report", walk_report_dict(py, rep, &dany_sim::JOINT_NAMES)?)?
+            }
             None => d.set_item("report", py.None())?,
         }
         d.set_item("rejected", r.rejected.clone())?;

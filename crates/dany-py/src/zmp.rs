@@ -227,7 +227,9 @@ fn zmp_from_wrenches<'py>(
 /// ZMP of a multibody [4.5]-[4.6] (see dany.zmp.from_multibody).
 #[pyfunction]
 #[pyo3(signature = (masses, positions, accelerations, inertias=None, angular_accelerations=None, g=core::STANDARD_GRAVITY, min_force=core::DEFAULT_MIN_FORCE))]
-#[pyo3(text_signature = "(masses, positions, accelerations, inertias=None, angular_accelerations=None, g=9.81, min_force=0.001)")]
+#[pyo3(
+    text_signature = "(masses, positions, accelerations, inertias=None, angular_accelerations=None, g=9.81, min_force=0.001)"
+)]
 #[allow(clippy::too_many_arguments)]
 fn zmp_from_multibody<'py>(
     py: Python<'py>,
@@ -372,7 +374,9 @@ fn scalar_or_array<'py>(
 /// Sagittal ZMP from the ankle pitch torque [4.7] (see dany.zmp.from_ankle_torque).
 #[pyfunction]
 #[pyo3(signature = (ankle_torque, vertical_force, horizontal_force=None, ankle_height=None, min_force=core::DEFAULT_MIN_FORCE))]
-#[pyo3(text_signature = "(ankle_torque, vertical_force, horizontal_force=None, ankle_height=None, min_force=0.001)")]
+#[pyo3(
+    text_signature = "(ankle_torque, vertical_force, horizontal_force=None, ankle_height=None, min_force=0.001)"
+)]
 fn zmp_from_ankle_torque<'py>(
     py: Python<'py>,
     ankle_torque: &Bound<'py, PyAny>,

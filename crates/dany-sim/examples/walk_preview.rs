@@ -5,7 +5,8 @@
 //! Environment: `DIR=forward|backward|left|right`, `GU` (the lateral fuzzy PD on, with
 //! this Gu), `KF=0` (foot force control off), `LEAD` target lead [s], `DS` double-support
 //! share of the step [-], `H` swing apex [m], `HIP` hip height [m], `ZX` ZMP ahead of the
-//! ankle [m], `DIAG=1` (the true ZMP and COM against the plan, per tenth of a step).
+//! ankle [m], `STATIC=1` (the chapter's static feed-forward instead of the planned ground
+//! force), `DIAG=1` (the true ZMP and COM against the plan, per tenth of a step).
 
 use dany_core::fuzzy::FuzzyPdParams;
 use dany_core::kinematics::Side;
@@ -74,6 +75,9 @@ fn main() -> dany_sim::Result<()> {
     if env("KF") == Some(0.0) {
         params.force_control = None;
     }
+    if env("STATIC") == Some(1.0) {
+        params.planned_ground_force = false;
+    }
     println!(
         "{dir}: L = {:.1} mm, lateral {:.1} mm, T = {:.3} s (double support {:.3} s), {} steps",
         p.step_length * 1e3,
@@ -88,6 +92,13 @@ fn main() -> dany_sim::Result<()> {
             &params,
             (p.speed().abs(), p.step_length.abs() / 0.25, 0.002),
         )?;
+        if !lim.survived_low {
+            println!(
+                "the start speed {:.3} m/s does not meet the criterion",
+                p.speed().abs()
+            );
+            return Ok(());
+        }
         println!(
             "fastest speed meeting the criterion at L = {:.0} mm: {:.3} m/s (fails at {:.3}; {} runs)",
             p.step_length.abs() * 1e3,

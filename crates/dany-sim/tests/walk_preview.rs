@@ -67,29 +67,48 @@ fn the_walk_goes_backward_and_sideways() {
     assert!((left.planned_lateral - 0.1).abs() < 1e-12);
     assert!((left.lateral_drift - 0.1).abs() <= 0.01, "{left:?}");
     assert!(left.distance.abs() < 0.01, "{left:?}");
-    assert!(left.single_support_inside_share >= 0.9, "{left:?}");
+    assert!(left.single_support_inside_share >= 0.95, "{left:?}");
+    assert!(back.single_support_inside_share >= 0.93, "{back:?}");
 }
 
 #[test]
-fn without_the_force_control_or_the_lead_the_zmp_criterion_is_lost() {
+fn the_planned_ground_force_keeps_the_criterion_and_the_lead_and_force_control_widen_the_margin() {
     let p = PreviewGaitParams {
         steps: 10,
         ..PreviewGaitParams::DANY_WALKER
     };
     let full = walk(&preview(p));
     assert!(walk_meets_criterion(&full), "{full:?}");
-    let no_force = walk(&WalkParams {
+    // The chapter's static feed-forward (ground force m·g under the COM): the stance leg
+    // is loaded in the wrong place while the COM swings.
+    let statics = walk(&WalkParams {
+        planned_ground_force: false,
+        ..preview(p)
+    });
+    assert!(!statics.fell, "{statics:?}");
+    assert!(statics.single_support_inside_share < 0.93, "{statics:?}");
+    // Without the target lead and the foot force control the criterion holds, with a
+    // narrower margin.
+    let bare = walk(&WalkParams {
+        target_lead: 0.0,
         force_control: None,
         ..preview(p)
     });
-    let no_lead = walk(&WalkParams {
-        target_lead: 0.0,
-        ..preview(p)
-    });
-    for r in [no_force, no_lead] {
-        assert!(!r.fell, "{r:?}");
-        assert!(r.single_support_inside_share < full.single_support_inside_share - 0.02);
-    }
+    assert!(walk_meets_criterion(&bare), "{bare:?}");
+    assert!(
+        full.worst_margin > bare.worst_margin + 1e-3,
+        "{full:?} {bare:?}"
+    );
+}
+
+#[test]
+fn ten_cm_per_s_still_keeps_the_criterion() {
+    let WalkPattern::Preview(p) = WalkParams::DANY_WALKER_PREVIEW.pattern else {
+        unreachable!()
+    };
+    let r = walk(&preview(p.at_speed(0.1).unwrap()));
+    assert!(walk_meets_criterion(&r), "{r:?}");
+    assert!(r.peak_speed_use < 1.0, "{r:?}");
 }
 
 #[test]

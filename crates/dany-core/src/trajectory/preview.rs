@@ -55,6 +55,9 @@ use crate::error::{Error, Interval, Result, finite, in_range, positive};
 use crate::kinematics::{BipedMassModel, LINKS, LegGeometry, Side};
 use crate::math;
 
+/// The most steps a preview walk plans (its plan is made, and kept, before it starts).
+pub const MAX_STEPS: usize = 10_000;
+
 /// Standard gravity of the cart-table model \[m/s²\].
 pub const GRAVITY: f64 = 9.81;
 
@@ -108,8 +111,9 @@ impl CartTable {
 /// Weights and horizon of the preview controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PreviewParams {
-    /// How far ahead the ZMP reference is used \[s\], in \[Δt, 10\] (about 2/ω of the
-    /// pendulum, ω = √(g/z_c), is enough; the gains past it are negligible).
+    /// How far ahead the ZMP reference is used \[s\], in \[Δt, 10\]. The preview gains
+    /// fade about as e^(−ωt), ω = √(g/z_c): about 7/ω (1 s for z_c = 0.15 m) leaves
+    /// 10⁻³ of the first gain.
     pub preview_time: f64,
     /// Weight Q of the squared ZMP error \[1/m²\] (> 0).
     pub zmp_weight: f64,
@@ -198,9 +202,9 @@ impl PreviewController {
         }
         if !converged || !p.iter().all(|v| v.is_finite()) {
             return Err(Error::Invalid {
-                parameter: "jerk_weight",
+                parameter: "zmp_weight, jerk_weight, dt, com_height",
                 message: "the preview controller's Riccati recursion did not converge \
-                          (try weights closer to Q = 1, R = 1e-6)",
+                          (try weights closer to Q = 1, R = 1e-6, or a longer dt)",
             });
         }
         let pb = p * b;
@@ -282,6 +286,9 @@ impl PreviewController {
         for &v in zmp_ref {
             finite("zmp_ref", v)?;
         }
+        for &v in start.iter() {
+            finite("start", v)?;
+        }
         // The model is invariant under a shift of the horizontal origin, the truncated
         // preview sum is not quite (G_x,1 + Σ G_p ≈ 5·10⁻⁴·G_x,1 for a 1 s preview): the
         // plan is made relative to the first reference, so a constant reference keeps the
@@ -336,7 +343,7 @@ pub struct PreviewGaitParams {
     /// ZMP reference in single support: this far ahead of the stance foot's sole point
     /// \[m\], in \[−0.1, 0.1\].
     pub zmp_forward: f64,
-    /// Number of steps N >= 1.
+    /// Number of steps N, in \[1, [`MAX_STEPS`]\].
     pub steps: usize,
     /// Which foot stands during the first step.
     pub first_stance: Side,
@@ -430,11 +437,11 @@ impl PreviewGaitParams {
         positive("hip_height", self.hip_height)?;
         positive("foot_spacing", self.foot_spacing)?;
         in_range("zmp_forward", self.zmp_forward, Interval::closed(-0.1, 0.1))?;
-        if self.steps == 0 {
+        if self.steps == 0 || self.steps > MAX_STEPS {
             return Err(Error::OutOfRange {
                 parameter: "steps",
-                value: 0.0,
-                accepted: Interval::closed(1.0, f64::INFINITY),
+                value: self.steps as f64,
+                accepted: Interval::closed(1.0, MAX_STEPS as f64),
             });
         }
         in_range("t_start", self.t_start, Interval::closed(0.2, 10.0))?;
@@ -584,7 +591,7 @@ impl PreviewGait {
             let mut pelvis = target - offset;
             // Converged to 1 nm: the multibody ZMP takes second differences of these
             // positions, in which a 0.1 mm step would read as metres per second squared.
-            for _ in 0..50 {
+            for k in 0..50 {
                 let h = Vector3::new(pelvis.x, pelvis.y, z);
                 let l = geometry.ik_world(Side::Left, &h, &s.left_foot)?;
                 let r = geometry.ik_world(Side::Right, &h, &s.right_foot)?;
@@ -595,6 +602,13 @@ impl PreviewGait {
                 pelvis = next;
                 if change < 1e-9 {
                     break;
+                }
+                if k == 49 {
+                    return Err(Error::Invalid {
+                        parameter: "hip_height",
+                        message: "the pelvis that puts the multibody COM on the plan was not \
+                                  found (50 iterations)",
+                    });
                 }
             }
             out.push(pelvis);

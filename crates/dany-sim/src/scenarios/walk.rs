@@ -129,6 +129,10 @@ pub struct WalkParams {
     /// Foot force control: the legs' lengths trimmed so that the measured load of each
     /// foot follows the plan's (`None`: off).
     pub force_control: Option<ForceControl>,
+    /// The feed-forward's ground force: `true`, m·(g + a) at the plan's ZMP reference
+    /// with a the plan's COM acceleration (the preview walk, whose COM swings); `false`,
+    /// the chapter's statics, m·g under the pose's COM (the cubic gait).
+    pub planned_ground_force: bool,
 }
 
 /// Foot force control (after Kajita et al., 2010): in double support the share of the
@@ -373,6 +377,7 @@ impl WalkParams {
         pattern: WalkPattern::Cubic,
         target_lead: 0.0,
         force_control: None,
+        planned_ground_force: false,
     };
 
     /// The dynamic walk of the Dany walker: [`PreviewGaitParams::DANY_WALKER`] (8 cm/s),
@@ -384,6 +389,7 @@ impl WalkParams {
         balance: None,
         target_lead: 0.04,
         force_control: Some(ForceControl::DEFAULT),
+        planned_ground_force: true,
         ..Self::DANY_WALKER
     };
 
@@ -605,6 +611,18 @@ impl WalkController {
         self.planned_targets_at(s, Vector2::zeros())
     }
 
+    /// The targets of the plan's sample `s` at plan time `t` \[s\] with the feed-forward
+    /// this walk uses: with [`WalkParams::planned_ground_force`], m·(g + a) at the plan's
+    /// ZMP reference (a the plan's COM acceleration); otherwise the chapter's statics.
+    fn targets_of(&self, s: &GaitSample, t: f64) -> Result<(LegAngles, LegAngles)> {
+        if self.params.planned_ground_force {
+            let acc = self.plan.com_acceleration(t);
+            self.targets_with(s, acc, Some(s.zmp_ref))
+        } else {
+            self.planned_targets_at(s, Vector2::zeros())
+        }
+    }
+
     /// [`WalkController::planned_targets`] with the planned acceleration of the centre
     /// of mass `com_acc` (x, y) \[m/s²\] in the feed-forward (see
     /// [`WalkController::loaded_torques`]).
@@ -613,12 +631,21 @@ impl WalkController {
         s: &GaitSample,
         com_acc: Vector2<f64>,
     ) -> Result<(LegAngles, LegAngles)> {
+        self.targets_with(s, com_acc, None)
+    }
+
+    fn targets_with(
+        &self,
+        s: &GaitSample,
+        com_acc: Vector2<f64>,
+        planned_zmp: Option<Vector2<f64>>,
+    ) -> Result<(LegAngles, LegAngles)> {
         let g = &self.geometry;
         let mut l = g.ik_world(Side::Left, &s.hip, &s.left_foot)?;
         let mut r = g.ik_world(Side::Right, &s.hip, &s.right_foot)?;
         let ff = self.params.gravity_feedforward;
         if ff > 0.0 {
-            let (tl, tr) = self.loaded_torques(s, &l, &r, com_acc);
+            let (tl, tr) = self.torques_for(s, &l, &r, com_acc, planned_zmp);
             for k in 0..5 {
                 l[k] += ff * tl[k] / self.stiffness[self.joints.left[k]];
                 r[k] += ff * tr[k] / self.stiffness[self.joints.right[k]];
@@ -653,6 +680,21 @@ impl WalkController {
         r: &LegAngles,
         com_acc: Vector2<f64>,
     ) -> ([f64; 5], [f64; 5]) {
+        self.torques_for(s, l, r, com_acc, None)
+    }
+
+    /// [`WalkController::loaded_torques`] with the ground force at the ZMP `planned_zmp`
+    /// (world frame \[m\]) when given, instead of the cart-table ZMP of the pose's COM:
+    /// in double support each foot's centre of pressure is its sole point shifted by the
+    /// same offset, the one that puts the load-weighted mean on the ZMP.
+    fn torques_for(
+        &self,
+        s: &GaitSample,
+        l: &LegAngles,
+        r: &LegAngles,
+        com_acc: Vector2<f64>,
+        planned_zmp: Option<Vector2<f64>>,
+    ) -> ([f64; 5], [f64; 5]) {
         let zero = Vector3::zeros();
         let coms = self.mass.link_coms(&self.geometry, &zero, l, r);
         let masses = self.mass.masses();
@@ -667,7 +709,10 @@ impl WalkController {
         // The cart-table ZMP (the COM itself when not accelerating), the COM's height
         // taken over the lower sole.
         let lever = -(com.z - sole_l.z.min(sole_r.z)) / G;
-        let zmp = Vector2::new(com.x + lever * com_acc.x, com.y + lever * com_acc.y);
+        let zmp = match planned_zmp {
+            Some(p) => p - s.hip.xy(),
+            None => Vector2::new(com.x + lever * com_acc.x, com.y + lever * com_acc.y),
+        };
         let mass = self.mass.total_mass();
         let force = |share: f64| {
             Vector3::new(
@@ -677,9 +722,12 @@ impl WalkController {
             )
         };
         let share_l = Self::share_of(s, &sole_l, &sole_r, zmp.y);
+        let shift = zmp - (share_l * sole_l.xy() + (1.0 - share_l) * sole_r.xy());
         let cop = |sole: &Vector3<f64>, single: bool| -> Vector3<f64> {
             if single {
                 Vector3::new(zmp.x, zmp.y, sole.z)
+            } else if planned_zmp.is_some() {
+                Vector3::new(sole.x + shift.x, sole.y + shift.y, sole.z)
             } else {
                 Vector3::new(zmp.x, sole.y, sole.z)
             }
@@ -732,8 +780,11 @@ impl WalkController {
             BalanceMemory::Single => [1.0, 0.0, 0.0],
             BalanceMemory::PerSupport => {
                 let half = 0.5 * self.plan.foot_spacing();
-                let wl = (s.zmp_ref.y / half).clamp(0.0, 1.0);
-                let wr = (-s.zmp_ref.y / half).clamp(0.0, 1.0);
+                // Relative to the middle of the feet (0 for the cubic gait; a sideways
+                // walk moves it).
+                let y = s.zmp_ref.y - 0.5 * (s.left_foot.y + s.right_foot.y);
+                let wl = (y / half).clamp(0.0, 1.0);
+                let wr = (-y / half).clamp(0.0, 1.0);
                 [1.0 - wl - wr, wl, wr]
             }
         }
@@ -872,6 +923,7 @@ impl Controller for WalkController {
         let s = self.plan.sample(t.max(0.0));
         let lead = self.params.target_lead;
         let mut ahead = self.plan.sample((t + lead).max(0.0));
+        let as_planned = ahead;
         self.condition(input);
         if let Some(fc) = self.params.force_control
             && t >= 0.0
@@ -893,8 +945,12 @@ impl Controller for WalkController {
             ahead.left_foot.z -= 0.5 * self.leg_difference;
             ahead.right_foot.z += 0.5 * self.leg_difference;
         }
-        let (mut l, mut r) =
-            self.planned_targets_at(&ahead, self.plan.com_acceleration(t + lead))?;
+        let (mut l, mut r) = match self.targets_of(&ahead, t + lead) {
+            Ok(q) => q,
+            // The force control's trim took a leg past its reach: the plan as planned.
+            Err(_) if self.leg_difference != 0.0 => self.targets_of(&as_planned, t + lead)?,
+            Err(e) => return Err(e),
+        };
         let mut measured = self.measure(input, &s);
         let tau = self.params.sensing.zmp_filter;
         if let Some(y) = measured
@@ -950,6 +1006,66 @@ impl Controller for WalkController {
         };
         Ok(())
     }
+}
+
+/// The servo targets and static torques of one pose of the legs, for a controller of
+/// one's own (see [`pose_feedforward`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoseFeedforward {
+    /// Joint targets \[rad\] in the actuated-joint order: the leg inverse kinematics of
+    /// the pose, each offset by its torque over its servo's stiffness times the gain (the
+    /// joints outside the legs keep the simulation's current targets).
+    pub targets: Vec<f64>,
+    /// The torques \[N·m\] that hold the pose (0 outside the legs).
+    pub torques: Vec<f64>,
+    /// The inverse-kinematics angles without the feed-forward \[rad\] (the current targets
+    /// outside the legs).
+    pub angles: Vec<f64>,
+}
+
+/// The gravity feed-forward of the walk for any pose of `sim`'s robot (pelvis upright):
+/// the pelvis and sole points of `sample` (world frame \[m\]) through the leg inverse
+/// kinematics, the torques that hold the pose with the ground force m·(g + a) at the
+/// cart-table ZMP (`com_acceleration` (x, y) \[m/s²\]; zero: statics) shared between the
+/// feet by `sample.phase`, and the targets offset by `gain` (in \[0, 2\]) × torque /
+/// stiffness, so that a position servo of finite stiffness ends at the angle. Errors: a
+/// pose out of reach, a gain out of range, a robot without the Dany walker's leg joints.
+pub fn pose_feedforward(
+    sim: &Simulation,
+    sample: &GaitSample,
+    com_acceleration: [f64; 2],
+    gain: f64,
+) -> Result<PoseFeedforward> {
+    let params = WalkParams {
+        gravity_feedforward: gain,
+        ..WalkParams::DANY_WALKER
+    };
+    let c = WalkController::new(params, sim)?;
+    for v in com_acceleration {
+        dany_core::error::finite("com_acceleration", v)?;
+    }
+    let g = &c.geometry;
+    let l0 = g.ik_world(Side::Left, &sample.hip, &sample.left_foot)?;
+    let r0 = g.ik_world(Side::Right, &sample.hip, &sample.right_foot)?;
+    let acc = Vector2::new(com_acceleration[0], com_acceleration[1]);
+    let (tl, tr) = c.loaded_torques(sample, &l0, &r0, acc);
+    let (l, r) = c.planned_targets_at(sample, acc)?;
+    let mut out = PoseFeedforward {
+        targets: sim.targets().to_vec(),
+        torques: vec![0.0; sim.targets().len()],
+        angles: sim.targets().to_vec(),
+    };
+    for k in 0..5 {
+        for (idx, q, q0, t) in [
+            (c.joints.left[k], l[k], l0[k], tl[k]),
+            (c.joints.right[k], r[k], r0[k], tr[k]),
+        ] {
+            out.targets[idx] = q;
+            out.angles[idx] = q0;
+            out.torques[idx] = t;
+        }
+    }
+    Ok(out)
 }
 
 /// What a planned walk asks of the robot's ten leg joints, sampled every `dt` over the whole
@@ -1028,7 +1144,11 @@ pub fn joint_demand(params: &WalkParams, sim: &Simulation, dt: f64) -> Result<Jo
         let ik: core::result::Result<_, dany_core::Error> = ik;
         let (angles, torques, ok) = match ik {
             Ok((l, r)) => {
-                let (tl, tr) = c.static_torques(&s, &l, &r);
+                let (tl, tr) = if params.planned_ground_force {
+                    c.torques_for(&s, &l, &r, c.plan.com_acceleration(t), Some(s.zmp_ref))
+                } else {
+                    c.static_torques(&s, &l, &r)
+                };
                 let a = core::array::from_fn(|k| if k < 5 { l[k] } else { r[k - 5] });
                 let q = core::array::from_fn(|k| if k < 5 { tl[k] } else { tr[k - 5] });
                 (a, q, true)
@@ -1402,14 +1522,14 @@ pub fn run_walk(
 
 /// Whether a dynamic walk meets the bar: no fall, every step, the true ZMP at
 /// least [`INSIDE_MARGIN`] inside for [`CHOICE_INSIDE_SHARE`] of single support, and the
-/// distance (forward and sideways) within 10 % of the plan.
+/// distance (forward and sideways) within 10 % of the plan (5 mm for a walk in place).
 pub fn walk_meets_criterion(r: &WalkReport) -> bool {
     let planned = r.planned_distance.hypot(r.planned_lateral);
     let off = (r.distance - r.planned_distance).hypot(r.lateral_drift - r.planned_lateral);
     !r.fell
         && r.steps == r.planned_steps
         && r.single_support_inside_share >= CHOICE_INSIDE_SHARE
-        && off <= 0.1 * planned
+        && off <= (0.1 * planned).max(0.005)
 }
 
 /// The fastest preview walk of `params` (its step length kept, the step time T = L / v)
