@@ -288,3 +288,31 @@ def test_the_gravity_feedforward_of_a_pose_of_ones_own() -> None:
         sim.pose_feedforward([0, 0, 0.3], [0, 0.04, 0], [0, -0.04, 0])
     with pytest.raises(dany.DanyError, match="3D"):
         Simulation(dim="sagittal").pose_feedforward([0, 0, 0.18], [0, 0.04, 0], [0, -0.04, 0])
+
+
+def test_the_walk_figure_has_titles_units_a_fall_mark_and_a_layout_per_model() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from dany.plot import plot_run
+
+    report, log = walk(steps=2, slope=math.radians(6))
+    assert report["fell"] is True
+    fig = plot_run(log, title="a fall", fall_time=report["fall_time"])
+    assert fig._suptitle.get_text() == "a fall"
+    for ax in fig.axes:
+        assert ax.get_title() and "[" in ax.get_ylabel() and "[" in ax.get_xlabel()
+    labels = [h.get_label() for ax in fig.axes for h in ax.get_lines()]
+    assert sum(x.startswith("fall") for x in labels) == 4
+    # The joints' legend sits beside its axes, not over the curves.
+    joints = fig.axes[3]
+    box = joints.get_legend().get_bbox_to_anchor().transformed(joints.transAxes.inverted())
+    assert box.x0 >= 1.0
+    plt.close(fig)
+    from dany.walk_sagittal import walk_sagittal
+
+    _, planar = walk_sagittal(steps=1)
+    fig = plot_run(planar)
+    assert "sagittal" in fig.axes[1].get_title() and fig.axes[1].get_xlabel() == "time [s]"
+    plt.close(fig)

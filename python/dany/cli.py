@@ -514,7 +514,19 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
 
         out.mkdir(parents=True, exist_ok=True)
         roll = "pitch" if args.dim == "sagittal" else "roll"
-        fig = plot_run(log, joints=[f"left_hip_{roll}", "left_knee", f"right_hip_{roll}", "right_knee"])
+        pattern = "the preview walk" if preview else "the cubic gait"
+        model = "sagittal model" if args.dim == "sagittal" else "3D"
+        title = (
+            f"dany walk: {report['steps']} of {report['planned_steps']} steps of {args.step_length_mm:g} mm, "
+            f"{pattern} ({model}), {1e3 * report['distance']:.0f} mm"
+            + (f", fell at {report['fall_time']:.2f} s" if report["fell"] else ", no fall")
+        )
+        fig = plot_run(
+            log,
+            joints=[f"left_hip_{roll}", "left_knee", f"right_hip_{roll}", "right_knee"],
+            title=title,
+            fall_time=report["fall_time"] if report["fell"] else None,
+        )
         fig.savefig(out / "walk.png", dpi=110)
         plt.close(fig)
         plots.append(str(out / "walk.png"))

@@ -65,16 +65,34 @@ def support_polygon(log: Mapping[str, np.ndarray], row: int, min_force: float = 
     return _hull(pts)
 
 
+def _is_planar_sagittal(log: Mapping[str, np.ndarray]) -> bool:
+    """Whether the log is of the sagittal model (every lateral coordinate is 0)."""
+    values = [np.abs(log[k][np.isfinite(log[k])]) for k in ("com_y", "zmp_y", "base_y") if k in log]
+    return bool(values) and all(len(v) == 0 or v.max() < 1e-9 for v in values)
+
+
+def _foot_of(sensor: str) -> str:
+    return sensor.split("_", 1)[0] if "_" in sensor else sensor
+
+
 def plot_run(
     log: Mapping[str, np.ndarray],
     joints: Sequence[str] | None = None,
     fig: Any = None,
+    *,
+    title: str | None = None,
+    fall_time: float | None = None,
+    min_margin: float = 0.002,
 ) -> Any:
-    """A summary figure of a run.
+    """A summary figure of a run, readable without the code.
 
-    Panels: each sensor's force in [N]; the combined ZMP and the COM ground projection
-    (x-y, with the support polygon at the start and the end); the lateral total [4.10] and
-    the support margin in [m]; joint angles against their targets in [rad].
+    Panels: the load of each foot (the sum of its sensors, thick) and each sensor's force
+    (thin) in [N]; the ZMP measured by the sensors and the COM's ground projection over
+    the support polygons of the run (the 3D model: x-y, one polygon per change of the
+    loaded sensors; the sagittal model: x against time, the supporting interval shaded);
+    the margin of the ZMP in the support polygon in [mm] with the ``min_margin`` criterion;
+    the joint angles and (dashed) their targets in [rad]. A fall is marked on every time
+    axis.
 
     Parameters
     ----------
@@ -84,6 +102,12 @@ def plot_run(
         Joints to show (all by default).
     fig : matplotlib.figure.Figure, optional
         Figure to draw into (a new one by default).
+    title : str, optional
+        The figure's title.
+    fall_time : float, optional
+        When the robot fell, in [s] (simulated time); marked in red.
+    min_margin : float
+        The margin that counts as inside, in [m] (the walk's criterion: 2 mm).
 
     Returns
     -------
@@ -94,39 +118,93 @@ def plot_run(
 
     t = log["time"]
     if fig is None:
-        fig = plt.figure(figsize=(11, 8))
+        fig = plt.figure(figsize=(12, 8))
     axs = fig.subplots(2, 2)
+    sensors = _names(log, "force/")
+    feet = sorted({_foot_of(s) for s in sensors})
+    colours = {f: _LEG_COLOURS.get(f, f"C{k + 2}") for k, f in enumerate(feet)}
+
+    def mark_fall(ax: Any) -> None:
+        if fall_time is not None:
+            ax.axvline(fall_time, color="tab:red", lw=1.5, label=f"fall, t = {fall_time:.2f} s")
+
     ax = axs[0, 0]
-    for s in _names(log, "force/"):
-        ax.plot(t, log[f"force/{s}"], label=s)
+    for foot in feet:
+        mine = [s for s in sensors if _foot_of(s) == foot]
+        for s in mine:
+            ax.plot(t, log[f"force/{s}"], color=colours[foot], lw=0.6, alpha=0.35)
+        total = np.sum([log[f"force/{s}"] for s in mine], axis=0)
+        ax.plot(t, total, color=colours[foot], lw=1.8, label=f"{foot} foot ({len(mine)} sensors, thin)")
+    mark_fall(ax)
+    ax.set_title("Foot loads (force sensors)")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("sensor force [N]")
-    ax.legend(fontsize="small")
+    ax.set_ylabel("force [N]")
+    ax.legend(fontsize="small", loc="upper right")
+
     ax = axs[0, 1]
-    for row, style in ((0, ":"), (len(t) - 1, "-")):
-        poly = support_polygon(log, row)
-        if len(poly):
-            closed = np.vstack([poly, poly[:1]])
-            ax.plot(closed[:, 0], closed[:, 1], "k" + style, lw=1, label=f"support t={t[row]:.2f} s")
-    ax.plot(log["zmp_x"], log["zmp_y"], label="ZMP")
-    ax.plot(log["com_x"], log["com_y"], label="COM (ground)")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.legend(fontsize="small")
+    if _is_planar_sagittal(log):
+        lo = np.full(len(t), np.nan)
+        hi = np.full(len(t), np.nan)
+        for row in range(len(t)):
+            xs = [log[f"sensor_x/{s}"][row] for s in sensors if log[f"force/{s}"][row] > 0.05]
+            if xs:
+                lo[row], hi[row] = min(xs), max(xs)
+        ax.fill_between(t, lo, hi, color="0.85", label="supporting interval (loaded contacts)")
+        ax.plot(t, log["zmp_x"], color="tab:green", label="ZMP (sensors)")
+        ax.plot(t, log["com_x"], color="tab:red", label="COM ground projection")
+        mark_fall(ax)
+        ax.set_title("ZMP and COM over the support (sagittal model)")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("x [m]")
+    else:
+        last: tuple[int, ...] | None = None
+        drawn = 0
+        for row in range(len(t)):
+            loaded = tuple(k for k, s in enumerate(sensors) if log[f"force/{s}"][row] > 0.05)
+            if loaded != last and loaded and drawn < 400:
+                poly = support_polygon(log, row)
+                if len(poly) >= 3:
+                    closed = np.vstack([poly, poly[:1]])
+                    ax.fill(closed[:, 0], closed[:, 1], color="0.85", ec="0.55", lw=0.5)
+                    drawn += 1
+                last = loaded
+        ax.fill([], [], color="0.85", ec="0.55", lw=0.5, label="support polygons")
+        ax.plot(log["zmp_x"], log["zmp_y"], color="tab:green", lw=1.0, label="ZMP (sensors)")
+        ax.plot(log["com_x"], log["com_y"], color="tab:red", lw=1.2, label="COM ground projection")
+        if fall_time is not None:
+            k = int(np.searchsorted(t, fall_time))
+            k = min(k, len(t) - 1)
+            ax.plot(log["com_x"][k], log["com_y"][k], "x", color="tab:red", ms=10, mew=2, label="fall")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title("ZMP and COM over the support polygons (top view)")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    ax.legend(fontsize="small", loc="upper left")
+
     ax = axs[1, 0]
-    ax.plot(t, log["lateral_total"], label="lateral total [4.10]")
-    ax.plot(t, log["margin"], label="support margin")
+    ax.plot(t, 1e3 * log["margin"], color="tab:purple", lw=1.0, label="margin of the ZMP")
+    ax.axhline(1e3 * min_margin, color="tab:red", ls="--", lw=1.0, label=f"criterion {1e3 * min_margin:g} mm")
+    mark_fall(ax)
+    finite = log["margin"][np.isfinite(log["margin"])]
+    if len(finite):
+        ax.set_ylim(min(-2.0, 1e3 * finite.min() - 1.0), 1e3 * finite.max() + 2.0)
+    ax.set_title("ZMP margin in the support polygon (> 0: inside)")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("[m]")
-    ax.legend(fontsize="small")
+    ax.set_ylabel("margin [mm]")
+    ax.legend(fontsize="small", loc="lower right")
+
     ax = axs[1, 1]
     for j in joints if joints is not None else _names(log, "q/"):
         (line,) = ax.plot(t, log[f"q/{j}"], label=j)
         ax.plot(t, log[f"target/{j}"], "--", color=line.get_color(), lw=0.8)
+    mark_fall(ax)
+    ax.set_title("Joint angles (dashed: servo targets)")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("joint angle (dashed: target) [rad]")
-    ax.legend(fontsize="x-small", ncol=2)
+    ax.set_ylabel("angle [rad]")
+    # Beside the axes, not over the curves.
+    ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    if title:
+        fig.suptitle(title)
     fig.tight_layout()
     return fig
 
