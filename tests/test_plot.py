@@ -115,29 +115,54 @@ def test_animate_run_writes_a_gif_with_one_frame_per_used_row(tmp_path: Path, st
     plt.close(anim._fig)
 
 
-def test_the_blitted_gif_frames_are_the_full_drawings(tmp_path: Path, standing: Simulation) -> None:
-    # The GIF redraws only the moving artists on a still background: each of its frames is
-    # the full drawing of that frame (up to the 128-colour palette).
+def test_the_gif_frames_show_the_robot_where_the_log_has_it(tmp_path: Path) -> None:
+    # The GIF is drawn with Pillow from the same scene as the matplotlib figure: check it
+    # against the log itself. The 0.1 m grid gives the scale; the COM's red dot in the
+    # front view moves sideways as the logged COM sways, by the same distance.
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from dany.walk import walk
     from PIL import Image
 
-    log = {k: v[:40] for k, v in standing.log().items()}
+    _, log = walk(steps=1)
+    every = 10
     seen: list[float] = []
-    anim = animate_run(log, path=str(tmp_path / "run.gif"), fps=10, every=4, progress=seen.append)
+    anim = animate_run(log, path=str(tmp_path / "walk.gif"), fps=10, every=every, progress=seen.append)
+    plt.close(anim._fig)
     assert seen[-1] == 1.0
-    fig = anim._fig
-    for k in (0, 5, 9):
-        anim._func(k)
-        fig.canvas.draw()
-        full = np.asarray(fig.canvas.buffer_rgba())[..., :3].astype(float)
-        gif = Image.open(tmp_path / "run.gif")
+    rows = list(range(0, len(log["time"]), every))
+    gif = Image.open(tmp_path / "walk.gif")
+    assert gif.n_frames == len(rows)
+    com_y = log["com_y"][rows]
+    lo, hi = int(np.argmin(com_y)), int(np.argmax(com_y))
+    assert com_y[hi] - com_y[lo] > 0.02
+
+    def frame(k: int) -> np.ndarray:
         gif.seek(k)
-        frame = np.asarray(gif.convert("RGB")).astype(float)
-        assert frame.shape == full.shape
-        # Only palette noise: no pixel far off (a grid hidden under the ground was).
-        assert np.abs(frame - full).mean() < 2.0, k
-        assert (np.abs(frame - full).max(axis=2) > 60).mean() < 1e-4, k
-    plt.close(fig)
+        return np.asarray(gif.convert("RGB")).astype(int)
+
+    def mask(img: np.ndarray, rgb: tuple[int, int, int]) -> np.ndarray:
+        return np.all(np.abs(img - np.array(rgb)) <= 2, axis=2)
+
+    red, grid = (214, 39, 40), (215, 215, 215)
+    first = frame(5)  # standing, loaded: the ZMP exists
+    for colour in (red, (44, 160, 44), (31, 119, 180), (255, 127, 14)):
+        assert mask(first, colour).any(), colour
+    half = first.shape[1] // 2  # the front view is the left panel
+    # Grid columns (vertical 0.1 m lines) of the front view, on a row above the robot.
+    cols = np.flatnonzero(mask(first[60:61, :half], grid)[0])
+    cols = cols[np.diff(cols, prepend=-10) > 1]
+    px_per_m = float(np.median(np.diff(cols))) / 0.1
+
+    def com_column(k: int) -> float:
+        m = mask(frame(k)[:, :half], red)
+        big = np.argwhere(m)
+        # The dot is the widest red blob (the COM line is 1 px wide).
+        rows_, counts = np.unique(big[:, 0], return_counts=True)
+        r = rows_[np.argmax(counts)]
+        return float(big[big[:, 0] == r, 1].mean())
+
+    moved = com_column(hi) - com_column(lo)
+    assert moved / px_per_m == pytest.approx(com_y[hi] - com_y[lo], abs=0.003)

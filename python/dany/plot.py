@@ -7,6 +7,7 @@ Both functions take the log of :meth:`dany.sim.Simulation.log` (or one loaded wi
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -311,15 +312,16 @@ def animate_run(
     projection (cross), and the time. The side view spans the whole walk, or for a long walk
     follows the pelvis (its x axis is then relative to the view's left edge x0, given in the
     title). A log without link columns (an old one) shows the pelvis-to-feet lines only.
-    The axes never move, so a GIF is written by redrawing only what changes (blitting),
-    about 20 ms a frame.
+    A GIF is drawn straight into a palette image with Pillow from the same scene (about
+    5 ms a frame; a matplotlib frame takes 35 ms even when blitted); an MP4 is rendered by
+    matplotlib through ffmpeg.
 
     Parameters
     ----------
     log : mapping of str to ndarray
         The log.
     path : str, optional
-        Where to save it: ``.gif`` (Pillow, blitted frames) or ``.mp4`` (needs ffmpeg).
+        Where to save it: ``.gif`` (drawn with Pillow) or ``.mp4`` (matplotlib, needs ffmpeg).
     fps : int
         Frames per second of the saved file, in [1/s].
     every : int
@@ -340,7 +342,6 @@ def animate_run(
     frames = link_frames(log)
     names = list(frames)
     legs = _legs(log, names)
-    root = names[0] if names else None
     torso = _box_corners(TORSO_BOX)
     sole = _box_corners(SOLE_BOX)
     (ylim, zlim, xspan, width) = _view_limits(log, frames, rows)
@@ -389,115 +390,224 @@ def animate_run(
     title = fig.suptitle("", fontsize="large")
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
 
-    # The side view's left edge in the world when it follows the pelvis [m] (0 otherwise):
-    # the data move, the axes do not.
-    shift = [0.0]
-
-    def proj(p: np.ndarray, i: int) -> np.ndarray:
-        return np.stack([p[..., i] - (shift[0] if i == 0 else 0.0), p[..., 2]], -1)
+    limits = {1: ylim, 0: (0.0, width) if follow else xspan}
+    stage = _Stage(frames, legs, torso, sole, limits, zlim, xspan, width, follow)
 
     def draw(k: int) -> list[Any]:
-        row = rows[k]
-        centre_x = log["base_x"][row]
-        shift[0] = min(max(centre_x - 0.5 * width, xspan[0]), xspan[1] - width) if follow else 0.0
-        for ax, i, _label, _name in views:
-            lo, hi = ax.get_xlim()
-            off = shift[0] if i == 0 else 0.0
-            h = np.array([lo, hi])
-            fz = _floor_z(log, row, i, h + off)
-            arts[(i, "floor")].set_data(h, fz)
-            arts[(i, "ground")].set_xy([[lo, fz[0]], [hi, fz[1]], [hi, zlim[0]], [lo, zlim[0]]])
-            poly = support_polygon(log, row)
-            if len(poly):
-                j = 1 if i == 1 else 0
-                ext = np.array([poly[:, j].min(), poly[:, j].max()])
-                if ext[1] - ext[0] < 1e-3:
-                    ext += np.array([-1.5e-3, 1.5e-3])
-                arts[(i, "support")].set_data(ext - off, _floor_z(log, row, i, ext))
+        shapes, text = _scene(log, rows[k], stage)
+        for key, value in shapes.items():
+            artist = arts.get(key)
+            if artist is None:
+                if key[1].startswith("loaded/"):
+                    arts[(key[0], "sole/" + key[1][len("loaded/") :])].set_alpha(0.85 if value else 0.25)
+                continue
+            if isinstance(artist, Polygon):
+                if len(value):
+                    artist.set_xy(value)
             else:
-                arts[(i, "support")].set_data([], [])
-            if root is not None:
-                p, r = frames[root]
-                corners = p[row] + torso @ r[row].T
-                arts[(i, "torso")].set_xy(_hull(proj(corners, i)))
-                hips = [frames[legs[s][0]][0][row] for s in legs if legs[s]]
-                arts[(i, "pelvis")].set_data(*proj(np.array([hips[0], p[row], hips[-1]]), i).T)
-                for s, chain in legs.items():
-                    pts = np.array([frames[n][0][row] for n in chain])
-                    arts[(i, "leg/" + s)].set_data(*proj(pts, i).T)
-                    fp, fr = frames[chain[-1]]
-                    arts[(i, "sole/" + s)].set_xy(_hull(proj(fp[row] + sole @ fr[row].T, i)))
-                    loaded = any(
-                        log[f"contact/{f}"][row] > 0.5
-                        for f in _names(log, "contact/")
-                        if f.startswith(s + "_") or f == s
-                    )
-                    arts[(i, "sole/" + s)].set_alpha(0.85 if loaded else 0.25)
-            else:
-                base = np.array([log["base_x"][row], log["base_y"][row], log["base_z"][row]])
-                for s in ("left", "right"):
-                    sx = [log[f"sensor_x/{n}"][row] for n in _names(log, "force/") if n.startswith(s)]
-                    sy = [log[f"sensor_y/{n}"][row] for n in _names(log, "force/") if n.startswith(s)]
-                    if sx:
-                        foot = np.array([np.mean(sx), np.mean(sy), 0.0])
-                        arts[(i, "leg/" + s)].set_data(*proj(np.array([base, foot]), i).T)
-            com = np.array([log["com_x"][row], log["com_y"][row], log["com_z"][row]])
-            g = float(_floor_z(log, row, i, np.array(com[i])))
-            c = com[i] - off
-            arts[(i, "com")].set_data([c], [com[2]])
-            arts[(i, "com_line")].set_data([c, c], [com[2], g])
-            arts[(i, "com_ground")].set_data([c], [g])
-            zmp = log["zmp_y"][row] if i == 1 else log["zmp_x"][row]
-            arts[(i, "zmp")].set_data([zmp - off], [float(_floor_z(log, row, i, np.array(zmp)))])
-        floor = log["floor_angle"][row] if "floor_angle" in log else 0.0
-        text = f"t = {log['time'][row]:.2f} s"
-        if floor != 0.0:
-            text += f"   floor {np.degrees(floor):+.1f}°"
-        if follow:
-            text += f"   side view x0 = {shift[0]:.2f} m"
+                artist.set_data(value[:, 0], value[:, 1]) if len(value) else artist.set_data([], [])
         title.set_text(text)
         return list(arts.values()) + [title]
 
     anim = animation.FuncAnimation(fig, draw, frames=len(rows), interval=1000 / fps, blit=False)
     if path is not None:
         if path.endswith(".gif"):
-            _save_gif(fig, draw, len(rows), path, fps, progress)
+            _save_gif(log, rows, stage, path, fps, progress)
+            # The returned animation shows its first frame (and has been drawn once).
+            fig.canvas.draw()
         else:
             anim.save(path, fps=fps)
     return anim
 
 
-def _save_gif(
-    fig: Any, draw: Callable[[int], list[Any]], n: int, path: str, fps: int, progress: Callable[[float], Any] | None
-) -> None:
-    """Writes `n` frames of `draw` as a GIF: the still parts of the figure are drawn once,
-    each frame redraws only the artists `draw` returns (blitting) on that background."""
-    from PIL import Image
+@dataclass(frozen=True)
+class _Stage:
+    """What stays the same in every frame of an animation: the links' frames and legs
+    (:func:`link_frames`, :func:`_legs`), the torso's and soles' box corners, each view's
+    horizontal window (1: front, y; 0: side, x) and the z window [m], the walk's x extent,
+    the side view's width [m] and whether it follows the pelvis."""
 
-    canvas = fig.canvas
-    dynamic = draw(0)
-    for a in dynamic:
-        a.set_visible(False)
-    canvas.draw()
-    background = canvas.copy_from_bbox(fig.bbox)
-    for a in dynamic:
-        a.set_visible(True)
-    # The grid and the spines lie between the ground (below) and the robot (above): redraw
-    # them with the moving artists, everything in z-order, as a full drawing stacks them.
-    still = [
-        a
-        for ax in fig.axes
-        for a in [*ax.get_xgridlines(), *ax.get_ygridlines(), *ax.spines.values()]
-        if a.get_visible()
-    ]
+    frames: Mapping[str, tuple[np.ndarray, np.ndarray]]
+    legs: Mapping[str, list[str]]
+    torso: np.ndarray
+    sole: np.ndarray
+    limits: Mapping[int, tuple[float, float]]
+    zlim: tuple[float, float]
+    xspan: tuple[float, float]
+    width: float
+    follow: bool
+
+
+def _scene(log: Mapping[str, np.ndarray], row: int, stage: _Stage) -> tuple[dict[tuple[int, str], Any], str]:
+    """What one frame shows, in each view's data coordinates [m] (view 1: front, y-z;
+    view 0: side, x-z): lines and polygons as (n, 2) arrays, keyed like the artists, each
+    sole's load as ``loaded/<side>``, and the frame's title."""
+    frames, legs, torso, sole = stage.frames, stage.legs, stage.torso, stage.sole
+    limits, zlim, xspan, width, follow = stage.limits, stage.zlim, stage.xspan, stage.width, stage.follow
+    names = list(frames)
+    root = names[0] if names else None
+    centre_x = log["base_x"][row]
+    shift = min(max(centre_x - 0.5 * width, xspan[0]), xspan[1] - width) if follow else 0.0
+    out: dict[tuple[int, str], Any] = {}
+    empty = np.zeros((0, 2))
+    for i in (1, 0):
+        off = shift if i == 0 else 0.0
+
+        def proj(p: np.ndarray, i: int = i, off: float = off) -> np.ndarray:
+            return np.stack([p[..., i] - off, p[..., 2]], -1)
+
+        lo, hi = limits[i]
+        h = np.array([lo, hi])
+        fz = _floor_z(log, row, i, h + off)
+        out[(i, "floor")] = np.stack([h, fz], -1)
+        out[(i, "ground")] = np.array([[lo, fz[0]], [hi, fz[1]], [hi, zlim[0]], [lo, zlim[0]]])
+        poly = support_polygon(log, row)
+        out[(i, "support")] = empty
+        if len(poly):
+            j = 1 if i == 1 else 0
+            ext = np.array([poly[:, j].min(), poly[:, j].max()])
+            if ext[1] - ext[0] < 1e-3:
+                ext += np.array([-1.5e-3, 1.5e-3])
+            out[(i, "support")] = np.stack([ext - off, _floor_z(log, row, i, ext)], -1)
+        if root is not None:
+            p, r = frames[root]
+            out[(i, "torso")] = _hull(proj(p[row] + torso @ r[row].T))
+            hips = [frames[legs[s][0]][0][row] for s in legs if legs[s]]
+            out[(i, "pelvis")] = proj(np.array([hips[0], p[row], hips[-1]]))
+            for s, chain in legs.items():
+                out[(i, "leg/" + s)] = proj(np.array([frames[n][0][row] for n in chain]))
+                fp, fr = frames[chain[-1]]
+                out[(i, "sole/" + s)] = _hull(proj(fp[row] + sole @ fr[row].T))
+                out[(i, "loaded/" + s)] = any(
+                    log[f"contact/{f}"][row] > 0.5 for f in _names(log, "contact/") if f.startswith(s + "_") or f == s
+                )
+        else:
+            base = np.array([log["base_x"][row], log["base_y"][row], log["base_z"][row]])
+            for s in ("left", "right"):
+                sx = [log[f"sensor_x/{n}"][row] for n in _names(log, "force/") if n.startswith(s)]
+                sy = [log[f"sensor_y/{n}"][row] for n in _names(log, "force/") if n.startswith(s)]
+                if sx:
+                    foot = np.array([np.mean(sx), np.mean(sy), 0.0])
+                    out[(i, "leg/" + s)] = proj(np.array([base, foot]))
+        com = np.array([log["com_x"][row], log["com_y"][row], log["com_z"][row]])
+        g = float(_floor_z(log, row, i, np.array(com[i])))
+        c = com[i] - off
+        out[(i, "com")] = np.array([[c, com[2]]])
+        out[(i, "com_line")] = np.array([[c, com[2]], [c, g]])
+        out[(i, "com_ground")] = np.array([[c, g]])
+        zmp = log["zmp_y"][row] if i == 1 else log["zmp_x"][row]
+        out[(i, "zmp")] = np.array([[zmp - off, float(_floor_z(log, row, i, np.array(zmp)))]])
+    floor = log["floor_angle"][row] if "floor_angle" in log else 0.0
+    text = f"t = {log['time'][row]:.2f} s"
+    if floor != 0.0:
+        text += f"   floor {np.degrees(floor):+.1f}°"
+    if follow:
+        text += f"   side view x0 = {shift:.2f} m"
+    return out, text
+
+
+# The GIF's palette: index -> RGB (matplotlib's tab: colours and greys).
+_GIF_COLOURS = {
+    "white": (255, 255, 255),
+    "ground": (230, 230, 230),
+    "grid": (215, 215, 215),
+    "floor": (77, 77, 77),
+    "text": (20, 20, 20),
+    "torso": (191, 191, 191),
+    "dark": (51, 51, 51),
+    "left": (31, 119, 180),
+    "left_light": (180, 207, 227),
+    "right": (255, 127, 14),
+    "right_light": (255, 210, 170),
+    "support": (120, 190, 120),
+    "com": (214, 39, 40),
+    "zmp": (44, 160, 44),
+}
+
+
+def _save_gif(
+    log: Mapping[str, np.ndarray],
+    rows: list[int],
+    stage: _Stage,
+    path: str,
+    fps: int,
+    progress: Callable[[float], Any] | None,
+) -> None:
+    """Writes the animation's frames as a GIF drawn straight into a palette image with
+    Pillow (the same scene as the matplotlib figure, :func:`_scene`; about 2 ms a frame,
+    against 35 ms for a matplotlib frame even when blitted): the two views side by side,
+    0.1 m grid lines, the title and a legend line."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    limits, zlim, follow, legs = stage.limits, stage.zlim, stage.follow, stage.legs
+    names = list(_GIF_COLOURS)
+    index = {n: k for k, n in enumerate(names)}
+    palette = [c for n in names for c in _GIF_COLOURS[n]]
+    scale = 1100.0  # [px/m]
+    pad, top, bottom = 30, 46, 34
+    spans = {i: limits[i][1] - limits[i][0] for i in (1, 0)}
+    height = int(scale * (zlim[1] - zlim[0]))
+    origin = {1: pad, 0: 2 * pad + int(scale * spans[1])}
+    size = (3 * pad + int(scale * (spans[1] + spans[0])), top + height + bottom)
+    font = ImageFont.load_default()
+
+    def px(i: int, pts: np.ndarray) -> list[tuple[float, float]]:
+        x = origin[i] + scale * (pts[:, 0] - limits[i][0])
+        y = top + scale * (zlim[1] - pts[:, 1])
+        return list(zip(x.tolist(), y.tolist()))
+
+    # The still part: the panels' grid lines, their titles and the legend.
+    still = Image.new("P", size, index["white"])
+    still.putpalette(palette)
+    d = ImageDraw.Draw(still)
+    for i, name in ((1, "front view (y-z)"), (0, "side view (x-z)" + (", following the pelvis" if follow else ""))):
+        lo, hi = limits[i]
+        for v in np.arange(np.ceil(lo / 0.1) * 0.1, hi, 0.1):
+            (x0, y0), (x1, y1) = px(i, np.array([[v, zlim[0]], [v, zlim[1]]]))
+            d.line([(x0, y0), (x1, y1)], fill=index["grid"])
+        for v in np.arange(np.ceil(zlim[0] / 0.1) * 0.1, zlim[1], 0.1):
+            (x0, y0), (x1, y1) = px(i, np.array([[lo, v], [hi, v]]))
+            d.line([(x0, y0), (x1, y1)], fill=index["grid"])
+        d.text((origin[i], top - 14), name + "; grid 0.1 m", fill=index["text"], font=font)
+    legend = "blue/orange: left/right leg (filled sole: loaded)   green bar: support extent   "
+    legend += "red dot: COM (line: to its ground point)   green square: ZMP"
+    d.text((pad, size[1] - bottom + 10), legend, fill=index["text"], font=font)
+
+    def line(d: Any, i: int, pts: np.ndarray, colour: str, w: int) -> None:
+        if len(pts) >= 2:
+            d.line(px(i, pts), fill=index[colour], width=w, joint="curve")
+
+    def dot(d: Any, i: int, pts: np.ndarray, colour: str, r: float, square: bool = False) -> None:
+        if len(pts):
+            (x, y) = px(i, pts)[0]
+            box = [x - r, y - r, x + r, y + r]
+            (d.rectangle if square else d.ellipse)(box, fill=index[colour], outline=index["text"])
+
     images = []
-    for k in range(n):
-        artists = draw(k)
-        canvas.restore_region(background)
-        for a in sorted([*artists, *still], key=lambda a: a.get_zorder()):
-            (a.axes or fig).draw_artist(a)
-        rgb = np.asarray(canvas.buffer_rgba())[..., :3]
-        images.append(Image.fromarray(rgb).quantize(colors=128, method=Image.Quantize.FASTOCTREE))
+    n = len(rows)
+    for k, row in enumerate(rows):
+        shapes, text = _scene(log, row, stage)
+        im = still.copy()
+        d = ImageDraw.Draw(im)
+        for i in (1, 0):
+            d.polygon(px(i, shapes[(i, "ground")]), fill=index["ground"])
+            line(d, i, shapes[(i, "floor")], "floor", 2)
+            line(d, i, shapes[(i, "support")], "support", 6)
+            if (i, "torso") in shapes and len(shapes[(i, "torso")]) >= 3:
+                d.polygon(px(i, shapes[(i, "torso")]), fill=index["torso"], outline=index["dark"])
+                line(d, i, shapes[(i, "pelvis")], "dark", 3)
+            for s in legs or ("left", "right"):
+                colour = s if s in ("left", "right") else "dark"
+                if (i, "sole/" + s) in shapes and len(shapes[(i, "sole/" + s)]) >= 3:
+                    light = colour if shapes[(i, "loaded/" + s)] or colour == "dark" else colour + "_light"
+                    d.polygon(px(i, shapes[(i, "sole/" + s)]), fill=index[light], outline=index[colour])
+                line(d, i, shapes.get((i, "leg/" + s), np.zeros((0, 2))), colour, 3)
+            line(d, i, shapes[(i, "com_line")], "com", 1)
+            dot(d, i, shapes[(i, "com")], "com", 5)
+            dot(d, i, shapes[(i, "com_ground")], "com", 2)
+            dot(d, i, shapes[(i, "zmp")], "zmp", 4, square=True)
+        d.text((pad, 8), text, fill=index["text"], font=font)
+        images.append(im)
         if progress is not None and (k % 10 == 9 or k == n - 1):
             progress((k + 1) / n)
     images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
