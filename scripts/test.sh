@@ -30,7 +30,7 @@ fi
 
 python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".[test,mujoco,sweep,design]"
+.venv/bin/python -m pip install -q ".[test,mujoco,sweep,design,docs]"
 
 cargo test --workspace --exclude dany-py
 cargo test -p dany-core --no-default-features --lib

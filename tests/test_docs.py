@@ -400,3 +400,21 @@ def test_the_constant_defaults_are_the_values_used() -> None:
     assert z[0] == pytest.approx(-0.1)
     sig = inspect.signature(ext.PID)
     assert sig.parameters["output_min"].default == -math.inf
+
+
+def test_the_api_reference_builds_without_warnings(tmp_path: pathlib.Path) -> None:
+    """The user docs and the API reference (mkdocs.yml, mkdocstrings from the docstrings
+    and the stubs) build with warnings as errors: a broken cross-reference, a page left
+    out of the navigation or a docstring griffe cannot parse fails here."""
+    pytest.importorskip("mkdocstrings")
+    root = HERE.parent
+    result = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "-q", "-d", str(tmp_path / "site")],
+        capture_output=True,
+        text=True,
+        cwd=root,
+        check=False,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    page = (tmp_path / "site" / "api" / "walk" / "index.html").read_text()
+    assert "pattern" in page and "step_length" in page

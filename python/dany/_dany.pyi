@@ -657,7 +657,7 @@ class Simulation:
         """Combined ZMP (x, y) [m]."""
     @property
     def lateral_total(self) -> float | None:
-        """Lateral total [4.10] [m]."""
+        """Lateral total of [4.10], in [m]."""
     @property
     def support_margin(self) -> float | None:
         """ZMP margin inside the support polygon [m]."""

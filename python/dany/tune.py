@@ -259,7 +259,7 @@ def score(outcomes: Sequence[Mapping[str, Any]]) -> float:
     Returns
     -------
     float
-        The score, in [-0.1, 1.1] [-].
+        The score [-], in [-0.1, 1.1].
     """
     total = 0.0
     for o in outcomes:

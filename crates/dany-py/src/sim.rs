@@ -475,7 +475,7 @@ impl PySimulation {
         each!(&self.sim, s => s.zmp())
     }
 
-    /// Lateral total [4.10] [m].
+    /// Lateral total of [4.10], in [m].
     #[getter]
     fn lateral_total(&self) -> Option<f64> {
         each!(&self.sim, s => s.lateral_total())
