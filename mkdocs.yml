@@ -16,6 +16,8 @@ nav:
   - The robot's hardware: hardware.md
   - API reference:
       - dany.walk: api/walk.md
+      - dany.balance: api/balance.md
+      - dany.results: api/results.md
       - dany.walk_sagittal: api/walk_sagittal.md
       - dany.sim: api/sim.md
       - dany.fuzzy: api/fuzzy.md

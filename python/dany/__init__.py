@@ -2,6 +2,7 @@
 
 The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 
+- :mod:`dany.balance` -- the balance scenarios: tilting floor, push, limits (Figure 5.15);
 - :mod:`dany.config` -- the default robot's settings, one source, as TOML;
 - :mod:`dany.design` -- the gait and balance designer page (Figure 5.20);
 - :mod:`dany.firmware` -- the balance loop as a C99 library for a microcontroller;
@@ -17,7 +18,8 @@ The thesis chapter "Robot's walking" (the Dany walker biped) as a library:
 - :mod:`dany.sim` -- the rapier simulator;
 - :mod:`dany.sweep` -- Monte-Carlo sweeps of the balance scenarios on Dask;
 - :mod:`dany.tune` -- Optuna tuning of the balance gains for robustness, on Dask;
-- :mod:`dany.plot` -- plots of simulation logs (matplotlib, imported when used).
+- :mod:`dany.plot` -- plots of simulation logs (matplotlib, imported when used);
+- :mod:`dany.results` -- the result objects the walks, scenarios and runs return.
 
 The submodules are attributes of the package: ``import dany; dany.fuzzy.FuzzyPD()``.
 Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, a
@@ -25,6 +27,7 @@ Units are SI: [m], [s], [rad], [N], [N m]. Bad input raises :class:`DanyError`, 
 """
 
 from dany import (
+    balance,
     config,
     control,
     design,
@@ -33,6 +36,7 @@ from dany import (
     kinematics,
     models,
     plot,
+    results,
     robot,
     sim,
     sweep,
@@ -47,6 +51,7 @@ from dany._dany import DanyError, __version__
 __all__ = [
     "DanyError",
     "__version__",
+    "balance",
     "config",
     "control",
     "design",
@@ -55,6 +60,7 @@ __all__ = [
     "kinematics",
     "models",
     "plot",
+    "results",
     "robot",
     "sim",
     "sweep",

@@ -2126,7 +2126,9 @@ def walk(
         worst_margin [m], peak_speed_use and peak_torque_use [-] (the largest share of a
         joint's URDF speed and effort limit, with the joint's name in peak_speed_joint and
         peak_torque_joint), real_time_factor, ...) and the log (column name -> numpy
-        array).
+        array). ``dany.walk.walk`` returns them as a ``dany.results.WalkResult``: it
+        unpacks as this pair, and adds attribute access with units (``result.report.fell``),
+        ``plot()``, ``animate()``, ``to_pandas()`` and ``to_dict()``.
     """
 
 def walk_choose(

@@ -27,6 +27,7 @@ import numpy as np
 
 from dany._dany import Simulation as _Simulation
 from dany._dany import Snapshot
+from dany.results import RunStats
 
 __all__ = ["Simulation", "Snapshot", "save_log", "load_log", "text_progress"]
 
@@ -176,7 +177,7 @@ class Simulation(_Simulation):
         A bad model file (naming the file and the element) or a parameter out of range.
     """
 
-    def run(self, duration: float, controller: Any = None, progress: Any = None) -> dict[str, Any]:
+    def run(self, duration: float, controller: Any = None, progress: Any = None) -> RunStats:
         """Runs for `duration` with a controller; the GIL is released between Python calls.
 
         Parameters
@@ -199,15 +200,16 @@ class Simulation(_Simulation):
 
         Returns
         -------
-        dict
+        dany.results.RunStats
             ``ticks``, ``steps``, ``tick_median``, ``tick_p99``, ``tick_max`` (compute
-            time per controller tick in [s]), ``deadline_misses``, ``fell``.
+            time per controller tick in [s]), ``deadline_misses``, ``fell`` (a dict whose
+            keys are also attributes).
         """
         if progress is True:
             progress = text_progress()
         elif progress is False:
             progress = None
-        return super().run(duration, controller, progress)
+        return RunStats(super().run(duration, controller, progress))
 
     def save(self, path: str) -> None:
         """Saves the log as ``.npz``.

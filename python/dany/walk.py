@@ -27,16 +27,29 @@ Units are SI: [m], [s], [rad].
 Examples
 --------
 >>> from dany.walk import walk
->>> report, log = walk(steps=2)
->>> report["fell"], report["steps"]
+>>> result = walk(steps=2)          # a WalkResult: .report, .log, .plot(), .to_pandas()
+>>> result.report.fell, result.report.steps
 (False, 2)
+>>> report, log = result            # it unpacks as a (report, log) pair
 """
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
-from dany._dany import walk, walk_choose, walk_push_limit
+from dany import _dany
+from dany._dany import walk_choose, walk_push_limit
+from dany.results import Log, WalkReport, WalkResult
+
+
+@functools.wraps(_dany.walk)
+def walk(**kwargs: Any) -> WalkResult:
+    report, log = _dany.walk(**kwargs)
+    return WalkResult(WalkReport(report), Log(log))
+
+
+walk.__module__ = __name__
 
 __all__ = ["walk", "walk_choose", "walk_push_limit", "summary_lines"]
 

@@ -451,7 +451,9 @@ fn walk_setup(
 ///     worst_margin [m], peak_speed_use and peak_torque_use [-] (the largest share of a
 ///     joint's URDF speed and effort limit, with the joint's name in peak_speed_joint and
 ///     peak_torque_joint), real_time_factor, ...) and the log (column name -> numpy
-///     array).
+///     array). ``dany.walk.walk`` returns them as a ``dany.results.WalkResult``: it
+///     unpacks as this pair, and adds attribute access with units (``result.report.fell``),
+///     ``plot()``, ``animate()``, ``to_pandas()`` and ``to_dict()``.
 #[pyfunction]
 #[pyo3(signature = (*, steps=None, step_length=None, balance=None, gait=None, gu=None, ge=None,
     gr=None, phi_limit=None, gravity_feedforward=None, settle=None, config=None, memory="per_support",

@@ -1,0 +1,356 @@
+"""Result objects: what the walks, the balance scenarios and a simulator run return.
+
+Each is a ``dict`` (so ``report["fell"]``, ``json.dumps(report)`` and ``dict(report)`` work
+as they always did) whose keys are also attributes with their units documented here
+(``report.fell``, ``report.distance`` [m]), with ``.to_dict()`` for a plain copy and,
+where the result carries a log, ``.plot()`` and ``.to_pandas()`` (the log as a table with
+a time index), as python-control's response objects do.
+
+>>> from dany.walk import walk
+>>> result = walk(steps=2)
+>>> result.report.fell, round(result.report.distance, 3)      # doctest: +SKIP
+(False, 0.03)
+>>> report, log = result                                      # it unpacks as before
+>>> fig = result.plot()                                       # doctest: +SKIP
+>>> table = result.to_pandas()                                # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, NamedTuple
+
+import numpy as np
+
+__all__ = ["Result", "Log", "WalkReport", "WalkResult", "BalanceResult", "RunStats"]
+
+
+def _plain(value: Any) -> Any:
+    """A JSON-ready copy: arrays as lists, mappings as dicts."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+class Result(dict):  # type: ignore[type-arg]
+    """A result: a ``dict`` whose keys are also attributes."""
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self[name]
+        except KeyError:
+            raise AttributeError(
+                f"{type(self).__name__} has no {name!r}; it has: {', '.join(map(str, self))}"
+            ) from None
+
+    def __dir__(self) -> list[str]:
+        return [*super().__dir__(), *map(str, self)]
+
+    def to_dict(self) -> dict[str, Any]:
+        """A plain, JSON-ready copy (arrays as lists).
+
+        Returns
+        -------
+        dict
+            The same keys and values.
+        """
+        return _plain(self)
+
+    def __repr__(self) -> str:
+        items = ", ".join(
+            f"{k}={v!r}" if not isinstance(v, (np.ndarray, Mapping)) else f"{k}=<{type(v).__name__}>"
+            for k, v in self.items()
+        )
+        return f"{type(self).__name__}({items})"
+
+
+class Log(dict):  # type: ignore[type-arg]
+    """A simulator log: column name -> numpy array, one value per logged instant.
+
+    The columns are those of :meth:`dany.sim.Simulation.log` (``time`` [s], ``com_x`` [m],
+    ``force/<sensor>`` [N], ``q/<joint>`` [rad], ...).
+    """
+
+    @property
+    def time(self) -> np.ndarray:
+        """The logged instants [s]."""
+        return np.asarray(self["time"])
+
+    def to_pandas(self) -> Any:
+        """The log as a ``pandas.DataFrame`` indexed by ``time`` [s].
+
+        Returns
+        -------
+        pandas.DataFrame
+            One column per log column (pandas comes with the ``sweep`` extra).
+        """
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - pandas is in the sweep extra
+            raise ImportError("to_pandas needs pandas: pip install 'dany[sweep]'") from e
+        columns = {k: np.asarray(v) for k, v in self.items() if k != "time"}
+        return pd.DataFrame(columns, index=pd.Index(self.time, name="time"))
+
+    def to_dict(self) -> dict[str, list[float]]:
+        """A plain, JSON-ready copy (arrays as lists).
+
+        Returns
+        -------
+        dict of str to list of float
+            Column name -> values.
+        """
+        return _plain(self)
+
+    def plot(self, **kwargs: Any) -> Any:
+        """The summary figure of :func:`dany.plot.plot_run`.
+
+        Parameters
+        ----------
+        **kwargs
+            Passed to :func:`dany.plot.plot_run` (``title``, ``fall_time``, ``joints``).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from dany.plot import plot_run
+
+        return plot_run(self, **kwargs)
+
+    def animate(self, path: str | None = None, **kwargs: Any) -> Any:
+        """The stick-figure animation of :func:`dany.plot.animate_run`.
+
+        Parameters
+        ----------
+        path : str, optional
+            Where to save it (``.gif`` or ``.mp4``).
+        **kwargs
+            Passed to :func:`dany.plot.animate_run` (``fps``, ``every``, ``progress``).
+
+        Returns
+        -------
+        matplotlib.animation.FuncAnimation
+            The animation.
+        """
+        from dany.plot import animate_run
+
+        return animate_run(self, path=path, **kwargs)
+
+
+class WalkReport(Result):
+    """What a walk measured (the margins are those of the true ZMP in the support polygon
+    of the loaded contacts, positive inside).
+
+    Attributes
+    ----------
+    steps : int
+        Steps completed (a single support whose swing foot lifted and came down).
+    planned_steps : int
+        Steps planned.
+    distance : float
+        Forward distance covered by the feet (mean of the sensor points, end minus
+        start) [m].
+    planned_distance : float
+        Planned forward distance [m].
+    lateral_drift : float
+        Sideways displacement of the feet [m].
+    planned_lateral : float
+        Planned sideways displacement [m] (0 but for a sideways walk).
+    fell : bool
+        Whether the robot fell.
+    fall_time : float or None
+        When it fell, simulated time [s].
+    single_support_time : float
+        Time in planned single support [s].
+    single_support_inside_share : float
+        Share of single support with the true ZMP at least ``min_margin`` inside [-].
+    min_margin : float
+        The margin that counts as inside [m] (the criterion, 2 mm: a setting, not a
+        result).
+    worst_margin : float
+        Smallest true-ZMP margin in single support [m].
+    worst_margin_all : float
+        Smallest true-ZMP margin over the whole walk, double support included [m].
+    max_phi : float
+        Largest roll correction of the balance loop [rad].
+    zmp_error_rms : float
+        RMS of the lateral ZMP error (set point minus measured) in single support [m].
+    peak_speed_use, peak_torque_use : float
+        Largest joint speed and servo torque as shares of the URDF limits [-].
+    peak_speed_joint, peak_torque_joint : str
+        The joints of those peaks.
+    sim_time, wall_time : float
+        Simulated and wall-clock time [s].
+    real_time_factor : float
+        Simulated time over wall time [-].
+    """
+
+    steps: int
+    planned_steps: int
+    distance: float
+    planned_distance: float
+    lateral_drift: float
+    fell: bool
+    fall_time: float | None
+    single_support_inside_share: float
+    worst_margin: float
+    real_time_factor: float
+
+
+class WalkResult(NamedTuple):
+    """A walk: its report and its log; unpacks as ``report, log``."""
+
+    report: WalkReport
+    """What the walk measured."""
+    log: Log
+    """The simulator's log of the walk."""
+
+    def plot(self, **kwargs: Any) -> Any:
+        """The walk's summary figure: loads, ZMP and COM over the support polygons, margin,
+        joints, the fall marked (:func:`dany.plot.plot_run`).
+
+        Parameters
+        ----------
+        **kwargs
+            Passed to :func:`dany.plot.plot_run`.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        r = self.report
+        title = (
+            f"{r['steps']} of {r['planned_steps']} steps, {1e3 * r['distance']:.0f} mm of "
+            f"{1e3 * r['planned_distance']:.0f} mm, "
+            + (f"fell at {r['fall_time']:.2f} s" if r["fell"] else "no fall")
+            + f", ZMP inside {100 * r['single_support_inside_share']:.1f} % of single support"
+        )
+        kwargs.setdefault("title", title)
+        kwargs.setdefault("fall_time", r["fall_time"] if r["fell"] else None)
+        kwargs.setdefault("min_margin", r.get("min_margin", 0.002))
+        return self.log.plot(**kwargs)
+
+    def animate(self, path: str | None = None, **kwargs: Any) -> Any:
+        """The stick-figure animation of the walk (:meth:`Log.animate`).
+
+        Parameters
+        ----------
+        path : str, optional
+            Where to save it (``.gif`` or ``.mp4``).
+        **kwargs
+            Passed to :func:`dany.plot.animate_run`.
+
+        Returns
+        -------
+        matplotlib.animation.FuncAnimation
+            The animation.
+        """
+        return self.log.animate(path, **kwargs)
+
+    def to_pandas(self) -> Any:
+        """The log as a ``pandas.DataFrame`` indexed by time [s] (:meth:`Log.to_pandas`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            The log.
+        """
+        return self.log.to_pandas()
+
+    def to_dict(self) -> dict[str, Any]:
+        """The report and the log as plain, JSON-ready dicts.
+
+        Returns
+        -------
+        dict
+            ``{"report": {...}, "log": {column: [...]}}``.
+        """
+        return {"report": self.report.to_dict(), "log": self.log.to_dict()}
+
+
+class BalanceResult(Result):
+    """A balance scenario (tilting floor, push, or a limit search).
+
+    Attributes
+    ----------
+    law : str
+        The balance law ("off", "fuzzy_pd", "pid").
+    fell : bool
+        Whether the robot fell.
+    time : float
+        When it fell, or the end of the run [s].
+    duration : float
+        The scenario's length [s].
+    max_torso_tilt_deg : float
+        Largest torso tilt [deg].
+    zmp_error_rms_mm : float
+        RMS of the lateral ZMP error [mm].
+    min_margin_mm : float
+        Smallest margin of the ZMP in the support polygon [mm].
+    inside_share : float
+        Share of the run with the ZMP inside the support polygon [-].
+    max_phi : float
+        Largest roll correction [rad].
+    max_torque_nm : float
+        Largest servo torque [N m].
+    real_time_factor : float
+        Simulated time over wall time [-].
+    log : Log
+        The run's log, when asked for (``log=True``).
+    """
+
+    def plot(self, **kwargs: Any) -> Any:
+        """The run's summary figure (:func:`dany.plot.plot_run`); needs ``log=True``.
+
+        Parameters
+        ----------
+        **kwargs
+            Passed to :func:`dany.plot.plot_run`.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        if "log" not in self:
+            raise ValueError("plot needs the run's log: call the scenario with log=True")
+        kwargs.setdefault("title", f"{self['law']}: " + ("fell" if self["fell"] else "no fall"))
+        return Log(self["log"]).plot(**kwargs)
+
+    def to_pandas(self) -> Any:
+        """The log as a ``pandas.DataFrame`` indexed by time [s]; needs ``log=True``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The log.
+        """
+        if "log" not in self:
+            raise ValueError("to_pandas needs the run's log: call the scenario with log=True")
+        return Log(self["log"]).to_pandas()
+
+
+class RunStats(Result):
+    """What :meth:`dany.sim.Simulation.run` did.
+
+    Attributes
+    ----------
+    ticks : int
+        Controller ticks run.
+    steps : int
+        Physics steps run.
+    tick_median, tick_p99, tick_max : float
+        Compute time per controller tick: median, 99th percentile, largest [s].
+    deadline_misses : int
+        Ticks that took longer than the controller period (real-time runs).
+    fell : bool
+        Whether the robot fell.
+    """
