@@ -71,3 +71,20 @@ def test_a_simulator_run_returns_its_statistics() -> None:
     stats = Simulation().run(0.05)
     assert isinstance(stats, RunStats) and stats.ticks == 5 and stats.steps == 50
     assert stats.fell is False and stats.tick_max >= stats.tick_median >= 0
+
+
+def test_the_step_response_says_which_plant_and_gains_it_shows() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from dany.fuzzy import step_response
+    from dany.results import StepResponse
+
+    r = step_response(duration=1.0, gu=0.004)
+    assert isinstance(r, StepResponse) and r.gains["gu"] == 0.004 and r.plant["tau"] == 0.05
+    assert r.to_pandas().index.name == "time" and len(r.t) == 100
+    ax = r.plot()
+    assert "plant" in ax[0].get_title()
+    assert any("Gu 0.004" in t.get_text() for t in ax[0].get_legend().get_texts())
+    plt.close(ax[0].figure)

@@ -11,6 +11,7 @@ import numpy as np
 
 from dany.control import PID, DiscreteStateSpace
 from dany.fuzzy import ControlSurface, FuzzyPDActuator, fuzzy_pd
+from dany.results import StepResponse
 
 
 def plot_surface(l: float = 1.0, n: int = 61, ax: Any = None) -> Any:
@@ -19,9 +20,9 @@ def plot_surface(l: float = 1.0, n: int = 61, ax: Any = None) -> Any:
     Parameters
     ----------
     l : float
-        Membership constant L > 0.
+        Membership constant L > 0 [-] (the scaled inputs' unit).
     n : int
-        Samples per axis.
+        Samples per axis [-].
     ax : matplotlib 3-D axes, optional
         Where to draw; a new figure when omitted.
 
@@ -35,11 +36,16 @@ def plot_surface(l: float = 1.0, n: int = 61, ax: Any = None) -> Any:
         ax = plt.figure(figsize=(6, 5)).add_subplot(projection="3d")
     e = np.linspace(-2 * l, 2 * l, n)
     ee, rr = np.meshgrid(e, e)
-    ax.plot_surface(ee, rr, fuzzy_pd(ee, rr, l), cmap="coolwarm", linewidth=0, antialiased=True)
-    ax.set_xlabel("E = Ge * error")
-    ax.set_ylabel("R = Gr * rate")
-    ax.set_zlabel("u*")
-    ax.set_title(f"Fuzzy PD control surface [4.44], L = {l:g}")
+    surf = ax.plot_surface(ee, rr, fuzzy_pd(ee, rr, l), cmap="coolwarm", linewidth=0, antialiased=True)
+    ticks = [-2 * l, -l, 0.0, l, 2 * l]
+    ax.set_xticks(ticks)
+    ax.set_yticks(ticks)
+    ax.set_zticks([-1.0, -0.5, 0.0, 0.5, 1.0])
+    ax.set_xlabel("E = Ge * error [-]")
+    ax.set_ylabel("R = Gr * rate [-]")
+    ax.set_zlabel("u* [-]")
+    ax.figure.colorbar(surf, ax=ax, shrink=0.6, pad=0.12, label="u*, the normalised output [-] (x Gu: rad per tick)")
+    ax.set_title(f"Fuzzy PD control surface [4.44], L = {l:g}\n(20 input regions; |E|, |R| <= L inside the square)")
     return ax
 
 
@@ -52,7 +58,7 @@ def step_response(
     gu: float = 0.006,
     theta: float = 0.3,
     inc: float = 0.0005,
-) -> dict[str, np.ndarray]:
+) -> StepResponse:
     """A lateral ZMP loop on a simple plant, fuzzy PD against a PI baseline.
 
     The plant: the lateral ZMP y [m] follows the roll command phi [rad] through a
@@ -68,20 +74,32 @@ def step_response(
         Controller period in [s].
     disturbance : float
         Size of the ZMP disturbance in [m].
-    ge, gr, gu, theta, inc : float
-        Fuzzy PD parameters (see :class:`dany.fuzzy.FuzzyPD`).
+    ge : float
+        Error gain Ge in [1/m].
+    gr : float
+        Rate gain Gr in [s/m].
+    gu : float
+        Output gain Gu in [rad] per tick.
+    theta : float
+        Error boundary on |E| of the incremental output gain [4.36], in [-] (see
+        :class:`dany.fuzzy.FuzzyPD`).
+    inc : float
+        Increment of the incremental gain per tick, in [rad] (the unit of `gu`).
 
     Returns
     -------
-    dict
-        ``t`` [s], ``zmp_fuzzy`` and ``zmp_pi`` [m], ``phi_fuzzy`` and ``phi_pi`` [rad].
+    dany.results.StepResponse
+        ``t`` [s], ``zmp_fuzzy`` and ``zmp_pi`` [m], ``phi_fuzzy`` and ``phi_pi`` [rad],
+        and the run's settings (``plant``, ``gains``); ``.plot()`` draws it.
     """
     k, tau = 0.1, 0.05
     a, b = [[-1 / tau]], [[k / tau, 1 / tau]]
     steps = int(round(duration / dt))
     t = np.arange(steps) * dt
     d = np.where(t >= 0.2, disturbance, 0.0)
-    out: dict[str, np.ndarray] = {"t": t}
+    out = StepResponse(t=t)
+    out["plant"] = {"k": k, "tau": tau, "disturbance": disturbance, "at": 0.2}
+    out["gains"] = {"ge": ge, "gr": gr, "gu": gu, "theta": theta, "inc": inc, "pi_ki": 2.0, "dt": dt}
     fuzzy = FuzzyPDActuator(ge=ge, gr=gr, gu=gu, l=1.0, dt=dt, theta=theta, inc=inc, min=-0.5, max=0.5)
     pi = PID(0.0, 2.0, 0.0, dt=dt, output_min=-0.5, output_max=0.5)
     for name, ctrl in (("fuzzy", fuzzy), ("pi", pi)):
@@ -119,14 +137,26 @@ def plot_step_response(response: dict[str, np.ndarray], ax: Any = None) -> Any:
     if ax is None:
         _, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
     t = response["t"]
+    g = response.get("gains", {})
+    plant = response.get("plant", {})
+    labels = {
+        "fuzzy": "incremental fuzzy PD" + (f" (Ge {g['ge']:g}, Gr {g['gr']:g}, Gu {g['gu']:g})" if g else ""),
+        "pi": "PI" + (f" (Ki {g['pi_ki']:g})" if g else ""),
+    }
     for name, style in (("fuzzy", "-"), ("pi", "--")):
-        ax[0].plot(t, 1e3 * response[f"zmp_{name}"], style, label=f"{name}")
-        ax[1].plot(t, response[f"phi_{name}"], style, label=f"{name}")
+        ax[0].plot(t, 1e3 * response[f"zmp_{name}"], style, label=labels[name])
+        ax[1].plot(t, response[f"phi_{name}"], style, label=labels[name])
     ax[0].set_ylabel("lateral ZMP error [mm]")
     ax[1].set_ylabel("roll command [rad]")
     ax[1].set_xlabel("time [s]")
-    ax[0].legend()
-    ax[0].set_title("Balance loop on a lag plant: incremental fuzzy PD vs PI")
+    ax[0].legend(fontsize="small")
+    title = "Balance loop on a lag plant: incremental fuzzy PD vs PI"
+    if plant:
+        title += (
+            f"\nplant y' = ({plant['k']:g} phi + d - y) / {plant['tau']:g} s, "
+            f"d = {1e3 * plant['disturbance']:g} mm from t = {plant['at']:g} s"
+        )
+    ax[0].set_title(title, fontsize="medium")
     return ax
 
 

@@ -12,7 +12,9 @@ arrays (broadcast like numpy), computed in Rust.
 - :class:`FuzzyPDActuator` -- the same, accumulated into a command between limits;
 - :class:`Engine` -- a general fuzzy inference engine with rules as text;
 - :class:`ControlSurface` -- the control surface as a look-up table, exportable as a C
-  header (section 5.5.1).
+  header (section 5.5.1);
+- :func:`step_response` -- the loop on a lag plant against a PI baseline, a
+  :class:`dany.results.StepResponse` with ``.plot()``; :func:`plot_surface` -- the surface.
 """
 
 from dany._dany import (
@@ -33,4 +35,9 @@ __all__ = [
     "fuzzy_pd",
     "fuzzy_pd_region",
     "fuzzy_pd_rules",
+    "plot_surface",
+    "step_response",
 ]
+
+# After the names above: the plots use them.
+from dany._fuzzy_plot import plot_surface, step_response  # noqa: E402

@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["Result", "Log", "WalkReport", "WalkResult", "BalanceResult", "RunStats"]
+__all__ = ["Result", "Log", "WalkReport", "WalkResult", "BalanceResult", "RunStats", "StepResponse"]
 
 
 def _plain(value: Any) -> Any:
@@ -354,3 +354,54 @@ class RunStats(Result):
     fell : bool
         Whether the robot fell.
     """
+
+
+class StepResponse(Result):
+    """The fuzzy PD's step response on the lag plant (:func:`dany.fuzzy.step_response`).
+
+    Attributes
+    ----------
+    t : ndarray
+        Time [s].
+    zmp_fuzzy, zmp_pi : ndarray
+        Lateral ZMP error under the fuzzy PD and the PI baseline [m].
+    phi_fuzzy, phi_pi : ndarray
+        Their roll commands [rad].
+    plant : dict
+        The plant: gain ``k`` [m/rad], lag ``tau`` [s], the ``disturbance`` step [m] and
+        when it comes, ``at`` [s].
+    gains : dict
+        The fuzzy PD's ``ge`` [1/m], ``gr`` [s/m], ``gu`` [rad per tick], ``theta``,
+        ``inc``, the PI's ``pi_ki`` and the period ``dt`` [s].
+    """
+
+    def plot(self, ax: Any = None) -> Any:
+        """ZMP error [mm] and roll command [rad] against time, the plant and the gains in
+        the title and the legend.
+
+        Parameters
+        ----------
+        ax : sequence of two matplotlib axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        sequence of matplotlib.axes.Axes
+            The two axes.
+        """
+        from dany._fuzzy_plot import plot_step_response
+
+        return plot_step_response(self, ax)
+
+    def to_pandas(self) -> Any:
+        """The four series as a ``pandas.DataFrame`` indexed by time [s].
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``zmp_fuzzy``, ``zmp_pi`` [m], ``phi_fuzzy``, ``phi_pi`` [rad].
+        """
+        import pandas as pd
+
+        cols = ("zmp_fuzzy", "zmp_pi", "phi_fuzzy", "phi_pi")
+        return pd.DataFrame({c: self[c] for c in cols}, index=pd.Index(self["t"], name="time"))
