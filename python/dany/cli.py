@@ -319,7 +319,7 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     return rows
 
 
-def _walk(args: argparse.Namespace) -> dict[str, Any]:
+def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
 
     from dany.walk import summary_lines, walk, walk_choose, walk_push_limit
 
@@ -551,7 +551,12 @@ def _walk(args: argparse.Namespace) -> dict[str, Any]:
     report["files"] = plots
     if chosen is not None:
         report["chosen_candidate"] = chosen["candidate"]
-    return report
+    if args.json:
+        return report
+    # The summary above says it in mm and %; what is left is where the figures went.
+    for f in plots:
+        print(f"wrote {f}", file=sys.stderr)
+    return None
 
 
 def _config(args: argparse.Namespace) -> None:
