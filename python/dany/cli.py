@@ -331,9 +331,9 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             for flag, used in (
                 ("--no-balance", args.balance is False),
                 ("--tilt-deg", args.tilt_deg != 0.0),
-                ("--noise-n", args.noise_n != 0.0),
+                ("--noise", args.noise_n != 0.0),
                 ("--dead-sensor", bool(args.dead_sensor)),
-                ("--push-ns", args.push_ns != 0.0),
+                ("--push", args.push_ns != 0.0),
                 ("--push-limit", args.push_limit),
                 ("--choose", args.choose),
                 ("--model", args.model is not None),
@@ -351,8 +351,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
                 ("--dim sagittal", args.dim == "sagittal"),
                 ("--choose", args.choose),
                 ("--push-limit", args.push_limit),
-                ("--push-ns", args.push_ns != 0.0),
-                ("--push-time-s", args.push_time_s is not None),
+                ("--push", args.push_ns != 0.0),
+                ("--push-time", args.push_time_s is not None),
                 ("--push-step", args.push_step is not None),
                 ("--push-direction", args.push_direction != "left"),
                 ("--period", args.period is not None),
@@ -916,14 +916,23 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"IMU term: gain on the roll rate in [rad s/rad] [default {bal['imu']['rate_gain']:g}]",
     )
     b.add_argument(
+        "--push",
         "--push-ns",
+        dest="push_ns",
+        metavar="IMPULSE",
         type=float,
         default=None,
         help="instead of the tilt: a 50 ms lateral push on the torso, standing, of this impulse in [N s] "
         "(positive toward +y, the robot's left)",
     )
     b.add_argument(
-        "--noise-n", type=float, default=0.0, help="force-sensor noise, standard deviation in [N] [default 0]"
+        "--noise",
+        "--noise-n",
+        dest="noise_n",
+        metavar="STD",
+        type=float,
+        default=0.0,
+        help="force-sensor noise, standard deviation in [N] [default 0]",
     )
     b.add_argument(
         "--dead-sensor",
@@ -1054,7 +1063,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--tilt-rate-degps", type=float, default=0.5, help="rate of the tilting floor in [deg/s] [default 0.5]"
     )
     w.add_argument(
-        "--noise-n", type=float, default=0.0, help="force-sensor noise, standard deviation in [N] [default 0]"
+        "--noise",
+        "--noise-n",
+        dest="noise_n",
+        metavar="STD",
+        type=float,
+        default=0.0,
+        help="force-sensor noise, standard deviation in [N] [default 0]",
     )
     w.add_argument(
         "--dead-sensor",
@@ -1064,10 +1079,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="a force sensor that reads 0 [N] (repeatable), e.g. left_toe_out [default none]",
     )
     w.add_argument(
-        "--push-ns", type=float, default=0.0, help="push on the torso: impulse in [N s] over 50 ms [default 0: none]"
+        "--push",
+        "--push-ns",
+        dest="push_ns",
+        metavar="IMPULSE",
+        type=float,
+        default=0.0,
+        help="push on the torso: impulse in [N s] over 50 ms [default 0: none]",
     )
     w.add_argument(
+        "--push-time",
         "--push-time-s",
+        dest="push_time_s",
+        metavar="T",
         type=float,
         default=None,
         help="start of the push in gait time [s] [default: mid single support of --push-step]",
@@ -1196,7 +1220,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--settle", type=_float_in(0.0, 1e5, "s"), default=0.5, help="time before the floor moves in [s] [default 0.5]"
     )
     rs.add_argument(
-        "--noise-n", type=_float_in(0.0, 100.0, "N"), default=0.0, help="sensor noise std in [N] [default 0]"
+        "--noise",
+        "--noise-n",
+        dest="noise_n",
+        metavar="STD",
+        type=_float_in(0.0, 100.0, "N"),
+        default=0.0,
+        help="sensor noise std in [N] [default 0]",
     )
     rs.add_argument(
         "--unplug-board-at",
@@ -1242,7 +1272,9 @@ def build_parser() -> argparse.ArgumentParser:
     ca.add_argument("what", choices=("servos", "sensors"), help="what to calibrate")
     ca.add_argument("file", metavar="FILE.toml", help="the robot file")
     ca.add_argument(
+        "--loads",
         "--loads-n",
+        dest="loads_n",
         type=_loads,
         default=[2.0, 5.0],
         metavar="N1,N2",
