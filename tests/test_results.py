@@ -88,3 +88,20 @@ def test_the_step_response_says_which_plant_and_gains_it_shows() -> None:
     assert "plant" in ax[0].get_title()
     assert any("Gu 0.004" in t.get_text() for t in ax[0].get_legend().get_texts())
     plt.close(ax[0].figure)
+
+
+def test_the_planned_zmp_of_a_gait_is_a_result() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from dany.results import GaitZmp
+    from dany.trajectory import Gait, gait_zmp
+
+    z = gait_zmp(Gait(steps=2), dt=0.02)
+    assert isinstance(z, GaitZmp) and z.zmp.shape == (len(z.t), 2)
+    assert z.inside_share() == np.mean(z.margin >= 0.002)
+    assert list(z.to_pandas().columns) == ["zmp_x", "zmp_y", "margin"]
+    ax = z.plot()
+    assert "inside" in ax[0].get_title()
+    plt.close(ax[0].figure)

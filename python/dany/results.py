@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["Result", "Log", "WalkReport", "WalkResult", "BalanceResult", "RunStats", "StepResponse"]
+__all__ = ["Result", "Log", "WalkReport", "WalkResult", "BalanceResult", "RunStats", "StepResponse", "GaitZmp"]
 
 
 def _plain(value: Any) -> Any:
@@ -405,3 +405,83 @@ class StepResponse(Result):
 
         cols = ("zmp_fuzzy", "zmp_pi", "phi_fuzzy", "phi_pi")
         return pd.DataFrame({c: self[c] for c in cols}, index=pd.Index(self["t"], name="time"))
+
+
+class GaitZmp(Result):
+    """The planned multibody ZMP of a gait (:func:`dany.trajectory.gait_zmp`).
+
+    Attributes
+    ----------
+    t : ndarray
+        Time [s], shape (T,).
+    zmp : ndarray
+        The multibody ZMP [4.5]-[4.6] (x, y) [m], shape (T, 2).
+    margin : ndarray
+        Its margin in the support polygon of the planned soles [m] (positive inside).
+    """
+
+    def inside_share(self, min_margin: float = 0.002) -> float:
+        """The share of the samples with the ZMP at least `min_margin` inside.
+
+        Parameters
+        ----------
+        min_margin : float
+            The margin that counts as inside, in [m] (the walk's criterion: 2 mm).
+
+        Returns
+        -------
+        float
+            The share, in [0, 1] [-].
+        """
+        return float(np.mean(np.asarray(self["margin"]) >= min_margin))
+
+    def plot(self, min_margin: float = 0.002, ax: Any = None) -> Any:
+        """The planned ZMP (x and y) and its margin [mm] against time, with the criterion.
+
+        Parameters
+        ----------
+        min_margin : float
+            The criterion line, in [m].
+        ax : sequence of two matplotlib axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        sequence of matplotlib.axes.Axes
+            The two axes.
+        """
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(2, 1, sharex=True, figsize=(8, 5))
+        t, z, m = self["t"], np.asarray(self["zmp"]), np.asarray(self["margin"])
+        ax[0].plot(t, z[:, 0], label="x")
+        ax[0].plot(t, z[:, 1], label="y")
+        ax[0].set_ylabel("planned ZMP [m]")
+        ax[0].legend(fontsize="small")
+        ax[0].set_title(
+            f"Planned multibody ZMP [4.5]-[4.6]: {100 * self.inside_share(min_margin):.1f} % of the samples "
+            f"at least {1e3 * min_margin:g} mm inside"
+        )
+        ax[1].plot(t, 1e3 * m, color="tab:purple", label="margin")
+        ax[1].axhline(1e3 * min_margin, color="tab:red", ls="--", label=f"criterion {1e3 * min_margin:g} mm")
+        ax[1].set_ylabel("margin [mm]")
+        ax[1].set_xlabel("time [s]")
+        ax[1].legend(fontsize="small")
+        return ax
+
+    def to_pandas(self) -> Any:
+        """The ZMP and margin as a ``pandas.DataFrame`` indexed by time [s].
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``zmp_x``, ``zmp_y``, ``margin`` [m].
+        """
+        import pandas as pd
+
+        z = np.asarray(self["zmp"])
+        return pd.DataFrame(
+            {"zmp_x": z[:, 0], "zmp_y": z[:, 1], "margin": self["margin"]},
+            index=pd.Index(self["t"], name="time"),
+        )

@@ -33,20 +33,33 @@ choose_gait(candidates, base=None, *, geometry=None, model=None, dt=0.01, ...)
     stays inside the support polygon, best worst-case margin [m] first, and the
     rejected ones with the reason.
 gait_zmp(gait, *, geometry=None, model=None, dt=0.01, ...)
-    The multibody ZMP [4.5]-[4.6] of a gait and its support-polygon margin [m].
+    The multibody ZMP [4.5]-[4.6] of a gait and its support-polygon margin [m], as a
+    :class:`dany.results.GaitZmp` (``.plot()``, ``.inside_share()``, ``.to_pandas()``).
 """
 
+import functools
+from typing import Any
+
+from dany import _dany
 from dany._dany import (
     Gait,
     choose_gait,
     foot_x,
     foot_z,
-    gait_zmp,
     hip_x,
     hip_z,
     interpolate,
     polyval,
 )
+from dany.results import GaitZmp
+
+
+@functools.wraps(_dany.gait_zmp)
+def gait_zmp(*args: Any, **kwargs: Any) -> GaitZmp:
+    return GaitZmp(_dany.gait_zmp(*args, **kwargs))
+
+
+gait_zmp.__module__ = __name__
 
 PHASE_DOUBLE_SUPPORT = 0
 """Phase code: both feet on the ground."""
