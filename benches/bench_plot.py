@@ -1,6 +1,7 @@
-"""Side by side: writing the walk's GIF by blitting (dany.plot.animate_run) against
-matplotlib's own writer (FuncAnimation.save with PillowWriter, which redraws the whole
-figure for every frame), on the same animation of a 2-step walk, in one run.
+"""Side by side: writing the walk's GIF with dany.plot.animate_run (frames drawn straight
+into a palette image with Pillow) against matplotlib's own writer (FuncAnimation.save with
+PillowWriter, which redraws the whole figure for every frame), on the same animation of a
+2-step walk, in one run.
 
 Run: ``python benches/bench_plot.py`` (after ``pip install .``). Prints the time per frame of
 each and the ratio.
@@ -28,13 +29,16 @@ def main() -> None:
     n = len(range(0, len(log["time"]), every))
     with tempfile.TemporaryDirectory() as d:
         t = time.perf_counter()
-        anim = animate_run(log, path=str(Path(d) / "blit.gif"), fps=10, every=every)
-        blit = (time.perf_counter() - t) / n
+        anim = animate_run(log, path=str(Path(d) / "dany.gif"), fps=10, every=every)
+        ours = (time.perf_counter() - t) / n
         t = time.perf_counter()
         anim.save(str(Path(d) / "pillow.gif"), writer=animation.PillowWriter(fps=10))
         full = (time.perf_counter() - t) / n
         plt.close(anim._fig)
-    print(f"{n} frames: blitted {1e3 * blit:.1f} ms/frame, PillowWriter {1e3 * full:.1f} ms/frame, {full / blit:.1f}x")
+    print(
+        f"{n} frames: animate_run {1e3 * ours:.1f} ms/frame (figure set-up included), "
+        f"PillowWriter {1e3 * full:.1f} ms/frame, {full / ours:.1f}x"
+    )
 
 
 if __name__ == "__main__":
