@@ -6,7 +6,8 @@
 //! this Gu), `KF=0` (foot force control off), `LEAD` target lead [s], `DS` double-support
 //! share of the step [-], `H` swing apex [m], `HIP` hip height [m], `ZX` ZMP ahead of the
 //! ankle [m], `STATIC=1` (the chapter's static feed-forward instead of the planned ground
-//! force), `DIAG=1` (the true ZMP and COM against the plan, per tenth of a step).
+//! force), `PUSH=1` (the largest push survived at mid single support, each way, against the
+//! chapter's gait), `DIAG=1` (the true ZMP and COM against the plan, per tenth of a step).
 
 use dany_core::fuzzy::FuzzyPdParams;
 use dany_core::kinematics::Side;
@@ -14,7 +15,8 @@ use dany_core::trajectory::PreviewGaitParams;
 use dany_sim::SimConfig;
 use dany_sim::Simulation;
 use dany_sim::walk::{
-    Plan, WalkController, WalkParams, WalkPattern, fastest_preview_walk, walk_dany_walker,
+    Plan, PushDirection, WalkController, WalkParams, WalkPattern, WalkPush, fastest_preview_walk,
+    largest_walk_push, walk_dany_walker,
 };
 
 fn env(name: &str) -> Option<f64> {
@@ -86,6 +88,32 @@ fn main() -> dany_sim::Result<()> {
         p.double_support,
         p.steps
     );
+    if std::env::var("PUSH").is_ok() {
+        // The largest 50 ms push at mid single support of the middle step, each way
+        // (bisection to 0.01 N·s), this walk against the chapter's cubic gait.
+        let step = p.steps / 2;
+        for dir in [
+            PushDirection::Left,
+            PushDirection::Right,
+            PushDirection::Forward,
+            PushDirection::Backward,
+        ] {
+            for (name, walk) in [("preview", &params), ("cubic", &WalkParams::DANY_WALKER)] {
+                let k = if name == "cubic" { 2 } else { step };
+                let push = WalkPush::at_mid_single_support(0.0, dir, k, walk)?;
+                let lim = largest_walk_push(&SimConfig::default(), walk, &push, (0.0, 1.5, 0.01))?;
+                println!(
+                    "{name:>7} walk, push {dir:?} at mid single support of step {k}: survives {:.2} N·s \
+                     (Δv {:.3} m/s), falls at {:.2} N·s ({} runs)",
+                    lim.survived,
+                    lim.survived / 1.5,
+                    lim.fell,
+                    lim.runs
+                );
+            }
+        }
+        return Ok(());
+    }
     if std::env::var("FASTEST").is_ok() {
         let lim = fastest_preview_walk(
             &SimConfig::default(),

@@ -150,3 +150,31 @@ fn bad_settings_are_named() {
     );
     assert!(cubic.unwrap_err().to_string().contains("preview walk"));
 }
+
+#[test]
+fn a_push_at_mid_single_support_of_the_preview_walk_lands_in_it() {
+    use dany_core::kinematics::{BipedMassModel, LegGeometry};
+    use dany_core::trajectory::{Phase, PreviewGait};
+    use dany_sim::walk::{PushDirection, WalkPush};
+    let params = WalkParams::DANY_WALKER_PREVIEW;
+    let WalkPattern::Preview(p) = params.pattern else {
+        unreachable!()
+    };
+    let plan =
+        PreviewGait::new(p, &LegGeometry::DANY_WALKER, &BipedMassModel::DANY_WALKER).unwrap();
+    for k in [0, 7, 19] {
+        let push = WalkPush::at_mid_single_support(0.2, PushDirection::Left, k, &params).unwrap();
+        let mid = push.at + 0.5 * push.duration;
+        let single = plan.single_support();
+        assert!((mid - (plan.step_start(k) + 0.5 * single)).abs() < 1e-12);
+        for t in [push.at, push.at + push.duration] {
+            assert_ne!(
+                plan.sample(t).phase,
+                Phase::DoubleSupport,
+                "step {k} at {t}"
+            );
+            assert_eq!(plan.sample(t).step, Some(k));
+        }
+    }
+    assert!(WalkPush::at_mid_single_support(0.2, PushDirection::Left, 20, &params).is_err());
+}

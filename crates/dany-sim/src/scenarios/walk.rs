@@ -1681,6 +1681,39 @@ pub struct WalkPush {
 }
 
 impl WalkPush {
+    /// [`WalkPush::mid_single_support`] for either walking pattern of `params`: the
+    /// cubic gait's, or the preview walk's (its step k lifts at t_start + k·T and stands on
+    /// one foot for T − T_d).
+    ///
+    /// Errors: `step` not below the walk's number of steps, invalid parameters.
+    pub fn at_mid_single_support(
+        impulse: f64,
+        direction: PushDirection,
+        step: usize,
+        params: &WalkParams,
+    ) -> Result<Self> {
+        let WalkPattern::Preview(p) = params.pattern else {
+            return Self::mid_single_support(impulse, direction, step, &params.gait);
+        };
+        p.validate()?;
+        if step >= p.steps {
+            return Err(dany_core::Error::OutOfRange {
+                parameter: "push step",
+                value: step as f64,
+                accepted: dany_core::Interval::closed(0.0, p.steps as f64 - 1.0),
+            }
+            .into());
+        }
+        let duration = 0.05;
+        let single = p.step_time - p.double_support;
+        Ok(Self {
+            impulse,
+            direction,
+            duration,
+            at: p.t_start + step as f64 * p.step_time + 0.5 * single - 0.5 * duration,
+        })
+    }
+
     /// A 50 ms push of `impulse` \[N·s\] toward `direction` whose middle falls in the
     /// middle of step `step`'s single support (gait time
     /// `step_start(step) + T_s/2 − 25 ms`).
