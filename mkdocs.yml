@@ -39,7 +39,6 @@ plugins:
       default_handler: python
       handlers:
         python:
-          paths: [python]
           options:
             docstring_style: numpy
             # The classes document their constructor's parameters (pyo3's __new__, which
@@ -52,7 +51,10 @@ plugins:
             members_order: source
             inherited_members: true
             show_signature_annotations: true
+            # The wrappers of the compiled functions (functools.wraps) carry their docs
+            # at run time only: the package is imported and inspected.
+            force_inspection: true
             separate_signature: true
-            filters: ["!^_"]
+            filters: public
             show_root_heading: true
             heading_level: 1

@@ -87,6 +87,28 @@ def stub_signatures() -> tuple[dict[str, str], dict[str, str], dict[str, dict[st
 CONSTANT_DEFAULT = re.compile(r"=\s*(?:[A-Za-z_]\w*\s*(?:\.|::|!)|\()")
 
 
+def _names(signature: str) -> list[str]:
+    """The parameter names (and a bare ``*``) of a signature text ``(a, b=1, *, c=(0, 1))``
+    (Rust's pyo3 attribute or Python's), in order."""
+    depth, item, items = 0, "", []
+    for ch in signature.strip():
+        if ch in "([{":
+            depth += 1
+            if depth == 1:
+                continue
+        elif ch in ")]}":
+            depth -= 1
+            if depth == 0:
+                break
+        if ch == "," and depth == 1:
+            items.append(item)
+            item = ""
+        elif depth >= 1:
+            item += ch
+    items.append(item)
+    return [i.split("=", 1)[0].strip() for i in items if i.strip()]
+
+
 def with_text_signature(attrs: list[str], text: str | None) -> list[str]:
     """`attrs` with a `#[pyo3(text_signature = ...)]` of `text` after the signature
     attribute when that has a constant default (and any old one removed)."""
@@ -104,6 +126,10 @@ def with_text_signature(attrs: list[str], text: str | None) -> list[str]:
     start = joined.find("signature = (")
     if text is None or start < 0 or not CONSTANT_DEFAULT.search(joined[start + len("signature = (") :]):
         return attrs
+    rust = _names(joined[start + len("signature = ") :])
+    stub = [n for n in _names(text) if n not in ("$self", "/")]
+    if rust != stub:
+        raise SystemExit(f"the stub's signature {stub} is not the binding's {rust}: fix python/dany/_dany.pyi")
     first = next(k for k, a in enumerate(attrs) if "signature = (" in a)
     last = next(k for k in range(first, len(attrs)) if attrs[k].rstrip().endswith(")]"))
     indent = re.match(r"\s*", attrs[first]).group(0)

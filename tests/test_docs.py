@@ -416,5 +416,10 @@ def test_the_api_reference_builds_without_warnings(tmp_path: pathlib.Path) -> No
         check=False,
     )
     assert result.returncode == 0, result.stdout + result.stderr
-    page = (tmp_path / "site" / "api" / "walk" / "index.html").read_text()
-    assert "pattern" in page and "step_length" in page
+    site = tmp_path / "site" / "api"
+    page = (site / "walk" / "index.html").read_text()
+    # The wrappers of the compiled functions are documented with their parameters.
+    assert 'id="dany.walk.walk"' in page and "pattern" in page and "step_length" in page
+    balance = (site / "balance" / "index.html").read_text()
+    assert 'id="dany.balance.balance_tilt"' in balance and "keep_vertical" in balance
+    assert 'id="dany.sim.Simulation.pose_feedforward"' in (site / "sim" / "index.html").read_text()

@@ -100,8 +100,19 @@ def test_the_planned_zmp_of_a_gait_is_a_result() -> None:
 
     z = gait_zmp(Gait(steps=2), dt=0.02)
     assert isinstance(z, GaitZmp) and z.zmp.shape == (len(z.t), 2)
-    assert z.inside_share() == np.mean(z.margin >= 0.002)
+    assert z.share_inside() == np.mean(z.margin >= 0.002)
     assert list(z.to_pandas().columns) == ["zmp_x", "zmp_y", "margin"]
     ax = z.plot()
     assert "inside" in ax[0].get_title()
     plt.close(ax[0].figure)
+
+
+def test_results_pickle_and_their_attributes_are_read_only(walked: WalkResult) -> None:
+    import pickle
+
+    again = pickle.loads(pickle.dumps(walked))
+    assert isinstance(again, WalkResult) and isinstance(again.report, WalkReport)
+    assert again.report == walked.report
+    with pytest.raises(AttributeError):
+        walked.report.fell = True  # type: ignore[misc]
+    assert walked.report["fell"] is False

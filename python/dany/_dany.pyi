@@ -1400,7 +1400,9 @@ def gait_zmp(
     Returns
     -------
     dict of str to ndarray
-        ``t`` (T,) [s], ``zmp`` (T, 2) [m], ``margin`` (T,) [m] (positive inside).
+        ``t`` (T,) [s], ``zmp`` (T, 2) [m], ``margin`` (T,) [m] (positive inside);
+        ``dany.trajectory.gait_zmp`` returns it as a ``dany.results.GaitZmp``
+        (``plot()``, ``share_inside()``, ``to_pandas()``).
     """
 
 # --- end trajectory ---
@@ -1815,6 +1817,14 @@ def balance_tilt(
         (a bus and a servo's processing), rounded to whole physics steps.
     log : bool
         Also return the run's log (dict of numpy arrays) under "log".
+
+    Returns
+    -------
+    dict
+        ``law``, ``fell``, ``time`` [s] (of the fall, or the end), ``duration`` [s],
+        ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``min_margin_mm``, ``inside_share``
+        [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor`` (and ``log``);
+        ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
     """
 
 def balance_push(
@@ -1895,6 +1905,14 @@ def balance_push(
         (a bus and a servo's processing), rounded to whole physics steps.
     log : bool
         Also return the run's log (dict of numpy arrays) under "log".
+
+    Returns
+    -------
+    dict
+        ``law``, ``fell``, ``time`` [s] (of the fall, or the end), ``duration`` [s],
+        ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``min_margin_mm``, ``inside_share``
+        [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor`` (and ``log``);
+        ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
     """
 
 def balance_limit(
@@ -1984,6 +2002,13 @@ def balance_limit(
     servo_delay : float
         Delay between a target and its arrival at the servos in [s], in [0, 0.5]
         (a bus and a servo's processing), rounded to whole physics steps.
+
+    Returns
+    -------
+    dict
+        ``law``, ``what``, ``survived`` and ``fell`` (the largest value survived and the
+        smallest that fell, in the unit of ``what``), ``survived_low``, ``fell_high``,
+        ``runs``; ``dany.balance`` returns it as a ``dany.results.LimitResult``.
     """
 
 # --- walk ---

@@ -220,7 +220,7 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     if args.axis != "x" and (args.find_limits or args.push_ns is not None):
         raise ValueError(
             "--axis y applies to the tilting-floor run only: --find-limits searches the "
-            "frontal (x) tilt and --push-ns pushes sideways"
+            "frontal (x) tilt and --push pushes sideways"
         )
     common = _balance_common(args)
     rows: dict[str, Any] = {}
@@ -851,7 +851,7 @@ def build_parser() -> argparse.ArgumentParser:
         "ankle-roll servos from the foot force sensors (plus a torso IMU roll term unless --no-imu). "
         "Prints, per controller: fell or not, time reached [s], torso tilt [deg], ZMP error RMS [mm], "
         "worst support margin [mm], share of time with the ZMP inside the support polygon, largest "
-        "roll correction [rad], real-time factor; writes balance_<law>.png. --push-ns runs a lateral "
+        "roll correction [rad], real-time factor; writes balance_<law>.png. --push runs a lateral "
         "push instead, --find-limits searches the largest tilt, tilt rate and push survived.",
     )
     b.add_argument(
@@ -1434,7 +1434,7 @@ def _calibrate(args: argparse.Namespace) -> None:
     loads = args.loads_n
     if len(loads) < args.order:
         raise ValueError(
-            f"--loads-n: {len(loads)} loads for a fit of --order {args.order}: accepted at least {args.order}"
+            f"--loads: {len(loads)} loads for a fit of --order {args.order}: accepted at least {args.order}"
         )
     import tomllib
 

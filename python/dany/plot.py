@@ -41,7 +41,9 @@ def _hull(points: Sequence[Sequence[float]] | np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1], dtype=float)
 
 
-def support_polygon(log: Mapping[str, np.ndarray], row: int, min_force: float = 0.05) -> np.ndarray:
+def support_polygon(
+    log: Mapping[str, np.ndarray], row: int, min_force: float = 0.05, *, true_forces: bool = False
+) -> np.ndarray:
     """The support polygon at one log row: convex hull of the loaded sensors' points.
 
     Parameters
@@ -52,16 +54,20 @@ def support_polygon(log: Mapping[str, np.ndarray], row: int, min_force: float = 
         Row index.
     min_force : float
         A sensor reading above this, in [N], counts as in contact.
+    true_forces : bool
+        Judge the contacts by their true forces (``true_force/...``, without the sensors'
+        noise) instead of the readings.
 
     Returns
     -------
     ndarray, shape (k, 2)
         Hull vertices (x, y) in [m], counter-clockwise (k = 0 without contact).
     """
+    load = "true_force/" if true_forces else "force/"
     pts = [
         (log[f"sensor_x/{s}"][row], log[f"sensor_y/{s}"][row])
         for s in _names(log, "force/")
-        if log[f"force/{s}"][row] > min_force
+        if log[f"{load}{s}"][row] > min_force
     ]
     return _hull(pts)
 
@@ -158,18 +164,19 @@ def plot_run(
         ax.set_xlabel("time [s]")
         ax.set_ylabel("x [m]")
     else:
-        last: tuple[int, ...] | None = None
-        drawn = 0
-        for row in range(len(t)):
-            loaded = tuple(k for k, s in enumerate(sensors) if log[f"force/{s}"][row] > 0.05)
-            if loaded != last and loaded and drawn < 400:
-                poly = support_polygon(log, row)
-                if len(poly) >= 3:
-                    closed = np.vstack([poly, poly[:1]])
-                    ax.fill(closed[:, 0], closed[:, 1], color="0.85", ec="0.55", lw=0.5)
-                    drawn += 1
-                last = loaded
-        ax.fill([], [], color="0.85", ec="0.55", lw=0.5, label="support polygons")
+        # The contacts' true forces when logged (a noisy sensor would flicker in and out).
+        load = "true_force/" if all(f"true_force/{s}" in log for s in sensors) else "force/"
+        from matplotlib.collections import PolyCollection
+
+        forces = np.stack([log[f"{load}{s}"] for s in sensors], -1) > 0.05
+        # One polygon per change of the loaded contacts (at most 400), one artist.
+        changes = [0, *np.flatnonzero(np.any(forces[1:] != forces[:-1], axis=1)) + 1]
+        polys = []
+        for row in changes[:400]:
+            poly = support_polygon(log, int(row), true_forces=load == "true_force/")
+            if len(poly) >= 3:
+                polys.append(poly)
+        ax.add_collection(PolyCollection(polys, facecolor="0.85", edgecolor="0.55", lw=0.5, label="support polygons"))
         ax.plot(log["zmp_x"], log["zmp_y"], color="tab:green", lw=1.0, label="ZMP (sensors)")
         ax.plot(log["com_x"], log["com_y"], color="tab:red", lw=1.2, label="COM ground projection")
         if fall_time is not None:
@@ -177,6 +184,7 @@ def plot_run(
             k = min(k, len(t) - 1)
             ax.plot(log["com_x"][k], log["com_y"][k], "x", color="tab:red", ms=10, mew=2, label="fall")
         ax.set_aspect("equal", adjustable="datalim")
+        ax.locator_params(axis="x", nbins=6)
         ax.set_title("ZMP and COM over the support polygons (top view)")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
@@ -312,9 +320,9 @@ def animate_run(
     projection (cross), and the time. The side view spans the whole walk, or for a long walk
     follows the pelvis (its x axis is then relative to the view's left edge x0, given in the
     title). A log without link columns (an old one) shows the pelvis-to-feet lines only.
-    A GIF is drawn straight into a palette image with Pillow from the same scene (about
-    5 ms a frame; a matplotlib frame takes 35 ms even when blitted); an MP4 is rendered by
-    matplotlib through ffmpeg.
+    A GIF is drawn straight into a palette image with Pillow from the same scene (a few ms
+    a frame; a matplotlib frame takes 35 ms even when blitted; there the COM is a dot and
+    the ZMP a square); an MP4 is rendered by matplotlib through ffmpeg.
 
     Parameters
     ----------
@@ -534,7 +542,7 @@ def _save_gif(
     progress: Callable[[float], Any] | None,
 ) -> None:
     """Writes the animation's frames as a GIF drawn straight into a palette image with
-    Pillow (the same scene as the matplotlib figure, :func:`_scene`; about 2 ms a frame,
+    Pillow (the same scene as the matplotlib figure, :func:`_scene`; a few ms a frame,
     against 35 ms for a matplotlib frame even when blitted): the two views side by side,
     0.1 m grid lines, the title and a legend line."""
     from PIL import Image, ImageDraw, ImageFont
@@ -551,27 +559,36 @@ def _save_gif(
     size = (3 * pad + int(scale * (spans[1] + spans[0])), top + height + bottom)
     font = ImageFont.load_default()
 
+    panel = {i: (int(scale * spans[i]), height) for i in (1, 0)}
+
     def px(i: int, pts: np.ndarray) -> list[tuple[float, float]]:
-        x = origin[i] + scale * (pts[:, 0] - limits[i][0])
-        y = top + scale * (zlim[1] - pts[:, 1])
+        """Data [m] to the pixels of view i's own panel."""
+        x = scale * (pts[:, 0] - limits[i][0])
+        y = scale * (zlim[1] - pts[:, 1])
         return list(zip(x.tolist(), y.tolist()))
 
-    # The still part: the panels' grid lines, their titles and the legend.
+    def grid(d: Any, i: int) -> None:
+        lo, hi = limits[i]
+        for v in np.arange(np.ceil(lo / 0.1) * 0.1, hi, 0.1):
+            d.line(px(i, np.array([[v, zlim[0]], [v, zlim[1]]])), fill=index["grid"])
+        for v in np.arange(np.ceil(zlim[0] / 0.1) * 0.1, zlim[1], 0.1):
+            d.line(px(i, np.array([[lo, v], [hi, v]])), fill=index["grid"])
+
+    # The still part: the panels' titles and the legend (wrapped to the width).
+    legend = [
+        "blue/orange: left/right leg (filled sole: loaded)   green bar: support extent",
+        "red dot: COM (line: to its ground point)   green square: ZMP",
+    ]
+    probe = ImageDraw.Draw(Image.new("P", (1, 1)))
+    wide = int(max(probe.textlength(t, font=font) for t in legend)) + 2 * pad
+    size = (max(size[0], wide), size[1] + 12)
     still = Image.new("P", size, index["white"])
     still.putpalette(palette)
     d = ImageDraw.Draw(still)
     for i, name in ((1, "front view (y-z)"), (0, "side view (x-z)" + (", following the pelvis" if follow else ""))):
-        lo, hi = limits[i]
-        for v in np.arange(np.ceil(lo / 0.1) * 0.1, hi, 0.1):
-            (x0, y0), (x1, y1) = px(i, np.array([[v, zlim[0]], [v, zlim[1]]]))
-            d.line([(x0, y0), (x1, y1)], fill=index["grid"])
-        for v in np.arange(np.ceil(zlim[0] / 0.1) * 0.1, zlim[1], 0.1):
-            (x0, y0), (x1, y1) = px(i, np.array([[lo, v], [hi, v]]))
-            d.line([(x0, y0), (x1, y1)], fill=index["grid"])
         d.text((origin[i], top - 14), name + "; grid 0.1 m", fill=index["text"], font=font)
-    legend = "blue/orange: left/right leg (filled sole: loaded)   green bar: support extent   "
-    legend += "red dot: COM (line: to its ground point)   green square: ZMP"
-    d.text((pad, size[1] - bottom + 10), legend, fill=index["text"], font=font)
+    for k, t in enumerate(legend):
+        d.text((pad, top + height + 8 + 12 * k), t, fill=index["text"], font=font)
 
     def line(d: Any, i: int, pts: np.ndarray, colour: str, w: int) -> None:
         if len(pts) >= 2:
@@ -588,9 +605,13 @@ def _save_gif(
     for k, row in enumerate(rows):
         shapes, text = _scene(log, row, stage)
         im = still.copy()
-        d = ImageDraw.Draw(im)
         for i in (1, 0):
+            # Each view in its own panel: what leaves the view is cut at its edges.
+            view = Image.new("P", panel[i], index["white"])
+            view.putpalette(palette)
+            d = ImageDraw.Draw(view)
             d.polygon(px(i, shapes[(i, "ground")]), fill=index["ground"])
+            grid(d, i)
             line(d, i, shapes[(i, "floor")], "floor", 2)
             line(d, i, shapes[(i, "support")], "support", 6)
             if (i, "torso") in shapes and len(shapes[(i, "torso")]) >= 3:
@@ -606,7 +627,8 @@ def _save_gif(
             dot(d, i, shapes[(i, "com")], "com", 5)
             dot(d, i, shapes[(i, "com_ground")], "com", 2)
             dot(d, i, shapes[(i, "zmp")], "zmp", 4, square=True)
-        d.text((pad, 8), text, fill=index["text"], font=font)
+            im.paste(view, (origin[i], top))
+        ImageDraw.Draw(im).text((pad, 8), text, fill=index["text"], font=font)
         images.append(im)
         if progress is not None and (k % 10 == 9 or k == n - 1):
             progress((k + 1) / n)

@@ -1,10 +1,14 @@
 """Result objects: what the walks, the balance scenarios and a simulator run return.
 
-Each is a ``dict`` (so ``report["fell"]``, ``json.dumps(report)`` and ``dict(report)`` work
-as they always did) whose keys are also attributes with their units documented here
-(``report.fell``, ``report.distance`` [m]), with ``.to_dict()`` for a plain copy and,
-where the result carries a log, ``.plot()`` and ``.to_pandas()`` (the log as a table with
-a time index), as python-control's response objects do.
+The reports are ``dict`` objects (so ``report["fell"]``, ``json.dumps(report)`` and
+``dict(report)`` work as they always did) whose keys are also attributes with their units
+documented here (``report.fell``, ``report.distance`` [m]); a walk is a
+:class:`WalkResult`, a (report, log) pair. Each has ``.to_dict()`` for a plain copy (arrays
+as lists) and, where it carries a log, ``.plot()`` and ``.to_pandas()`` (the log as a
+table with a time index), as python-control's response objects do. ``dany.walk.walk``,
+``dany.balance``, ``dany.sim.Simulation.run``, ``dany.trajectory.gait_zmp`` and
+``dany.fuzzy.step_response`` return them; the functions of the compiled module
+``dany._dany`` return the plain dicts and tuples.
 
 >>> from dany.walk import walk
 >>> result = walk(steps=2)
@@ -22,7 +26,17 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["Result", "Log", "WalkReport", "WalkResult", "BalanceResult", "RunStats", "StepResponse", "GaitZmp"]
+__all__ = [
+    "Result",
+    "Log",
+    "WalkReport",
+    "WalkResult",
+    "BalanceResult",
+    "LimitResult",
+    "RunStats",
+    "StepResponse",
+    "GaitZmp",
+]
 
 
 def _plain(value: Any) -> Any:
@@ -39,7 +53,10 @@ def _plain(value: Any) -> Any:
 
 
 class Result(dict):  # type: ignore[type-arg]
-    """A result: a ``dict`` whose keys are also attributes."""
+    """A result: a ``dict`` whose keys are also attributes (read-only as attributes:
+    assign through the key)."""
+
+    __slots__ = ()
 
     def __getattr__(self, name: str) -> Any:
         try:
@@ -53,7 +70,8 @@ class Result(dict):  # type: ignore[type-arg]
         return [*super().__dir__(), *map(str, self)]
 
     def to_dict(self) -> dict[str, Any]:
-        """A plain, JSON-ready copy (arrays as lists).
+        """A plain copy, arrays as lists (NaN and infinity stay floats: ``json.dumps``
+        writes them as ``NaN`` and ``Infinity`` unless told ``allow_nan=False``).
 
         Returns
         -------
@@ -77,6 +95,8 @@ class Log(dict):  # type: ignore[type-arg]
     ``force/<sensor>`` [N], ``q/<joint>`` [rad], ...).
     """
 
+    __slots__ = ()
+
     @property
     def time(self) -> np.ndarray:
         """The logged instants [s]."""
@@ -98,7 +118,7 @@ class Log(dict):  # type: ignore[type-arg]
         return pd.DataFrame(columns, index=pd.Index(self.time, name="time"))
 
     def to_dict(self) -> dict[str, list[float]]:
-        """A plain, JSON-ready copy (arrays as lists).
+        """A plain copy, arrays as lists (a ZMP without load is NaN).
 
         Returns
         -------
@@ -191,6 +211,8 @@ class WalkReport(Result):
     real_time_factor : float
         Simulated time over wall time [-].
     """
+
+    __slots__ = ()
 
     steps: int
     planned_steps: int
@@ -307,6 +329,8 @@ class BalanceResult(Result):
         The run's log, when asked for (``log=True``).
     """
 
+    __slots__ = ()
+
     def plot(self, **kwargs: Any) -> Any:
         """The run's summary figure (:func:`dany.plot.plot_run`); needs ``log=True``.
 
@@ -323,6 +347,8 @@ class BalanceResult(Result):
         if "log" not in self:
             raise ValueError("plot needs the run's log: call the scenario with log=True")
         kwargs.setdefault("title", f"{self['law']}: " + ("fell" if self["fell"] else "no fall"))
+        if self["fell"]:
+            kwargs.setdefault("fall_time", self["time"])
         return Log(self["log"]).plot(**kwargs)
 
     def to_pandas(self) -> Any:
@@ -336,6 +362,29 @@ class BalanceResult(Result):
         if "log" not in self:
             raise ValueError("to_pandas needs the run's log: call the scenario with log=True")
         return Log(self["log"]).to_pandas()
+
+
+class LimitResult(Result):
+    """The largest tilt, tilt rate or push a balance law survives (:func:`dany.balance.balance_limit`,
+    a bisection).
+
+    Attributes
+    ----------
+    law : str
+        The balance law.
+    what : str
+        What was searched: "tilt" [rad], "rate" [rad/s], "push" or "push-" [N s], "vertical" [rad].
+    survived : float
+        The largest value found survived (in the unit of ``what``).
+    fell : float
+        The smallest value found to fall.
+    survived_low, fell_high : bool
+        Whether the search's lower bound was survived, and its upper bound fell.
+    runs : int
+        Simulations run.
+    """
+
+    __slots__ = ()
 
 
 class RunStats(Result):
@@ -354,6 +403,8 @@ class RunStats(Result):
     fell : bool
         Whether the robot fell.
     """
+
+    __slots__ = ()
 
 
 class StepResponse(Result):
@@ -374,6 +425,8 @@ class StepResponse(Result):
         The fuzzy PD's ``ge`` [1/m], ``gr`` [s/m], ``gu`` [rad per tick], ``theta``,
         ``inc``, the PI's ``pi_ki`` and the period ``dt`` [s].
     """
+
+    __slots__ = ()
 
     def plot(self, ax: Any = None) -> Any:
         """ZMP error [mm] and roll command [rad] against time, the plant and the gains in
@@ -420,7 +473,9 @@ class GaitZmp(Result):
         Its margin in the support polygon of the planned soles [m] (positive inside).
     """
 
-    def inside_share(self, min_margin: float = 0.002) -> float:
+    __slots__ = ()
+
+    def share_inside(self, min_margin: float = 0.002) -> float:
         """The share of the samples with the ZMP at least `min_margin` inside.
 
         Parameters
@@ -431,7 +486,7 @@ class GaitZmp(Result):
         Returns
         -------
         float
-            The share, in [0, 1] [-].
+            The share [-], in 0..1.
         """
         return float(np.mean(np.asarray(self["margin"]) >= min_margin))
 
@@ -460,7 +515,7 @@ class GaitZmp(Result):
         ax[0].set_ylabel("planned ZMP [m]")
         ax[0].legend(fontsize="small")
         ax[0].set_title(
-            f"Planned multibody ZMP [4.5]-[4.6]: {100 * self.inside_share(min_margin):.1f} % of the samples "
+            f"Planned multibody ZMP [4.5]-[4.6]: {100 * self.share_inside(min_margin):.1f} % of the samples "
             f"at least {1e3 * min_margin:g} mm inside"
         )
         ax[1].plot(t, 1e3 * m, color="tab:purple", label="margin")

@@ -34,11 +34,14 @@ choose_gait(candidates, base=None, *, geometry=None, model=None, dt=0.01, ...)
     rejected ones with the reason.
 gait_zmp(gait, *, geometry=None, model=None, dt=0.01, ...)
     The multibody ZMP [4.5]-[4.6] of a gait and its support-polygon margin [m], as a
-    :class:`dany.results.GaitZmp` (``.plot()``, ``.inside_share()``, ``.to_pandas()``).
+    :class:`dany.results.GaitZmp` (``.plot()``, ``.share_inside()``, ``.to_pandas()``).
 """
 
+from __future__ import annotations
+
 import functools
-from typing import Any
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 from dany import _dany
 from dany._dany import (
@@ -53,13 +56,22 @@ from dany._dany import (
 )
 from dany.results import GaitZmp
 
+if TYPE_CHECKING:
+    from typing_extensions import ParamSpec
 
-@functools.wraps(_dany.gait_zmp)
-def gait_zmp(*args: Any, **kwargs: Any) -> GaitZmp:
-    return GaitZmp(_dany.gait_zmp(*args, **kwargs))
+    P = ParamSpec("P")
 
 
-gait_zmp.__module__ = __name__
+def _returning_zmp(f: Callable[P, dict[str, Any]]) -> Callable[P, GaitZmp]:
+    @functools.wraps(f)
+    def run(*args: P.args, **kwargs: P.kwargs) -> GaitZmp:
+        return GaitZmp(f(*args, **kwargs))
+
+    run.__module__ = __name__
+    return run
+
+
+gait_zmp = _returning_zmp(_dany.gait_zmp)
 
 PHASE_DOUBLE_SUPPORT = 0
 """Phase code: both feet on the ground."""

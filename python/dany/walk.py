@@ -36,20 +36,32 @@ Examples
 from __future__ import annotations
 
 import functools
-from typing import Any
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 from dany import _dany
 from dany._dany import walk_choose, walk_push_limit
 from dany.results import Log, WalkReport, WalkResult
 
+if TYPE_CHECKING:
+    from typing_extensions import ParamSpec
 
-@functools.wraps(_dany.walk)
-def walk(**kwargs: Any) -> WalkResult:
-    report, log = _dany.walk(**kwargs)
-    return WalkResult(WalkReport(report), Log(log))
+    P = ParamSpec("P")
 
 
-walk.__module__ = __name__
+def _returning_result(f: Callable[P, tuple[dict[str, Any], dict[str, Any]]]) -> Callable[P, WalkResult]:
+    """`f` (the compiled walk, its docs and signature kept) returning a :class:`WalkResult`."""
+
+    @functools.wraps(f)
+    def run(*args: P.args, **kwargs: P.kwargs) -> WalkResult:
+        report, log = f(*args, **kwargs)
+        return WalkResult(WalkReport(report), Log(log))
+
+    run.__module__ = __name__
+    return run
+
+
+walk = _returning_result(_dany.walk)
 
 __all__ = ["walk", "walk_choose", "walk_push_limit", "summary_lines"]
 

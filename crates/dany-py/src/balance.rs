@@ -202,6 +202,14 @@ fn report_dict<'py>(
 ///     (a bus and a servo's processing), rounded to whole physics steps.
 /// log : bool
 ///     Also return the run's log (dict of numpy arrays) under "log".
+///
+/// Returns
+/// -------
+/// dict
+///     ``law``, ``fell``, ``time`` [s] (of the fall, or the end), ``duration`` [s],
+///     ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``min_margin_mm``, ``inside_share``
+///     [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor`` (and ``log``);
+///     ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
 #[pyfunction]
 #[pyo3(signature = (law, *, angle, ramp=1.0, hold=1.0, settle=0.5, axis="x", gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[pyo3(
@@ -333,6 +341,14 @@ fn balance_tilt<'py>(
 ///     (a bus and a servo's processing), rounded to whole physics steps.
 /// log : bool
 ///     Also return the run's log (dict of numpy arrays) under "log".
+///
+/// Returns
+/// -------
+/// dict
+///     ``law``, ``fell``, ``time`` [s] (of the fall, or the end), ``duration`` [s],
+///     ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``min_margin_mm``, ``inside_share``
+///     [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor`` (and ``log``);
+///     ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
 #[pyfunction]
 #[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[pyo3(
@@ -464,6 +480,13 @@ fn balance_push<'py>(
 /// servo_delay : float
 ///     Delay between a target and its arrival at the servos in [s], in [0, 0.5]
 ///     (a bus and a servo's processing), rounded to whole physics steps.
+///
+/// Returns
+/// -------
+/// dict
+///     ``law``, ``what``, ``survived`` and ``fell`` (the largest value survived and the
+///     smallest that fell, in the unit of ``what``), ``survived_low``, ``fell_high``,
+///     ``runs``; ``dany.balance`` returns it as a ``dany.results.LimitResult``.
 #[pyfunction]
 #[pyo3(signature = (law, what, *, low, high, tol, angle=0.17453292519943295, ramp=1.0, hold=1.0, settle=0.5, duration=0.05, max_torso_tilt=0.05235987755982988, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0))]
 #[pyo3(

@@ -771,7 +771,9 @@ fn choose_gait<'py>(
 /// Returns
 /// -------
 /// dict of str to ndarray
-///     ``t`` (T,) [s], ``zmp`` (T, 2) [m], ``margin`` (T,) [m] (positive inside).
+///     ``t`` (T,) [s], ``zmp`` (T, 2) [m], ``margin`` (T,) [m] (positive inside);
+///     ``dany.trajectory.gait_zmp`` returns it as a ``dany.results.GaitZmp``
+///     (``plot()``, ``share_inside()``, ``to_pandas()``).
 #[pyfunction]
 #[pyo3(signature = (gait, *, geometry=None, model=None, dt=0.01, foot_length=0.10, foot_width=0.06))]
 fn gait_zmp<'py>(
