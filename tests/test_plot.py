@@ -166,3 +166,11 @@ def test_the_gif_frames_show_the_robot_where_the_log_has_it(tmp_path: Path) -> N
 
     moved = com_column(hi) - com_column(lo)
     assert moved / px_per_m == pytest.approx(com_y[hi] - com_y[lo], abs=0.003)
+
+
+def test_a_gif_without_the_matplotlib_figure(tmp_path: Path, standing: Simulation) -> None:
+    log = {k: v[:20] for k, v in standing.log().items()}
+    assert animate_run(log, path=str(tmp_path / "run.gif"), fps=10, every=4, figure=False) is None
+    assert _gif_frames(tmp_path / "run.gif") == 5
+    with pytest.raises(ValueError, match="gif"):
+        animate_run(log, path=str(tmp_path / "run.mp4"), figure=False)

@@ -536,11 +536,10 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             if bar is not None:
                 print(f"writing {out / 'walk.gif'} ...", file=sys.stderr, flush=True)
             try:
-                anim = animate_run(log, path=str(out / "walk.gif"), fps=args.fps, every=every, progress=bar)
+                animate_run(log, path=str(out / "walk.gif"), fps=args.fps, every=every, progress=bar, figure=False)
             finally:
                 if bar is not None:
                     bar.close()
-            plt.close(anim._fig)
             plots.append(str(out / "walk.gif"))
     if args.log:
         from dany.sim import save_log

@@ -309,6 +309,7 @@ def animate_run(
     fps: int = 25,
     every: int = 1,
     progress: Callable[[float], Any] | None = None,
+    figure: bool = True,
 ) -> Any:
     """An animation of a run from its log: the robot as a stick figure in a front (y-z) and
     a side (x-z) view.
@@ -336,16 +337,15 @@ def animate_run(
         Use every `every`-th log row [-].
     progress : callable, optional
         Called with the fraction of the GIF's frames written, in [-] (0..1).
+    figure : bool
+        Also build the matplotlib animation (the default); False with a ``.gif`` path
+        only writes the file (0.3 s less) and returns None.
 
     Returns
     -------
-    matplotlib.animation.FuncAnimation
+    matplotlib.animation.FuncAnimation or None
         The animation (its figure is ``anim._fig``), one frame per used row.
     """
-    import matplotlib.pyplot as plt
-    from matplotlib import animation
-    from matplotlib.patches import Polygon
-
     rows = list(range(0, len(log["time"]), max(1, every)))
     frames = link_frames(log)
     names = list(frames)
@@ -354,6 +354,17 @@ def animate_run(
     sole = _box_corners(SOLE_BOX)
     (ylim, zlim, xspan, width) = _view_limits(log, frames, rows)
     follow = xspan[1] - xspan[0] > width + 0.05
+    limits = {1: ylim, 0: (0.0, width) if follow else xspan}
+    stage = _Stage(frames, legs, torso, sole, limits, zlim, xspan, width, follow)
+    if not figure:
+        if path is None or not path.endswith(".gif"):
+            raise ValueError("figure=False needs a .gif path (the file is all it makes)")
+        _save_gif(log, rows, stage, path, fps, progress)
+        return None
+
+    import matplotlib.pyplot as plt
+    from matplotlib import animation
+    from matplotlib.patches import Polygon
 
     fig, (front, side) = plt.subplots(
         1,
@@ -397,9 +408,6 @@ def animate_run(
     fig.legend(handles, labels, fontsize="small", loc="lower center", ncol=len(labels), frameon=False)
     title = fig.suptitle("", fontsize="large")
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
-
-    limits = {1: ylim, 0: (0.0, width) if follow else xspan}
-    stage = _Stage(frames, legs, torso, sole, limits, zlim, xspan, width, follow)
 
     def draw(k: int) -> list[Any]:
         shapes, text = _scene(log, rows[k], stage)

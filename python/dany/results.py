@@ -6,9 +6,10 @@ documented here (``report.fell``, ``report.distance`` [m]); a walk is a
 :class:`WalkResult`, a (report, log) pair. Each has ``.to_dict()`` for a plain copy (arrays
 as lists) and, where it carries a log, ``.plot()`` and ``.to_pandas()`` (the log as a
 table with a time index), as python-control's response objects do. ``dany.walk.walk``,
-``dany.balance``, ``dany.sim.Simulation.run``, ``dany.trajectory.gait_zmp`` and
-``dany.fuzzy.step_response`` return them; the functions of the compiled module
-``dany._dany`` return the plain dicts and tuples.
+``dany.walk_sagittal.walk_sagittal``, ``dany.balance``, ``dany.sim.Simulation.run``,
+``dany.trajectory.gait_zmp`` and ``dany.fuzzy.step_response`` return them; the functions
+of the compiled module ``dany._dany`` (and ``walk_choose``, ``walk_push_limit``) return
+plain dicts and tuples.
 
 >>> from dany.walk import walk
 >>> result = walk(steps=2)

@@ -14,13 +14,16 @@ Units are SI: [m], [s], [rad].
 Examples
 --------
 >>> from dany.walk_sagittal import walk_sagittal
->>> report, log = walk_sagittal(steps=2)
+>>> report, log = walk_sagittal(steps=2)    # a WalkResult, as dany.walk.walk
 >>> report["fell"], report["steps"]
 (False, 2)
 """
 
 from __future__ import annotations
 
-from dany._dany import walk_sagittal
+from dany import _dany
+from dany.walk import _returning_result
+
+walk_sagittal = _returning_result(_dany.walk_sagittal)
 
 __all__ = ["walk_sagittal"]
