@@ -922,7 +922,12 @@ impl Controller for WalkController {
         let t = self.gait_time(input.time);
         let s = self.plan.sample(t.max(0.0));
         let lead = self.params.target_lead;
-        let mut ahead = self.plan.sample((t + lead).max(0.0));
+        // The plan `lead` ahead (the same sample without a lead: not sampled twice).
+        let mut ahead = if lead > 0.0 {
+            self.plan.sample((t + lead).max(0.0))
+        } else {
+            s
+        };
         let as_planned = ahead;
         self.condition(input);
         if let Some(fc) = self.params.force_control
@@ -1696,21 +1701,41 @@ impl WalkPush {
             return Self::mid_single_support(impulse, direction, step, &params.gait);
         };
         p.validate()?;
-        if step >= p.steps {
+        let start = p.t_start + step as f64 * p.step_time;
+        Self::centred(
+            impulse,
+            direction,
+            step,
+            p.steps,
+            start,
+            p.step_time - p.double_support,
+        )
+    }
+
+    /// A 50 ms push centred in the single support of step `step` of `steps`, which
+    /// lifts at gait time `start` and stands on one foot for `single` \[s\].
+    fn centred(
+        impulse: f64,
+        direction: PushDirection,
+        step: usize,
+        steps: usize,
+        start: f64,
+        single: f64,
+    ) -> Result<Self> {
+        if step >= steps {
             return Err(dany_core::Error::OutOfRange {
                 parameter: "push step",
                 value: step as f64,
-                accepted: dany_core::Interval::closed(0.0, p.steps as f64 - 1.0),
+                accepted: dany_core::Interval::closed(0.0, steps as f64 - 1.0),
             }
             .into());
         }
         let duration = 0.05;
-        let single = p.step_time - p.double_support;
         Ok(Self {
             impulse,
             direction,
             duration,
-            at: p.t_start + step as f64 * p.step_time + 0.5 * single - 0.5 * duration,
+            at: start + 0.5 * single - 0.5 * duration,
         })
     }
 
@@ -1726,21 +1751,14 @@ impl WalkPush {
         gait: &GaitParams,
     ) -> Result<Self> {
         let g = Gait::new(*gait)?;
-        if step >= gait.steps {
-            return Err(dany_core::Error::OutOfRange {
-                parameter: "push step",
-                value: step as f64,
-                accepted: dany_core::Interval::closed(0.0, gait.steps as f64 - 1.0),
-            }
-            .into());
-        }
-        let duration = 0.05;
-        Ok(Self {
+        Self::centred(
             impulse,
             direction,
-            duration,
-            at: g.step_start(step) + 0.5 * gait.t_s - 0.5 * duration,
-        })
+            step,
+            gait.steps,
+            g.step_start(step),
+            gait.t_s,
+        )
     }
 
     /// Checks the push: impulse >= 0, duration > 0, start >= 0 (all finite), and a finite
