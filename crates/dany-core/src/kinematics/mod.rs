@@ -3,6 +3,8 @@
 //! - [`leg`]: [`LegGeometry`] (hip roll, hip pitch, knee, ankle pitch, ankle roll),
 //!   forward and inverse kinematics of the sole;
 //! - [`mass`]: [`BipedMassModel`], the link centres of mass for a pose;
+//! - [`state`]: the centre of mass's position and velocity from the encoders and the
+//!   IMU, and its capture point (beyond the chapter);
 //! - `gait_angles` (feature `alloc`): joint-angle trajectories of a
 //!   [`Gait`], and link COMs of a gait at any instant.
 
@@ -10,6 +12,7 @@
 pub mod gait_angles;
 pub mod leg;
 pub mod mass;
+pub mod state;
 
 #[cfg(feature = "alloc")]
 pub use gait_angles::{JointTrajectory, gait_joint_angles};
@@ -18,6 +21,9 @@ pub use leg::{
     LegPoints, Side, rot_x, rot_y,
 };
 pub use mass::{BipedMassModel, LINKS};
+pub use state::{
+    capture_point, com_from_stance, com_velocity_from_stance, natural_frequency, orientation,
+};
 
 use crate::error::Result;
 use crate::trajectory::Gait;
