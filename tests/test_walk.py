@@ -102,6 +102,10 @@ def test_out_of_range_feed_forward_rejected(v: float) -> None:
 
 def test_choose_reports_every_candidate() -> None:
     res = walk_choose([{}, {"t_s": 5.0}, {"step_length": 0.05}], steps=2, settle=0.3)
+    # A WalkChoice: attributes, the chosen one at hand, the reports as WalkReports.
+    assert res.best is res.results[res.chosen] and res.best.rejected is None
+    assert res.best.report.worst_margin == res["results"][res.chosen]["report"]["worst_margin"]
+    assert "WalkReport" in repr(res.best.report)
     assert len(res["results"]) == 3
     k = res["chosen"]
     assert k is not None and res["results"][k]["rejected"] is None
@@ -192,6 +196,7 @@ def test_push_limit_loop_not_weaker_than_open_loop() -> None:
     kw = dict(steps=3, push_step=1, push_direction="right", high=0.8, tol=0.02)
     on = walk_push_limit(balance=True, **kw)
     off = walk_push_limit(balance=False, **kw)
+    assert on.survived_low and on.fell_high and on.pattern == "cubic"
     assert on["survived_low"] and on["fell_high"]
     assert on["survived"] >= off["survived"] - 0.02
     assert 0.1 < on["survived"] < 0.8

@@ -63,7 +63,6 @@ def test_backward_and_sideways() -> None:
         ({"pattern": "preview", "step_length": 0.2}, "step_length"),
         ({"pattern": "preview", "direction": "up"}, "direction"),
         ({"pattern": "preview", "steps": -1}, "steps"),
-        ({"pattern": "preview", "push_impulse": 0.1}, "push_impulse"),
         ({"speed": 0.05}, "preview"),
         ({"direction": "left"}, "preview"),
         ({"pattern": "preview", "direction": "left", "step_length": 0.06}, "sideways"),
@@ -89,10 +88,40 @@ def test_cli_preview_walk(tmp_path, capsys) -> None:
     [
         ["--gait", "preview", "--period", "1"],
         ["--gait", "preview", "--dim", "sagittal"],
-        ["--gait", "preview", "--push-step", "3"],
         ["--speed", "0.1"],
     ],
 )
 def test_cli_refuses_flags_of_the_other_pattern(flags: list[str], capsys) -> None:
     assert cli.main(["walk", "--no-plots", *flags]) == 2
     assert "preview" in capsys.readouterr().err
+
+
+def test_a_push_on_the_preview_walk_at_mid_single_support() -> None:
+    small, _ = walk(pattern="preview", steps=5, push_impulse=0.1, push_step=2, push_direction="right")
+    big, _ = walk(pattern="preview", steps=5, push_impulse=0.6, push_step=2, push_direction="right")
+    assert not small.fell and big.fell
+    # Mid single support of step 2: t_start + 2T + (T - T_d) / 2 - 25 ms = 1.5 + 1.0 + 0.2 - 0.025.
+    assert small.push_time == pytest.approx(2.675)
+
+
+def test_the_push_limit_of_the_preview_walk_in_impulse_and_velocity() -> None:
+    from dany.results import WalkPushLimit
+    from dany.walk import walk_push_limit
+
+    lim = walk_push_limit(pattern="preview", steps=5, push_step=2, push_direction="backward", high=0.8, tol=0.02)
+    assert isinstance(lim, WalkPushLimit) and lim.pattern == "preview" and not lim.balance
+    assert lim.survived_low and lim.fell_high
+    # Measured 0.40 N s (as the 20-step walk pushed at step 10).
+    assert 0.3 < lim.survived < 0.5
+    # The robot weighs 1.5 kg: the velocity the push gives it.
+    assert lim.survived_delta_v == pytest.approx(lim.survived / 1.5)
+    with pytest.raises(dany.DanyError, match="speed"):
+        walk_push_limit(speed=0.1)
+
+
+def test_cli_push_limit_of_the_preview_walk(capsys) -> None:
+    args = ["walk", "--gait", "preview", "--push-limit", "--push-direction", "backward", "--steps", "5", "--json"]
+    assert cli.main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["balance_off"]["pattern"] == "preview" and out["balance_on"]["balance"]
+    assert out["balance_off"]["survived"] > 0.3

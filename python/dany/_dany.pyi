@@ -2133,8 +2133,7 @@ def walk(
         on the cart-table model, with the planned ground force in the feed-forward, the
         targets 40 ms ahead and foot force control from the sensors (20 steps of 0.04 m
         at 0.08 m/s by default; ``steps`` and ``step_length`` apply, the ``gait``
-        overrides do not; the lateral fuzzy PD runs only with ``balance=True``; no
-        pushes).
+        overrides do not; the lateral fuzzy PD runs only with ``balance=True``).
     speed : float, optional
         Preview walk only: mean speed in [m/s] (> 0; the step time is step_length /
         speed, in [0.2, 5] s); default 0.08.
@@ -2227,7 +2226,7 @@ def walk_choose(
 def walk_push_limit(
     *,
     steps: int = 5,
-    balance: bool = True,
+    balance: bool | None = None,
     push_step: int = 2,
     push_time: float | None = None,
     push_direction: str = "left",
@@ -2240,15 +2239,17 @@ def walk_push_limit(
     slope: float = 0.0,
     slope_axis: str = "x",
     seed: int = 0,
+    pattern: str = "cubic",
+    speed: float | None = None,
 ) -> dict[str, Any]:
-    """The largest push survived while walking (issue 5), by bisection of the impulse.
+    """The largest push survived while walking, by bisection of the impulse.
 
     Parameters
     ----------
     steps : int
         Steps of each trial walk.
-    balance : bool
-        Run the balance loop.
+    balance : bool, optional
+        Run the balance loop (default: on for the cubic gait, off for the preview walk).
     push_step : int
         Step whose mid single support is pushed (when ``push_time`` is None).
     push_time : float, optional
@@ -2273,12 +2274,19 @@ def walk_push_limit(
         "x" or "y".
     seed : int
         Sensor-noise seed.
+    pattern : str
+        "cubic" (the chapter's gait, default) or "preview" (the dynamic walk; its lateral
+        fuzzy PD runs only with ``balance=True``, which defaults to off for it).
+    speed : float, optional
+        Preview walk only: mean speed in [m/s] (default 0.08).
 
     Returns
     -------
     dict
-        ``survived`` and ``fell`` [N s], ``survived_low``, ``fell_high``, ``runs``,
-        ``push_time`` [s], ``balance``.
+        ``survived`` and ``fell`` [N s], ``survived_delta_v`` and ``fell_delta_v`` (the
+        impulses over the robot's mass, the velocity the push gives it) [m/s],
+        ``survived_low``, ``fell_high``, ``runs``, ``push_time`` [s], ``balance``,
+        ``pattern``.
     """
 
 # --- end walk ---

@@ -350,11 +350,6 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             for flag, used in (
                 ("--dim sagittal", args.dim == "sagittal"),
                 ("--choose", args.choose),
-                ("--push-limit", args.push_limit),
-                ("--push", args.push_ns != 0.0),
-                ("--push-time", args.push_time_s is not None),
-                ("--push-step", args.push_step is not None),
-                ("--push-direction", args.push_direction != "left"),
                 ("--period", args.period is not None),
                 ("--lateral-shift", args.lateral_shift is not None),
                 ("--hip-height", args.hip_height is not None),
@@ -420,8 +415,9 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
         for on in (True, False):
             if not args.json:
                 state = "on" if on else "off"
+                walk_name = "the preview walk" if preview else "the cubic gait"
                 print(
-                    f"searching the largest {args.push_direction} push, balance {state} ...",
+                    f"searching the largest {args.push_direction} push on {walk_name}, balance {state} ...",
                     file=sys.stderr,
                     flush=True,
                 )
@@ -429,6 +425,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             rows["balance_on" if on else "balance_off"] = walk_push_limit(
                 steps=min(args.steps, push_step + 3),
                 balance=on,
+                pattern="preview" if preview else "cubic",
+                speed=args.speed,
                 push_step=push_step,
                 push_time=args.push_time_s,
                 push_direction=args.push_direction,
@@ -1111,7 +1109,8 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument(
         "--push-limit",
         action="store_true",
-        help="instead of walking, search the largest push survived [N s] with the balance loop on and off",
+        help="instead of walking, search the largest push survived [N s] (and the velocity it gives the robot, "
+        "[m/s]) with the balance loop on and off, on either gait (--gait preview: the dynamic walk)",
     )
     w.add_argument(
         "--choose",

@@ -388,6 +388,82 @@ class LimitResult(Result):
     __slots__ = ()
 
 
+class WalkPushLimit(Result):
+    """The largest push a walk survives (:func:`dany.walk.walk_push_limit`, a bisection of
+    the impulse of a push on the torso at a fixed phase of the gait).
+
+    Attributes
+    ----------
+    survived : float
+        The largest impulse found survived [N s].
+    fell : float
+        The smallest impulse found to fall [N s].
+    survived_delta_v, fell_delta_v : float
+        The same over the robot's mass: the velocity the push gives it [m/s].
+    survived_low, fell_high : bool
+        Whether the search's lower bound was survived, and its upper bound fell.
+    runs : int
+        Walks run.
+    push_time : float
+        Start of the push in gait time [s].
+    balance : bool
+        Whether the balance loop ran.
+    pattern : str
+        The walk: "cubic" (the chapter's gait) or "preview" (the dynamic walk).
+    """
+
+    __slots__ = ()
+
+    survived: float
+    fell: float
+    survived_delta_v: float
+    runs: int
+
+
+class WalkCandidate(Result):
+    """One candidate gait of :func:`dany.walk.walk_choose`.
+
+    Attributes
+    ----------
+    index : int
+        Its place in the candidate list.
+    candidate : dict
+        The gait overrides it was given.
+    report : WalkReport or None
+        Its walk (None if the gait is invalid).
+    rejected : str or None
+        Why it lost (None for the chosen one).
+    """
+
+    __slots__ = ()
+
+    index: int
+    report: WalkReport | None
+    rejected: str | None
+
+
+class WalkChoice(Result):
+    """The choice of the gait in the loop (:func:`dany.walk.walk_choose`, section 5.6 step 3).
+
+    Attributes
+    ----------
+    chosen : int or None
+        Index of the chosen candidate (None if every one was rejected).
+    results : list of WalkCandidate
+        Every candidate with its walk and why it lost.
+    """
+
+    __slots__ = ()
+
+    chosen: int | None
+    results: list[WalkCandidate]
+
+    @property
+    def best(self) -> WalkCandidate | None:
+        """The chosen candidate (None if every one was rejected)."""
+        return None if self.chosen is None else self.results[self.chosen]
+
+
 class RunStats(Result):
     """What :meth:`dany.sim.Simulation.run` did.
 

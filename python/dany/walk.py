@@ -20,7 +20,9 @@ Robustness (issue 5): :func:`walk` takes sensor noise (``noise_std`` [N]), dead 
 (``dead_sensors``, by name), a push on the torso (``push_impulse`` [N s], ``push_time`` [s]
 or ``push_step``, ``push_direction``), a fixed slope (``slope`` [rad] about ``slope_axis``)
 or a slowly tilting floor (``tilt`` [rad] at ``tilt_rate`` [rad/s]);
-:func:`walk_push_limit` finds the largest push survived at a fixed phase of the gait.
+:func:`walk_push_limit` finds the largest push survived at a fixed phase of the gait, on
+either walk (``pattern="cubic"`` or ``"preview"``), as an impulse [N s] and as the velocity
+it gives the robot [m/s].
 
 Units are SI: [m], [s], [rad].
 
@@ -40,13 +42,15 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from dany import _dany
-from dany._dany import walk_choose, walk_push_limit
-from dany.results import Log, WalkReport, WalkResult
+from dany.results import Log, WalkCandidate, WalkChoice, WalkPushLimit, WalkReport, WalkResult
 
 if TYPE_CHECKING:
+    from typing import TypeVar
+
     from typing_extensions import ParamSpec
 
     P = ParamSpec("P")
+    R = TypeVar("R")
 
 
 def _returning_result(f: Callable[P, tuple[dict[str, Any], dict[str, Any]]]) -> Callable[P, WalkResult]:
@@ -62,6 +66,26 @@ def _returning_result(f: Callable[P, tuple[dict[str, Any], dict[str, Any]]]) -> 
 
 
 walk = _returning_result(_dany.walk)
+
+
+def _returning(f: Callable[P, dict[str, Any]], wrap: Callable[[dict[str, Any]], R]) -> Callable[P, R]:
+    """`f` (compiled, its docs and signature kept) with its dict wrapped by `wrap`."""
+
+    @functools.wraps(f)
+    def run(*args: P.args, **kwargs: P.kwargs) -> R:
+        return wrap(f(*args, **kwargs))
+
+    run.__module__ = __name__
+    return run
+
+
+def _choice(d: dict[str, Any]) -> WalkChoice:
+    results = [WalkCandidate(r, report=None if r["report"] is None else WalkReport(r["report"])) for r in d["results"]]
+    return WalkChoice(d, results=results)
+
+
+walk_push_limit = _returning(_dany.walk_push_limit, WalkPushLimit)
+walk_choose = _returning(_dany.walk_choose, _choice)
 
 __all__ = ["walk", "walk_choose", "walk_push_limit", "summary_lines"]
 

@@ -204,7 +204,7 @@ fn walk_push(
     duration: f64,
 ) -> PyResult<Option<WalkPush>> {
     let direction = PushDirection::named(direction).py()?;
-    let mut p = WalkPush::mid_single_support(impulse, direction, step, &params.gait).py()?;
+    let mut p = WalkPush::at_mid_single_support(impulse, direction, step, params).py()?;
     p.duration = duration;
     if let Some(t) = time {
         p.at = t;
@@ -433,8 +433,7 @@ fn walk_setup(
 ///     on the cart-table model, with the planned ground force in the feed-forward, the
 ///     targets 40 ms ahead and foot force control from the sensors (20 steps of 0.04 m
 ///     at 0.08 m/s by default; ``steps`` and ``step_length`` apply, the ``gait``
-///     overrides do not; the lateral fuzzy PD runs only with ``balance=True``; no
-///     pushes).
+///     overrides do not; the lateral fuzzy PD runs only with ``balance=True``).
 /// speed : float, optional
 ///     Preview walk only: mean speed in [m/s] (> 0; the step time is step_length /
 ///     speed, in [0.2, 5] s); default 0.08.
@@ -550,11 +549,6 @@ fn walk<'py>(
                 ));
             }
             preview_walk(&mut params, steps, step_length, speed, direction, balance)?;
-            if push_impulse != 0.0 {
-                return Err(DanyError::new_err(
-                    "push_impulse: pushes are scheduled on the cubic gait's steps (pattern=\"cubic\")",
-                ));
-            }
         }
         other => {
             return Err(DanyError::new_err(format!(
@@ -564,7 +558,10 @@ fn walk<'py>(
         }
     }
     let push = if push_impulse != 0.0 {
-        let steps = params.gait.steps;
+        let steps = match params.pattern {
+            WalkPattern::Cubic => params.gait.steps,
+            WalkPattern::Preview(g) => g.steps,
+        };
         // Default: step 2, or the last one of a shorter walk; a step asked for must exist
         // (with `push_time` given the step is not used).
         let last = steps.saturating_sub(1);
@@ -803,14 +800,14 @@ fn walk_choose<'py>(
     Ok(out)
 }
 
-/// The largest push survived while walking (issue 5), by bisection of the impulse.
+/// The largest push survived while walking, by bisection of the impulse.
 ///
 /// Parameters
 /// ----------
 /// steps : int
 ///     Steps of each trial walk.
-/// balance : bool
-///     Run the balance loop.
+/// balance : bool, optional
+///     Run the balance loop (default: on for the cubic gait, off for the preview walk).
 /// push_step : int
 ///     Step whose mid single support is pushed (when ``push_time`` is None).
 /// push_time : float, optional
@@ -835,21 +832,28 @@ fn walk_choose<'py>(
 ///     "x" or "y".
 /// seed : int
 ///     Sensor-noise seed.
+/// pattern : str
+///     "cubic" (the chapter's gait, default) or "preview" (the dynamic walk; its lateral
+///     fuzzy PD runs only with ``balance=True``, which defaults to off for it).
+/// speed : float, optional
+///     Preview walk only: mean speed in [m/s] (default 0.08).
 ///
 /// Returns
 /// -------
 /// dict
-///     ``survived`` and ``fell`` [N s], ``survived_low``, ``fell_high``, ``runs``,
-///     ``push_time`` [s], ``balance``.
+///     ``survived`` and ``fell`` [N s], ``survived_delta_v`` and ``fell_delta_v`` (the
+///     impulses over the robot's mass, the velocity the push gives it) [m/s],
+///     ``survived_low``, ``fell_high``, ``runs``, ``push_time`` [s], ``balance``,
+///     ``pattern``.
 #[pyfunction]
-#[pyo3(signature = (*, steps=5, balance=true, push_step=2, push_time=None, push_direction="left",
+#[pyo3(signature = (*, steps=5, balance=None, push_step=2, push_time=None, push_direction="left",
     push_duration=0.05, low=0.0, high=1.5, tol=0.01, noise_std=0.0, dead_sensors=None,
-    slope=0.0, slope_axis="x", seed=0))]
+    slope=0.0, slope_axis="x", seed=0, pattern="cubic", speed=None))]
 #[allow(clippy::too_many_arguments)]
 fn walk_push_limit<'py>(
     py: Python<'py>,
     steps: usize,
-    balance: bool,
+    balance: Option<bool>,
     push_step: usize,
     push_time: Option<f64>,
     push_direction: &str,
@@ -862,6 +866,8 @@ fn walk_push_limit<'py>(
     slope: f64,
     slope_axis: &str,
     seed: u64,
+    pattern: &str,
+    speed: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let dist = WalkDisturbances {
         slope_axis,
@@ -869,10 +875,10 @@ fn walk_push_limit<'py>(
         dead_sensors: dead_sensors.unwrap_or_default(),
         ..WalkDisturbances::default()
     };
-    let (params, config) = walk_setup(
+    let (mut params, config) = walk_setup(
         Some(steps),
         None,
-        &WalkLoop::keywords(Some(balance), [None; 6]),
+        &WalkLoop::keywords(Some(balance.unwrap_or(pattern != "preview")), [None; 6]),
         None,
         "per_support",
         "feet",
@@ -881,12 +887,34 @@ fn walk_push_limit<'py>(
         None,
         &dist,
     )?;
+    match pattern {
+        "cubic" if speed.is_some() => {
+            return Err(DanyError::new_err(
+                "speed is the preview walk's: give pattern=\"preview\"",
+            ));
+        }
+        "cubic" => {}
+        "preview" => preview_walk(
+            &mut params,
+            Some(steps as i64),
+            None,
+            speed,
+            "forward",
+            balance,
+        )?,
+        other => {
+            return Err(DanyError::new_err(format!(
+                "pattern = {other:?}: accepted \"cubic\" or \"preview\""
+            )));
+        }
+    }
     let direction = PushDirection::named(push_direction).py()?;
-    let mut push = WalkPush::mid_single_support(0.0, direction, push_step, &params.gait).py()?;
+    let mut push = WalkPush::at_mid_single_support(0.0, direction, push_step, &params).py()?;
     push.duration = push_duration;
     if let Some(t) = push_time {
         push.at = t;
     }
+    let mass = dany_sim::Robot::dany_walker().py()?.total_mass();
     let lim = py
         .detach(|| largest_walk_push(&config, &params, &push, (low, high, tol)))
         .py()?;
@@ -896,8 +924,11 @@ fn walk_push_limit<'py>(
     d.set_item("survived_low", lim.survived_low)?;
     d.set_item("fell_high", lim.fell_high)?;
     d.set_item("runs", lim.runs)?;
+    d.set_item("survived_delta_v", lim.survived / mass)?;
+    d.set_item("fell_delta_v", lim.fell / mass)?;
     d.set_item("push_time", push.at)?;
-    d.set_item("balance", balance)?;
+    d.set_item("balance", params.balance.is_some())?;
+    d.set_item("pattern", pattern)?;
     Ok(d)
 }
 
