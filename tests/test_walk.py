@@ -321,3 +321,17 @@ def test_the_walk_figure_has_titles_units_a_fall_mark_and_a_layout_per_model() -
     fig = plot_run(planar)
     assert "sagittal" in fig.axes[1].get_title() and fig.axes[1].get_xlabel() == "time [s]"
     plt.close(fig)
+
+
+def test_cli_walk_gif_thread_error_reaches_the_caller(tmp_path, monkeypatch) -> None:
+    # The GIF is written in a thread beside walk.png: its failure is not lost.
+    import dany.plot
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("gif writer broke")
+
+    monkeypatch.setattr(dany.plot, "animate_run", broken)
+    with pytest.raises(RuntimeError, match="gif writer broke"):
+        cli.main(["walk", "--steps", "1", "--out", str(tmp_path)])
+    # walk.png was still written.
+    assert (tmp_path / "walk.png").exists()

@@ -13,6 +13,7 @@ import json
 import math
 import pathlib
 import sys
+import threading
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -319,6 +320,22 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     return rows
 
 
+def _preload_plotting() -> threading.Thread:
+    """Imports matplotlib (the Agg backend) and dany.plot in a thread, started now."""
+
+    def load() -> None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401
+
+        import dany.plot  # noqa: F401
+
+    thread = threading.Thread(target=load, name="dany-preload-plotting", daemon=True)
+    thread.start()
+    return thread
+
+
 def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
 
     from dany.walk import summary_lines, walk, walk_choose, walk_push_limit
@@ -477,6 +494,9 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             file=sys.stderr,
             flush=True,
         )
+    # matplotlib takes about half a second to import: done while the walk runs (the
+    # simulation releases the GIL).
+    plotting = None if args.no_plots else _preload_plotting()
     try:
         if args.dim == "sagittal":
             from dany.walk_sagittal import walk_sagittal
@@ -502,10 +522,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             print(line, file=sys.stderr, flush=True)
     out = pathlib.Path(args.out)
     plots: list[str] = []
-    if not args.no_plots:
-        import matplotlib
-
-        matplotlib.use("Agg")
+    if plotting is not None:
+        plotting.join()
         import matplotlib.pyplot as plt
 
         from dany.plot import animate_run, plot_run
@@ -519,25 +537,43 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             f"{pattern} ({model}), {1e3 * report['distance']:.0f} mm"
             + (f", fell at {report['fall_time']:.2f} s" if report["fell"] else ", no fall")
         )
-        fig = plot_run(
-            log,
-            joints=[f"left_hip_{roll}", "left_knee", f"right_hip_{roll}", "right_knee"],
-            title=title,
-            fall_time=report["fall_time"] if report["fell"] else None,
-        )
-        fig.savefig(out / "walk.png", dpi=110)
-        plt.close(fig)
-        plots.append(str(out / "walk.png"))
+        # The GIF (Pillow alone, no matplotlib) is drawn and encoded in a thread while the
+        # figure is drawn: Pillow's encoder releases the GIL.
+        gif: threading.Thread | None = None
+        failed: list[BaseException] = []
         if not args.no_animation:
             every = max(1, int(round(1.0 / (args.fps * 0.01))))
             bar = None if args.json else _Progress()
             if bar is not None:
                 print(f"writing {out / 'walk.gif'} ...", file=sys.stderr, flush=True)
-            try:
-                animate_run(log, path=str(out / "walk.gif"), fps=args.fps, every=every, progress=bar, figure=False)
-            finally:
-                if bar is not None:
-                    bar.close()
+
+            def write_gif() -> None:
+                try:
+                    animate_run(log, path=str(out / "walk.gif"), fps=args.fps, every=every, progress=bar, figure=False)
+                except BaseException as e:  # noqa: BLE001 - raised again in the main thread
+                    failed.append(e)
+                finally:
+                    if bar is not None:
+                        bar.close()
+
+            gif = threading.Thread(target=write_gif, name="dany-walk-gif")
+            gif.start()
+        try:
+            fig = plot_run(
+                log,
+                joints=[f"left_hip_{roll}", "left_knee", f"right_hip_{roll}", "right_knee"],
+                title=title,
+                fall_time=report["fall_time"] if report["fell"] else None,
+            )
+            fig.savefig(out / "walk.png", dpi=110)
+            plt.close(fig)
+            plots.append(str(out / "walk.png"))
+        finally:
+            if gif is not None:
+                gif.join()
+        if failed:
+            raise failed[0]
+        if gif is not None:
             plots.append(str(out / "walk.gif"))
     if args.log:
         from dany.sim import save_log
