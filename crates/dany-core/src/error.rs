@@ -140,7 +140,9 @@ pub enum Error {
     },
     /// An inverse-kinematics target the leg cannot reach.
     #[error(
-        "{what} is out of reach: {distance} m from the hip pitch joint, the leg reaches [{min_reach}, {max_reach}] m ({excess} m too far)"
+        "{what} is out of reach: {distance:.4} m from the hip pitch joint, the leg reaches \
+         [{min_reach:.4}, {max_reach:.4}] m ({excess:.4} m too {})",
+        if .distance > .max_reach { "far" } else { "close" }
     )]
     Unreachable {
         /// What was asked for (for example "foot target").

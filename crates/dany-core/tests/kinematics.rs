@@ -122,6 +122,18 @@ fn unreachable_message_says_how_far() {
         msg.contains("out of reach") && msg.contains("too far"),
         "{msg}"
     );
+    // Rounded figures, not the float's last digits.
+    assert!(msg.contains("[0.0000, 0.1900] m"), "{msg}");
+    // Closer than |thigh − shank| (a leg of unequal links), said so.
+    let uneven = LegGeometry::new(0.04, 0.1, 0.06, 0.03).unwrap();
+    let msg = uneven
+        .ik(Side::Left, &Vector3::new(0.0, 0.04, -0.04))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("too close") && msg.contains("[0.0400, 0.1600] m"),
+        "{msg}"
+    );
     assert!(matches!(
         G.ik(Side::Left, &Vector3::new(f64::NAN, 0.0, 0.0)),
         Err(Error::NotFinite { .. })
