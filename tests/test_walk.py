@@ -335,3 +335,27 @@ def test_cli_walk_gif_thread_error_reaches_the_caller(tmp_path, monkeypatch) -> 
         cli.main(["walk", "--steps", "1", "--out", str(tmp_path)])
     # walk.png was still written.
     assert (tmp_path / "walk.png").exists()
+
+
+def test_an_unreachable_gait_is_named_before_the_walk() -> None:
+    from dany.trajectory import Gait
+
+    Gait().check_reach()
+    tall = Gait(hip_height=0.5)
+    with pytest.raises(dany.DanyError, match="hip_height"):
+        tall.check_reach()
+    # walk() says so before it simulates, whether given the Gait or its overrides.
+    with pytest.raises(dany.DanyError, match=r"hip_height.*0\.2800 m too far"):
+        walk(steps=1, gait=tall)
+    with pytest.raises(dany.DanyError, match="hip_height"):
+        walk(steps=1, gait={"hip_height": 0.5})
+
+
+def test_walk_takes_a_gait_object_or_its_overrides() -> None:
+    from dany.trajectory import Gait
+
+    a, _ = walk(steps=2, gait=Gait(period=2.0, steps=2), settle=0.3)
+    b, _ = walk(steps=2, gait={"period": 2.0}, settle=0.3)
+    assert a.distance == b.distance and a.steps == 2
+    with pytest.raises(TypeError, match="gait"):
+        walk(steps=1, gait=3)

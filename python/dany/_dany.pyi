@@ -1271,6 +1271,20 @@ class Gait:
     @property
     def params(self) -> dict[str, Any]:
         """The parameters as a dict (the constructor's keywords)."""
+    def check_reach(self, legs: LegGeometry | None = None) -> None:
+        """Checks that both feet stay within the legs' reach over the whole walk (sampled
+        every 10 ms); ``dany.walk.walk`` does it before walking.
+
+        Parameters
+        ----------
+        legs : LegGeometry, optional
+            The legs (default: the Dany walker's, ``LegGeometry()``).
+
+        Raises
+        ------
+        DanyError
+            The first pose out of reach, naming the gait's hip_height and step_length.
+        """
     def sample(self, t: ArrayLike, derivative: int = 0) -> dict[str, NDArray[Any]]:
         """Samples the walk at given times.
 
@@ -2018,7 +2032,7 @@ def walk(
     steps: int | None = None,
     step_length: float | None = None,
     balance: bool | None = None,
-    gait: dict[str, Any] | None = None,
+    gait: dict[str, Any] | Gait | None = None,
     gu: float | None = None,
     ge: float | None = None,
     gr: float | None = None,
@@ -2064,9 +2078,10 @@ def walk(
     balance : bool, optional
         Run the balance loop (False: roll joints from the lateral geometry alone); default
         from ``[walk]`` (on).
-    gait : dict, optional
+    gait : dict or Gait, optional
         Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
-        ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``) over ``[gait]``.
+        ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``) over ``[gait]``, or a
+        ``Gait`` (all of its parameters).
     gu : float, optional
         Fuzzy PD output gain Gu in [rad] per tick (given, inc = Gu / 10); default from
         ``[walk.fuzzy_pd]`` (0.004; see ``dany config``).
@@ -2161,7 +2176,7 @@ def walk_choose(
     steps: int | None = None,
     step_length: float | None = None,
     balance: bool | None = None,
-    gait: dict[str, Any] | None = None,
+    gait: dict[str, Any] | Gait | None = None,
     gu: float | None = None,
     ge: float | None = None,
     gr: float | None = None,
@@ -2190,8 +2205,8 @@ def walk_choose(
         Base step length in [m].
     balance : bool, optional
         Run the balance loop; default from ``[walk]``.
-    gait : dict, optional
-        Overrides of the base gait parameters by name.
+    gait : dict or Gait, optional
+        Overrides of the base gait parameters by name, or a ``Gait``.
     gu : float, optional
         Fuzzy PD output gain Gu in [rad] per tick; default from ``[walk.fuzzy_pd]``.
     ge : float, optional

@@ -166,3 +166,35 @@ fn com_moves_with_the_legs() {
         })
     ));
 }
+
+#[test]
+fn a_gait_out_of_reach_is_found_before_it_is_walked() {
+    use dany_core::kinematics::check_gait_reach;
+    use dany_core::trajectory::{Gait, GaitParams};
+    let ok = GaitParams {
+        hip_height: 0.19,
+        lateral_shift: 1.5,
+        ..GaitParams::default()
+    };
+    check_gait_reach(&Gait::new(ok).unwrap(), &G).unwrap();
+    // The pelvis 0.5 m up: 0.47 m from hip to ankle, the leg reaches 0.19 m.
+    let tall = Gait::new(GaitParams {
+        hip_height: 0.5,
+        ..ok
+    })
+    .unwrap();
+    let msg = check_gait_reach(&tall, &G).unwrap_err().to_string();
+    assert!(
+        msg.contains("hip_height") && msg.contains("0.2800 m too far"),
+        "{msg}"
+    );
+    // A 0.3 m step: reachable standing, not at the end of the first step.
+    let long = Gait::new(GaitParams {
+        step_length: 0.3,
+        ..ok
+    })
+    .unwrap();
+    let e = check_gait_reach(&long, &G).unwrap_err();
+    assert!(matches!(e, Error::Unreachable { .. }), "{e}");
+    assert!(dany_core::kinematics::gait_pose(&long, &G, 0.0).is_ok());
+}

@@ -376,7 +376,7 @@ pub struct PyGait {
     pub(crate) inner: Gait,
 }
 
-fn params_dict<'py>(py: Python<'py>, p: &GaitParams) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn params_dict<'py>(py: Python<'py>, p: &GaitParams) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("step_length", p.step_length)?;
     d.set_item("period", p.period)?;
@@ -562,6 +562,27 @@ impl PyGait {
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         params_dict(py, self.inner.params())
+    }
+
+    /// Checks that both feet stay within the legs' reach over the whole walk (sampled
+    /// every 10 ms); ``dany.walk.walk`` does it before walking.
+    ///
+    /// Parameters
+    /// ----------
+    /// legs : LegGeometry, optional
+    ///     The legs (default: the Dany walker's, ``LegGeometry()``).
+    ///
+    /// Raises
+    /// ------
+    /// DanyError
+    ///     The first pose out of reach, naming the gait's hip_height and step_length.
+    #[pyo3(signature = (legs=None))]
+    fn check_reach(
+        &self,
+        legs: Option<PyRef<'_, crate::kinematics::PyLegGeometry>>,
+    ) -> PyResult<()> {
+        let g = legs.map_or(LegGeometry::DANY_WALKER, |l| l.inner);
+        dany_core::kinematics::check_gait_reach(&self.inner, &g).py()
     }
 
     /// Samples the walk at given times.

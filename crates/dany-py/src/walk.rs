@@ -213,6 +213,26 @@ fn walk_push(
     Ok((impulse != 0.0).then_some(p))
 }
 
+/// The ``gait`` keyword: a dict of overrides, or a ``Gait`` (all its parameters).
+fn gait_overrides<'py>(
+    py: Python<'py>,
+    gait: Option<Bound<'py, PyAny>>,
+) -> PyResult<Option<Bound<'py, PyDict>>> {
+    let Some(g) = gait else {
+        return Ok(None);
+    };
+    if let Ok(d) = g.cast::<PyDict>() {
+        return Ok(Some(d.clone()));
+    }
+    if let Ok(gait) = g.cast::<crate::trajectory::PyGait>() {
+        return crate::trajectory::params_dict(py, gait.get().inner.params()).map(Some);
+    }
+    Err(pyo3::exceptions::PyTypeError::new_err(format!(
+        "gait: expected a dict of gait parameters by name or a dany.trajectory.Gait, got {}",
+        g.get_type().name()?
+    )))
+}
+
 /// Builds the walk settings and the simulation settings from the keyword arguments.
 /// The walk's loop: the settings file (or the defaults) and the keyword overrides.
 struct WalkLoop {
@@ -364,9 +384,10 @@ fn walk_setup(
 /// balance : bool, optional
 ///     Run the balance loop (False: roll joints from the lateral geometry alone); default
 ///     from ``[walk]`` (on).
-/// gait : dict, optional
+/// gait : dict or Gait, optional
 ///     Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
-///     ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``) over ``[gait]``.
+///     ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``) over ``[gait]``, or a
+///     ``Gait`` (all of its parameters).
 /// gu : float, optional
 ///     Fuzzy PD output gain Gu in [rad] per tick (given, inc = Gu / 10); default from
 ///     ``[walk.fuzzy_pd]`` (0.004; see ``dany config``).
@@ -467,7 +488,7 @@ fn walk<'py>(
     steps: Option<i64>,
     step_length: Option<f64>,
     balance: Option<bool>,
-    gait: Option<Bound<'py, PyDict>>,
+    gait: Option<Bound<'py, PyAny>>,
     gu: Option<f64>,
     ge: Option<f64>,
     gr: Option<f64>,
@@ -498,6 +519,7 @@ fn walk<'py>(
     speed: Option<f64>,
     direction: &str,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let gait = gait_overrides(py, gait)?;
     let cubic_settings = gait.is_some() || config.is_some();
     let robot = match &model {
         Some(p) => dany_sim::Robot::from_file(p).py()?,
@@ -701,8 +723,8 @@ fn preview_walk(
 ///     Base step length in [m].
 /// balance : bool, optional
 ///     Run the balance loop; default from ``[walk]``.
-/// gait : dict, optional
-///     Overrides of the base gait parameters by name.
+/// gait : dict or Gait, optional
+///     Overrides of the base gait parameters by name, or a ``Gait``.
 /// gu : float, optional
 ///     Fuzzy PD output gain Gu in [rad] per tick; default from ``[walk.fuzzy_pd]``.
 /// ge : float, optional
@@ -742,7 +764,7 @@ fn walk_choose<'py>(
     steps: Option<i64>,
     step_length: Option<f64>,
     balance: Option<bool>,
-    gait: Option<Bound<'py, PyDict>>,
+    gait: Option<Bound<'py, PyAny>>,
     gu: Option<f64>,
     ge: Option<f64>,
     gr: Option<f64>,
@@ -755,6 +777,7 @@ fn walk_choose<'py>(
     slope: f64,
     seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let gait = gait_overrides(py, gait)?;
     let (params, config) = walk_setup(
         steps
             .map(|n| crate::errors::count("steps", n, 1))

@@ -51,3 +51,34 @@ pub fn gait_link_coms(
     let r = geometry.ik_world(Side::Right, &s.hip, &s.right_foot)?;
     Ok(model.link_coms(geometry, &s.hip, &l, &r))
 }
+
+/// Checks that both feet of `gait` stay within the legs' reach over the whole walk,
+/// sampled every 10 ms (and at its end). Errors: the first pose out of reach, as
+/// [`crate::Error::Unreachable`] naming the gait's hip height and step length as the
+/// likely cause. Allocation-free.
+pub fn check_gait_reach(gait: &Gait, geometry: &LegGeometry) -> Result<()> {
+    let end = gait.duration();
+    let n = crate::math::ceil(end / 0.01) as usize;
+    for i in 0..=n {
+        let t = (i as f64 * 0.01).min(end);
+        if let Err(e) = gait_pose(gait, geometry, t) {
+            return Err(match e {
+                crate::Error::Unreachable {
+                    distance,
+                    min_reach,
+                    max_reach,
+                    excess,
+                    ..
+                } => crate::Error::Unreachable {
+                    what: "a foot of the gait (see its hip_height and step_length)",
+                    distance,
+                    min_reach,
+                    max_reach,
+                    excess,
+                },
+                other => other,
+            });
+        }
+    }
+    Ok(())
+}

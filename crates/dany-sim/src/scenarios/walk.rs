@@ -1419,6 +1419,9 @@ impl WalkTally {
 /// Walks `params` on `sim` (from its current state) to the end of the gait, ticking the
 /// [`WalkController`] at the controller period and reading the true ZMP margin after
 /// every tick. `progress` gets the fraction done after every tick (false stops).
+///
+/// Errors: invalid settings, or a cubic gait whose feet leave the legs' reach anywhere
+/// (found before the walk starts, naming the gait's hip height and step length).
 pub fn run_walk(
     sim: &mut Simulation,
     params: &WalkParams,
@@ -1426,6 +1429,11 @@ pub fn run_walk(
 ) -> Result<WalkReport> {
     let wall = std::time::Instant::now();
     let mut c = WalkController::new(*params, sim)?;
+    // A gait out of the legs' reach anywhere: said before the walk, naming the gait, not
+    // at the tick that gets there.
+    if let Some(g) = c.plan().cubic() {
+        dany_core::kinematics::check_gait_reach(g, &c.geometry)?;
+    }
     let duration = params.duration()?;
     let period = sim.config().control_period;
     let t_begin = sim.time();
