@@ -10,6 +10,7 @@ theme:
   name: readthedocs
 nav:
   - Home: index.md
+  - The chapter, equation by equation: equations.md
   - The default robot and the world: robot.md
   - The dynamic walk: dynamic-walk.md
   - The balance loop on a microcontroller: firmware.md

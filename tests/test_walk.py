@@ -359,3 +359,12 @@ def test_walk_takes_a_gait_object_or_its_overrides() -> None:
     assert a.distance == b.distance and a.steps == 2
     with pytest.raises(TypeError, match="gait"):
         walk(steps=1, gait=3)
+
+
+def test_summary_of_a_walk_without_single_support_says_so() -> None:
+    # On a 50 degree slope it falls at 0.13 s, in the settle: no margin was measured.
+    r, _ = walk(steps=1, slope=math.radians(50.0))
+    assert r.fell and r.worst_margin == -math.inf
+    lines = summary_lines(r)
+    assert not any("inf" in x for x in lines), lines
+    assert any("no single support" in x for x in lines)

@@ -38,6 +38,7 @@ Examples
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -111,7 +112,11 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             f"distance           {1e3 * r['distance']:.1f} mm of {1e3 * r['planned_distance']:.1f} mm planned",
             f"fell               {fell}",
             f"ZMP inside (>=2mm) {100 * r['single_support_inside_share']:.1f} % of single support",
-            f"worst margin       {1e3 * r['worst_margin']:.2f} mm (single support)",
+            (
+                f"worst margin       {1e3 * r['worst_margin']:.2f} mm (single support)"
+                if math.isfinite(r["worst_margin"])
+                else "worst margin       none (no single support before the walk ended)"
+            ),
             f"real-time factor   {r['real_time_factor']:.1f}",
         ]
         + (
