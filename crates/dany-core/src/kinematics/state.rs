@@ -99,6 +99,7 @@ pub fn capture_point(position: Vector2<f64>, velocity: Vector2<f64>, omega: f64)
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_prelude::*;
     use nalgebra::{Rotation3, Unit};
 
     const G: LegGeometry = LegGeometry::DANY_WALKER;
