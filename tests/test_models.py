@@ -88,3 +88,55 @@ def test_link_masses_and_servos_by_name() -> None:
         Simulation(servos={"left_knee": {"damping": -1.0}})
     with pytest.raises(dany.DanyError, match="unknown link `torso`"):
         Simulation(link_masses={"torso": 1.0})
+
+
+def test_link_inertias_by_name_read_back_and_reach_the_dynamics() -> None:
+    """An inertia given by name is the one the simulation uses, and a pelvis ten times
+    harder to turn turns ten times slower under the same torque (checked on a robot in
+    the air, no contacts, over 5 ms)."""
+    from dany.sim import Simulation
+
+    plain = Simulation()
+    base = plain.link_inertial("pelvis")
+    assert base["mass"] == pytest.approx(0.5) and base["inertia"].shape == (3, 3)
+    diag = np.diag(base["inertia"])
+    s = Simulation(link_inertias={"pelvis": tuple(10.0 * diag)})
+    np.testing.assert_allclose(s.link_inertial("pelvis")["inertia"], np.diag(10.0 * diag))
+    full = (2e-3, 1e-4, 0.0, 3e-3, 0.0, 4e-3)
+    got = Simulation(link_inertias={"pelvis": full}).link_inertial("pelvis")["inertia"]
+    np.testing.assert_allclose(got, [[2e-3, 1e-4, 0.0], [1e-4, 3e-3, 0.0], [0.0, 0.0, 4e-3]])
+    # After link_masses: the inertia given wins over the scaled one.
+    both = Simulation(link_masses={"pelvis": 1.0}, link_inertias={"pelvis": tuple(diag)})
+    np.testing.assert_allclose(both.link_inertial("pelvis")["inertia"], np.diag(diag))
+
+    def spin(sim: Simulation) -> float:
+        state = sim.state
+        state["base_position"][2] += 0.5
+        sim.set_state(state)
+        # A pure yaw torque: equal and opposite forces on the pelvis, 5 cm either side.
+        sim.push("pelvis", [0.0, 1.0, 0.0], 0.005, point=(0.05, 0.0, 0.0))
+        sim.push("pelvis", [0.0, -1.0, 0.0], 0.005, point=(-0.05, 0.0, 0.0))
+        sim.run(0.005)
+        return abs(sim.imu()["angular_velocity"][2])
+
+    w_plain = spin(Simulation(stop_on_fall=False))
+    heavy = Simulation(stop_on_fall=False, link_inertias={"pelvis": tuple(10.0 * diag)})
+    assert spin(heavy) < 0.5 * w_plain
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        ((1e-3, 1e-3), "2 values; accepted 3"),
+        ((1e-3, 1e-3, -1e-3), "positive definite"),
+        ((1e-3, 1e-3, 5e-3), "physical"),
+        ((1e-3, 0.0, 0.0, 1e-3, 0.0, float("nan")), "finite"),
+    ],
+)
+def test_bad_link_inertias_are_named(value: tuple, message: str) -> None:
+    from dany.sim import Simulation
+
+    with pytest.raises(dany.DanyError, match=message):
+        Simulation(link_inertias={"pelvis": value})
+    with pytest.raises(dany.DanyError, match="unknown link"):
+        Simulation(link_inertias={"torso": (1e-3, 1e-3, 1e-3)})

@@ -596,6 +596,7 @@ class Simulation:
         joints: str = "multibody",
         link_masses: dict[str, float] | None = None,
         servos: dict[str, dict[str, float]] | None = None,
+        link_inertias: dict[str, Sequence[float]] | None = None,
     ) -> Simulation: ...
     @property
     def dim(self) -> str:
@@ -627,6 +628,20 @@ class Simulation:
     @property
     def total_mass(self) -> float:
         """Total mass [kg]."""
+    def link_inertial(self, name: str) -> dict[str, Any]:
+        """The mass properties of a link as the simulation uses them.
+
+        Parameters
+        ----------
+        name : str
+            The link (see `link_names`).
+
+        Returns
+        -------
+        dict
+            ``mass`` [kg], ``com`` (3,) the centre of mass in the link frame [m], ``inertia``
+            (3, 3) the tensor about the centre of mass in the link frame's axes [kg m^2].
+        """
     def leg_geometry(self) -> dict[str, float]:
         """hip_y, thigh, shank, ankle_height [m] from the model."""
     def sensor_points_local(self) -> NDArray[np.float64]:

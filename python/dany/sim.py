@@ -160,6 +160,12 @@ class Simulation(_Simulation):
         Per-joint servo torque limits in [N m] replacing the model's.
     link_masses : dict of str to float, optional
         Per-link masses in [kg] replacing the model's (the inertia scaled with the mass).
+    link_inertias : dict of str to sequence of float, optional
+        Per-link inertia tensors about the centre of mass, in the link frame's axes, in
+        [kg m^2], replacing the model's (after ``link_masses``): 3 values (ixx, iyy, izz)
+        or 6 (ixx, ixy, ixz, iyy, iyz, izz, the URDF's order); symmetric, positive
+        definite and physical (each principal moment at most the sum of the other two).
+        ``link_inertial(name)`` reads them back.
     servos : dict of str to dict, optional
         Per-joint servo parameters replacing the model's: ``stiffness`` [N m/rad],
         ``damping`` [N m s/rad], ``torque_limit`` [N m], ``speed_limit`` [rad/s],

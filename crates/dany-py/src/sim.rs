@@ -132,9 +132,9 @@ impl PySimulation {
         noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=f64::INFINITY, dead_sensors=None,
         floor="flat", floor_axis="x", floor_angle=0.0, floor_times=None, floor_angles=None,
         friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=true, realtime=false, loads=Vec::new(),
-        torque_limits=None, joints="multibody", link_masses=None, servos=None))]
+        torque_limits=None, joints="multibody", link_masses=None, servos=None, link_inertias=None))]
     #[pyo3(
-        text_signature = "(model=None, *, dim='3d', dt=0.001, control_period=0.01, log_period=None, seed=0, noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=math.inf, dead_sensors=None, floor='flat', floor_axis='x', floor_angle=0.0, floor_times=None, floor_angles=None, friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=True, realtime=False, loads=(), torque_limits=None, joints='multibody', link_masses=None, servos=None)"
+        text_signature = "(model=None, *, dim='3d', dt=0.001, control_period=0.01, log_period=None, seed=0, noise_std=0.0, bias=0.0, cutoff_hz=None, adc_step=0.0, full_scale=math.inf, dead_sensors=None, floor='flat', floor_axis='x', floor_angle=0.0, floor_times=None, floor_angles=None, friction=1.0, solver_iterations=1, fall_tilt=1.0, stop_on_fall=True, realtime=False, loads=(), torque_limits=None, joints='multibody', link_masses=None, servos=None, link_inertias=None)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -165,6 +165,7 @@ impl PySimulation {
         joints: &str,
         link_masses: Option<std::collections::HashMap<String, f64>>,
         servos: Option<std::collections::HashMap<String, std::collections::HashMap<String, f64>>>,
+        link_inertias: Option<std::collections::HashMap<String, Vec<f64>>>,
     ) -> PyResult<Self> {
         let plane = match dim {
             "3d" | "3D" => None,
@@ -213,6 +214,25 @@ impl PySimulation {
         }
         for (link, mass) in link_masses.unwrap_or_default() {
             robot.set_link_mass(&link, mass).py()?;
+        }
+        // After the masses: an inertia given is the one used.
+        for (link, v) in link_inertias.unwrap_or_default() {
+            let inertia = match v[..] {
+                [ixx, iyy, izz] => dany_core::nalgebra::Matrix3::from_diagonal(
+                    &dany_core::nalgebra::Vector3::new(ixx, iyy, izz),
+                ),
+                [ixx, ixy, ixz, iyy, iyz, izz] => {
+                    dany_core::nalgebra::Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
+                }
+                _ => {
+                    return Err(DanyError::new_err(format!(
+                        "link_inertias[{link:?}]: {} values; accepted 3 (ixx, iyy, izz) or 6 \
+                         (ixx, ixy, ixz, iyy, iyz, izz, the URDF's order) in [kg m^2]",
+                        v.len()
+                    )));
+                }
+            };
+            robot.set_link_inertia(&link, inertia).py()?;
         }
         for (joint, params) in servos.unwrap_or_default() {
             for (key, value) in params {
@@ -386,6 +406,37 @@ impl PySimulation {
     #[getter]
     fn total_mass(&self) -> f64 {
         self.robot().total_mass()
+    }
+
+    /// The mass properties of a link as the simulation uses them.
+    ///
+    /// Parameters
+    /// ----------
+    /// name : str
+    ///     The link (see `link_names`).
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``mass`` [kg], ``com`` (3,) the centre of mass in the link frame [m], ``inertia``
+    ///     (3, 3) the tensor about the centre of mass in the link frame's axes [kg m^2].
+    fn link_inertial<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
+        let robot = self.robot();
+        let i = robot.link_index(name).py()?;
+        let inr = &robot.links[i].inertial;
+        let d = PyDict::new(py);
+        d.set_item("mass", inr.mass)?;
+        d.set_item(
+            "com",
+            crate::arrays::to_numpy(py, inr.com.as_slice().to_vec(), &[3])?,
+        )?;
+        // Row-major (nalgebra stores columns; the tensor is symmetric either way).
+        let rows: Vec<f64> = (0..3)
+            .flat_map(|r| (0..3).map(move |c| (r, c)))
+            .map(|(r, c)| inr.inertia[(r, c)])
+            .collect();
+        d.set_item("inertia", crate::arrays::to_numpy(py, rows, &[3, 3])?)?;
+        Ok(d)
     }
 
     /// hip_y, thigh, shank, ankle_height [m] from the model.

@@ -857,6 +857,42 @@ impl Robot {
         Ok(())
     }
 
+    /// Sets the inertia tensor of link `name` about its centre of mass, in the link
+    /// frame's axes \[kg·m²\]: symmetric, positive definite, and physical (each principal
+    /// moment at most the sum of the other two, as for any body).
+    ///
+    /// Errors: an unknown link (named with the known ones), a tensor that is not finite,
+    /// symmetric, positive definite or physical.
+    pub fn set_link_inertia(&mut self, name: &str, inertia: Matrix3<f64>) -> Result<()> {
+        let i = self.link_index(name)?;
+        let bad = |why: &str| Error::Value {
+            parameter: format!("link_inertias[{name:?}]"),
+            value: format!("{:?} kg m^2", inertia.as_slice()),
+            accepted: why.into(),
+        };
+        if !inertia.iter().all(|v| v.is_finite()) {
+            return Err(bad("finite values"));
+        }
+        let scale = inertia.norm().max(f64::MIN_POSITIVE);
+        if (inertia - inertia.transpose()).norm() > 1e-12 * scale {
+            return Err(bad("a symmetric tensor (ixy = iyx, ...)"));
+        }
+        let moments = inertia.symmetric_eigenvalues();
+        if moments.iter().any(|&m| !(m > 0.0)) {
+            return Err(bad(
+                "a positive definite tensor (every principal moment > 0)",
+            ));
+        }
+        let sum = moments.sum();
+        if moments.iter().any(|&m| m > sum - m + 1e-12 * scale) {
+            return Err(bad(
+                "a physical tensor (each principal moment at most the sum of the other two)",
+            ));
+        }
+        self.links[i].inertial.inertia = inertia;
+        Ok(())
+    }
+
     /// Sets one parameter of the servo of joint `name`: `key` is `stiffness` \[N·m/rad\],
     /// `damping` \[N·m·s/rad\], `torque_limit` \[N·m\], `speed_limit` \[rad/s\] (each > 0) or
     /// `armature` \[kg·m²\] (≥ 0).
