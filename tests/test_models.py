@@ -92,8 +92,8 @@ def test_link_masses_and_servos_by_name() -> None:
 
 def test_link_inertias_by_name_read_back_and_reach_the_dynamics() -> None:
     """An inertia given by name is the one the simulation uses, and a pelvis ten times
-    harder to turn turns ten times slower under the same torque (checked on a robot in
-    the air, no contacts, over 5 ms)."""
+    harder to turn spins at about a quarter of the rate under the same yaw torque (the
+    legs add their own inertia; measured 0.26x, on a robot in the air over 5 ms)."""
     from dany.sim import Simulation
 
     plain = Simulation()
@@ -121,7 +121,7 @@ def test_link_inertias_by_name_read_back_and_reach_the_dynamics() -> None:
 
     w_plain = spin(Simulation(stop_on_fall=False))
     heavy = Simulation(stop_on_fall=False, link_inertias={"pelvis": tuple(10.0 * diag)})
-    assert spin(heavy) < 0.5 * w_plain
+    assert 0.15 * w_plain < spin(heavy) < 0.35 * w_plain
 
 
 @pytest.mark.parametrize(

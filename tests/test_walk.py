@@ -104,8 +104,10 @@ def test_choose_reports_every_candidate() -> None:
     res = walk_choose([{}, {"t_s": 5.0}, {"step_length": 0.05}], steps=2, settle=0.3)
     # A WalkChoice: attributes, the chosen one at hand, the reports as WalkReports.
     assert res.best is res.results[res.chosen] and res.best.rejected is None
-    assert res.best.report.worst_margin == res["results"][res.chosen]["report"]["worst_margin"]
-    assert "WalkReport" in repr(res.best.report)
+    from dany.results import WalkCandidate, WalkReport
+
+    assert all(isinstance(r, WalkCandidate) for r in res.results)
+    assert isinstance(res.best.report, WalkReport) and res.results[1].report is None
     assert len(res["results"]) == 3
     k = res["chosen"]
     assert k is not None and res["results"][k]["rejected"] is None

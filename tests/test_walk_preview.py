@@ -125,3 +125,8 @@ def test_cli_push_limit_of_the_preview_walk(capsys) -> None:
     out = json.loads(capsys.readouterr().out)
     assert out["balance_off"]["pattern"] == "preview" and out["balance_on"]["balance"]
     assert out["balance_off"]["survived"] > 0.3
+
+
+def test_cli_push_limit_refuses_what_the_search_does_not_take(capsys) -> None:
+    assert cli.main(["walk", "--gait", "preview", "--push-limit", "--direction", "left"]) == 2
+    assert "--direction" in capsys.readouterr().err

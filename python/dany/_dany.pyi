@@ -2096,7 +2096,8 @@ def walk(
     gait : dict or Gait, optional
         Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
         ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``) over ``[gait]``, or a
-        ``Gait`` (all of its parameters).
+        ``Gait`` (all of its parameters; ``steps`` and ``step_length``, when given,
+        override its own).
     gu : float, optional
         Fuzzy PD output gain Gu in [rad] per tick (given, inc = Gu / 10); default from
         ``[walk.fuzzy_pd]`` (0.004; see ``dany config``).
@@ -2250,7 +2251,8 @@ def walk_choose(
     dict
         ``chosen`` (index or None) and ``results``: per candidate its ``index``,
         ``candidate``, ``report`` (as from :func:`walk`, None if invalid) and
-        ``rejected`` (why, None for the chosen one).
+        ``rejected`` (why, None for the chosen one); ``dany.walk.walk_choose`` returns it
+        as a ``dany.results.WalkChoice`` (``.best``, the reports as ``WalkReport``).
     """
 
 def walk_push_limit(
@@ -2316,7 +2318,8 @@ def walk_push_limit(
         ``survived`` and ``fell`` [N s], ``survived_delta_v`` and ``fell_delta_v`` (the
         impulses over the robot's mass, the velocity the push gives it) [m/s],
         ``survived_low``, ``fell_high``, ``runs``, ``push_time`` [s], ``balance``,
-        ``pattern``.
+        ``pattern``; ``dany.walk.walk_push_limit`` returns it as a
+        ``dany.results.WalkPushLimit`` (attribute access).
     """
 
 # --- end walk ---

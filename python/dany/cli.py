@@ -320,20 +320,34 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     return rows
 
 
-def _preload_plotting() -> threading.Thread:
-    """Imports matplotlib (the Agg backend) and dany.plot in a thread, started now."""
+def _preload_plotting() -> Callable[[], None] | None:
+    """Starts importing pyplot and dany.plot in a thread (the Agg backend chosen here, in
+    the calling thread); returns what waits for it and raises its error, or None when
+    pyplot is already imported (an interactive session keeps its backend)."""
+    if "matplotlib.pyplot" in sys.modules:
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    failed: list[BaseException] = []
 
     def load() -> None:
-        import matplotlib
+        try:
+            import matplotlib.pyplot  # noqa: F401
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot  # noqa: F401
-
-        import dany.plot  # noqa: F401
+            import dany.plot  # noqa: F401
+        except BaseException as e:  # noqa: BLE001 - raised again by the waiter
+            failed.append(e)
 
     thread = threading.Thread(target=load, name="dany-preload-plotting", daemon=True)
     thread.start()
-    return thread
+
+    def wait() -> None:
+        thread.join()
+        if failed:
+            raise failed[0]
+
+    return wait
 
 
 def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
@@ -388,6 +402,11 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
         print(f"dany walk: warning: a {args.slope_deg:g} deg slope is steep for this robot", file=sys.stderr)
     if args.gait and args.push_limit:
         raise ValueError("--gait and --push-limit: the push search walks the default gait (give one of them)")
+    if preview and args.push_limit and (args.direction != "forward" or args.step_length_mm != 40.0):
+        raise ValueError(
+            "--push-limit walks the preview walk forward in 40 mm steps: it does not take --direction "
+            "or --step-length-mm (--speed sets the step time)"
+        )
     if args.model is not None and (args.push_limit or args.choose):
         raise ValueError("--model walks one gait: it does not take --push-limit or --choose (the built-in robot)")
     # The settings file (or the defaults) under the flags given.
@@ -496,7 +515,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
         )
     # matplotlib takes about half a second to import: done while the walk runs (the
     # simulation releases the GIL).
-    plotting = None if args.no_plots else _preload_plotting()
+    wait_for_plotting = None if args.no_plots else _preload_plotting()
     try:
         if args.dim == "sagittal":
             from dany.walk_sagittal import walk_sagittal
@@ -522,8 +541,12 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             print(line, file=sys.stderr, flush=True)
     out = pathlib.Path(args.out)
     plots: list[str] = []
-    if plotting is not None:
-        plotting.join()
+    if not args.no_plots:
+        if wait_for_plotting is not None:
+            wait_for_plotting()
+        import matplotlib
+
+        matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
         from dany.plot import animate_run, plot_run
@@ -1008,7 +1031,7 @@ def build_parser() -> argparse.ArgumentParser:
         "replace the defaults (the sagittal walk reads [gait] and [walk]); the flags below override it. "
         "`--gait preview`: the dynamic walk instead of the chapter's cubic gait, its centre of mass "
         "planned from the footsteps by preview control of the ZMP (20 steps of 40 mm at 0.08 m/s "
-        "unless --steps, --step-length-mm, --speed say otherwise; 3D only, no pushes)",
+        "unless --steps, --step-length-mm, --speed say otherwise; 3D only)",
     )
     w.add_argument(
         "--speed",

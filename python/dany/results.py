@@ -7,9 +7,9 @@ documented here (``report.fell``, ``report.distance`` [m]); a walk is a
 as lists) and, where it carries a log, ``.plot()`` and ``.to_pandas()`` (the log as a
 table with a time index), as python-control's response objects do. ``dany.walk.walk``,
 ``dany.walk_sagittal.walk_sagittal``, ``dany.balance``, ``dany.sim.Simulation.run``,
-``dany.trajectory.gait_zmp`` and ``dany.fuzzy.step_response`` return them; the functions
-of the compiled module ``dany._dany`` (and ``walk_choose``, ``walk_push_limit``) return
-plain dicts and tuples.
+``dany.trajectory.gait_zmp``, ``dany.fuzzy.step_response``, ``dany.walk.walk_push_limit``
+and ``dany.walk.walk_choose`` return them; the functions of the compiled module
+``dany._dany`` return plain dicts and tuples.
 
 >>> from dany.walk import walk
 >>> result = walk(steps=2)
@@ -34,6 +34,9 @@ __all__ = [
     "WalkResult",
     "BalanceResult",
     "LimitResult",
+    "WalkPushLimit",
+    "WalkCandidate",
+    "WalkChoice",
     "RunStats",
     "StepResponse",
     "GaitZmp",
@@ -399,7 +402,8 @@ class WalkPushLimit(Result):
     fell : float
         The smallest impulse found to fall [N s].
     survived_delta_v, fell_delta_v : float
-        The same over the robot's mass: the velocity the push gives it [m/s].
+        The same over the robot's mass: the velocity the push gives it [m/s] (the ground's
+        reaction during the 50 ms push neglected).
     survived_low, fell_high : bool
         Whether the search's lower bound was survived, and its upper bound fell.
     runs : int
@@ -417,7 +421,13 @@ class WalkPushLimit(Result):
     survived: float
     fell: float
     survived_delta_v: float
+    fell_delta_v: float
+    survived_low: bool
+    fell_high: bool
     runs: int
+    push_time: float
+    balance: bool
+    pattern: str
 
 
 class WalkCandidate(Result):
@@ -438,6 +448,7 @@ class WalkCandidate(Result):
     __slots__ = ()
 
     index: int
+    candidate: dict[str, Any]
     report: WalkReport | None
     rejected: str | None
 

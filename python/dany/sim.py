@@ -159,7 +159,9 @@ class Simulation(_Simulation):
     torque_limits : dict of str to float, optional
         Per-joint servo torque limits in [N m] replacing the model's.
     link_masses : dict of str to float, optional
-        Per-link masses in [kg] replacing the model's (the inertia scaled with the mass).
+        Per-link masses in [kg] replacing the model's (the inertia scaled with the mass;
+        applied after ``loads``, so a load's mass on that link is replaced too, its shift of
+        the centre of mass kept).
     link_inertias : dict of str to sequence of float, optional
         Per-link inertia tensors about the centre of mass, in the link frame's axes, in
         [kg m^2], replacing the model's (after ``link_masses``): 3 values (ixx, iyy, izz)

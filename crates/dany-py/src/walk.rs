@@ -387,7 +387,8 @@ fn walk_setup(
 /// gait : dict or Gait, optional
 ///     Overrides of the gait parameters by name (``hip_height`` [m], ``period`` [s],
 ///     ``lateral_shift`` [-], ...; see ``dany.trajectory.Gait``) over ``[gait]``, or a
-///     ``Gait`` (all of its parameters).
+///     ``Gait`` (all of its parameters; ``steps`` and ``step_length``, when given,
+///     override its own).
 /// gu : float, optional
 ///     Fuzzy PD output gain Gu in [rad] per tick (given, inc = Gu / 10); default from
 ///     ``[walk.fuzzy_pd]`` (0.004; see ``dany config``).
@@ -753,7 +754,8 @@ fn preview_walk(
 /// dict
 ///     ``chosen`` (index or None) and ``results``: per candidate its ``index``,
 ///     ``candidate``, ``report`` (as from :func:`walk`, None if invalid) and
-///     ``rejected`` (why, None for the chosen one).
+///     ``rejected`` (why, None for the chosen one); ``dany.walk.walk_choose`` returns it
+///     as a ``dany.results.WalkChoice`` (``.best``, the reports as ``WalkReport``).
 #[pyfunction]
 #[pyo3(signature = (candidates, *, steps=None, step_length=None, balance=None, gait=None,
     gu=None, ge=None, gr=None, phi_limit=None, gravity_feedforward=None, settle=None, config=None,
@@ -867,7 +869,8 @@ fn walk_choose<'py>(
 ///     ``survived`` and ``fell`` [N s], ``survived_delta_v`` and ``fell_delta_v`` (the
 ///     impulses over the robot's mass, the velocity the push gives it) [m/s],
 ///     ``survived_low``, ``fell_high``, ``runs``, ``push_time`` [s], ``balance``,
-///     ``pattern``.
+///     ``pattern``; ``dany.walk.walk_push_limit`` returns it as a
+///     ``dany.results.WalkPushLimit`` (attribute access).
 #[pyfunction]
 #[pyo3(signature = (*, steps=5, balance=None, push_step=2, push_time=None, push_direction="left",
     push_duration=0.05, low=0.0, high=1.5, tol=0.01, noise_std=0.0, dead_sensors=None,

@@ -867,7 +867,12 @@ impl Robot {
         let i = self.link_index(name)?;
         let bad = |why: &str| Error::Value {
             parameter: format!("link_inertias[{name:?}]"),
-            value: format!("{:?} kg m^2", inertia.as_slice()),
+            value: format!(
+                "[{:?}, {:?}, {:?}] kg m^2 (rows)",
+                inertia.row(0).iter().collect::<Vec<_>>(),
+                inertia.row(1).iter().collect::<Vec<_>>(),
+                inertia.row(2).iter().collect::<Vec<_>>()
+            ),
             accepted: why.into(),
         };
         if !inertia.iter().all(|v| v.is_finite()) {

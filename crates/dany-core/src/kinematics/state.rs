@@ -25,9 +25,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 use super::{BipedMassModel, LegAngles, LegGeometry, Side, rot_x, rot_y};
 use crate::error::{Result, positive};
 use crate::math;
-
-/// Standard gravity of the inverted pendulum \[m/s²\].
-pub const GRAVITY: f64 = 9.81;
+use crate::zmp::STANDARD_GRAVITY;
 
 /// The torso's orientation R = Rz(yaw)·Ry(pitch)·Rx(roll) (torso to world) from the
 /// fixed-axis angles an IMU reports \[rad\].
@@ -87,12 +85,17 @@ pub fn com_velocity_from_stance(
 /// `com_height` z_c \[m\]. Errors: `com_height` not > 0.
 pub fn natural_frequency(com_height: f64) -> Result<f64> {
     positive("com_height", com_height)?;
-    Ok(math::sqrt(GRAVITY / com_height))
+    Ok(math::sqrt(STANDARD_GRAVITY / com_height))
 }
 
 /// The capture point ξ = x + ẋ/ω \[m\] (x, y) of a COM at `position` \[m\] moving at
-/// `velocity` \[m/s\] horizontally, for the natural frequency `omega` \[1/s\].
+/// `velocity` \[m/s\] horizontally, for the natural frequency `omega` \[1/s\] (> 0, as
+/// [`natural_frequency`] gives it).
 pub fn capture_point(position: Vector2<f64>, velocity: Vector2<f64>, omega: f64) -> Vector2<f64> {
+    debug_assert!(
+        omega > 0.0 && omega.is_finite(),
+        "omega = {omega}: accepted (0, inf)"
+    );
     position + velocity / omega
 }
 

@@ -1420,8 +1420,9 @@ impl WalkTally {
 /// [`WalkController`] at the controller period and reading the true ZMP margin after
 /// every tick. `progress` gets the fraction done after every tick (false stops).
 ///
-/// Errors: invalid settings, or a cubic gait whose feet leave the legs' reach anywhere
-/// (found before the walk starts, naming the gait's hip height and step length).
+/// Errors: invalid settings, or a cubic gait whose feet leave the legs' reach at any of
+/// its poses sampled every 10 ms (found before the walk starts, naming the gait's hip
+/// height and step length).
 pub fn run_walk(
     sim: &mut Simulation,
     params: &WalkParams,
