@@ -16,37 +16,29 @@ False
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import Any, TypeVar
 
 from dany import _dany
-from dany.results import BalanceResult, LimitResult, Log
-
-if TYPE_CHECKING:
-    from typing_extensions import ParamSpec
-
-    P = ParamSpec("P")
+from dany.results import BalanceResult, LimitResult, Log, _returning
 
 R = TypeVar("R", BalanceResult, LimitResult)
 
 __all__ = ["balance_tilt", "balance_push", "balance_limit"]
 
 
-def _returning(kind: type[R], f: Callable[P, dict[str, Any]]) -> Callable[P, R]:
-    """`f` (a compiled scenario, its docs and signature kept) returning a `kind`."""
+def _as(kind: type[R]) -> Callable[[dict[str, Any]], R]:
+    """A compiled scenario's dict as a `kind`, its log (if any) as a :class:`Log`."""
 
-    @functools.wraps(f)
-    def run(*args: P.args, **kwargs: P.kwargs) -> R:
-        out = kind(f(*args, **kwargs))
+    def wrap(d: dict[str, Any]) -> R:
+        out = kind(d)
         if isinstance(out.get("log"), dict):
             out["log"] = Log(out["log"])
         return out
 
-    run.__module__ = __name__
-    return run
+    return wrap
 
 
-balance_tilt = _returning(BalanceResult, _dany.balance_tilt)
-balance_push = _returning(BalanceResult, _dany.balance_push)
-balance_limit = _returning(LimitResult, _dany.balance_limit)
+balance_tilt = _returning(_dany.balance_tilt, _as(BalanceResult), __name__)
+balance_push = _returning(_dany.balance_push, _as(BalanceResult), __name__)
+balance_limit = _returning(_dany.balance_limit, _as(LimitResult), __name__)

@@ -320,26 +320,18 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     return rows
 
 
-def _preload_plotting() -> Callable[[], None] | None:
-    """Starts importing pyplot and dany.plot in a thread (the Agg backend chosen here, in
-    the calling thread); returns what waits for it and raises its error, or None when
-    pyplot is already imported (an interactive session keeps its backend)."""
-    if "matplotlib.pyplot" in sys.modules:
-        return None
-    import matplotlib
-
-    matplotlib.use("Agg")
+def _in_background(work: Callable[[], None], name: str, daemon: bool = False) -> Callable[[], None]:
+    """Runs `work` in a thread, started now; returns what waits for it and raises its
+    error in the waiting thread."""
     failed: list[BaseException] = []
 
-    def load() -> None:
+    def run() -> None:
         try:
-            import matplotlib.pyplot  # noqa: F401
-
-            import dany.plot  # noqa: F401
+            work()
         except BaseException as e:  # noqa: BLE001 - raised again by the waiter
             failed.append(e)
 
-    thread = threading.Thread(target=load, name="dany-preload-plotting", daemon=True)
+    thread = threading.Thread(target=run, name=name, daemon=daemon)
     thread.start()
 
     def wait() -> None:
@@ -348,6 +340,24 @@ def _preload_plotting() -> Callable[[], None] | None:
             raise failed[0]
 
     return wait
+
+
+def _preload_plotting() -> Callable[[], None] | None:
+    """Starts importing pyplot and dany.plot in a thread (the Agg backend chosen here, in
+    the calling thread); returns what waits for it, or None when pyplot is already
+    imported (an interactive session keeps its backend)."""
+    if "matplotlib.pyplot" in sys.modules:
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+    def load() -> None:
+        import matplotlib.pyplot  # noqa: F401
+
+        import dany.plot  # noqa: F401
+
+    return _in_background(load, "dany-preload-plotting", daemon=True)
 
 
 def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
@@ -562,8 +572,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
         )
         # The GIF (Pillow alone, no matplotlib) is drawn and encoded in a thread while the
         # figure is drawn: Pillow's encoder releases the GIL.
-        gif: threading.Thread | None = None
-        failed: list[BaseException] = []
+        wait_for_gif = None
         if not args.no_animation:
             every = max(1, int(round(1.0 / (args.fps * 0.01))))
             bar = None if args.json else _Progress()
@@ -573,14 +582,11 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             def write_gif() -> None:
                 try:
                     animate_run(log, path=str(out / "walk.gif"), fps=args.fps, every=every, progress=bar, figure=False)
-                except BaseException as e:  # noqa: BLE001 - raised again in the main thread
-                    failed.append(e)
                 finally:
                     if bar is not None:
                         bar.close()
 
-            gif = threading.Thread(target=write_gif, name="dany-walk-gif")
-            gif.start()
+            wait_for_gif = _in_background(write_gif, "dany-walk-gif")
         try:
             fig = plot_run(
                 log,
@@ -592,11 +598,9 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             plt.close(fig)
             plots.append(str(out / "walk.png"))
         finally:
-            if gif is not None:
-                gif.join()
-        if failed:
-            raise failed[0]
-        if gif is not None:
+            if wait_for_gif is not None:
+                wait_for_gif()
+        if wait_for_gif is not None:
             plots.append(str(out / "walk.gif"))
     if args.log:
         from dany.sim import save_log

@@ -22,10 +22,20 @@ and ``dany.walk.walk_choose`` return them; the functions of the compiled module
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any, NamedTuple
+import functools
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from typing import TypeVar
+
+    from typing_extensions import ParamSpec
+
+    P = ParamSpec("P")
+    T = TypeVar("T")
+    R = TypeVar("R")
 
 __all__ = [
     "Result",
@@ -41,6 +51,18 @@ __all__ = [
     "StepResponse",
     "GaitZmp",
 ]
+
+
+def _returning(f: Callable[P, T], wrap: Callable[[T], R], module: str) -> Callable[P, R]:
+    """`f` (a compiled function, its docs and signature kept) with what it returns wrapped
+    by `wrap` (into a result object), shown as a member of `module`."""
+
+    @functools.wraps(f)
+    def run(*args: P.args, **kwargs: P.kwargs) -> R:
+        return wrap(f(*args, **kwargs))
+
+    run.__module__ = module
+    return run
 
 
 def _plain(value: Any) -> Any:

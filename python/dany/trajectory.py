@@ -39,10 +39,6 @@ gait_zmp(gait, *, geometry=None, model=None, dt=0.01, ...)
 
 from __future__ import annotations
 
-import functools
-from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
-
 from dany import _dany
 from dany._dany import (
     Gait,
@@ -54,24 +50,9 @@ from dany._dany import (
     interpolate,
     polyval,
 )
-from dany.results import GaitZmp
+from dany.results import GaitZmp, _returning
 
-if TYPE_CHECKING:
-    from typing_extensions import ParamSpec
-
-    P = ParamSpec("P")
-
-
-def _returning_zmp(f: Callable[P, dict[str, Any]]) -> Callable[P, GaitZmp]:
-    @functools.wraps(f)
-    def run(*args: P.args, **kwargs: P.kwargs) -> GaitZmp:
-        return GaitZmp(f(*args, **kwargs))
-
-    run.__module__ = __name__
-    return run
-
-
-gait_zmp = _returning_zmp(_dany.gait_zmp)
+gait_zmp = _returning(_dany.gait_zmp, GaitZmp, __name__)
 
 PHASE_DOUBLE_SUPPORT = 0
 """Phase code: both feet on the ground."""

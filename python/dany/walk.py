@@ -37,47 +37,17 @@ Examples
 
 from __future__ import annotations
 
-import functools
 import math
-from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from dany import _dany
-from dany.results import Log, WalkCandidate, WalkChoice, WalkPushLimit, WalkReport, WalkResult
-
-if TYPE_CHECKING:
-    from typing import TypeVar
-
-    from typing_extensions import ParamSpec
-
-    P = ParamSpec("P")
-    R = TypeVar("R")
+from dany.results import Log, WalkCandidate, WalkChoice, WalkPushLimit, WalkReport, WalkResult, _returning
 
 
-def _returning_result(f: Callable[P, tuple[dict[str, Any], dict[str, Any]]]) -> Callable[P, WalkResult]:
-    """`f` (the compiled walk, its docs and signature kept) returning a :class:`WalkResult`."""
-
-    @functools.wraps(f)
-    def run(*args: P.args, **kwargs: P.kwargs) -> WalkResult:
-        report, log = f(*args, **kwargs)
-        return WalkResult(WalkReport(report), Log(log))
-
-    run.__module__ = __name__
-    return run
-
-
-walk = _returning_result(_dany.walk)
-
-
-def _returning(f: Callable[P, dict[str, Any]], wrap: Callable[[dict[str, Any]], R]) -> Callable[P, R]:
-    """`f` (compiled, its docs and signature kept) with its dict wrapped by `wrap`."""
-
-    @functools.wraps(f)
-    def run(*args: P.args, **kwargs: P.kwargs) -> R:
-        return wrap(f(*args, **kwargs))
-
-    run.__module__ = __name__
-    return run
+def _walk_result(pair: tuple[dict[str, Any], dict[str, Any]]) -> WalkResult:
+    """A compiled walk's (report, log) as a :class:`WalkResult`."""
+    report, log = pair
+    return WalkResult(WalkReport(report), Log(log))
 
 
 def _choice(d: dict[str, Any]) -> WalkChoice:
@@ -85,8 +55,9 @@ def _choice(d: dict[str, Any]) -> WalkChoice:
     return WalkChoice(d, results=results)
 
 
-walk_push_limit = _returning(_dany.walk_push_limit, WalkPushLimit)
-walk_choose = _returning(_dany.walk_choose, _choice)
+walk = _returning(_dany.walk, _walk_result, __name__)
+walk_push_limit = _returning(_dany.walk_push_limit, WalkPushLimit, __name__)
+walk_choose = _returning(_dany.walk_choose, _choice, __name__)
 
 __all__ = ["walk", "walk_choose", "walk_push_limit", "summary_lines"]
 

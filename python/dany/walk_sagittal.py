@@ -22,8 +22,9 @@ Examples
 from __future__ import annotations
 
 from dany import _dany
-from dany.walk import _returning_result
+from dany.results import _returning
+from dany.walk import _walk_result
 
-walk_sagittal = _returning_result(_dany.walk_sagittal)
+walk_sagittal = _returning(_dany.walk_sagittal, _walk_result, __name__)
 
 __all__ = ["walk_sagittal"]
