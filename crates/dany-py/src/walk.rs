@@ -556,30 +556,13 @@ fn walk<'py>(
         &dist,
     )?;
     let mut params = params;
-    match pattern {
-        "cubic" => {
-            if speed.is_some() || direction != "forward" {
-                return Err(DanyError::new_err(
-                    "speed and direction are the preview walk's: give pattern=\"preview\"",
-                ));
-            }
-        }
-        "preview" => {
-            if cubic_settings {
-                return Err(DanyError::new_err(
-                    "gait and config set the cubic gait: the preview walk takes steps, \
-                     step_length, speed and direction",
-                ));
-            }
-            preview_walk(&mut params, steps, step_length, speed, direction, balance)?;
-        }
-        other => {
-            return Err(DanyError::new_err(format!(
-                "pattern = {other:?}: accepted \"cubic\" (the chapter's gait) or \"preview\" \
-                 (the dynamic walk planned from the ZMP)"
-            )));
-        }
-    }
+    walk_pattern(
+        &mut params,
+        pattern,
+        cubic_settings,
+        (steps, step_length, speed, direction),
+        balance,
+    )?;
     let push = if push_impulse != 0.0 {
         let steps = match params.pattern {
             WalkPattern::Cubic => params.gait.steps,
@@ -638,6 +621,34 @@ fn walk<'py>(
     d.set_item("push_impulse", push.map_or(0.0, |p| p.impulse))?;
     d.set_item("push_time", push.map(|p| p.at))?;
     Ok((d, log_dict(py, sim.log())?))
+}
+
+/// The walking pattern `pattern` ("cubic" or "preview") on `p`: the preview walk's
+/// steps, step length, speed and direction (`cubic_settings`: a gait or settings file was
+/// given, which only the cubic gait takes), or a check that the cubic gait was given none
+/// of them.
+fn walk_pattern(
+    p: &mut WalkParams,
+    pattern: &str,
+    cubic_settings: bool,
+    (steps, step_length, speed, direction): (Option<i64>, Option<f64>, Option<f64>, &str),
+    balance: Option<bool>,
+) -> PyResult<()> {
+    match pattern {
+        "cubic" if speed.is_some() || direction != "forward" => Err(DanyError::new_err(
+            "speed and direction are the preview walk's: give pattern=\"preview\"",
+        )),
+        "cubic" => Ok(()),
+        "preview" if cubic_settings => Err(DanyError::new_err(
+            "gait and config set the cubic gait: the preview walk takes steps, step_length, \
+             speed and direction",
+        )),
+        "preview" => preview_walk(p, steps, step_length, speed, direction, balance),
+        other => Err(DanyError::new_err(format!(
+            "pattern = {other:?}: accepted \"cubic\" (the chapter's gait) or \"preview\" (the \
+             dynamic walk planned from the ZMP)"
+        ))),
+    }
 }
 
 /// Turns `p` into the preview walk of the Dany walker: `steps` (default 20), `step_length`
@@ -913,27 +924,13 @@ fn walk_push_limit<'py>(
         None,
         &dist,
     )?;
-    match pattern {
-        "cubic" if speed.is_some() => {
-            return Err(DanyError::new_err(
-                "speed is the preview walk's: give pattern=\"preview\"",
-            ));
-        }
-        "cubic" => {}
-        "preview" => preview_walk(
-            &mut params,
-            Some(steps as i64),
-            None,
-            speed,
-            "forward",
-            balance,
-        )?,
-        other => {
-            return Err(DanyError::new_err(format!(
-                "pattern = {other:?}: accepted \"cubic\" or \"preview\""
-            )));
-        }
-    }
+    walk_pattern(
+        &mut params,
+        pattern,
+        false,
+        (Some(steps as i64), None, speed, "forward"),
+        balance,
+    )?;
     let direction = PushDirection::named(push_direction).py()?;
     let mut push = WalkPush::at_mid_single_support(0.0, direction, push_step, &params).py()?;
     push.duration = push_duration;

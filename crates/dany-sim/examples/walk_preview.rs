@@ -92,6 +92,7 @@ fn main() -> dany_sim::Result<()> {
         // The largest 50 ms push at mid single support of the middle step, each way
         // (bisection to 0.01 N·s), this walk against the chapter's cubic gait.
         let step = p.steps / 2;
+        let mass = dany_sim::Robot::dany_walker()?.total_mass();
         for dir in [
             PushDirection::Left,
             PushDirection::Right,
@@ -106,7 +107,7 @@ fn main() -> dany_sim::Result<()> {
                     "{name:>7} walk, push {dir:?} at mid single support of step {k}: survives {:.2} N·s \
                      (Δv {:.3} m/s), falls at {:.2} N·s ({} runs)",
                     lim.survived,
-                    lim.survived / 1.5,
+                    lim.survived / mass,
                     lim.fell,
                     lim.runs
                 );

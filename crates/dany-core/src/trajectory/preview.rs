@@ -461,6 +461,21 @@ impl PreviewGaitParams {
     pub fn speed(&self) -> f64 {
         self.step_length / self.step_time
     }
+
+    /// Time at which step `k` lifts its swing foot, t_start + k·T \[s\].
+    pub fn step_start(&self, k: usize) -> f64 {
+        self.t_start + k as f64 * self.step_time
+    }
+
+    /// Single-support time of a step, T − T_d \[s\].
+    pub fn single_support(&self) -> f64 {
+        self.step_time - self.double_support
+    }
+
+    /// Total time of the walk, t_start + N·T + t_end \[s\].
+    pub fn duration(&self) -> f64 {
+        self.step_start(self.steps) + self.t_end
+    }
 }
 
 impl Default for PreviewGaitParams {
@@ -673,17 +688,17 @@ impl PreviewGait {
 
     /// Total time of the walk, t_start + N·T + t_end \[s\].
     pub fn duration(&self) -> f64 {
-        self.p.t_start + self.p.steps as f64 * self.p.step_time + self.p.t_end
+        self.p.duration()
     }
 
     /// Time at which step `k` lifts its swing foot \[s\].
     pub fn step_start(&self, k: usize) -> f64 {
-        self.p.t_start + k as f64 * self.p.step_time
+        self.p.step_start(k)
     }
 
     /// Single-support time of a step, T − double support \[s\].
     pub fn single_support(&self) -> f64 {
-        self.p.step_time - self.p.double_support
+        self.p.single_support()
     }
 
     /// The sole points (x, y) \[m\] of both feet (left, right) after `k` steps (k = 0:

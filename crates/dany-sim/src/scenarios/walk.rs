@@ -399,7 +399,7 @@ impl WalkParams {
             WalkPattern::Cubic => Gait::new(self.gait)?.duration(),
             WalkPattern::Preview(p) => {
                 p.validate()?;
-                p.t_start + p.steps as f64 * p.step_time + p.t_end
+                p.duration()
             }
         };
         Ok(self.settle + walk)
@@ -1710,14 +1710,13 @@ impl WalkPush {
             return Self::mid_single_support(impulse, direction, step, &params.gait);
         };
         p.validate()?;
-        let start = p.t_start + step as f64 * p.step_time;
         Self::centred(
             impulse,
             direction,
             step,
             p.steps,
-            start,
-            p.step_time - p.double_support,
+            p.step_start(step),
+            p.single_support(),
         )
     }
 
