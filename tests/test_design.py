@@ -228,13 +228,25 @@ def test_the_page_in_a_browser(page, tmp_path):
     _wait(lambda: _swing_z(browser), 60, "the first drawing")
     assert "Feasible" in browser.find_element(By.ID, "verdict").text
     before = _swing_z(browser)
+    # The redraw as the page sees it: from the Enter key to Plotly's end of drawing.
+    browser.execute_script(
+        "window.__redraw = {};"
+        "document.querySelector('#graph-step .js-plotly-plot')"
+        ".on('plotly_afterplot', () => { window.__redraw.drawn = performance.now(); });"
+        "document.addEventListener('keydown', e => {"
+        " if (e.key === 'Enter') { window.__redraw = {enter: performance.now()}; } }, true);"
+    )
     # Move T_m: the swing foot's trajectory changes and the verdict says why it is no
     # longer feasible (the apex right after lift-off whips the leg beyond its servo speed).
     started = time.perf_counter()
     _type(browser, "input", "t_m", "0.06")
     after = _wait(lambda: (z := _swing_z(browser)) != before and z, 30, "the swing-foot plot to change")
-    redraw = time.perf_counter() - started
-    print(f"\nredraw after a change of T_m: {redraw * 1e3:.0f} ms (typing and the callback's round trip)")
+    seen = time.perf_counter() - started
+    page_ms = browser.execute_script("return window.__redraw.drawn - window.__redraw.enter;")
+    print(
+        f"\nredraw after a change of T_m: {page_ms:.0f} ms from the Enter key to the plot drawn "
+        f"(the page's clock); {seen * 1e3:.0f} ms as the test saw it (typing and polling included)"
+    )
     assert after != before
     assert "Not feasible" in browser.find_element(By.ID, "verdict").text
     assert "speed beyond its limit" in browser.find_element(By.ID, "problems").text

@@ -17,9 +17,7 @@ Rust core through the bindings.
 
 from __future__ import annotations
 
-import copy
 import functools
-import json
 import math
 import os
 import pathlib
@@ -27,7 +25,7 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from typing import Any
 
 import numpy as np
@@ -365,10 +363,27 @@ def _vrect(a: float, b: float, n: int, colour: str, opacity: float) -> dict[str,
 
 @functools.lru_cache(maxsize=8)
 def _grid(rows: int, cols: int, titles: tuple[str, ...]) -> dict[str, Any]:
-    """The layout of a grid of subplots (built once: make_subplots is slow)."""
+    """The layout of a grid of subplots (built once: make_subplots is slow), each titled on
+    its y axis, with fixed margins and tick labels left where they fall. In the browser an
+    axis title draws much faster than a subplot-title annotation, and the template's
+    automatic margins and tick-label overflow checks cost a second layout pass and a
+    measurement of every label (about 40 ms of a redraw's 90)."""
     from plotly.subplots import make_subplots
 
-    return make_subplots(rows=rows, cols=cols, shared_xaxes=True, subplot_titles=titles).layout.to_plotly_json()
+    layout = make_subplots(rows=rows, cols=cols, shared_xaxes=True).layout.to_plotly_json()
+    # Of the default template only what a grid of line plots uses: the browser applies every
+    # template entry on every redraw.
+    template = layout["template"]
+    layout["template"] = {
+        "data": {"scatter": template["data"]["scatter"]},
+        "layout": {k: v for k, v in template["layout"].items() if k not in ("polar", "ternary", "scene", "geo")},
+    }
+    for n in range(1, rows * cols + 1):
+        for letter in "xy":
+            layout[_axis(n, f"{letter}axis")].update(automargin=False, ticklabeloverflow="allow")
+    for n, title in enumerate(titles, start=1):
+        layout[_axis(n, "yaxis")]["title"] = {"text": title, "standoff": 2}
+    return layout
 
 
 def _line(x: Any, y: Any, n: int, name: str, colour: str | None = None, legend: bool = True) -> dict[str, Any]:
@@ -447,16 +462,37 @@ def _shapes_as_traces(traces: list, shapes: list) -> tuple[list, list]:
 
 def _figure(rows: int, cols: int, titles: tuple[str, ...], traces: list, **layout: Any) -> dict[str, Any]:
     traces, layout["shapes"] = _shapes_as_traces(traces, layout.get("shapes", []))
-    base = copy.deepcopy(_grid(rows, cols, titles))
-    notes = layout.pop("annotations", [])
-    base.update(layout)
-    base["annotations"] = list(base.get("annotations", [])) + notes
+    # A shallow copy: the cached grid is shared, never changed (an axis given here is merged
+    # into a new dict); a deep copy of its template cost 2 ms per figure.
+    base = dict(_grid(rows, cols, titles))
+    for key, value in layout.items():
+        base[key] = {**base[key], **value} if key.startswith("xaxis") and key in base else value
     return {"data": traces, "layout": base}
 
 
-def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
-    """The page's figures, as plain Plotly dicts (Plotly's validating constructors cost
-    about 10 ms per trace or shape); the whole-walk plots are decimated to 25 samples/s."""
+def _figures(r: Mapping[str, Any], which: Collection[str] = ("step", "walk", "joints", "zmp", "top")) -> dict[str, Any]:
+    """The page's figures named in `which` (only those are built), as plain Plotly dicts
+    (Plotly's validating constructors cost about 10 ms per trace or shape); the whole-walk
+    plots are decimated to 25 samples/s."""
+    out: dict[str, Any] = {}
+    if "step" in which:
+        out["step"] = _step_figure(r)
+    if "walk" in which:
+        out["walk"] = _walk_figure(r)
+    if "joints" in which:
+        out["joints"] = _joints_figure(r)
+    if "zmp" in which or "top" in which:
+        out.update(_zmp_figures(r))
+    return out
+
+
+def _every(t: np.ndarray) -> int:
+    """The decimation of a time grid to 25 samples/s."""
+    return max(1, int(round(0.04 / (t[1] - t[0])))) if len(t) > 1 else 1
+
+
+def _step_figure(r: Mapping[str, Any]) -> dict[str, Any]:
+    """One step's hip and swing-foot x, z with their velocities and accelerations."""
     pos, vel, acc = r["pos"], r["vel"], r["acc"]
     t = pos["t"]
     lift, land, swing = r["supports"][0]
@@ -471,8 +507,10 @@ def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
             n = 2 * row + col + 1
             for part, name, colour in (("hip", "hip", "#1f77b4"), (swing, "swing foot", "#d62728")):
                 traces.append(_line(t[window] - lift, data[part][window, a], n, name, colour, legend=n == 1))
-    # The joins dotted, orange where an acceleration jumps (the cubics join with continuous
-    # position and velocity only), red at an error.
+    # The joins are the x axes' ticks and grid lines (dotted; named with their times on the
+    # bottom axes), orange in the acceleration row where an acceleration jumps (the cubics
+    # join with continuous position and velocity only), red in every row at an error. Grid
+    # lines and one trace per subplot and colour draw much faster than shapes or annotations.
     marks: dict[float, str] = {}
     for q in r["problems"]:
         if q["kind"].startswith("jump") or q["kind"] in ("touches_floor", "touch_down_speed"):
@@ -480,32 +518,57 @@ def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
                 if lift - 0.1 <= x <= lift + period:
                     key = round(x - lift, 6)
                     marks[key] = "red" if q["severity"] == "error" or marks.get(key) == "red" else "orange"
-    shapes, notes = [], []
+    tickvals: list[float] = []
+    ticktext: list[str] = []
     for name, tj in r["joins"]:
-        colour = marks.pop(round(tj - lift, 6), "grey")
-        shapes += [_vline(tj - lift, n, colour, 1 if colour == "grey" else 2, "dot") for n in range(1, 7)]
         label = {"lift-off": "0", "touch-down (T_s)": "T_s", "end of step (T)": "T"}.get(name, name)
-        notes.append({"x": tj - lift, "y": -0.07, "xref": "x5", "yref": "paper", "text": label, "showarrow": False})
-    for x, colour in marks.items():
-        shapes += [_vline(x, n, colour, 2) for n in range(1, 7)]
+        x = round(tj - lift, 6)
+        if x in tickvals:  # joins at the same time share a tick: "T_p=T_s"
+            i = tickvals.index(x)
+            ticktext[i] = ticktext[i].replace("<br>", f"={label}<br>", 1)
+        else:
+            tickvals.append(x)
+            ticktext.append(f"{label}<br>{x:.2f}")
+    shapes = [
+        _vline(x, n, colour, 2, "solid" if x not in tickvals else "dot")
+        for x, colour in marks.items()
+        for n in (range(1, 7) if colour == "red" else (5, 6))
+    ]
+    axes = {
+        _axis(n, "xaxis"): {
+            "tickvals": tickvals,
+            "ticktext": ticktext,
+            "griddash": "dot",
+            "gridcolor": "grey",
+            "zeroline": False,
+            "range": [-0.1 - 0.01 * period, 1.01 * period],
+        }
+        for n in range(1, 7)
+    }
     step = _figure(
         3,
         2,
         ("x [m]", "z [m]", "v_x [m/s]", "v_z [m/s]", "a_x [m/s^2]", "a_z [m/s^2]"),
         traces,
         shapes=shapes,
-        annotations=notes,
+        **axes,
         height=520,
         margin={"t": 50, "b": 40, "l": 50, "r": 10},
         title={"text": "One step, time from lift-off [s]: the joins dotted, acceleration jumps orange, errors red"},
     )
+    return step
 
-    every = max(1, int(round(0.04 / (t[1] - t[0])))) if len(t) > 1 else 1
+
+def _walk_figure(r: Mapping[str, Any]) -> dict[str, Any]:
+    """The hip and both feet over the whole walk."""
+    pos = r["pos"]
+    t = pos["t"]
+    every = _every(t)
     traces = []
     for part, colour in (("hip", "#1f77b4"), ("left_foot", "#2ca02c"), ("right_foot", "#ff7f0e")):
         for n, a in ((1, 0), (2, 2)):
             traces.append(_line(t[::every], pos[part][::every, a], n, part, colour, legend=n == 1))
-    walk = _figure(
+    return _figure(
         2,
         1,
         ("x [m]", "z [m]"),
@@ -515,7 +578,11 @@ def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
         title={"text": "The whole walk (time [s])"},
     )
 
+
+def _joints_figure(r: Mapping[str, Any]) -> dict[str, Any]:
+    """The joints' angles, speeds and static torques against their limits."""
     j = r["joints"]
+    every = _every(j["t"])
     jt = j["t"][::every]
     traces = []
     for k, name in enumerate(j["names"]):
@@ -542,7 +609,7 @@ def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
         if q["kind"].startswith("joint") or q["kind"] == "unreachable":
             for a, b in q["intervals"]:
                 shapes += [_vrect(a, max(b, a + _DT), n, "red", 0.25) for n in (1, 2, 3)]
-    joints = _figure(
+    return _figure(
         3,
         1,
         ("angle [rad]", "speed / limit [-]", "|static torque| / effort [-]"),
@@ -555,9 +622,13 @@ def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
         },
     )
 
+
+def _zmp_figures(r: Mapping[str, Any]) -> dict[str, Any]:
+    """The planned ZMP against the support polygon over time, and seen from above."""
+    pos = r["pos"]
     z = r["zmp"] or {"t": np.zeros(0), "zmp": np.zeros((0, 2)), "margin": np.zeros(0)}
     zt = z["t"]
-    ze = max(1, int(round(0.04 / (zt[1] - zt[0])))) if len(zt) > 1 else 1
+    ze = _every(zt)
     traces = [
         _line(zt[::ze], z["zmp"][::ze, 0], 1, "ZMP x"),
         _line(zt[::ze], z["zmp"][::ze, 1], 2, "ZMP y"),
@@ -636,7 +707,7 @@ def _figures(r: Mapping[str, Any]) -> dict[str, Any]:
             "yaxis": {"title": {"text": "y [m]"}, "scaleanchor": "x"},
         },
     }
-    return {"step": step, "walk": walk, "joints": joints, "zmp": zmp, "top": top}
+    return {"zmp": zmp, "top": top}
 
 
 def _loop_figures(loop: Mapping[str, float]) -> dict[str, Any]:
@@ -751,7 +822,7 @@ def make_app() -> Any:
         The application; ``app.run(host=..., port=...)`` serves it.
     """
     import dash
-    from dash import ALL, Input, Output, State, dcc, html
+    from dash import ALL, MATCH, Input, Output, State, dcc, html
 
     start = defaults()
     app = dash.Dash(__name__, title="Dany gait designer")
@@ -901,27 +972,24 @@ def make_app() -> Any:
 
     names = list(PARAMETERS) + list(LOOP)
 
-    # Slider and number box move together in the browser (a clientside callback: no round
-    # trip to the server); only the partner of the control that moved is updated.
+    # Slider and number box move together in the browser (a clientside callback per pair, no
+    # round trip to the server): only the partner of the control that moved is updated. One
+    # callback over every pair (ALL) made the renderer process all 54 values before each
+    # redraw, about 80 ms in the browser.
     app.clientside_callback(
         """
-        function(sliders, inputs) {
+        function(slider, input) {
             const nu = window.dash_clientside.no_update;
-            const keepI = inputs.map(() => nu), keepS = sliders.map(() => nu);
             const trig = (window.dash_clientside.callback_context.triggered || [])[0];
-            if (!trig || !trig.prop_id || trig.prop_id.indexOf('{') !== 0) { return [keepI, keepS]; }
-            const id = JSON.parse(trig.prop_id.slice(0, trig.prop_id.lastIndexOf('.')));
-            const i = NAMES.indexOf(id.name);
-            if (i < 0) { return [keepI, keepS]; }
-            if (id.role === 'slider') { keepI[i] = sliders[i]; }
-            else if (typeof inputs[i] === 'number') { keepS[i] = inputs[i]; }
-            return [keepI, keepS];
+            if (!trig || !trig.prop_id) { return [nu, nu]; }
+            if (trig.prop_id.indexOf('"role":"slider"') >= 0) { return [slider, nu]; }
+            return [nu, typeof input === 'number' ? input : nu];
         }
-        """.replace("NAMES", json.dumps(names)),
-        Output({"role": "input", "name": ALL}, "value"),
-        Output({"role": "slider", "name": ALL}, "value"),
-        Input({"role": "slider", "name": ALL}, "value"),
-        Input({"role": "input", "name": ALL}, "value"),
+        """,
+        Output({"role": "input", "name": MATCH}, "value"),
+        Output({"role": "slider", "name": MATCH}, "value"),
+        Input({"role": "slider", "name": MATCH}, "value"),
+        Input({"role": "input", "name": MATCH}, "value"),
         prevent_initial_call=True,
     )
 
@@ -971,11 +1039,15 @@ def make_app() -> Any:
         Input({"role": "input", "name": ALL}, "value"),
         Input("first_stance", "value"),
         Input("tabs", "value"),
+        State({"role": "msg", "name": ALL}, "children"),
     )
-    def redraw(values, stance, tab):
+    def redraw(values, stance, tab, shown_messages):
         started = time.perf_counter()
         try:
-            return _redraw(values, stance, tab)
+            out = _redraw(values, stance, tab)
+            # A message that is already shown is not sent again (each one sent is re-rendered).
+            messages = [dash.no_update if m == (s or "") else m for m, s in zip(out[1], shown_messages)]
+            return (out[0], messages, *out[2:])
         finally:
             if os.environ.get("DANY_DESIGN_TIMING"):
                 print(f"redraw: {1e3 * (time.perf_counter() - started):.0f} ms", file=sys.stderr, flush=True)
@@ -1009,7 +1081,7 @@ def make_app() -> Any:
         # is opened): the browser parses and renders a tenth of the data.
         keep = dash.no_update
         shown = {"step": ("step",), "joints": ("joints",), "zmp": ("zmp", "top"), "walk": ("walk",)}.get(tab, ())
-        all_figs = _figures(r) if shown else {}
+        all_figs = _figures(r, shown)
         figs = {k: all_figs[k] if k in shown else keep for k in ("step", "joints", "zmp", "top", "walk")}
         lfigs = _loop_figures(loop) if tab == "loop" else {"surface": keep, "response": keep}
         errors = [q for q in r["problems"] if q["severity"] == "error"]
