@@ -310,6 +310,58 @@ fn a_moving_free_tree_keeps_its_momentum() {
     }
 }
 
+/// Patch 5: the forward kinematics at a step's start are skipped when none of their inputs
+/// changed since the last substep, so a change the user makes between steps must still be
+/// seen. Here a link's centre of mass is moved (the tree at rest, so that nothing else
+/// changes): after the next step its body Jacobian must be the motion of the new centre of
+/// mass, `ω × (c − p)` for its own revolute joint (axis ω through the anchor p), and a move of
+/// the root's pose must carry every link with it.
+#[test]
+fn a_change_between_steps_is_seen_by_the_kinematics() {
+    use rapier3d::prelude::*;
+    let (mut world, handles, given) = branching_tree();
+    world.step();
+    world.step();
+    let (mb, link_id) = world.multibody_joints.get_mut(handles[2]).unwrap();
+    let link = mb.link(link_id).unwrap();
+    let (body, dof) = (link.rigid_body_handle(), link.assembly_id());
+    let root = mb.root().rigid_body_handle();
+    let (mass, inertia) = given[&body];
+    let new_com = Vector::new(-0.04, 0.05, 0.02);
+    world.bodies[body]
+        .set_additional_mass_properties(MassProperties::new(new_com, mass, inertia), true);
+    world.step();
+    let (mb, _) = world.multibody_joints.get(handles[2]).unwrap();
+    let rb = &world.bodies[body];
+    let (c, p) = (rb.position() * new_com, rb.position().translation);
+    let j = mb.body_jacobian(link_id);
+    let w = Vector::new(j[(3, dof)], j[(4, dof)], j[(5, dof)]);
+    let want = w.cross(c - p);
+    for k in 0..3 {
+        assert!(
+            (j[(k, dof)] - want[k]).abs() < 1e-5,
+            "row {k}: J_v {} vs ω × (c − p) {} (the old centre of mass gave {})",
+            j[(k, dof)],
+            want[k],
+            w.cross(rb.position().rotation * Vector::new(0.02, 0.0, -0.03))[k]
+        );
+    }
+    // The root moved by the user: every link follows at the next step.
+    let before = world.bodies[body].translation();
+    let shift = Vector::new(0.3, -0.2, 0.1);
+    let pose = *world.bodies[root].position();
+    world.bodies[root].set_position(
+        Pose::from_parts(pose.translation + shift, pose.rotation),
+        true,
+    );
+    world.step();
+    let moved = world.bodies[body].translation() - before;
+    assert!(
+        (moved - shift).length() < 1e-5,
+        "the link moved {moved:?}, the root {shift:?}"
+    );
+}
+
 /// Patch 3: the mass matrices' in-place factorizations against nalgebra's own LU.
 mod mass_factorization {
     use rapier3d::dynamics::MassMatrixFactorization;
