@@ -147,9 +147,13 @@ def test_sensor_bias_and_friction_reach_the_simulation():
     }
     plain = sweep.run_one(base)
     biased = sweep.run_one({**base, "bias_n": 0.5})
-    slippery = sweep.run_one({**base, "friction": 0.3})
+    # Friction 0.05 is below tan 10 deg = 0.18: the feet slide down the tilted floor, the robot
+    # leans past the floor's angle and its ZMP leaves the support polygon for longer (measured:
+    # 96 -> 82 % inside, 10.2 -> 11.0 deg of torso tilt).
+    slippery = sweep.run_one({**base, "friction": 0.05})
     assert biased["zmp_error_rms_mm"] != plain["zmp_error_rms_mm"]
-    assert slippery["min_margin_mm"] != plain["min_margin_mm"]
+    assert slippery["inside_share"] < plain["inside_share"] - 0.1
+    assert slippery["max_torso_tilt_deg"] > plain["max_torso_tilt_deg"] + 0.5
     with pytest.raises(dany.DanyError, match="friction"):
         sweep.run_one({**base, "friction": -1.0})
     # Softer servos and a heavier robot: the same tilt costs more margin.
