@@ -7,10 +7,13 @@ Tunes (a) the fuzzy PD on the centre of pressure alone, (b) the fuzzy PD with th
 term, (c) a PID on the centre of pressure alone and (d) a PID with the IMU term: the same
 number of Optuna TPE trials, the same objective (dany.tune.score) and the same randomized
 scenario set (tilting-floor ramps 15-35 deg, pushes 0.2-0.7 N s either side while standing,
+pushes 0.1-0.4 N s either side at mid single support while walking the chapter's gait,
 sensor noise 0-0.2 N, a dead sensor one time in four). Then scores each tuned law, the
 hand-tuned defaults and (e) held joints on a held-out scenario set (another seed): success
-rate with its 95 % Wilson interval, score, ZMP error, and the largest tilt and push found by
-bisection (no noise). Prints a Markdown table and writes the tuned gains to --out.
+rate with its 95 % Wilson interval (and per scenario kind), score, ZMP error, and the largest
+tilt, push standing and outward push while walking found by bisection (no noise). Prints a
+Markdown table and writes the tuned gains to --out. Walking scenarios with law "off" are the
+gait alone (no balance loop), which is what (e) means while walking.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ import sys
 import time
 
 from dany import tune
-from dany._dany import balance_limit
+from dany._dany import balance_limit, walk_push_limit
 from dask.distributed import Client, LocalCluster
 
 LAWS = [
@@ -34,11 +37,25 @@ LAWS = [
 ]
 
 
-def limits(law: str, imu: bool, gains_path: str | None) -> tuple[float, float]:
+def limits(law: str, imu: bool, gains_path: str | None, gains: dict[str, float]) -> tuple[float, float, float]:
+    """The largest tilt [deg] and push standing [N s], and the largest outward push at mid
+    single support of the chapter's walk [N s] (the same gains in the walk's loop)."""
     common = {"imu": imu} | ({"gains": gains_path} if gains_path else {})
     tilt = balance_limit(law, "angle", low=0.05, high=0.9, tol=0.005, **common)["survived"]
     push = balance_limit(law, "push", low=0.05, high=2.0, tol=0.01, **common)["survived"]
-    return math.degrees(tilt), push
+    fuzzy = {k: gains[k] for k in ("ge", "gr", "gu") if law == "fuzzy_pd" and k in gains}
+    walking = walk_push_limit(
+        balance=law != "off",
+        law="pid" if law == "pid" else "fuzzy_pd",
+        imu=imu,
+        config=gains_path,
+        push_direction="left",
+        low=0.0,
+        high=1.0,
+        tol=0.01,
+        **fuzzy,
+    )["survived"]
+    return math.degrees(tilt), push, walking
 
 
 def main() -> int:
@@ -62,7 +79,7 @@ def main() -> int:
             study = tune.run(spec, args.trials, client, out=out / f"{law}{'_imu' if imu else ''}", progress=True)
             gains_path = out / f"{law}{'_imu' if imu else ''}" / "best_gains.toml"
             held = tune.evaluate(law, imu, study.best_params, held_out, client)
-            tilt, push = limits(law, imu, str(gains_path))
+            tilt, push, walking = limits(law, imu, str(gains_path), study.best_params)
             rows.append(
                 {
                     "controller": name,
@@ -71,6 +88,7 @@ def main() -> int:
                     **held,
                     "tilt_limit_deg": tilt,
                     "push_limit_ns": push,
+                    "walk_push_limit_ns": walking,
                 }
             )
             print(f"{name}: {json.dumps(rows[-1], default=str)}", file=sys.stderr)
@@ -80,7 +98,7 @@ def main() -> int:
             ("(e) held joints", "off", False),
         ]:
             held = tune.evaluate(law, imu, {}, held_out, client)
-            tilt, push = limits(law, imu, None)
+            tilt, push, walking = limits(law, imu, None, {})
             rows.append(
                 {
                     "controller": name,
@@ -89,6 +107,7 @@ def main() -> int:
                     **held,
                     "tilt_limit_deg": tilt,
                     "push_limit_ns": push,
+                    "walk_push_limit_ns": walking,
                 }
             )
     finally:
@@ -100,16 +119,19 @@ def main() -> int:
         f"scenarios (seed 1000); {time.perf_counter() - started:.0f} s on {args.workers} workers\n"
     )
     print(
-        "| controller | tuned gains | success (held-out) | 95 % CI | score | ZMP error RMS [mm] "
-        "| largest tilt [deg] | largest push [N s] |"
+        "| controller | tuned gains | success (held-out) | 95 % CI | tilt / push / walking push success "
+        "| score | ZMP error RMS [mm] | largest tilt [deg] | largest push [N s] | largest walking push [N s] |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         gains = ", ".join(f"{k} {v:.3g}" for k, v in r["tuned"].items()) or "defaults"
         lo, hi = r["ci95"]
+        kinds = r["success_by_kind"]
+        by_kind = " / ".join(f"{kinds.get(k, float('nan')):.2f}" for k in ("tilt", "push", "walk_push"))
         print(
-            f"| {r['controller']} | {gains} | {r['success_rate']:.2f} | {lo:.2f}-{hi:.2f} | {r['score']:.3f} "
-            f"| {r['zmp_error_rms_mm']:.1f} | {r['tilt_limit_deg']:.1f} | {r['push_limit_ns']:.3f} |"
+            f"| {r['controller']} | {gains} | {r['success_rate']:.2f} | {lo:.2f}-{hi:.2f} | {by_kind} "
+            f"| {r['score']:.3f} | {r['zmp_error_rms_mm']:.1f} | {r['tilt_limit_deg']:.1f} "
+            f"| {r['push_limit_ns']:.3f} | {r['walk_push_limit_ns']:.3f} |"
         )
     return 0
 

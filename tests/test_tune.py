@@ -56,8 +56,22 @@ def test_the_score_and_the_interval():
 def test_the_scenario_set_is_fixed_by_its_seed():
     a, b = tune.scenario_set(10, 7), tune.scenario_set(10, 7)
     assert a == b and a != tune.scenario_set(10, 8)
-    assert {s["kind"] for s in a} == {"tilt", "push"}
+    assert {s["kind"] for s in a} == {"tilt", "push", "walk_push"}
+    assert all(0.1 <= abs(s["impulse_ns"]) <= 0.4 for s in a if s["kind"] == "walk_push")
     assert all(15 <= s["angle_deg"] <= 35 for s in a if s["kind"] == "tilt")
+
+
+@pytest.mark.parametrize("law", ["fuzzy_pd", "pid", "off"])
+def test_a_walking_push_scenario_runs_each_law(law):
+    # A push at mid single support of the chapter's 4-step walk, with noise and a dead
+    # sensor: the walk's loop runs the law and the gains being tuned.
+    scenario = {"kind": "walk_push", "impulse_ns": -0.15, "noise_n": 0.05, "dead": [1], "seed": 5}
+    gains = tune.default_gains(law, True) if law != "off" else {}
+    out = tune.run_scenario(law, law != "off", gains, scenario)
+    assert out["kind"] == "walk_push" and out["fell"] is False
+    # Measured: the worst single-support margin on the sole's edge (-0.4 to 0 mm) for each,
+    # the ZMP error 14.7 mm (fuzzy PD with the standing gains), 7.1 (PID), 6.7 (the gait alone).
+    assert -5.0 < out["min_margin_mm"] < 5.0 and 3.0 < out["zmp_error_rms_mm"] < 25.0
 
 
 @pytest.mark.parametrize(

@@ -31,6 +31,22 @@ def test_three_steps_without_falling(short_walk: tuple[dict, dict]) -> None:
     assert report["real_time_factor"] > 1.0
 
 
+def test_the_pid_baseline_and_the_imu_term_walk() -> None:
+    # The baseline of the fair comparison: a PID (the [balance.pid] gains) in the walk's
+    # loop, with the torso IMU term; the report says which law ran.
+    report, _ = walk(steps=3, law="pid", imu=True)
+    assert (report.law, report.imu, report.balance) == ("pid", True, True)
+    assert report.fell is False and report.steps == 3
+    assert report.max_phi > 0.0  # the loop acted
+    off, _ = walk(steps=1, balance=False, law="pid")
+    assert (off.law, off.balance) == ("off", False)
+
+
+def test_an_unknown_walk_law_is_named() -> None:
+    with pytest.raises(dany.DanyError, match='law = "bang_bang": accepted "fuzzy_pd" or "pid"'):
+        walk(steps=1, law="bang_bang")
+
+
 def test_log_follows_the_walk(short_walk: tuple[dict, dict]) -> None:
     report, log = short_walk
     t = log["time"]
@@ -144,12 +160,26 @@ def test_cli_json_is_strict_json_when_a_figure_is_infinite(capsys) -> None:
 
 @pytest.mark.parametrize(
     "flags",
-    [["--noise-n", "1"], ["--dead-sensor", "left_heel"], ["--push-ns", "0.3"], ["--tilt-deg", "5"], ["--choose"]],
+    [
+        ["--noise-n", "1"],
+        ["--dead-sensor", "left_heel"],
+        ["--push-ns", "0.3"],
+        ["--tilt-deg", "5"],
+        ["--choose"],
+        ["--law", "pid"],
+        ["--imu"],
+    ],
 )
 def test_cli_sagittal_walk_refuses_3d_only_flags(flags: list[str], capsys) -> None:
     # Before: accepted and ignored (exit 0).
     assert cli.main(["walk", "--dim", "sagittal", "--no-plots", *flags]) == 2
     assert "3D only" in capsys.readouterr().err
+
+
+def test_cli_walk_with_the_pid_baseline(capsys) -> None:
+    assert cli.main(["walk", "--steps", "2", "--law", "pid", "--imu", "--no-plots", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["law"], out["imu"], out["fell"]) == ("pid", True, False)
 
 
 def test_cli_short_walk_with_a_push_uses_its_last_step(capsys) -> None:

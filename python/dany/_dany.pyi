@@ -2077,6 +2077,8 @@ def walk(
     pattern: str = "cubic",
     speed: float | None = None,
     direction: str = "forward",
+    law: str = "fuzzy_pd",
+    imu: bool = False,
 ) -> tuple[dict[str, Any], dict[str, NDArray[np.float64]]]:
     """The default robot walks in the 3D simulator (Figure 5.21).
 
@@ -2172,6 +2174,12 @@ def walk(
         Preview walk only: "forward" (default), "backward", or "left" / "right"
         (sideways steps of ``step_length``, at most 0.05 m; the robot has no hip yaw,
         so it cannot turn).
+    law : str
+        Law of the balance loop when it is on: "fuzzy_pd" (the chapter's incremental fuzzy
+        PD with the ``[walk.fuzzy_pd]`` gains and the Gu, Ge, Gr keywords; default) or
+        "pid" (the ``[balance.pid]`` gains, its output increments used as the fuzzy PD's).
+    imu : bool
+        Add the torso IMU term of ``[balance.imu]`` to the correction (default False).
 
     Returns
     -------
@@ -2273,6 +2281,12 @@ def walk_push_limit(
     seed: int = 0,
     pattern: str = "cubic",
     speed: float | None = None,
+    law: str = "fuzzy_pd",
+    imu: bool = False,
+    config: str | None = None,
+    gu: float | None = None,
+    ge: float | None = None,
+    gr: float | None = None,
 ) -> dict[str, Any]:
     """The largest push survived while walking, by bisection of the impulse.
 
@@ -2311,6 +2325,20 @@ def walk_push_limit(
         fuzzy PD runs only with ``balance=True``, which defaults to off for it).
     speed : float, optional
         Preview walk only: mean speed in [m/s] (default 0.08).
+    law : str
+        Law of the balance loop: "fuzzy_pd" (default) or "pid" (see `walk`).
+    imu : bool
+        Add the torso IMU term of ``[balance.imu]`` (default False).
+    config : str, optional
+        A settings file (TOML, see `dany.config`) whose sections replace the defaults
+        (e.g. tuned ``[balance.pid]`` and ``[balance.imu]`` gains).
+    gu : float, optional
+        Output gain of the walk's fuzzy PD in [rad] (its ramp inc = Gu / 10); default from
+        ``[walk.fuzzy_pd]``.
+    ge : float, optional
+        Error gain of the walk's fuzzy PD in [1/m]; default from ``[walk.fuzzy_pd]``.
+    gr : float, optional
+        Rate gain of the walk's fuzzy PD in [s/m]; default from ``[walk.fuzzy_pd]``.
 
     Returns
     -------

@@ -378,11 +378,15 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
                 ("--push-limit", args.push_limit),
                 ("--choose", args.choose),
                 ("--model", args.model is not None),
+                ("--law", args.law != "fuzzy_pd"),
+                ("--imu", args.imu),
             )
             if used
         ]
         if ignored:
             raise ValueError(f"--dim sagittal does not take {', '.join(ignored)} (3D only)")
+    if args.choose and (args.law != "fuzzy_pd" or args.imu):
+        raise ValueError("--choose walks the candidates with the chapter's fuzzy PD: it does not take --law or --imu")
 
     preview = args.gait == "preview"
     if preview:
@@ -455,6 +459,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
         push_time=args.push_time_s,
         push_step=args.push_step,
         push_direction=args.push_direction,
+        law=args.law,
+        imu=args.imu,
     )
     if args.push_limit:
         rows: dict[str, Any] = {}
@@ -481,6 +487,9 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
                 slope=math.radians(args.slope_deg),
                 slope_axis=args.slope_axis,
                 seed=args.seed,
+                law=args.law,
+                imu=args.imu,
+                gu=args.gu,
             )
         return rows
     chosen: dict[str, Any] | None = None
@@ -517,7 +526,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
         if args.dim == "sagittal":
             loop = "sagittal model, no lateral loop"
         else:
-            loop = f"lateral fuzzy PD {'on' if args.balance else 'off'}"
+            name = {"fuzzy_pd": "fuzzy PD", "pid": "PID"}[args.law] + (" + IMU" if args.imu else "")
+            loop = f"lateral {name} {'on' if args.balance else 'off'}"
         print(
             f"walking {args.steps} steps of {args.step_length_mm:g} mm ({what}; {loop}) ...",
             file=sys.stderr,
@@ -1092,6 +1102,18 @@ def build_parser() -> argparse.ArgumentParser:
         type=float,
         default=None,
         help=f"fuzzy PD output gain Gu in [rad] per tick [default {defaults['walk']['fuzzy_pd']['gu']:g}]",
+    )
+    w.add_argument(
+        "--law",
+        choices=["fuzzy_pd", "pid"],
+        default="fuzzy_pd",
+        help="law of the balance loop: the chapter's incremental fuzzy PD, or a PID baseline with the "
+        "[balance.pid] gains (of --gait FILE.toml or the defaults) [default fuzzy_pd]",
+    )
+    w.add_argument(
+        "--imu",
+        action="store_true",
+        help="add the torso IMU term of [balance.imu] (roll and roll rate) to the balance loop's correction",
     )
     w.add_argument(
         "--feedforward",

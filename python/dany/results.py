@@ -236,6 +236,12 @@ class WalkReport(Result):
         Simulated and wall-clock time [s].
     real_time_factor : float
         Simulated time over wall time [-].
+    balance : bool
+        Whether the balance loop ran.
+    law : str
+        Its law: "fuzzy_pd", "pid" or "off".
+    imu : bool
+        Whether the torso IMU term was added.
     """
 
     __slots__ = ()
@@ -434,6 +440,10 @@ class WalkPushLimit(Result):
         Start of the push in gait time [s].
     balance : bool
         Whether the balance loop ran.
+    law : str
+        Its law: "fuzzy_pd", "pid" or "off".
+    imu : bool
+        Whether the torso IMU term was added.
     pattern : str
         The walk: "cubic" (the chapter's gait) or "preview" (the dynamic walk).
     """

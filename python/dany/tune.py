@@ -1,8 +1,8 @@
 """Tuning the balance loop for robustness: Optuna studies evaluated on Dask.
 
 A trial is a set of gains; its score is the mean, over a fixed randomized scenario set
-(tilting-floor ramps, lateral pushes while standing, sensor noise, a dead sensor now and
-then), of 1 for a run that does not fall plus 0.002 per mm of the run's worst ZMP margin
+(tilting-floor ramps, lateral pushes while standing and while walking, sensor noise, a dead
+sensor now and then), of 1 for a run that does not fall plus 0.002 per mm of the run's worst ZMP margin
 (clipped to +-50 mm, so a fall costs at least 1.1 and a margin can never buy a fall back).
 Every trial of every law sees the same scenarios (drawn once from ``scenario_seed``), so
 tuned laws compare fairly; :func:`evaluate` then scores gains on a held-out set.
@@ -60,6 +60,10 @@ SEARCH: dict[str, dict[str, tuple[float, float, bool]]] = {
 }
 _SPEC_KEYS = {"law", "imu", "sampler", "study", "storage", "scenarios", "scenario_seed", "search", "trials", "start"}
 _DEAD = 6  # sensors of the default robot
+#: The default robot's sensors, in the order of the balance runs' ``dead`` indices.
+_SENSORS = ("left_heel", "left_toe_out", "left_toe_in", "right_heel", "right_toe_out", "right_toe_in")
+#: Steps of a walking-push scenario (the push lands at mid single support of step 2).
+_WALK_STEPS = 4
 
 
 def load_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> dict[str, Any]:
@@ -123,9 +127,10 @@ def load_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> dict[str, Any
 
 
 def scenario_set(count: int, seed: int) -> list[dict[str, Any]]:
-    """A randomized scenario set: alternately a tilting-floor ramp (15 to 35 deg over 1 s)
-    and a lateral push while standing (0.2 to 0.7 N s, either side), each with sensor noise
-    (0 to 0.2 N) and, one time in four, a dead sensor.
+    """A randomized scenario set: in turn a tilting-floor ramp (15 to 35 deg over 1 s), a
+    lateral push while standing (0.2 to 0.7 N s, either side) and a lateral push while
+    walking (the chapter's gait, 4 steps, 0.1 to 0.4 N s either side at mid single support of
+    step 2), each with sensor noise (0 to 0.2 N) and, one time in four, a dead sensor.
 
     Parameters
     ----------
@@ -147,10 +152,12 @@ def scenario_set(count: int, seed: int) -> list[dict[str, Any]]:
             "dead": [int(rng.integers(_DEAD))] if rng.uniform() < 0.25 else [],
             "seed": int(rng.integers(2**31)),
         }
-        if i % 2 == 0:
+        if i % 3 == 0:
             scenario.update(kind="tilt", angle_deg=float(rng.uniform(15.0, 35.0)))
-        else:
+        elif i % 3 == 1:
             scenario.update(kind="push", impulse_ns=float(rng.uniform(0.2, 0.7) * rng.choice([-1.0, 1.0])))
+        else:
+            scenario.update(kind="walk_push", impulse_ns=float(rng.uniform(0.1, 0.4) * rng.choice([-1.0, 1.0])))
         out.append(scenario)
     return out
 
@@ -226,7 +233,9 @@ def run_scenario(law: str, imu: bool, gains: Mapping[str, float], scenario: Mapp
     Returns
     -------
     dict
-        The scenario and the outcomes ``fell``, ``min_margin_mm``, ``zmp_error_rms_mm``.
+        The scenario and the outcomes ``fell``, ``min_margin_mm``, ``zmp_error_rms_mm``
+        (of a walk: the worst margin and the error over single support; with law "off" a
+        walk is the gait alone).
     """
     from dany._dany import balance_push, balance_tilt
 
@@ -236,6 +245,8 @@ def run_scenario(law: str, imu: bool, gains: Mapping[str, float], scenario: Mapp
             path = pathlib.Path(folder) / "gains.toml"
             path.write_text(gains_toml(law, gains))
             common["gains"] = str(path)
+        if scenario["kind"] == "walk_push":
+            return {**scenario, **_walk_push(law, imu, gains, scenario, common.get("gains"))}
         if scenario["kind"] == "tilt":
             r = balance_tilt(law, angle=math.radians(scenario["angle_deg"]), ramp=1.0, hold=0.5, settle=0.3, **common)
         else:
@@ -245,6 +256,35 @@ def run_scenario(law: str, imu: bool, gains: Mapping[str, float], scenario: Mapp
         "fell": bool(r["fell"]),
         "min_margin_mm": r["min_margin_mm"],
         "zmp_error_rms_mm": r["zmp_error_rms_mm"],
+    }
+
+
+def _walk_push(
+    law: str, imu: bool, gains: Mapping[str, float], scenario: Mapping[str, Any], gains_file: str | None
+) -> dict[str, Any]:
+    """A walking-push scenario: the outcomes of one pushed walk."""
+    from dany._dany import walk
+
+    impulse = scenario["impulse_ns"]
+    fuzzy = {k: float(gains[k]) for k in ("ge", "gr", "gu") if law == "fuzzy_pd" and k in gains}
+    report, _ = walk(
+        steps=_WALK_STEPS,
+        balance=law != "off",
+        law="pid" if law == "pid" else "fuzzy_pd",
+        imu=imu and law != "off",
+        config=gains_file,
+        noise_std=scenario["noise_n"],
+        dead_sensors=[_SENSORS[i] for i in scenario["dead"]],
+        seed=scenario["seed"],
+        push_impulse=abs(impulse),
+        push_direction="left" if impulse > 0 else "right",
+        log_period=0.1,
+        **fuzzy,
+    )
+    return {
+        "fell": bool(report["fell"]),
+        "min_margin_mm": 1e3 * report["worst_margin"],
+        "zmp_error_rms_mm": 1e3 * report["zmp_error_rms"],
     }
 
 
@@ -457,7 +497,9 @@ def evaluate(
     -------
     dict
         ``success_rate``, ``ci95`` (low, high), ``score``, ``zmp_error_rms_mm`` [mm],
-        ``largest_tilt_deg`` [deg] and ``largest_push_ns`` [N s] survived, ``runs``.
+        ``largest_tilt_deg`` [deg] and ``largest_push_ns`` [N s] survived (standing),
+        ``largest_walk_push_ns`` [N s] survived while walking, ``success_by_kind`` (scenario
+        kind -> success rate [-]), ``runs``.
     """
     n = len(scenarios)
     if client is None:
@@ -469,7 +511,10 @@ def evaluate(
     ok = [o for o in outcomes if not o["fell"]]
     tilts = [o["angle_deg"] for o in ok if o["kind"] == "tilt"]
     pushes = [abs(o["impulse_ns"]) for o in ok if o["kind"] == "push"]
+    walk_pushes = [abs(o["impulse_ns"]) for o in ok if o["kind"] == "walk_push"]
     errors = [o["zmp_error_rms_mm"] for o in outcomes if math.isfinite(o["zmp_error_rms_mm"])]
+    kinds = sorted({o["kind"] for o in outcomes})
+    by_kind = {k: float(np.mean([not o["fell"] for o in outcomes if o["kind"] == k])) for k in kinds}
     return {
         "runs": n,
         "success_rate": len(ok) / n,
@@ -478,4 +523,6 @@ def evaluate(
         "zmp_error_rms_mm": float(np.mean(errors)) if errors else float("nan"),
         "largest_tilt_deg": max(tilts, default=float("nan")),
         "largest_push_ns": max(pushes, default=float("nan")),
+        "largest_walk_push_ns": max(walk_pushes, default=float("nan")),
+        "success_by_kind": by_kind,
     }

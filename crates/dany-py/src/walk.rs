@@ -3,6 +3,7 @@
 
 use dany_core::kinematics::Side;
 use dany_core::trajectory::{GaitCandidate, GaitParams, PreviewGaitParams};
+use dany_sim::balance::{BalanceLaw, ImuFeedback};
 use dany_sim::walk::{
     BalanceMemory, PushDirection, WalkParams, WalkPattern, WalkPush, WalkReport, ZmpFrame,
     choose_walk, largest_walk_push, tilting_floor,
@@ -238,6 +239,11 @@ fn gait_overrides<'py>(
 struct WalkLoop {
     config: dany_sim::config::Config,
     balance: Option<bool>,
+    /// The balance loop's law when it is on: "fuzzy_pd" (the `[walk.fuzzy_pd]` gains under
+    /// the Gu, Ge, Gr keywords) or "pid" (the `[balance.pid]` gains).
+    law: String,
+    /// The torso IMU term of `[balance.imu]` on.
+    imu: bool,
     gu: Option<f64>,
     ge: Option<f64>,
     gr: Option<f64>,
@@ -253,6 +259,8 @@ impl WalkLoop {
         Self {
             config: dany_sim::config::Config::default(),
             balance,
+            law: "fuzzy_pd".into(),
+            imu: false,
             gu,
             ge,
             gr,
@@ -293,10 +301,24 @@ fn walk_setup(
     }
     gains.ge = lp.ge.unwrap_or(gains.ge);
     gains.gr = lp.gr.unwrap_or(gains.gr);
-    p.balance = lp
-        .balance
-        .unwrap_or(lp.config.walk.balance)
-        .then_some(gains);
+    p.balance = match (
+        lp.balance.unwrap_or(lp.config.walk.balance),
+        lp.law.as_str(),
+    ) {
+        (false, _) => BalanceLaw::Off,
+        (true, "fuzzy_pd") => BalanceLaw::FuzzyPd(gains),
+        (true, "pid") => BalanceLaw::Pid(lp.config.pid_params()),
+        (true, other) => {
+            return Err(DanyError::new_err(format!(
+                "law = {other:?}: accepted \"fuzzy_pd\" or \"pid\""
+            )));
+        }
+    };
+    p.imu = if lp.imu {
+        lp.config.imu()
+    } else {
+        ImuFeedback::OFF
+    };
     p.phi_limit = lp.phi_limit.unwrap_or(p.phi_limit);
     p.gravity_feedforward = lp.gravity_feedforward.unwrap_or(p.gravity_feedforward);
     p.settle = lp.settle.unwrap_or(p.settle);
@@ -463,6 +485,12 @@ fn walk_setup(
 ///     Preview walk only: "forward" (default), "backward", or "left" / "right"
 ///     (sideways steps of ``step_length``, at most 0.05 m; the robot has no hip yaw,
 ///     so it cannot turn).
+/// law : str
+///     Law of the balance loop when it is on: "fuzzy_pd" (the chapter's incremental fuzzy
+///     PD with the ``[walk.fuzzy_pd]`` gains and the Gu, Ge, Gr keywords; default) or
+///     "pid" (the ``[balance.pid]`` gains, its output increments used as the fuzzy PD's).
+/// imu : bool
+///     Add the torso IMU term of ``[balance.imu]`` to the correction (default False).
 ///
 /// Returns
 /// -------
@@ -482,7 +510,7 @@ fn walk_setup(
     tilt=0.0, tilt_rate=0.008726646259971648, noise_std=0.0, sensor_cutoff_hz=None,
     dead_sensors=None, raw_sensing=false, push_impulse=0.0, push_time=None, push_step=None,
     push_direction="left", push_duration=0.05, model=None, pattern="cubic", speed=None,
-    direction="forward"))]
+    direction="forward", law="fuzzy_pd", imu=false))]
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
     py: Python<'py>,
@@ -519,6 +547,8 @@ fn walk<'py>(
     pattern: &str,
     speed: Option<f64>,
     direction: &str,
+    law: &str,
+    imu: bool,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
     let gait = gait_overrides(py, gait)?;
     let cubic_settings = gait.is_some() || config.is_some();
@@ -542,6 +572,8 @@ fn walk<'py>(
         step_length,
         &WalkLoop {
             config: crate::config::load(config.as_deref())?,
+            law: law.to_string(),
+            imu,
             ..WalkLoop::keywords(
                 balance,
                 [gu, ge, gr, phi_limit, gravity_feedforward, settle],
@@ -600,7 +632,9 @@ fn walk<'py>(
     progress.finish()?;
     let (report, sim) = result.py()?;
     let d = walk_report_dict(py, &report, &sim.joint_names())?;
-    d.set_item("balance", params.balance.is_some())?;
+    d.set_item("balance", params.balance != BalanceLaw::Off)?;
+    d.set_item("law", params.balance.name())?;
+    d.set_item("imu", params.imu != ImuFeedback::OFF)?;
     match params.pattern {
         WalkPattern::Cubic => {
             d.set_item("pattern", "cubic")?;
@@ -714,7 +748,7 @@ fn preview_walk(
     p.force_control = base.force_control;
     p.planned_ground_force = base.planned_ground_force;
     if balance != Some(true) {
-        p.balance = None;
+        p.balance = BalanceLaw::Off;
     }
     Ok(())
 }
@@ -873,6 +907,20 @@ fn walk_choose<'py>(
 ///     fuzzy PD runs only with ``balance=True``, which defaults to off for it).
 /// speed : float, optional
 ///     Preview walk only: mean speed in [m/s] (default 0.08).
+/// law : str
+///     Law of the balance loop: "fuzzy_pd" (default) or "pid" (see `walk`).
+/// imu : bool
+///     Add the torso IMU term of ``[balance.imu]`` (default False).
+/// config : str, optional
+///     A settings file (TOML, see `dany.config`) whose sections replace the defaults
+///     (e.g. tuned ``[balance.pid]`` and ``[balance.imu]`` gains).
+/// gu : float, optional
+///     Output gain of the walk's fuzzy PD in [rad] (its ramp inc = Gu / 10); default from
+///     ``[walk.fuzzy_pd]``.
+/// ge : float, optional
+///     Error gain of the walk's fuzzy PD in [1/m]; default from ``[walk.fuzzy_pd]``.
+/// gr : float, optional
+///     Rate gain of the walk's fuzzy PD in [s/m]; default from ``[walk.fuzzy_pd]``.
 ///
 /// Returns
 /// -------
@@ -885,7 +933,8 @@ fn walk_choose<'py>(
 #[pyfunction]
 #[pyo3(signature = (*, steps=5, balance=None, push_step=2, push_time=None, push_direction="left",
     push_duration=0.05, low=0.0, high=1.5, tol=0.01, noise_std=0.0, dead_sensors=None,
-    slope=0.0, slope_axis="x", seed=0, pattern="cubic", speed=None))]
+    slope=0.0, slope_axis="x", seed=0, pattern="cubic", speed=None, law="fuzzy_pd", imu=false,
+    config=None, gu=None, ge=None, gr=None))]
 #[allow(clippy::too_many_arguments)]
 fn walk_push_limit<'py>(
     py: Python<'py>,
@@ -905,6 +954,12 @@ fn walk_push_limit<'py>(
     seed: u64,
     pattern: &str,
     speed: Option<f64>,
+    law: &str,
+    imu: bool,
+    config: Option<std::path::PathBuf>,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let dist = WalkDisturbances {
         slope_axis,
@@ -915,7 +970,15 @@ fn walk_push_limit<'py>(
     let (mut params, config) = walk_setup(
         Some(steps),
         None,
-        &WalkLoop::keywords(Some(balance.unwrap_or(pattern != "preview")), [None; 6]),
+        &WalkLoop {
+            config: crate::config::load(config.as_deref())?,
+            law: law.to_string(),
+            imu,
+            ..WalkLoop::keywords(
+                Some(balance.unwrap_or(pattern != "preview")),
+                [gu, ge, gr, None, None, None],
+            )
+        },
         None,
         "per_support",
         "feet",
@@ -950,7 +1013,9 @@ fn walk_push_limit<'py>(
     d.set_item("survived_delta_v", lim.survived / mass)?;
     d.set_item("fell_delta_v", lim.fell / mass)?;
     d.set_item("push_time", push.at)?;
-    d.set_item("balance", params.balance.is_some())?;
+    d.set_item("balance", params.balance != BalanceLaw::Off)?;
+    d.set_item("law", params.balance.name())?;
+    d.set_item("imu", params.imu != ImuFeedback::OFF)?;
     d.set_item("pattern", pattern)?;
     Ok(d)
 }

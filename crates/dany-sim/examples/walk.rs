@@ -91,7 +91,7 @@ fn main() -> dany_sim::Result<()> {
         params.gait.steps = n;
     }
     let off = WalkParams {
-        balance: None,
+        balance: dany_sim::balance::BalanceLaw::Off,
         ..params
     };
     let names: Vec<&str> = if which == "all" {

@@ -65,7 +65,7 @@ fn main() -> dany_sim::Result<()> {
         ..WalkParams::DANY_WALKER_PREVIEW
     };
     if let Some(gu) = env("GU") {
-        params.balance = Some(FuzzyPdParams {
+        params.balance = dany_sim::balance::BalanceLaw::FuzzyPd(FuzzyPdParams {
             gu,
             inc: gu / 10.0,
             ..WalkParams::DANY_WALKER_BALANCE

@@ -168,7 +168,7 @@ impl WalkSection {
 impl Default for WalkSection {
     fn default() -> Self {
         Self {
-            balance: W.balance.is_some(),
+            balance: W.balance != crate::scenarios::balance::BalanceLaw::Off,
             phi_limit: W.phi_limit,
             gravity_feedforward: W.gravity_feedforward,
             settle: W.settle,
@@ -490,9 +490,11 @@ impl Config {
         let w = &self.walk;
         Ok(WalkParams {
             gait: self.gait_params()?,
-            balance: w
-                .balance
-                .then(|| w.fuzzy_pd.params(self.sim.control_period)),
+            balance: if w.balance {
+                crate::balance::BalanceLaw::FuzzyPd(w.fuzzy_pd.params(self.sim.control_period))
+            } else {
+                crate::balance::BalanceLaw::Off
+            },
             phi_limit: w.phi_limit,
             gravity_feedforward: w.gravity_feedforward,
             settle: w.settle,

@@ -55,7 +55,7 @@ fn balance_off_on_the_flat_floor_reported() {
     // The gait alone (roll joints from the lateral geometry, no loop) also walks the flat
     // floor: the figures with the loop off, for the report.
     let p = WalkParams {
-        balance: None,
+        balance: dany_sim::balance::BalanceLaw::Off,
         ..with_steps(4)
     };
     let r = walk(&p, Floor::Flat);
@@ -72,7 +72,7 @@ fn balance_loop_keeps_the_zmp_inside_on_a_frontal_slope() {
     let on = walk(&with_steps(6), frontal_slope(3.0));
     let off = walk(
         &WalkParams {
-            balance: None,
+            balance: dany_sim::balance::BalanceLaw::Off,
             ..with_steps(6)
         },
         frontal_slope(3.0),
@@ -101,7 +101,7 @@ fn balance_loop_corrects_a_short_lateral_shift() {
     );
     let off = walk(
         &WalkParams {
-            balance: None,
+            balance: dany_sim::balance::BalanceLaw::Off,
             ..base
         },
         Floor::Flat,
@@ -125,7 +125,13 @@ fn without_gravity_feed_forward_the_soft_servos_sag_and_the_walk_fails() {
         gravity_feedforward: 0.0,
         ..with_steps(4)
     };
-    let off = walk(&WalkParams { balance: None, ..p }, Floor::Flat);
+    let off = walk(
+        &WalkParams {
+            balance: dany_sim::balance::BalanceLaw::Off,
+            ..p
+        },
+        Floor::Flat,
+    );
     // It falls in the fourth step (the ZMP inside for a third of single support before).
     assert!(off.fell && off.steps < 4, "{off:?}");
     let on = walk(&p, Floor::Flat);

@@ -17,7 +17,7 @@ fn steps(n: usize) -> WalkParams {
 
 fn off(p: &WalkParams) -> WalkParams {
     WalkParams {
-        balance: None,
+        balance: dany_sim::balance::BalanceLaw::Off,
         ..*p
     }
 }
@@ -252,4 +252,37 @@ fn bad_disturbances_are_named() {
     };
     let e = WalkController::new(bad, &sim).unwrap_err().to_string();
     assert!(e.contains("zmp_filter"), "{e}");
+}
+
+/// The balance loop's law and the torso IMU term in the walk (the fair comparison's
+/// baselines). Measured on 4 steps: the PID with the IMU term walks with the true ZMP 2 mm
+/// inside for all of single support (as the fuzzy PD alone does); an outward push of
+/// 0.25 N·s at mid single support of step 2 (left stance, pushed left) fells the walk with
+/// the fuzzy PD alone and is survived with the IMU term added (its limit 0.21 against 0.29 N·s
+/// in `benches/fair_comparison.py`).
+#[test]
+fn the_pid_baseline_walks_and_the_imu_term_takes_a_larger_push() {
+    use dany_sim::balance::{BalanceLaw, IMU_TUNED, PID_TUNED};
+    let p = steps(4);
+    let pid = WalkParams {
+        balance: BalanceLaw::Pid(PID_TUNED),
+        imu: IMU_TUNED,
+        ..p
+    };
+    let r = run(&SimConfig::default(), &pid);
+    assert!(walked(&r, 0.95), "{r:?}");
+    assert!(r.max_phi > 0.0, "{r:?}");
+    let push = WalkPush::at_mid_single_support(0.25, PushDirection::Left, 2, &p).unwrap();
+    let pushed = |q: &WalkParams| {
+        walk_dany_walker_pushed(SimConfig::default(), q, Some(&push), None)
+            .unwrap()
+            .0
+    };
+    let plain = pushed(&p);
+    assert!(plain.fell, "{plain:?}");
+    let with_imu = pushed(&WalkParams {
+        imu: IMU_TUNED,
+        ..p
+    });
+    assert!(!with_imu.fell && with_imu.steps == 4, "{with_imu:?}");
 }

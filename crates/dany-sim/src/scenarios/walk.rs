@@ -19,11 +19,13 @@
 //! 3. gravity feed-forward: each joint target is offset by the
 //!    static torque of the planned pose divided by that servo's stiffness, so that a
 //!    position servo of finite stiffness ends at the planned angle under load;
-//! 4. balance: φ from the fuzzy PD on the lateral ZMP error (set point: the gait's
-//!    `zmp_ref`, the middle of the feet in double support, the stance foot in single
-//!    support) is added as a parallelogram to both legs, hip roll + φ and ankle roll − φ
-//!    (φ > 0 moves the pelvis toward −y and lowers the measured ZMP's y).
+//! 4. balance: φ from the fuzzy PD (or, as a baseline, a PID in incremental form) on the
+//!    lateral ZMP error (set point: the gait's `zmp_ref`, the middle of the feet in double
+//!    support, the stance foot in single support), plus an optional torso IMU term, is added
+//!    as a parallelogram to both legs, hip roll + φ and ankle roll − φ (φ > 0 moves the
+//!    pelvis toward −y and lowers the measured ZMP's y).
 
+use dany_core::control::Pid;
 use dany_core::fuzzy::{FuzzyPd, FuzzyPdParams};
 use dany_core::kinematics::{
     ANKLE_PITCH, ANKLE_ROLL, BipedMassModel, HIP_PITCH, HIP_ROLL, KNEE, LegAngles, LegGeometry,
@@ -38,6 +40,7 @@ use crate::controller::{ControlInput, Controller};
 use crate::error::Result;
 use crate::floor::Floor;
 use crate::run::SimConfig;
+use crate::scenarios::balance::{BalanceLaw, ImuFeedback};
 use crate::sensing::MIN_FORCE;
 use crate::world::Simulation;
 
@@ -103,8 +106,13 @@ pub enum ZmpFrame {
 pub struct WalkParams {
     /// The gait (world frame of the plan: feet start at x = 0, y = ±spacing/2).
     pub gait: GaitParams,
-    /// The fuzzy PD of the balance loop; `None` turns the balance loop off (φ = 0).
-    pub balance: Option<FuzzyPdParams>,
+    /// The law of the lateral balance loop: the incremental fuzzy PD (the chapter's), a PID
+    /// whose output increments are used as the fuzzy PD's are (a baseline), or
+    /// [`BalanceLaw::Off`] (φ = 0). The law's sampling period is the simulation's
+    /// controller period (its `dt` is replaced).
+    pub balance: BalanceLaw,
+    /// A torso IMU term added to φ (not in the chapter; [`ImuFeedback::OFF`] by default).
+    pub imu: ImuFeedback,
     /// Largest |φ| \[rad\] (> 0).
     pub phi_limit: f64,
     /// Gain of the gravity feed-forward, in \[0, 2\] (0 off, 1 the full static torque).
@@ -367,7 +375,8 @@ impl WalkParams {
     /// balance loop on, φ within ±0.3 rad, full gravity feed-forward, 0.5 s settle.
     pub const DANY_WALKER: WalkParams = WalkParams {
         gait: Self::DANY_WALKER_GAIT,
-        balance: Some(Self::DANY_WALKER_BALANCE),
+        balance: BalanceLaw::FuzzyPd(Self::DANY_WALKER_BALANCE),
+        imu: ImuFeedback::OFF,
         phi_limit: 0.3,
         gravity_feedforward: 1.0,
         settle: 0.5,
@@ -386,7 +395,7 @@ impl WalkParams {
     /// slow walk, whose single support lasts 0.8 s, and it fights this walk's sway).
     pub const DANY_WALKER_PREVIEW: WalkParams = WalkParams {
         pattern: WalkPattern::Preview(PreviewGaitParams::DANY_WALKER),
-        balance: None,
+        balance: BalanceLaw::Off,
         target_lead: 0.04,
         force_control: Some(ForceControl::DEFAULT),
         planned_ground_force: true,
@@ -440,7 +449,7 @@ pub struct WalkController {
     joints: LegJoints,
     stiffness: Vec<f64>,
     foot_of_sensor: Vec<usize>,
-    fuzzy: Option<FuzzyPd>,
+    law: WalkLaw,
     start: Option<f64>,
     home: Vec<f64>,
     /// φ of standing on both feet, on the left foot, on the right foot [rad].
@@ -458,6 +467,51 @@ pub struct WalkController {
     filtered: Option<f64>,
     /// The leg-length difference of the foot force control, left minus right \[m\].
     leg_difference: f64,
+}
+
+/// The state of the walk's balance law.
+#[derive(Debug, Clone)]
+enum WalkLaw {
+    Off,
+    Fuzzy(FuzzyPd),
+    /// A PID and its last output: its increments are shared out as the fuzzy PD's are.
+    Pid(Pid, f64),
+}
+
+impl WalkLaw {
+    /// The increment of the law's output for this error (set point − `measured`).
+    fn increment(&mut self, setpoint: f64, measured: f64) -> Result<f64> {
+        Ok(match self {
+            Self::Off => 0.0,
+            Self::Fuzzy(a) => a.step(setpoint, measured)?,
+            Self::Pid(c, last) => {
+                let u = c.step(setpoint, measured)?;
+                let du = u - *last;
+                *last = u;
+                du
+            }
+        })
+    }
+
+    /// No measurement this tick: the next rate starts afresh.
+    fn forget_previous_error(&mut self) {
+        match self {
+            Self::Off => {}
+            Self::Fuzzy(a) => a.forget_previous_error(),
+            Self::Pid(c, _) => c.forget_previous_error(),
+        }
+    }
+
+    fn reset(&mut self) {
+        match self {
+            Self::Off => {}
+            Self::Fuzzy(a) => a.reset(),
+            Self::Pid(c, last) => {
+                c.reset();
+                *last = 0.0;
+            }
+        }
+    }
 }
 
 /// Smooth 0 -> 1 with zero end slopes, for `s` in \[0, 1\].
@@ -531,12 +585,16 @@ impl WalkController {
             dany_core::error::positive("force_control time_constant", fc.time_constant)?;
             dany_core::error::positive("force_control limit", fc.limit)?;
         }
-        // The fuzzy PD's sampling period is the simulation's controller period.
+        // The law's sampling period is the simulation's controller period.
         let dt = sim.config().control_period;
-        let fuzzy = match params.balance {
-            Some(p) => Some(FuzzyPd::new(FuzzyPdParams { dt, ..p })?),
-            None => None,
+        let law = match params.balance {
+            BalanceLaw::Off => WalkLaw::Off,
+            BalanceLaw::FuzzyPd(p) => WalkLaw::Fuzzy(FuzzyPd::new(FuzzyPdParams { dt, ..p })?),
+            BalanceLaw::Pid(p) => {
+                WalkLaw::Pid(Pid::new(dany_core::control::PidParams { dt, ..p })?, 0.0)
+            }
         };
+        params.imu.validate()?;
         let stiffness: Vec<f64> = robot.actuated().map(|j| j.servo.stiffness).collect();
         let foot_of_sensor = (0..robot.sensors.len())
             .map(|s| {
@@ -558,7 +616,7 @@ impl WalkController {
             joints,
             stiffness,
             foot_of_sensor,
-            fuzzy,
+            law,
             start: None,
             home: vec![0.0; n],
             phis: [0.0; 3],
@@ -901,9 +959,7 @@ impl WalkController {
 
 impl Controller for WalkController {
     fn reset(&mut self) {
-        if let Some(a) = &mut self.fuzzy {
-            a.reset();
-        }
+        self.law.reset();
         self.start = None;
         self.phis = [0.0; 3];
         self.phi = 0.0;
@@ -968,20 +1024,21 @@ impl Controller for WalkController {
         }
         let setpoint = s.zmp_ref.y;
         let w = self.support_weights(&s);
-        match (&mut self.fuzzy, measured) {
-            (Some(a), Some(y)) => {
+        let lim = self.params.phi_limit;
+        match measured {
+            Some(y) => {
                 // error = set point − y; φ > 0 lowers y, so φ follows −(the increment).
-                let du = -a.step(setpoint, y)?;
-                let lim = self.params.phi_limit;
+                let du = -self.law.increment(setpoint, y)?;
                 for i in 0..3 {
                     self.phis[i] = (self.phis[i] + w[i] * du).clamp(-lim, lim);
                 }
             }
             // No measurement (the sensors gated off): the next rate starts afresh.
-            (Some(a), None) => a.forget_previous_error(),
-            (None, _) => {}
+            None => self.law.forget_previous_error(),
         }
-        self.phi = (0..3).map(|i| w[i] * self.phis[i]).sum::<f64>();
+        let torso = self.params.imu.correction(&input.imu);
+        let torso = if torso.is_finite() { torso } else { 0.0 };
+        self.phi = ((0..3).map(|i| w[i] * self.phis[i]).sum::<f64>() + torso).clamp(-lim, lim);
         for q in [&mut l, &mut r] {
             q[HIP_ROLL] += self.phi;
             q[ANKLE_ROLL] -= self.phi;
@@ -1991,6 +2048,31 @@ pub fn choose_walk(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The walk's PID baseline gives its output as increments (shared out by support like
+    /// the fuzzy PD's): summed, they are the positional PID [4.34] run on the same errors,
+    /// and `reset` starts both afresh.
+    #[test]
+    fn the_pid_increments_sum_to_the_positional_pid() {
+        let p = dany_core::control::PidParams::new(0.6, 2.0, 0.004, 0.01);
+        let mut law = WalkLaw::Pid(Pid::new(p).unwrap(), 0.0);
+        for round in 0..2 {
+            let mut reference = Pid::new(p).unwrap();
+            let mut sum = 0.0;
+            for k in 0..200 {
+                let y = 0.01 * (0.07 * k as f64).sin() + 0.002 * round as f64;
+                sum += law.increment(0.0, y).unwrap();
+                let u = reference.step(0.0, y).unwrap();
+                assert!(
+                    (sum - u).abs() < 1e-12,
+                    "tick {k}: Σ increments {sum}, PID {u}"
+                );
+            }
+            law.reset();
+        }
+        let mut off = WalkLaw::Off;
+        assert_eq!(off.increment(0.0, 0.01).unwrap(), 0.0);
+    }
 
     #[test]
     fn the_default_walk_is_within_every_joint_limit_and_an_unreachable_one_is_flagged() {
