@@ -130,8 +130,11 @@ def test_a_walk_sweep_over_gait_parameters_and_a_push(client, tmp_path):
     assert paths["heatmap"].exists() and paths["distributions"].exists()
     again = sweep.replay(tmp_path, 1)
     assert again["equal"] is True and (tmp_path / "replay_1.png").exists()
-    with pytest.raises(dany.DanyError, match="walk's balance loop is the fuzzy PD"):
-        sweep.load_spec({**spec, "law": "pid"})
+    # The walk's loop runs the PID baseline and the IMU term too (issue 12's comparison).
+    pid = sweep.run_one({"scenario": "walk", "law": "pid", "steps": 2, "imu": 1, "seed": 0, "row": 0})
+    assert pid["steps_done"] == 2 and not pid["fell"] and pid["inside_share"] >= 0.95
+    with pytest.raises(dany.DanyError, match="imu = 2"):
+        sweep.run_one({"scenario": "walk", "law": "pid", "steps": 1, "imu": 2, "seed": 0, "row": 0})
 
 
 def test_sensor_bias_and_friction_reach_the_simulation():

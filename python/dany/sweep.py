@@ -74,6 +74,10 @@ _COMMON = {
 _FLAGS = {
     "keep_vertical": ("keep_vertical", "[-] 0 or 1"),
 }
+# Switches of a walk run, 0 or 1 in a spec: name -> (keyword of dany.walk.walk, unit).
+_WALK_FLAGS = {
+    "imu": ("imu", "[-] 0 or 1: the torso IMU term of [balance.imu] in the walk's loop"),
+}
 #: The parameters each scenario accepts: name -> unit.
 PARAMETERS: dict[str, dict[str, str]] = {
     "tilt": {
@@ -141,7 +145,11 @@ _GAIT_UNITS = {
     "hip_height_m": "[m]",
     "lateral_shift": "[-]",
 }
-PARAMETERS["walk"] = {**_GAIT_UNITS, **{k: v[2] for k, v in _WALK.items()}}
+PARAMETERS["walk"] = {
+    **_GAIT_UNITS,
+    **{k: v[2] for k, v in _WALK.items()},
+    **{k: v[1] for k, v in _WALK_FLAGS.items()},
+}
 _KEYWORDS = {
     "angle_deg": ("angle", math.pi / 180.0),
     "ramp_s": ("ramp", 1.0),
@@ -217,8 +225,6 @@ def load_spec(spec: str | os.PathLike[str] | Mapping[str, Any]) -> dict[str, Any
     law = data.get("law", "fuzzy_pd")
     if law not in ("off", "fuzzy_pd", "pid"):
         raise DanyError(f"{source}: law = {law!r}: accepted 'off', 'fuzzy_pd' or 'pid'")
-    if scenario == "walk" and law == "pid":
-        raise DanyError(f"{source}: law = 'pid': the walk's balance loop is the fuzzy PD ('fuzzy_pd' or 'off')")
     seeds = data.get("seeds", 1)
     if not isinstance(seeds, int) or isinstance(seeds, bool) or seeds <= 0:
         raise DanyError(f"{source}: seeds = {seeds!r}: accepted an integer > 0 (runs per point)")
@@ -309,7 +315,7 @@ def plan(spec: str | os.PathLike[str] | Mapping[str, Any]) -> list[dict[str, Any
 
 def _check_flags(row: Mapping[str, Any]) -> None:
     """A switch (:data:`PARAMETERS` with unit ``[-] 0 or 1``) must be 0 or 1."""
-    for name in _FLAGS:
+    for name in (*_FLAGS, *_WALK_FLAGS):
         if name in row and float(row[name]) not in (0.0, 1.0):
             raise DanyError(f"{name} = {row[name]!r}: accepted 0 or 1 (false or true)")
 
@@ -369,9 +375,16 @@ def _run_walk(row: Mapping[str, Any], log: bool) -> dict[str, Any]:
     from dany.walk import walk
 
     gait = {_GAIT[k]: float(v) for k, v in row.items() if k in _GAIT}
-    kwargs: dict[str, Any] = {"seed": int(row["seed"]), "balance": row["law"] != "off"}
+    kwargs: dict[str, Any] = {
+        "seed": int(row["seed"]),
+        "balance": row["law"] != "off",
+        "law": "pid" if row["law"] == "pid" else "fuzzy_pd",
+    }
     for name, value in row.items():
-        if name in _WALK:
+        if name in _WALK_FLAGS:
+            _check_flags(row)
+            kwargs[_WALK_FLAGS[name][0]] = float(value) == 1.0
+        elif name in _WALK:
             keyword, scale = _WALK[name][:2]
             kwargs[keyword] = int(value) if keyword in ("steps", "push_step") else float(value) * scale
     if "noise_std" not in kwargs:
