@@ -872,6 +872,11 @@ fn walk_choose<'py>(
 
 /// The largest push survived while walking, by bisection of the impulse.
 ///
+/// A bisection assumes that a walk that survives a push survives every smaller one. That
+/// is not always so: pushed inward, the chapter's gait with its balance loop falls at
+/// 0.18-0.24 N s and survives 0.26-0.28 N s, and the bisection returns the upper edge
+/// (0.43 N s). Scan ``walk(push_impulse=...)`` where it matters.
+///
 /// Parameters
 /// ----------
 /// steps : int
