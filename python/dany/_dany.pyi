@@ -2288,12 +2288,13 @@ def walk_push_limit(
     ge: float | None = None,
     gr: float | None = None,
 ) -> dict[str, Any]:
-    """The largest push survived while walking, by bisection of the impulse.
+    """The largest push below which every push is survived while walking: the first fall of
+    a scan of the impulse every 0.02 N s from ``low``, bisected to ``tol``.
 
-    A bisection assumes that a walk that survives a push survives every smaller one. That
-    is not always so: pushed inward, the chapter's gait with its balance loop falls at
-    0.18-0.24 N s and survives 0.26-0.28 N s, and the bisection returns the upper edge
-    (0.43 N s). Scan ``walk(push_impulse=...)`` where it matters.
+    Survival is not always monotone in the impulse: pushed inward, the chapter's gait with
+    its balance loop falls at 0.18-0.24 N s, survives 0.26-0.28 N s and falls again at
+    0.30-0.34 N s; this search returns 0.16 N s where a plain bisection returned the upper
+    edge of the last island (0.43 N s). A fall narrower than the scan step can be missed.
 
     Parameters
     ----------

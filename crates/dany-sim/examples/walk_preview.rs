@@ -90,7 +90,7 @@ fn main() -> dany_sim::Result<()> {
     );
     if std::env::var("PUSH").is_ok() {
         // The largest 50 ms push at mid single support of the middle step, each way
-        // (bisection to 0.01 N·s), this walk against the chapter's cubic gait.
+        // (the first fall of a scan, bisected to 0.01 N·s), this walk against the chapter's cubic gait.
         let step = p.steps / 2;
         let mass = dany_sim::Robot::dany_walker()?.total_mass();
         for dir in [

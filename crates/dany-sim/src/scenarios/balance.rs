@@ -960,6 +960,75 @@ pub struct Limit {
     pub runs: usize,
 }
 
+impl Limit {
+    /// The search's lower bound fell: nothing in the range is survived.
+    fn fell_at_low(low: f64, runs: usize) -> Self {
+        Self {
+            survived: low,
+            fell: low,
+            survived_low: false,
+            fell_high: true,
+            runs,
+        }
+    }
+
+    /// The search's upper bound was survived: the limit is beyond the range.
+    fn survived_high(high: f64, runs: usize) -> Self {
+        Self {
+            survived: high,
+            fell: high,
+            survived_low: true,
+            fell_high: false,
+            runs,
+        }
+    }
+}
+
+/// The first fall in \[`low`, `high`\], for a survival that need not be monotone: `survives`
+/// is tried at `low`, then upward every `step` (> 0) until the first fall, and the interval
+/// between the last survived value and that fall is bisected to `tol` (> 0). The result is
+/// the largest `x` below which every scanned value survived: a push that is survived only
+/// above a fall (an island of survival) is not counted. A fall inside one scan step can be
+/// missed. `high` is tried last when the scan reaches it without a fall.
+pub fn first_fall_limit(
+    low: f64,
+    high: f64,
+    step: f64,
+    tol: f64,
+    mut survives: impl FnMut(f64) -> Result<bool>,
+) -> Result<Limit> {
+    check_search(low, high, tol)?;
+    dany_core::error::positive("step", step)?;
+    if (high - low) / step > 1000.0 {
+        return Err(dany_core::Error::Invalid {
+            parameter: "step",
+            message: "must be at least (high - low) / 1000",
+        }
+        .into());
+    }
+    let mut runs = 1;
+    if !survives(low)? {
+        return Ok(Limit::fell_at_low(low, runs));
+    }
+    let mut last = low;
+    // At most 1000 steps (checked above); the last one is `high`.
+    let steps = ((high - low) / step).ceil() as usize;
+    for k in 1..=steps {
+        // low + k·step, not a running sum: the scanned values are exact multiples.
+        let x = if k == steps {
+            high
+        } else {
+            low + k as f64 * step
+        };
+        runs += 1;
+        if !survives(x)? {
+            return bisect_between(last, x, tol, runs, survives);
+        }
+        last = x;
+    }
+    Ok(Limit::survived_high(high, runs))
+}
+
 /// Bisection for the largest `x` in \[`low`, `high`\] for which `survives(x)` holds,
 /// to within `tol` (> 0), assuming survival is monotone (survived below, fell above).
 /// Evaluates both ends first: if `high` survives or `low` falls, stops there.
@@ -969,6 +1038,26 @@ pub fn bisect_limit(
     tol: f64,
     mut survives: impl FnMut(f64) -> Result<bool>,
 ) -> Result<Limit> {
+    check_search(low, high, tol)?;
+    if tol < 1e-6 * (high - low) {
+        return Err(dany_core::Error::Invalid {
+            parameter: "tol",
+            message: "must be at least 1e-6 of high - low (at most 22 runs)",
+        }
+        .into());
+    }
+    let runs = 2;
+    if survives(high)? {
+        return Ok(Limit::survived_high(high, 1));
+    }
+    if !survives(low)? {
+        return Ok(Limit::fell_at_low(low, runs));
+    }
+    bisect_between(low, high, tol, runs, survives)
+}
+
+/// Checks a search's bounds and tolerance: finite, `high` > `low`, `tol` > 0.
+fn check_search(low: f64, high: f64, tol: f64) -> Result<()> {
     dany_core::error::finite("low", low)?;
     dany_core::error::finite("high", high)?;
     dany_core::error::positive("tol", tol)?;
@@ -979,33 +1068,17 @@ pub fn bisect_limit(
         }
         .into());
     }
-    if tol < 1e-6 * (high - low) {
-        return Err(dany_core::Error::Invalid {
-            parameter: "tol",
-            message: "must be at least 1e-6 of high - low (at most 22 runs)",
-        }
-        .into());
-    }
-    let mut runs = 2;
-    if survives(high)? {
-        return Ok(Limit {
-            survived: high,
-            fell: high,
-            survived_low: true,
-            fell_high: false,
-            runs: 1,
-        });
-    }
-    if !survives(low)? {
-        return Ok(Limit {
-            survived: low,
-            fell: low,
-            survived_low: false,
-            fell_high: true,
-            runs,
-        });
-    }
-    let (mut lo, mut hi) = (low, high);
+    Ok(())
+}
+
+/// Bisects between `lo` (survived) and `hi` (fell) to `tol`; `runs` made so far.
+fn bisect_between(
+    mut lo: f64,
+    mut hi: f64,
+    tol: f64,
+    mut runs: usize,
+    mut survives: impl FnMut(f64) -> Result<bool>,
+) -> Result<Limit> {
     while hi - lo > tol {
         let mid = 0.5 * (lo + hi);
         runs += 1;
@@ -1123,6 +1196,42 @@ pub fn largest_push(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The first fall of a survival that is not monotone (the inward push on the chapter's
+    /// gait: survived below 0.17, then again in 0.26–0.29 and 0.36–0.43): the scan finds
+    /// 0.17 where a plain bisection returns the upper edge of the last island.
+    #[test]
+    fn the_first_fall_is_found_where_a_bisection_finds_an_island_edge() {
+        let survives =
+            |x: f64| Ok(x < 0.17 || (0.26..0.29).contains(&x) || (0.36..0.43).contains(&x));
+        let scan = first_fall_limit(0.0, 1.5, 0.02, 0.005, survives).unwrap();
+        assert!(scan.survived_low && scan.fell_high, "{scan:?}");
+        assert!(scan.survived < 0.17 && scan.fell >= 0.17 && scan.fell - scan.survived <= 0.005);
+        let plain = bisect_limit(0.0, 1.5, 0.005, survives).unwrap();
+        assert!((plain.survived - 0.43).abs() < 0.005, "{plain:?}");
+        // Monotone: the same limit as the bisection, to the tolerance.
+        let monotone = |x: f64| Ok(x < 0.3141);
+        let a = first_fall_limit(0.0, 1.5, 0.02, 0.001, monotone).unwrap();
+        let b = bisect_limit(0.0, 1.5, 0.001, monotone).unwrap();
+        assert!(
+            (a.survived - b.survived).abs() <= 0.001 && a.survived < 0.3141 && a.fell >= 0.3141
+        );
+        // Survived throughout; fell at once; bad arguments named.
+        let all = first_fall_limit(0.0, 1.0, 0.3, 0.01, |_| Ok(true)).unwrap();
+        assert!(
+            !all.fell_high && all.survived == 1.0 && all.runs == 5,
+            "{all:?}"
+        );
+        let none = first_fall_limit(0.0, 1.0, 0.3, 0.01, |_| Ok(false)).unwrap();
+        assert!(!none.survived_low && none.runs == 1, "{none:?}");
+        for (lo, hi, step) in [(1.0, 0.0, 0.1), (0.0, 1.0, 0.0), (0.0, 1.0, 1e-6)] {
+            let e = first_fall_limit(lo, hi, step, 0.01, |_| Ok(true)).unwrap_err();
+            assert!(
+                e.to_string().contains("high") || e.to_string().contains("step"),
+                "{e}"
+            );
+        }
+    }
 
     /// `spec`'s law on four roll joints with φ in ±0.5 rad and an IMU term −1·roll.
     fn roll_controller(spec: &BalanceSpec) -> BalanceController {

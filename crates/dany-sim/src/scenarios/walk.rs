@@ -1888,10 +1888,17 @@ pub fn walk_robot_pushed(
     Ok((report, sim))
 }
 
+/// The step \[N·s\] of the scan of [`largest_walk_push`]: finer than the gaps between
+/// falls found while walking (an inward push on the chapter's gait falls at 0.18–0.24 and
+/// 0.30–0.34 N·s and is survived in between).
+pub const WALK_PUSH_SCAN_STEP: f64 = 0.02;
+
 /// The largest impulse \[N·s\] in \[`low`, `high`\] of `push` (its direction, duration and
-/// time kept, its impulse searched) that the walk `params` on `config` survives without a
-/// fall to its end, by bisection to `tol` \[N·s\] (assumes survival is monotone in the
-/// impulse: see [`crate::balance::bisect_limit`]).
+/// time kept, its impulse searched) below which the walk `params` on `config` survives
+/// every push without a fall to its end: the first fall of a scan every
+/// [`WALK_PUSH_SCAN_STEP`] from `low`, bisected to `tol` \[N·s\]
+/// ([`crate::balance::first_fall_limit`]; survival is not monotone in the impulse for every
+/// walk, so a plain bisection could return the upper edge of an island of survival).
 pub fn largest_walk_push(
     config: &SimConfig,
     params: &WalkParams,
@@ -1902,7 +1909,8 @@ pub fn largest_walk_push(
     let mut template = *push;
     template.impulse = 0.0;
     template.validate()?;
-    crate::balance::bisect_limit(low, high, tol, |impulse| {
+    let step = WALK_PUSH_SCAN_STEP.max(tol);
+    crate::balance::first_fall_limit(low, high, step, tol, |impulse| {
         let p = WalkPush {
             impulse,
             ..template
