@@ -224,7 +224,19 @@ def test_push_at_mid_single_support() -> None:
     assert small["push_impulse"] == pytest.approx(0.1)
 
 
-def test_push_limit_loop_not_weaker_than_open_loop() -> None:
+def test_the_inward_limit_is_the_first_fall_not_the_edge_of_an_island() -> None:
+    # Pushed inward at mid single support of step 2 (left stance, pushed right), the chapter's
+    # gait with its loop falls from 0.18 N s but survives 0.26-0.28 N s again: the limit is
+    # the first fall (0.16), where a plain bisection found 0.43.
+    lim = walk_push_limit(push_direction="right")
+    assert lim.survived_low and lim.fell_high and 0.14 <= lim.survived < 0.18
+    fell, _ = walk(steps=5, push_impulse=0.20, push_direction="right", log_period=0.1)
+    island, _ = walk(steps=5, push_impulse=0.27, push_direction="right", log_period=0.1)
+    assert fell.fell and not island.fell
+
+
+def test_push_limit_outward_loop_not_weaker_than_open_loop() -> None:
+    # Step 1 stands on the right foot: a push to the right is outward.
     kw = dict(steps=3, push_step=1, push_direction="right", high=0.8, tol=0.02)
     on = walk_push_limit(balance=True, **kw)
     off = walk_push_limit(balance=False, **kw)
