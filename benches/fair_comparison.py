@@ -37,23 +37,21 @@ LAWS = [
 ]
 
 
-def limits(law: str, imu: bool, gains_path: str | None, gains: dict[str, float]) -> tuple[float, float, float]:
+def limits(law: str, imu: bool, gains_path: str | None) -> tuple[float, float, float]:
     """The largest tilt [deg] and push standing [N s], and the largest outward push at mid
-    single support of the chapter's walk [N s] (the same gains in the walk's loop)."""
+    single support of the chapter's walk [N s] (the same gains, from the file, in the walk's
+    loop)."""
     common = {"imu": imu} | ({"gains": gains_path} if gains_path else {})
     tilt = balance_limit(law, "angle", low=0.05, high=0.9, tol=0.005, **common)["survived"]
     push = balance_limit(law, "push", low=0.05, high=2.0, tol=0.01, **common)["survived"]
-    fuzzy = {k: gains[k] for k in ("ge", "gr", "gu") if law == "fuzzy_pd" and k in gains}
     walking = walk_push_limit(
-        balance=law != "off",
-        law="pid" if law == "pid" else "fuzzy_pd",
+        law=law,
         imu=imu,
         config=gains_path,
         push_direction="left",
         low=0.0,
         high=1.0,
         tol=0.01,
-        **fuzzy,
     )["survived"]
     return math.degrees(tilt), push, walking
 
@@ -79,7 +77,7 @@ def main() -> int:
             study = tune.run(spec, args.trials, client, out=out / f"{law}{'_imu' if imu else ''}", progress=True)
             gains_path = out / f"{law}{'_imu' if imu else ''}" / "best_gains.toml"
             held = tune.evaluate(law, imu, study.best_params, held_out, client)
-            tilt, push, walking = limits(law, imu, str(gains_path), study.best_params)
+            tilt, push, walking = limits(law, imu, str(gains_path))
             rows.append(
                 {
                     "controller": name,
@@ -98,7 +96,7 @@ def main() -> int:
             ("(e) held joints", "off", False),
         ]:
             held = tune.evaluate(law, imu, {}, held_out, client)
-            tilt, push, walking = limits(law, imu, None, {})
+            tilt, push, walking = limits(law, imu, None)
             rows.append(
                 {
                     "controller": name,

@@ -27,6 +27,19 @@ def test_a_tune_of_6_trials_writes_its_study_plots_and_gains(client, tmp_path):
     assert set(gains["balance"]["fuzzy_pd"]) == {"ge", "gr", "gu", "inc"}
     assert gains["balance"]["fuzzy_pd"]["inc"] == pytest.approx(gains["balance"]["fuzzy_pd"]["gu"] / 12)
     assert set(gains["balance"]["imu"]) == {"roll_gain", "rate_gain"}
+    # The walk's fuzzy PD gets the same gains (its own ramp, inc = Gu / 10): walking with the
+    # file is walking with those gains given as keywords.
+    walk_gains = gains["walk"]["fuzzy_pd"]
+    assert walk_gains["inc"] == pytest.approx(walk_gains["gu"] / 10)
+    tuned = gains["balance"]["fuzzy_pd"]
+    assert {k: walk_gains[k] for k in ("ge", "gr", "gu")} == {k: tuned[k] for k in ("ge", "gr", "gu")}
+    from dany._dany import walk
+
+    by_file, _ = walk(steps=2, config=str(tmp_path / "best_gains.toml"), log_period=0.1)
+    by_keywords, _ = walk(steps=2, ge=walk_gains["ge"], gr=walk_gains["gr"], gu=walk_gains["gu"], log_period=0.1)
+    assert {k: by_file[k] for k in ("distance", "worst_margin", "zmp_error_rms")} == {
+        k: by_keywords[k] for k in ("distance", "worst_margin", "zmp_error_rms")
+    }
     # The study is in its storage: a second call resumes it.
     again = tune.run(spec, 2, client, progress=False)
     assert len(again.trials) == 8

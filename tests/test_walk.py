@@ -40,10 +40,12 @@ def test_the_pid_baseline_and_the_imu_term_walk() -> None:
     assert report.max_phi > 0.0  # the loop acted
     off, _ = walk(steps=1, balance=False, law="pid")
     assert (off.law, off.balance) == ("off", False)
+    off, _ = walk(steps=1, law="off")
+    assert (off.law, off.balance) == ("off", False)
 
 
 def test_an_unknown_walk_law_is_named() -> None:
-    with pytest.raises(dany.DanyError, match='law = "bang_bang": accepted "fuzzy_pd" or "pid"'):
+    with pytest.raises(dany.DanyError, match='law = "bang_bang": accepted "fuzzy_pd", "pid" or "off"'):
         walk(steps=1, law="bang_bang")
 
 

@@ -2176,8 +2176,9 @@ def walk(
         so it cannot turn).
     law : str
         Law of the balance loop when it is on: "fuzzy_pd" (the chapter's incremental fuzzy
-        PD with the ``[walk.fuzzy_pd]`` gains and the Gu, Ge, Gr keywords; default) or
-        "pid" (the ``[balance.pid]`` gains, its output increments used as the fuzzy PD's).
+        PD with the ``[walk.fuzzy_pd]`` gains and the Gu, Ge, Gr keywords; default), "pid"
+        (the ``[balance.pid]`` gains, its output increments used as the fuzzy PD's) or "off"
+        (the loop off, as ``balance=False``).
     imu : bool
         Add the torso IMU term of ``[balance.imu]`` to the correction (default False).
 
@@ -2332,7 +2333,7 @@ def walk_push_limit(
     speed : float, optional
         Preview walk only: mean speed in [m/s] (default 0.08).
     law : str
-        Law of the balance loop: "fuzzy_pd" (default) or "pid" (see `walk`).
+        Law of the balance loop: "fuzzy_pd" (default), "pid" or "off" (see `walk`).
     imu : bool
         Add the torso IMU term of ``[balance.imu]`` (default False).
     config : str, optional

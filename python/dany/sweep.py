@@ -375,11 +375,7 @@ def _run_walk(row: Mapping[str, Any], log: bool) -> dict[str, Any]:
     from dany.walk import walk
 
     gait = {_GAIT[k]: float(v) for k, v in row.items() if k in _GAIT}
-    kwargs: dict[str, Any] = {
-        "seed": int(row["seed"]),
-        "balance": row["law"] != "off",
-        "law": "pid" if row["law"] == "pid" else "fuzzy_pd",
-    }
+    kwargs: dict[str, Any] = {"seed": int(row["seed"]), "law": row["law"]}
     for name, value in row.items():
         if name in _WALK_FLAGS:
             _check_flags(row)

@@ -59,9 +59,6 @@ SEARCH: dict[str, dict[str, tuple[float, float, bool]]] = {
     "imu": {"roll_gain": (0.0, 1.2, False), "rate_gain": (0.0, 0.1, False)},
 }
 _SPEC_KEYS = {"law", "imu", "sampler", "study", "storage", "scenarios", "scenario_seed", "search", "trials", "start"}
-_DEAD = 6  # sensors of the default robot
-#: The default robot's sensors, in the order of the balance runs' ``dead`` indices.
-_SENSORS = ("left_heel", "left_toe_out", "left_toe_in", "right_heel", "right_toe_out", "right_toe_in")
 #: Steps of a walking-push scenario (the push lands at mid single support of step 2).
 _WALK_STEPS = 4
 
@@ -144,12 +141,14 @@ def scenario_set(count: int, seed: int) -> list[dict[str, Any]]:
     list of dict
         One dict per scenario.
     """
+    from dany.firmware import SENSOR_NAMES
+
     rng = np.random.default_rng(seed)
     out = []
     for i in range(count):
         scenario: dict[str, Any] = {
             "noise_n": float(rng.uniform(0.0, 0.2)),
-            "dead": [int(rng.integers(_DEAD))] if rng.uniform() < 0.25 else [],
+            "dead": [int(rng.integers(len(SENSOR_NAMES)))] if rng.uniform() < 0.25 else [],
             "seed": int(rng.integers(2**31)),
         }
         if i % 3 == 0:
@@ -197,7 +196,9 @@ def gains_toml(law: str, gains: Mapping[str, float]) -> str:
     gains : mapping
         Gain name -> value: ge [1/m], gr [s/m], gu [rad] (inc is set to gu / 12, the
         tuned ratio), or kp [rad/m], ki [rad/(m s)], kd [rad s/m]; and roll_gain [rad/rad],
-        rate_gain [rad s/rad].
+        rate_gain [rad s/rad]. The fuzzy PD's gains also go to ``[walk.fuzzy_pd]`` (with
+        inc = gu / 10, the walk's ratio): the tuning's walks ran them, and ``dany walk
+        --gait FILE`` walks with them.
 
     Returns
     -------
@@ -210,6 +211,10 @@ def gains_toml(law: str, gains: Mapping[str, float]) -> str:
     lines += [f"{k} = {float(gains[k])!r}" for k in own]
     if law == "fuzzy_pd" and "gu" in gains:
         lines.append(f"inc = {float(gains['gu']) / 12.0!r}")
+    if law == "fuzzy_pd" and own:
+        lines += ["", "[walk.fuzzy_pd]"] + [f"{k} = {float(gains[k])!r}" for k in own]
+        if "gu" in gains:
+            lines.append(f"inc = {float(gains['gu']) / 10.0!r}")
     imu = [k for k in gains if k in SEARCH["imu"]]
     if imu:
         lines += ["", "[balance.imu]"] + [f"{k} = {float(gains[k])!r}" for k in imu]
@@ -246,7 +251,7 @@ def run_scenario(law: str, imu: bool, gains: Mapping[str, float], scenario: Mapp
             path.write_text(gains_toml(law, gains))
             common["gains"] = str(path)
         if scenario["kind"] == "walk_push":
-            return {**scenario, **_walk_push(law, imu, gains, scenario, common.get("gains"))}
+            return {**scenario, **_walk_push(law, imu, scenario, common.get("gains"))}
         if scenario["kind"] == "tilt":
             r = balance_tilt(law, angle=math.radians(scenario["angle_deg"]), ramp=1.0, hold=0.5, settle=0.3, **common)
         else:
@@ -259,27 +264,23 @@ def run_scenario(law: str, imu: bool, gains: Mapping[str, float], scenario: Mapp
     }
 
 
-def _walk_push(
-    law: str, imu: bool, gains: Mapping[str, float], scenario: Mapping[str, Any], gains_file: str | None
-) -> dict[str, Any]:
-    """A walking-push scenario: the outcomes of one pushed walk."""
+def _walk_push(law: str, imu: bool, scenario: Mapping[str, Any], gains_file: str | None) -> dict[str, Any]:
+    """A walking-push scenario: the outcomes of one pushed walk (the gains from the file)."""
     from dany._dany import walk
+    from dany.firmware import SENSOR_NAMES
 
     impulse = scenario["impulse_ns"]
-    fuzzy = {k: float(gains[k]) for k in ("ge", "gr", "gu") if law == "fuzzy_pd" and k in gains}
     report, _ = walk(
         steps=_WALK_STEPS,
-        balance=law != "off",
-        law="pid" if law == "pid" else "fuzzy_pd",
-        imu=imu and law != "off",
+        law=law,
+        imu=imu,
         config=gains_file,
         noise_std=scenario["noise_n"],
-        dead_sensors=[_SENSORS[i] for i in scenario["dead"]],
+        dead_sensors=[SENSOR_NAMES[i] for i in scenario["dead"]],
         seed=scenario["seed"],
         push_impulse=abs(impulse),
         push_direction="left" if impulse > 0 else "right",
         log_period=0.1,
-        **fuzzy,
     )
     return {
         "fell": bool(report["fell"]),

@@ -240,7 +240,8 @@ struct WalkLoop {
     config: dany_sim::config::Config,
     balance: Option<bool>,
     /// The balance loop's law when it is on: "fuzzy_pd" (the `[walk.fuzzy_pd]` gains under
-    /// the Gu, Ge, Gr keywords) or "pid" (the `[balance.pid]` gains).
+    /// the Gu, Ge, Gr keywords), "pid" (the `[balance.pid]` gains) or "off" (the loop off,
+    /// as `balance=False`).
     law: String,
     /// The torso IMU term of `[balance.imu]` on.
     imu: bool,
@@ -305,12 +306,12 @@ fn walk_setup(
         lp.balance.unwrap_or(lp.config.walk.balance),
         lp.law.as_str(),
     ) {
-        (false, _) => BalanceLaw::Off,
+        (false, _) | (_, "off") => BalanceLaw::Off,
         (true, "fuzzy_pd") => BalanceLaw::FuzzyPd(gains),
         (true, "pid") => BalanceLaw::Pid(lp.config.pid_params()),
         (true, other) => {
             return Err(DanyError::new_err(format!(
-                "law = {other:?}: accepted \"fuzzy_pd\" or \"pid\""
+                "law = {other:?}: accepted \"fuzzy_pd\", \"pid\" or \"off\""
             )));
         }
     };
@@ -487,8 +488,9 @@ fn walk_setup(
 ///     so it cannot turn).
 /// law : str
 ///     Law of the balance loop when it is on: "fuzzy_pd" (the chapter's incremental fuzzy
-///     PD with the ``[walk.fuzzy_pd]`` gains and the Gu, Ge, Gr keywords; default) or
-///     "pid" (the ``[balance.pid]`` gains, its output increments used as the fuzzy PD's).
+///     PD with the ``[walk.fuzzy_pd]`` gains and the Gu, Ge, Gr keywords; default), "pid"
+///     (the ``[balance.pid]`` gains, its output increments used as the fuzzy PD's) or "off"
+///     (the loop off, as ``balance=False``).
 /// imu : bool
 ///     Add the torso IMU term of ``[balance.imu]`` to the correction (default False).
 ///
@@ -914,7 +916,7 @@ fn walk_choose<'py>(
 /// speed : float, optional
 ///     Preview walk only: mean speed in [m/s] (default 0.08).
 /// law : str
-///     Law of the balance loop: "fuzzy_pd" (default) or "pid" (see `walk`).
+///     Law of the balance loop: "fuzzy_pd" (default), "pid" or "off" (see `walk`).
 /// imu : bool
 ///     Add the torso IMU term of ``[balance.imu]`` (default False).
 /// config : str, optional

@@ -176,9 +176,11 @@ impl ImuFeedback {
         Ok(())
     }
 
-    /// The term −(roll_gain·roll + rate_gain·ω_x) \[rad\] for one IMU reading.
+    /// The term −(roll_gain·roll + rate_gain·ω_x) \[rad\] for one IMU reading; 0 for a
+    /// reading that gives no finite term (the loop then runs on the ZMP alone).
     pub fn correction(&self, imu: &crate::controller::Imu) -> f64 {
-        -(self.roll_gain * imu.roll + self.rate_gain * imu.angular_velocity[0])
+        let term = -(self.roll_gain * imu.roll + self.rate_gain * imu.angular_velocity[0]);
+        if term.is_finite() { term } else { 0.0 }
     }
 }
 
@@ -477,7 +479,6 @@ impl BalanceController {
         imu: &crate::controller::Imu,
     ) -> Result<f64> {
         let extra = self.imu.correction(imu);
-        let extra = if extra.is_finite() { extra } else { 0.0 };
         self.update_law(measured, extra)?;
         self.phi = (self.phi_law + extra).clamp(-self.phi_limit, self.phi_limit);
         Ok(self.phi)
@@ -1196,6 +1197,26 @@ pub fn largest_push(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The torso term −(roll_gain·roll + rate_gain·ω_x), and 0 for a reading without a
+    /// finite term (the walk and the balance loop then run on the ZMP alone).
+    #[test]
+    fn the_imu_term_is_zero_for_a_reading_that_is_not_finite() {
+        let imu = ImuFeedback {
+            roll_gain: 0.8,
+            rate_gain: 0.03,
+        };
+        let reading = |roll: f64, rate: f64| crate::controller::Imu {
+            orientation: [1.0, 0.0, 0.0, 0.0],
+            roll,
+            pitch: 0.0,
+            yaw: 0.0,
+            angular_velocity: [rate, 0.0, 0.0],
+        };
+        assert!((imu.correction(&reading(0.1, 2.0)) + (0.08 + 0.06)).abs() < 1e-15);
+        assert_eq!(imu.correction(&reading(f64::NAN, 2.0)), 0.0);
+        assert_eq!(imu.correction(&reading(0.1, f64::INFINITY)), 0.0);
+    }
 
     /// The first fall of a survival that is not monotone (the inward push on the chapter's
     /// gait: survived below 0.17, then again in 0.26–0.29 and 0.36–0.43): the scan finds

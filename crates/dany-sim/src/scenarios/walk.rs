@@ -1037,7 +1037,6 @@ impl Controller for WalkController {
             None => self.law.forget_previous_error(),
         }
         let torso = self.params.imu.correction(&input.imu);
-        let torso = if torso.is_finite() { torso } else { 0.0 };
         self.phi = ((0..3).map(|i| w[i] * self.phis[i]).sum::<f64>() + torso).clamp(-lim, lim);
         for q in [&mut l, &mut r] {
             q[HIP_ROLL] += self.phi;
