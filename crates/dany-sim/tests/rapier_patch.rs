@@ -205,28 +205,20 @@ fn branching_tree() -> (
     (world, handles, given)
 }
 
-#[test]
-fn the_tree_sparse_mass_matrix_is_the_dense_one() {
+/// The dense mass matrix `Σ Jᵀ·diag(m, m, m, R·I·Rᵀ)·J + diag(armature)` of the multibody
+/// `mb`, built from its public body Jacobians and the masses and inertias given to rapier.
+fn dense_mass_matrix(
+    world: &rapier3d::prelude::PhysicsWorld,
+    mb: &rapier3d::prelude::Multibody,
+    given: &std::collections::HashMap<
+        rapier3d::prelude::RigidBodyHandle,
+        (f32, rapier3d::prelude::Vector),
+    >,
+) -> rapier3d::na::DMatrix<f64> {
     use rapier3d::na::{DMatrix, Matrix3, Matrix6};
     use rapier3d::prelude::*;
-    let (mut world, handles, given) = branching_tree();
     let axes = [Vector::X, Vector::Y, Vector::Z];
-    let (mb, _) = world.multibody_joints.get_mut(handles[0]).unwrap();
     let n = mb.ndofs();
-    let disp: Vec<f32> = (0..n)
-        .map(|i| if i < 6 { 0.0 } else { 0.3 + 0.2 * i as f32 })
-        .collect();
-    mb.apply_displacements(&disp);
-    for (i, a) in mb.armature_mut().iter_mut().enumerate() {
-        *a = 1e-4 * i as f32;
-    }
-    mb.forward_kinematics(&world.bodies, true);
-    mb.update_rigid_bodies(&mut world.bodies, true);
-    // One step (no gravity, at rest) makes rapier compute the bodies' mass properties.
-    world.step();
-    let (mb, _) = world.multibody_joints.get_mut(handles[0]).unwrap();
-    let diag_inv = mb.dof_inverse_inertia(&world.bodies);
-
     let mut m = DMatrix::<f64>::zeros(n, n);
     for l in 0..mb.num_links() {
         let link = mb.link(l).unwrap();
@@ -247,6 +239,187 @@ fn the_tree_sparse_mass_matrix_is_the_dense_one() {
     for i in 0..n {
         m[(i, i)] += mb.armature()[i] as f64;
     }
+    m
+}
+
+/// The generalized force `Jᵀ·[f; p × f]` of a force `f` at the world point `p` on link `l`
+/// of `mb`: the point's velocity is `J_v + (p − c) × J_ω` (c the link's centre of mass).
+fn generalized_force(
+    world: &rapier3d::prelude::PhysicsWorld,
+    mb: &rapier3d::prelude::Multibody,
+    l: usize,
+    point: rapier3d::prelude::Vector,
+    force: rapier3d::prelude::Vector,
+) -> rapier3d::na::DVector<f64> {
+    let link = mb.link(l).unwrap();
+    let rb = &world.bodies[link.rigid_body_handle()];
+    let r = point - rb.center_of_mass();
+    let j = mb.body_jacobian(l).map(|x| x as f64);
+    let f = [force.x as f64, force.y as f64, force.z as f64];
+    let r = [r.x as f64, r.y as f64, r.z as f64];
+    // The wrench about the centre of mass: force and r × f.
+    let torque = [
+        r[1] * f[2] - r[2] * f[1],
+        r[2] * f[0] - r[0] * f[2],
+        r[0] * f[1] - r[1] * f[0],
+    ];
+    let w = rapier3d::na::Vector6::new(f[0], f[1], f[2], torque[0], torque[1], torque[2]);
+    j.transpose() * w
+}
+
+/// The branching tree without joint damping, after one step, with the handles and masses
+/// of [`branching_tree`] and the deepest link of its second chain (link id and body).
+#[allow(clippy::type_complexity)]
+fn undamped_tree() -> (
+    rapier3d::prelude::PhysicsWorld,
+    Vec<rapier3d::prelude::MultibodyJointHandle>,
+    std::collections::HashMap<rapier3d::prelude::RigidBodyHandle, (f32, rapier3d::prelude::Vector)>,
+    usize,
+    rapier3d::prelude::RigidBodyHandle,
+) {
+    let (mut world, handles, given) = branching_tree();
+    let (mb, link_id) = world.multibody_joints.get_mut(handles[5]).unwrap();
+    mb.damping_mut().fill(0.0);
+    let body = mb.link(link_id).unwrap().rigid_body_handle();
+    world.step();
+    (world, handles, given, link_id, body)
+}
+
+/// Patch 6, the free accelerations: a force and a torque on the deepest link of one chain
+/// of the branching tree at rest (zero gravity, so no Coriolis, gyroscopic or implicit
+/// terms) change its generalized velocity in one step by `dt·M⁻¹·Jᵀ·w`, with M and J
+/// dense. The restricted product `Jᵀ·w` over the link's ancestor columns must reach every
+/// one of them (the root's six and the chain's three).
+#[test]
+fn a_force_on_a_deep_link_accelerates_every_ancestor_dof() {
+    use rapier3d::prelude::*;
+    let (mut world, handles, given, link_id, body) = undamped_tree();
+    let (mb, _) = world.multibody_joints.get(handles[5]).unwrap();
+    let force = Vector::new(0.3, -0.2, 0.5);
+    let torque = Vector::new(0.01, 0.02, -0.015);
+    let com = world.bodies[body].center_of_mass();
+    let mut want = generalized_force(&world, mb, link_id, com, force);
+    // The torque's generalized force: J_ωᵀ·τ.
+    let j = mb.body_jacobian(link_id).map(|x| x as f64);
+    let (tx, ty, tz) = (torque.x as f64, torque.y as f64, torque.z as f64);
+    want += j.transpose() * rapier3d::na::Vector6::new(0.0, 0.0, 0.0, tx, ty, tz);
+    let m = dense_mass_matrix(&world, mb, &given);
+    let dt = world.integration_parameters.dt as f64;
+    let want = m.try_inverse().unwrap() * want * dt;
+    let n = mb.ndofs();
+    let v0: Vec<f64> = mb
+        .generalized_velocity()
+        .iter()
+        .map(|&x| x as f64)
+        .collect();
+    world.bodies[body].add_force(force, true);
+    world.bodies[body].add_torque(torque, true);
+    world.step();
+    let (mb, _) = world.multibody_joints.get(handles[5]).unwrap();
+    let v1 = mb.generalized_velocity();
+    let scale = want.amax();
+    for i in 0..n {
+        let got = v1[i] as f64 - v0[i];
+        assert!(
+            (got - want[i]).abs() <= 2e-3 * scale,
+            "dof {i}: Δv {got} vs dense dt·M⁻¹·Jᵀ·w {}",
+            want[i]
+        );
+    }
+    // Every ancestor dof moves (the chain's joints and the root's six).
+    let moved = (0..n).filter(|&i| want[i].abs() > 1e-3 * scale).count();
+    assert!(moved >= 9, "only {moved} dofs moved");
+}
+
+/// Patch 6, the contact Jacobians: a frictionless ball on the deepest link of one chain
+/// lands on a fixed floor while the tree falls straight down (no rotation, zero gravity, so
+/// no Coriolis terms). The contact's impulse changes the generalized velocity along
+/// `M⁻¹·Jᵀ·n` only, with `J` the contact point's dense Jacobian: a column of `J` left out of
+/// the contact's row turns the change away from that direction.
+#[test]
+fn a_contact_on_a_deep_link_pushes_along_the_dense_jacobian() {
+    use rapier3d::prelude::*;
+    let (mut world, handles, given, link_id, body) = undamped_tree();
+    let radius = 0.02;
+    // The ball off the link's joint axis, so that every column of the row is nonzero.
+    let offset = Vector::new(0.03, 0.02, -0.01);
+    let centre = world.bodies[body].position() * offset;
+    world.insert_collider(
+        ColliderBuilder::ball(radius)
+            .translation(offset)
+            .density(0.0)
+            .friction(0.0)
+            .restitution(0.0),
+        Some(body),
+    );
+    // The floor's top 0.5 mm below the ball's bottom: reached within a step at 0.2 m/s.
+    let top = centre.z - radius - 5e-4;
+    let floor = world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(
+        centre.x,
+        centre.y,
+        top - 0.1,
+    )));
+    world.insert_collider(
+        ColliderBuilder::cuboid(0.5, 0.5, 0.1)
+            .friction(0.0)
+            .restitution(0.0),
+        Some(floor),
+    );
+    {
+        let (mb, _) = world.multibody_joints.get_mut(handles[5]).unwrap();
+        mb.generalized_velocity_mut()[2] = -0.2;
+    }
+    // Steps until the contact's impulse changes the velocity (a uniform fall before).
+    let mut dv = rapier3d::na::DVector::<f64>::zeros(0);
+    let mut dir = dv.clone();
+    for _ in 0..20 {
+        let (mb, _) = world.multibody_joints.get(handles[5]).unwrap();
+        let v0: Vec<f64> = mb
+            .generalized_velocity()
+            .iter()
+            .map(|&x| x as f64)
+            .collect();
+        let point = world.bodies[body].position() * offset - Vector::new(0.0, 0.0, radius);
+        let jn = generalized_force(&world, mb, link_id, point, Vector::Z);
+        dir = dense_mass_matrix(&world, mb, &given).try_inverse().unwrap() * jn;
+        world.step();
+        let (mb, _) = world.multibody_joints.get(handles[5]).unwrap();
+        dv = rapier3d::na::DVector::<f64>::from_fn(mb.ndofs(), |i, _| {
+            mb.generalized_velocity()[i] as f64 - v0[i]
+        });
+        if dv.norm() > 1e-2 {
+            break;
+        }
+    }
+    assert!(dv.norm() > 1e-2, "no contact impulse: Δv = {dv}");
+    let cosine = dv.dot(&dir) / (dv.norm() * dir.norm());
+    assert!(
+        cosine > 0.9999,
+        "Δv is not along M⁻¹·Jᵀ·n: cosine {cosine}, Δv {dv}, direction {dir}"
+    );
+}
+
+#[test]
+fn the_tree_sparse_mass_matrix_is_the_dense_one() {
+    let (mut world, handles, given) = branching_tree();
+    let (mb, _) = world.multibody_joints.get_mut(handles[0]).unwrap();
+    let n = mb.ndofs();
+    let disp: Vec<f32> = (0..n)
+        .map(|i| if i < 6 { 0.0 } else { 0.3 + 0.2 * i as f32 })
+        .collect();
+    mb.apply_displacements(&disp);
+    for (i, a) in mb.armature_mut().iter_mut().enumerate() {
+        *a = 1e-4 * i as f32;
+    }
+    mb.forward_kinematics(&world.bodies, true);
+    mb.update_rigid_bodies(&mut world.bodies, true);
+    // One step (no gravity, at rest) makes rapier compute the bodies' mass properties.
+    world.step();
+    let (mb, _) = world.multibody_joints.get_mut(handles[0]).unwrap();
+    let diag_inv = mb.dof_inverse_inertia(&world.bodies);
+
+    let (mb, _) = world.multibody_joints.get(handles[0]).unwrap();
+    let m = dense_mass_matrix(&world, mb, &given);
     let inv = m.try_inverse().unwrap();
     for i in 0..n {
         let (got, want) = (diag_inv[i] as f64, inv[(i, i)]);
