@@ -577,6 +577,54 @@ mod mass_factorization {
         }
     }
 
+    /// Patch 7: `A = M + E` with `E` small and not symmetric (the implicit Coriolis terms)
+    /// is solved by refinement on `M`'s factorization to the accuracy of an LU of `A`
+    /// itself (the residual against `A`, in f64, as small as the LU's); with `E` as large
+    /// as `M` the refinement does not converge and says so, leaving `b` as it was.
+    #[test]
+    fn a_nearby_system_is_solved_by_refinement_or_refused() {
+        for (n, scale) in [(1, 1e-2), (6, 1e-3), (16, 1e-2), (16, 5e-2), (23, 1e-2)] {
+            let g = matrix(n, 3 + n as u64);
+            let m = &g * g.transpose() + DMatrix::identity(n, n) * 0.5;
+            let a = &m + matrix(n, 11 + n as u64) * scale;
+            let b = DVector::from_fn(n, |i, _| 2.0 - 0.3 * i as f32);
+            let mut f = MassMatrixFactorization::default();
+            f.factorize_symmetric(&m, n);
+            let mut x = b.clone();
+            assert!(
+                f.solve_refined(&a, x.as_mut_slice()),
+                "n = {n}, |E| {scale}"
+            );
+            let mut lu = MassMatrixFactorization::default();
+            lu.factorize(&a, n);
+            let mut y = b.clone();
+            assert!(lu.solve_mut(&mut y));
+            let (a64, b64) = (a.clone().cast::<f64>(), b.clone().cast::<f64>());
+            let r64 =
+                |x: &DVector<f32>| (&a64 * x.clone().cast::<f64>() - &b64).amax() / b64.amax();
+            assert!(
+                r64(&x) <= 4.0 * r64(&y) + 1e-6,
+                "n = {n}, |E| {scale}: residual {} against the LU's {}",
+                r64(&x),
+                r64(&y)
+            );
+        }
+        // E as large as M: x += M⁻¹(b − A x) diverges.
+        let n = 16;
+        let g = matrix(n, 5);
+        let m = &g * g.transpose() + DMatrix::identity(n, n) * 0.5;
+        let a = &m * 3.0;
+        let mut f = MassMatrixFactorization::default();
+        f.factorize_symmetric(&m, n);
+        let b = DVector::from_fn(n, |i, _| 1.0 + i as f32);
+        let mut x = b.clone();
+        assert!(!f.solve_refined(&a, x.as_mut_slice()));
+        assert_eq!(
+            x, b,
+            "a refused system leaves the right-hand side unchanged"
+        );
+    }
+
     #[test]
     fn a_general_system_is_solved_with_row_swaps() {
         for n in [2, 3, 16, 20] {
