@@ -3,9 +3,10 @@
 //! The Dany walker simulator, one folder per kind of piece:
 //!
 //! - the robot model from a URDF file with a small Dany extension ([`model`]);
-//! - the physics ([`physics`]): a rapier3d world with the robot as a multibody on a floating
-//!   base, hobby servos, foot force sensors and pushes ([`world`]), the planar models
-//!   ([`planar`]), the floor ([`floor`]);
+//! - the physics ([`physics`]): the state and methods every model shares
+//!   ([`physics::core`]: [`RobotSim`] over a [`Physics`]), a rapier3d world with the robot as
+//!   a multibody on a floating base, hobby servos, foot force sensors and pushes
+//!   ([`world`]), the planar models ([`planar`]), the floor ([`floor`]);
 //! - sensing: the force sensors' model and the centres of pressure ([`sensing`]);
 //! - the fixed-step loop with its settings and statistics ([`run`]), the controller
 //!   interface ([`controller`]) and the log as columns ([`log`]);
@@ -40,6 +41,7 @@ pub use error::{Error, Result};
 pub use floor::{Floor, TiltAxis};
 pub use log::Log;
 pub use model::{JOINT_NAMES, Robot};
+pub use physics::core::{Physics, RobotSim};
 pub use planar::{PlanarSimulation, Plane};
 pub use run::{RobotVariation, RunStats, SimConfig};
 pub use sensing::SensorModel;

@@ -19,6 +19,7 @@
 //! with [`ControlInput`], and the fixed-step loop. Every output keeps the 3D shape (world
 //! x, y, z; quaternions), with the out-of-plane coordinate 0.
 
+use crate::physics::core::{Physics, RobotSim};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rapier2d::prelude::*;
 
@@ -29,7 +30,6 @@ use crate::log::{LinkPose, Log};
 use crate::model::{JointKind, Robot, Servo};
 use crate::run::SimConfig;
 use crate::sensing::{MIN_FORCE, SensorBank};
-use crate::world::Push;
 
 /// The plane of a planar model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -434,51 +434,25 @@ crate::world::copyable_physics_world!();
 
 /// A planar (rapier2d) simulation of a robot standing on a floor (see the module
 /// documentation). Its methods mirror [`crate::Simulation`]'s, with the same units.
+pub type PlanarSimulation = RobotSim<RapierPlanar>;
+
+/// The rapier2d side of a planar simulation ([`PlanarSimulation`]): the planar model, the
+/// world, the bodies and joints in it, the contacts' colliders and the floor's body.
 #[derive(Clone)]
-pub struct PlanarSimulation {
-    robot: Robot,
+pub struct RapierPlanar {
     model: PlanarModel,
-    config: SimConfig,
     world: World,
     bodies: Vec<RigidBodyHandle>,
     slots: Vec<Slot>,
     sensor_colliders: Vec<ColliderHandle>,
     floor_body: RigidBodyHandle,
     floor_collider: ColliderHandle,
-    steps_per_tick: usize,
-    steps_per_log: usize,
-    targets: Vec<f64>,
-    /// The targets as they reach the servos (after [`crate::RobotVariation::servo_delay`]).
-    arrived: Vec<f64>,
-    delay: crate::run::DelayLine,
-    motor_targets: Vec<f64>,
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    torque: Vec<f64>,
-    true_forces: Vec<f64>,
-    readings: Vec<f64>,
-    sensor_local: Vec<[f64; 2]>,
-    sensor_world: Vec<[f64; 3]>,
-    /// The floor's force on each sensor ball, world frame (see `Simulation`) \[N\].
-    contact_force: Vec<[f64; 3]>,
+    /// Each contact's coordinate along the plane \[m\].
     sensor_u: Vec<f64>,
-    foot_of_sensor: Vec<usize>,
-    bank: SensorBank,
-    foot_cop: Vec<Option<[f64; 2]>>,
-    pushes: Vec<Push>,
-    /// Whether the last step applied user forces or torques (see `Simulation`).
-    forces_applied: bool,
-    time: f64,
-    step: u64,
-    home_height: f64,
     // Per robot link: its origin in its body's frame (u, v) [m], its home out-of-plane
-    // coordinate [m] and its home orientation; and its world pose for the log.
+    // coordinate [m] and its home orientation.
     link_local: Vec<([f64; 2], f64, UnitQuaternion<f64>)>,
-    link_world: Vec<LinkPose>,
-    log: Log,
 }
-
-crate::world::shared_simulation_methods!(PlanarSimulation);
 
 impl PlanarSimulation {
     /// The default robot (the Dany walker) in `plane` with `config`.
@@ -654,14 +628,7 @@ impl PlanarSimulation {
         let delay = crate::run::DelayLine::new(config.robot.servo_delay, config.dt, &home);
         let mut sim = Self {
             robot,
-            model,
             config,
-            world: World(world),
-            bodies,
-            slots,
-            sensor_colliders,
-            floor_body,
-            floor_collider,
             steps_per_tick,
             steps_per_log,
             targets: home.clone(),
@@ -676,7 +643,6 @@ impl PlanarSimulation {
             sensor_local,
             sensor_world: vec![[0.0; 3]; n_s],
             contact_force: vec![[0.0; 3]; n_s],
-            sensor_u: vec![0.0; n_s],
             foot_of_sensor,
             bank,
             foot_cop: vec![None; n_feet],
@@ -685,42 +651,52 @@ impl PlanarSimulation {
             time: 0.0,
             step: 0,
             home_height,
-            link_local,
             link_world: vec![[0.0; 7]; n_links],
             log,
+            physics: RapierPlanar {
+                model,
+                world: World(world),
+                bodies,
+                slots,
+                sensor_colliders,
+                floor_body,
+                floor_collider,
+                sensor_u: vec![0.0; n_s],
+                link_local,
+            },
         };
         sim.read_state()?;
         Ok(sim)
     }
 
-    /// The robot model the planar model was derived from.
-    pub fn robot(&self) -> &Robot {
-        &self.robot
-    }
-
     /// The planar model.
     pub fn model(&self) -> &PlanarModel {
-        &self.model
+        &self.physics.model
     }
 
     /// The plane.
     pub fn plane(&self) -> Plane {
-        self.model.plane
-    }
-
-    /// The settings.
-    pub fn config(&self) -> &SimConfig {
-        &self.config
+        self.physics.model.plane
     }
 
     /// Names of the kept (actuated) joints, in the order of every joint array.
     pub fn joint_names(&self) -> Vec<&str> {
-        self.model.joints.iter().map(|j| j.name.as_str()).collect()
+        self.physics
+            .model
+            .joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect()
     }
 
     /// Names of the planar contacts, in the order of every sensor array.
     pub fn sensor_names(&self) -> Vec<&str> {
-        self.model.sensors.iter().map(|s| s.name.as_str()).collect()
+        self.physics
+            .model
+            .sensors
+            .iter()
+            .map(|s| s.name.as_str())
+            .collect()
     }
 
     /// Sets the target of the joint called `name` \[rad\]; a joint of the robot that is
@@ -728,6 +704,7 @@ impl PlanarSimulation {
     pub fn set_target(&mut self, name: &str, target: f64) -> Result<()> {
         dany_core::error::finite("target", target)?;
         let k = self
+            .physics
             .model
             .joints
             .iter()
@@ -737,59 +714,34 @@ impl PlanarSimulation {
                 name: name.to_string(),
                 known: self.joint_names().join(", "),
             })?;
-        let j = &self.model.joints[k];
+        let j = &self.physics.model.joints[k];
         self.targets[k] = target.clamp(j.lower, j.upper);
         Ok(())
     }
 
     fn root_angle(&self) -> (f64, f64) {
-        let rb = &self.world.bodies[self.bodies[0]];
+        let rb = &self.physics.world.bodies[self.physics.bodies[0]];
         // A multibody link's `angvel` is one step old (see `Simulation::imu`): the free
         // root's generalized velocity 2 is its rate now.
         let w = self
+            .physics
             .slots
             .first()
-            .and_then(|s| self.world.multibody_joints.get(s.handle))
+            .and_then(|s| self.physics.world.multibody_joints.get(s.handle))
             .map_or(rb.angvel(), |(mb, _)| mb.generalized_velocity()[2]);
         (rb.rotation().angle() as f64, w as f64)
-    }
-
-    /// The torso IMU: the root body's orientation (a rotation about the plane's normal) and
-    /// body-frame angular velocity.
-    pub fn imu(&self) -> Imu {
-        let (a, w) = self.root_angle();
-        let n = self.model.plane.normal();
-        let uq = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(n), a);
-        let (roll, pitch, yaw) = uq.euler_angles();
-        Imu {
-            orientation: [uq.w, uq.i, uq.j, uq.k],
-            roll,
-            pitch,
-            yaw,
-            angular_velocity: [n.x * w, n.y * w, n.z * w],
-        }
-    }
-
-    /// The base (root body) position \[m\] and orientation quaternion (w, x, y, z).
-    pub fn base_pose(&self) -> ([f64; 3], [f64; 4]) {
-        let rb = &self.world.bodies[self.bodies[0]];
-        let t = rb.translation();
-        let imu = self.imu();
-        (
-            self.model.plane.lift(t.x as f64, t.y as f64),
-            imu.orientation,
-        )
     }
 
     /// The robot's physical state now, in world coordinates (see
     /// [`crate::world::RobotState`]; the out-of-plane components are 0).
     pub fn state(&self) -> crate::world::RobotState {
         let (base_position, base_orientation) = self.base_pose();
-        let n = self.model.plane.normal();
+        let n = self.physics.model.plane.normal();
         let (a, w) = self.root_angle();
-        let v = match self.slots.first() {
+        let v = match self.physics.slots.first() {
             Some(s) => {
                 let (mb, _) = self
+                    .physics
                     .world
                     .multibody_joints
                     .get(s.handle)
@@ -798,7 +750,7 @@ impl PlanarSimulation {
                 [v[0] as f64, v[1] as f64]
             }
             None => {
-                let l = self.world.bodies[self.bodies[0]].linvel();
+                let l = self.physics.world.bodies[self.physics.bodies[0]].linvel();
                 [l.x as f64, l.y as f64]
             }
         };
@@ -808,7 +760,7 @@ impl PlanarSimulation {
         crate::world::RobotState {
             base_position,
             base_orientation,
-            base_linear_velocity: self.model.plane.lift(origin[0], origin[1]),
+            base_linear_velocity: self.physics.model.plane.lift(origin[0], origin[1]),
             base_angular_velocity: (n * w).into(),
             joint_positions: self.q.clone(),
             joint_velocities: self.qd.clone(),
@@ -817,7 +769,7 @@ impl PlanarSimulation {
 
     /// The root body's centre of mass relative to its origin at angle `a`, plane (u, v) \[m\].
     fn root_com_offset(&self, a: f64) -> [f64; 2] {
-        let c = self.model.bodies[0].com;
+        let c = self.physics.model.bodies[0].com;
         let (s, co) = a.sin_cos();
         [co * c[0] - s * c[1], s * c[0] + co * c[1]]
     }
@@ -829,11 +781,11 @@ impl PlanarSimulation {
         let limits: Vec<(&str, f64, f64)> = (0..self.q.len())
             .map(|k| {
                 let (lo, hi) = self.joint_limits(k);
-                (self.model.joints[k].name.as_str(), lo, hi)
+                (self.physics.model.joints[k].name.as_str(), lo, hi)
             })
             .collect();
         let rot = state.check(&limits)?;
-        let plane = self.model.plane;
+        let plane = self.physics.model.plane;
         let n = plane.normal();
         let out_of_plane = |name: &str, v: [f64; 3]| -> Result<()> {
             if Vector3::from(v).dot(&n).abs() > 1e-9 {
@@ -870,10 +822,10 @@ impl PlanarSimulation {
         let [u, v] = plane.project(&Vector3::from(state.base_position));
         // The root's centre of mass from its origin, for its generalized velocity.
         let c = self.root_com_offset(a);
-        let w = &mut *self.world;
-        w.bodies[self.bodies[0]]
+        let w = &mut *self.physics.world;
+        w.bodies[self.physics.bodies[0]]
             .set_position(Pose::new(Vector::new(u as f32, v as f32), a as f32), true);
-        let Some(first) = self.slots.first() else {
+        let Some(first) = self.physics.slots.first() else {
             return self.read_state();
         };
         let (mb, _) = w
@@ -882,9 +834,10 @@ impl PlanarSimulation {
             .expect("the multibody exists");
         let mut disp = vec![0.0f32; mb.ndofs()];
         for ((s, j), &q) in self
+            .physics
             .slots
             .iter()
-            .zip(&self.model.joints)
+            .zip(&self.physics.model.joints)
             .zip(&state.joint_positions)
         {
             let now = mb.link(s.link_id).expect("link exists").joint.coords()[2];
@@ -900,9 +853,10 @@ impl PlanarSimulation {
         gv[1] = (vo[1] + omega * c[0]) as f32;
         gv[2] = omega as f32;
         for ((s, j), &qd) in self
+            .physics
             .slots
             .iter()
-            .zip(&self.model.joints)
+            .zip(&self.physics.model.joints)
             .zip(&state.joint_velocities)
         {
             gv[s.assembly_id] = (j.sign * qd) as f32;
@@ -916,29 +870,14 @@ impl PlanarSimulation {
         self.read_state()
     }
 
-    /// The true centre of mass in the world frame (out-of-plane coordinate 0) \[m\].
-    pub fn com(&self) -> [f64; 3] {
-        let mut c = [0.0; 2];
-        let mut m = 0.0;
-        // From the model's mass properties and the body poses (rapier's world-space centre
-        // of mass is only updated by a step).
-        for (b, &h) in self.model.bodies.iter().zip(&self.bodies) {
-            let p = self.world.bodies[h].position().transform_point(v2(b.com));
-            let mi = b.mass;
-            c[0] += mi * p.x as f64;
-            c[1] += mi * p.y as f64;
-            m += mi;
-        }
-        self.model.plane.lift(c[0] / m, c[1] / m)
-    }
-
     fn weighted_u(&self, forces: &[f64]) -> Option<f64> {
         let total: f64 = forces.iter().sum();
         if !(total > MIN_FORCE) {
             return None;
         }
         Some(
-            self.sensor_u
+            self.physics
+                .sensor_u
                 .iter()
                 .zip(forces)
                 .map(|(u, f)| u * f)
@@ -948,124 +887,8 @@ impl PlanarSimulation {
     }
 
     fn lift_xy(&self, u: f64) -> [f64; 2] {
-        let p = self.model.plane.lift(u, 0.0);
+        let p = self.physics.model.plane.lift(u, 0.0);
         [p[0], p[1]]
-    }
-
-    /// The combined ZMP from the readings, world (x, y), out-of-plane coordinate 0 \[m\].
-    pub fn zmp(&self) -> Option<[f64; 2]> {
-        self.weighted_u(&self.readings).map(|u| self.lift_xy(u))
-    }
-
-    /// The combined centre of pressure from the true contact forces \[m\].
-    pub fn true_zmp(&self) -> Option<[f64; 2]> {
-        self.weighted_u(&self.true_forces).map(|u| self.lift_xy(u))
-    }
-
-    /// Signed distance of the combined ZMP from the ends of the support interval (the span
-    /// of the loaded contacts along the plane) \[4.8\], positive inside \[m\].
-    pub fn support_margin(&self) -> Option<f64> {
-        let z = self.weighted_u(&self.readings)?;
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        for (&u, &f) in self.sensor_u.iter().zip(&self.readings) {
-            if f > MIN_FORCE {
-                lo = lo.min(u);
-                hi = hi.max(u);
-            }
-        }
-        Some((z - lo).min(hi - z))
-    }
-
-    /// Whether the robot has fallen: torso tilt beyond `fall_tilt`, or the pelvis below
-    /// half its home height.
-    pub fn fallen(&self) -> bool {
-        let (a, _) = self.root_angle();
-        let t = self.world.bodies[self.bodies[0]].translation();
-        let n = floor_normal(&self.config.floor, self.model.plane, self.time);
-        let height = n[0] * t.x as f64 + n[1] * t.y as f64;
-        a.abs() > self.config.fall_tilt || height < 0.5 * self.home_height
-    }
-
-    /// One physics step of `dt` (as [`crate::Simulation::step`]).
-    pub fn step(&mut self) -> Result<()> {
-        let dt = self.config.dt;
-        // Time in steps, pushes on the steps whose midpoint is in their window (see
-        // `Simulation::step`).
-        let t_next = (self.step + 1) as f64 * dt;
-        let t_mid = self.time + 0.5 * dt;
-        let plane = self.model.plane;
-        if matches!(self.config.floor, Floor::Tilt { .. }) {
-            let a = plane.tilt_sign() * self.config.floor.angle_at(t_next);
-            self.world.bodies[self.floor_body].set_next_kinematic_rotation(Rotation::new(a as f32));
-        }
-        // Bodies are touched (and so marked modified for rapier) only when a force is to
-        // be applied or cleared.
-        let pushing = self
-            .pushes
-            .iter()
-            .any(|p| t_mid >= p.start && t_mid < p.start + p.duration);
-        for (bi, &h) in self.bodies.iter().enumerate() {
-            if !pushing && !self.forces_applied {
-                break;
-            }
-            let rb = &mut self.world.bodies[h];
-            // Rapier keeps user forces and torques until they are cleared.
-            rb.reset_forces(false);
-            rb.reset_torques(false);
-            for p in &self.pushes {
-                if self.model.body_of_link[p.link] != bi
-                    || !(t_mid >= p.start && t_mid < p.start + p.duration)
-                {
-                    continue;
-                }
-                let w = self.model.link_poses[p.link] * Point3::from(p.point);
-                let q = plane.project(&w.coords);
-                let o = self.model.bodies[bi].origin;
-                let world_point = rb
-                    .position()
-                    .transform_point(v2([q[0] - o[0], q[1] - o[1]]));
-                let f = plane.project(&Vector3::from(p.force));
-                rb.add_force_at_point(v2(f), world_point, true);
-            }
-        }
-        let mut saturated_any = false;
-        // Servos as in the 3D simulation (the delay line, `Servo::drive`).
-        self.delay.step(&self.targets, &mut self.arrived);
-        for (k, s) in self.slots.iter().enumerate() {
-            let j = &self.model.joints[k];
-            let target = j
-                .servo
-                .rate_limited(self.motor_targets[k], self.arrived[k], dt);
-            self.motor_targets[k] = target;
-            let drive = j
-                .servo
-                .drive(target, self.q[k], self.qd[k], j.lower, j.upper);
-            if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle) {
-                mb.damping_mut()[s.assembly_id] = drive.damping as f32;
-                if let Some(link) = mb.link_mut(s.link_id) {
-                    let rest = j.sign * (target - j.home);
-                    link.joint
-                        .set_spring(SPRING_AXIS, drive.stiffness as f32, rest as f32);
-                    link.joint
-                        .data
-                        .limit_axes
-                        .set(JointAxesMask::ANG_X, drive.at_limit);
-                }
-            }
-            if let Some(tau) = drive.saturated {
-                saturated_any = true;
-                // The planar angle is sign · (q − home): a torque τ on q is sign · τ on it.
-                let torque = (j.sign * tau) as f32;
-                self.world.bodies[self.bodies[j.child]].add_torque(torque, true);
-                self.world.bodies[self.bodies[j.parent]].add_torque(-torque, true);
-            }
-        }
-        self.forces_applied = pushing || saturated_any;
-        self.world.step();
-        self.time = t_next;
-        self.step += 1;
-        self.read_state()
     }
 
     fn unstable(&self, location: String, message: String) -> Error {
@@ -1079,9 +902,10 @@ impl PlanarSimulation {
 
     fn read_state(&mut self) -> Result<()> {
         let dt = self.config.dt;
-        for (k, s) in self.slots.iter().enumerate() {
-            let j = &self.model.joints[k];
+        for (k, s) in self.physics.slots.iter().enumerate() {
+            let j = &self.physics.model.joints[k];
             let (mb, _) = self
+                .physics
                 .world
                 .multibody_joints
                 .get(s.handle)
@@ -1101,16 +925,21 @@ impl PlanarSimulation {
             self.qd[k] = qd;
             self.torque[k] = j.servo.torque(self.motor_targets[k], q, qd);
         }
-        let t = self.world.bodies[self.bodies[0]].translation();
+        let t = self.physics.world.bodies[self.physics.bodies[0]].translation();
         if !(t.x.is_finite() && t.y.is_finite() && t.x.abs() < 1e3 && t.y.abs() < 1e3) {
             return Err(self.unstable(
-                format!("body \"{}\"", self.model.bodies[0].name),
+                format!("body \"{}\"", self.physics.model.bodies[0].name),
                 format!("position ({}, {}) m", t.x, t.y),
             ));
         }
-        let plane = self.model.plane;
-        for (i, &c) in self.sensor_colliders.iter().enumerate() {
-            let (f, force) = match self.world.narrow_phase.contact_pair(c, self.floor_collider) {
+        let plane = self.physics.model.plane;
+        for (i, &c) in self.physics.sensor_colliders.iter().enumerate() {
+            let (f, force) = match self
+                .physics
+                .world
+                .narrow_phase
+                .contact_pair(c, self.physics.floor_collider)
+            {
                 Some(pair) => {
                     let [u, v] = contact_force_on(pair, c, dt);
                     (pair.total_impulse_magnitude() as f64 / dt, plane.lift(u, v))
@@ -1120,15 +949,16 @@ impl PlanarSimulation {
             self.contact_force[i] = force;
             if !f.is_finite() || f > 1e5 {
                 return Err(self.unstable(
-                    format!("sensor \"{}\"", self.model.sensors[i].name),
+                    format!("sensor \"{}\"", self.physics.model.sensors[i].name),
                     format!("force {f} N"),
                 ));
             }
             self.true_forces[i] = f;
-            let spec = &self.model.sensors[i];
-            let rb = &self.world.bodies[self.bodies[self.model.feet[spec.foot].body]];
+            let spec = &self.physics.model.sensors[i];
+            let rb = &self.physics.world.bodies
+                [self.physics.bodies[self.physics.model.feet[spec.foot].body]];
             let w = rb.position().transform_point(v2(spec.point));
-            self.sensor_u[i] = w.x as f64;
+            self.physics.sensor_u[i] = w.x as f64;
             self.sensor_world[i] = plane.lift(w.x as f64, w.y as f64);
         }
         self.process_sensors();
@@ -1140,10 +970,11 @@ impl PlanarSimulation {
     /// the world frame, welded links moving with their planar body at their home
     /// out-of-plane coordinate. Panics for no such link.
     pub fn link_pose(&self, link: usize) -> LinkPose {
-        let plane = self.model.plane;
+        let plane = self.physics.model.plane;
         let n = nalgebra::Unit::new_unchecked(plane.normal());
-        let (rel, off, home_rot) = &self.link_local[link];
-        let rb = &self.world.bodies[self.bodies[self.model.body_of_link[link]]];
+        let (rel, off, home_rot) = &self.physics.link_local[link];
+        let rb =
+            &self.physics.world.bodies[self.physics.bodies[self.physics.model.body_of_link[link]]];
         let t = rb.translation();
         let a = rb.rotation().angle() as f64;
         let (s, c) = (a.sin(), a.cos());
@@ -1157,21 +988,178 @@ impl PlanarSimulation {
         let q = UnitQuaternion::from_axis_angle(&n, a) * home_rot;
         [p[0], p[1], p[2], q.w, q.i, q.j, q.k]
     }
+}
+
+impl Physics for RapierPlanar {
+    /// The torso IMU: the root body's orientation (a rotation about the plane's normal) and
+    /// body-frame angular velocity.
+    fn imu(sim: &PlanarSimulation) -> Imu {
+        let (a, w) = sim.root_angle();
+        let n = sim.physics.model.plane.normal();
+        let uq = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(n), a);
+        let (roll, pitch, yaw) = uq.euler_angles();
+        Imu {
+            orientation: [uq.w, uq.i, uq.j, uq.k],
+            roll,
+            pitch,
+            yaw,
+            angular_velocity: [n.x * w, n.y * w, n.z * w],
+        }
+    }
+
+    /// The base (root body) position \[m\] and orientation quaternion (w, x, y, z).
+    fn base_pose(sim: &PlanarSimulation) -> ([f64; 3], [f64; 4]) {
+        let rb = &sim.physics.world.bodies[sim.physics.bodies[0]];
+        let t = rb.translation();
+        let imu = sim.imu();
+        (
+            sim.physics.model.plane.lift(t.x as f64, t.y as f64),
+            imu.orientation,
+        )
+    }
+
+    /// The true centre of mass in the world frame (out-of-plane coordinate 0) \[m\].
+    fn com(sim: &PlanarSimulation) -> [f64; 3] {
+        let mut c = [0.0; 2];
+        let mut m = 0.0;
+        // From the model's mass properties and the body poses (rapier's world-space centre
+        // of mass is only updated by a step).
+        for (b, &h) in sim.physics.model.bodies.iter().zip(&sim.physics.bodies) {
+            let p = sim.physics.world.bodies[h]
+                .position()
+                .transform_point(v2(b.com));
+            let mi = b.mass;
+            c[0] += mi * p.x as f64;
+            c[1] += mi * p.y as f64;
+            m += mi;
+        }
+        sim.physics.model.plane.lift(c[0] / m, c[1] / m)
+    }
+
+    /// The combined ZMP from the readings, world (x, y), out-of-plane coordinate 0 \[m\].
+    fn zmp(sim: &PlanarSimulation) -> Option<[f64; 2]> {
+        sim.weighted_u(&sim.readings).map(|u| sim.lift_xy(u))
+    }
+
+    /// The combined centre of pressure from the true contact forces \[m\].
+    fn true_zmp(sim: &PlanarSimulation) -> Option<[f64; 2]> {
+        sim.weighted_u(&sim.true_forces).map(|u| sim.lift_xy(u))
+    }
+
+    /// Signed distance of the combined ZMP from the ends of the support interval (the span
+    /// of the loaded contacts along the plane) \[4.8\], positive inside \[m\].
+    fn support_margin(sim: &PlanarSimulation) -> Option<f64> {
+        let z = sim.weighted_u(&sim.readings)?;
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for (&u, &f) in sim.physics.sensor_u.iter().zip(&sim.readings) {
+            if f > MIN_FORCE {
+                lo = lo.min(u);
+                hi = hi.max(u);
+            }
+        }
+        Some((z - lo).min(hi - z))
+    }
+
+    /// Whether the robot has fallen: torso tilt beyond `fall_tilt`, or the pelvis below
+    /// half its home height.
+    fn fallen(sim: &PlanarSimulation) -> bool {
+        let (a, _) = sim.root_angle();
+        let t = sim.physics.world.bodies[sim.physics.bodies[0]].translation();
+        let n = floor_normal(&sim.config.floor, sim.physics.model.plane, sim.time);
+        let height = n[0] * t.x as f64 + n[1] * t.y as f64;
+        a.abs() > sim.config.fall_tilt || height < 0.5 * sim.home_height
+    }
+
+    /// One physics step of `dt` (as [`crate::Simulation::step`]).
+    fn step(sim: &mut PlanarSimulation) -> Result<()> {
+        let dt = sim.config.dt;
+        let (t_next, t_mid) = sim.next_step_times();
+        let plane = sim.physics.model.plane;
+        if matches!(sim.config.floor, Floor::Tilt { .. }) {
+            let a = plane.tilt_sign() * sim.config.floor.angle_at(t_next);
+            sim.physics.world.bodies[sim.physics.floor_body]
+                .set_next_kinematic_rotation(Rotation::new(a as f32));
+        }
+        // Bodies are touched (and so marked modified for rapier) only when a force is to
+        // be applied or cleared.
+        let pushing = sim.pushing_at(t_mid);
+        for (bi, &h) in sim.physics.bodies.iter().enumerate() {
+            if !pushing && !sim.forces_applied {
+                break;
+            }
+            let rb = &mut sim.physics.world.bodies[h];
+            // Rapier keeps user forces and torques until they are cleared.
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+            for p in &sim.pushes {
+                if sim.physics.model.body_of_link[p.link] != bi || !p.acts_at(t_mid) {
+                    continue;
+                }
+                let w = sim.physics.model.link_poses[p.link] * Point3::from(p.point);
+                let q = plane.project(&w.coords);
+                let o = sim.physics.model.bodies[bi].origin;
+                let world_point = rb
+                    .position()
+                    .transform_point(v2([q[0] - o[0], q[1] - o[1]]));
+                let f = plane.project(&Vector3::from(p.force));
+                rb.add_force_at_point(v2(f), world_point, true);
+            }
+        }
+        let mut saturated_any = false;
+        // Servos as in the 3D simulation (the delay line, `Servo::drive`).
+        sim.delay.step(&sim.targets, &mut sim.arrived);
+        for (k, s) in sim.physics.slots.iter().enumerate() {
+            let j = &sim.physics.model.joints[k];
+            let target = j
+                .servo
+                .rate_limited(sim.motor_targets[k], sim.arrived[k], dt);
+            sim.motor_targets[k] = target;
+            let drive = j.servo.drive(target, sim.q[k], sim.qd[k], j.lower, j.upper);
+            if let Some((mb, _)) = sim
+                .physics
+                .world
+                .multibody_joints
+                .get_mut_internal(s.handle)
+            {
+                mb.damping_mut()[s.assembly_id] = drive.damping as f32;
+                if let Some(link) = mb.link_mut(s.link_id) {
+                    let rest = j.sign * (target - j.home);
+                    link.joint
+                        .set_spring(SPRING_AXIS, drive.stiffness as f32, rest as f32);
+                    link.joint
+                        .data
+                        .limit_axes
+                        .set(JointAxesMask::ANG_X, drive.at_limit);
+                }
+            }
+            if let Some(tau) = drive.saturated {
+                saturated_any = true;
+                // The planar angle is sign · (q − home): a torque τ on q is sign · τ on it.
+                let torque = (j.sign * tau) as f32;
+                sim.physics.world.bodies[sim.physics.bodies[j.child]].add_torque(torque, true);
+                sim.physics.world.bodies[sim.physics.bodies[j.parent]].add_torque(-torque, true);
+            }
+        }
+        sim.physics.world.step();
+        sim.finish_step(t_next, pushing || saturated_any);
+        sim.read_state()
+    }
 
     /// The lower and upper limits of planar joint `k` \[rad\].
-    fn joint_limits(&self, k: usize) -> (f64, f64) {
-        let j = &self.model.joints[k];
+    fn joint_limits(sim: &PlanarSimulation, k: usize) -> (f64, f64) {
+        let j = &sim.physics.model.joints[k];
         (j.lower, j.upper)
     }
 
     /// Appends the current state as one row of the log (the link poses: as 3D's, welded
     /// links moving with their body at their home out-of-plane coordinate).
-    pub fn record(&mut self) {
-        for i in 0..self.link_world.len() {
-            self.link_world[i] = self.link_pose(i);
+    fn record(sim: &mut PlanarSimulation) {
+        for i in 0..sim.link_world.len() {
+            sim.link_world[i] = sim.link_pose(i);
         }
-        let plane = self.model.plane;
-        self.push_log_row(plane.tilt_axis());
+        let plane = sim.physics.model.plane;
+        sim.push_log_row(plane.tilt_axis());
     }
 }
 

@@ -2,6 +2,7 @@
 //! force sensors, the floor's body, pushes, the IMU, the state and snapshots. The floor's
 //! geometry is [`crate::floor`], the fixed-step loop and its settings [`crate::run`].
 
+use crate::physics::core::{Physics, RobotSim};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
@@ -28,6 +29,14 @@ pub struct Push {
     pub start: f64,
     /// Duration \[s\] (> 0); the impulse is `force · duration` \[N·s\].
     pub duration: f64,
+}
+
+impl Push {
+    /// Whether the push acts on the physics step whose midpoint is `t_mid` \[s\]: the
+    /// steps whose midpoint lies in `[start, start + duration)`.
+    pub fn acts_at(&self, t_mid: f64) -> bool {
+        t_mid >= self.start && t_mid < self.start + self.duration
+    }
 }
 
 /// How the links of the 3D model are joined in rapier.
@@ -219,53 +228,25 @@ impl RobotState {
 #[derive(Clone)]
 pub struct Snapshot<S>(pub(crate) Box<S>);
 
-/// The 3D simulation of a robot standing on a floor.
+/// The 3D simulation of a robot standing on a floor: the shared state of [`RobotSim`] and
+/// the rapier3d side, [`Rapier3d`].
+pub type Simulation = RobotSim<Rapier3d>;
+
+/// The rapier3d side of the 3D simulation ([`Simulation`]): the world, the robot's bodies
+/// and joints in it, the sensors' colliders and the floor's body.
 #[derive(Clone)]
-pub struct Simulation {
-    robot: Robot,
-    config: SimConfig,
+pub struct Rapier3d {
     world: World,
     bodies: Vec<RigidBodyHandle>,
     slots: Vec<JointSlot>,
     impulse_slots: Vec<ImpulseSlot>,
     impulse_fixed: Vec<ImpulseSlot>,
     joint_model: JointModel,
+    /// The robot joint of each actuated joint.
     actuated: Vec<usize>,
     sensor_colliders: Vec<ColliderHandle>,
     floor_body: RigidBodyHandle,
     floor_collider: ColliderHandle,
-    steps_per_tick: usize,
-    steps_per_log: usize,
-    // State, per actuated joint.
-    targets: Vec<f64>,
-    /// The targets as they reach the servos (after [`crate::RobotVariation::servo_delay`]).
-    arrived: Vec<f64>,
-    delay: crate::run::DelayLine,
-    motor_targets: Vec<f64>,
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    torque: Vec<f64>,
-    // Per sensor.
-    true_forces: Vec<f64>,
-    readings: Vec<f64>,
-    sensor_local: Vec<[f64; 2]>,
-    sensor_world: Vec<[f64; 3]>,
-    /// The floor's force on each sensor ball, world frame (normal and friction) \[N\].
-    contact_force: Vec<[f64; 3]>,
-    foot_of_sensor: Vec<usize>,
-    bank: SensorBank,
-    // Per foot.
-    foot_cop: Vec<Option<[f64; 2]>>,
-    pushes: Vec<Push>,
-    /// Whether the last step applied user forces or torques (pushes, saturated servos):
-    /// they must be cleared before this one.
-    forces_applied: bool,
-    time: f64,
-    step: u64,
-    home_height: f64,
-    // Per link: the world pose written into each log row (filled by `record`).
-    link_world: Vec<LinkPose>,
-    log: Log,
 }
 
 fn v3(v: &Vector3<f64>) -> Vector {
@@ -305,368 +286,6 @@ fn contact_force_on(pair: &ContactPair, on: ColliderHandle, dt: f64) -> [f64; 3]
     }
     [f.x, f.y, f.z].map(|c| sign * c as f64 / dt)
 }
-
-/// The methods that the 3D [`Simulation`] and the [`crate::PlanarSimulation`] share to the
-/// letter (state accessors, the log, targets, pushes, the sensor processing, the controller
-/// tick, the run loop and the [`crate::run::Plant`] implementation), written once.
-/// Both types have the same state fields (`time`, `step`, `q`, `qd`, `targets`,
-/// `motor_targets`, `torque`, `readings`, `true_forces`, `sensor_local`, `sensor_world`,
-/// `contact_force`, `foot_of_sensor`, `bank`, `foot_cop`, `pushes`, `link_world`, `log`, `robot`, `config`,
-/// `steps_per_tick`, `steps_per_log`) and provide `joint_limits(k)`, `imu()`, `zmp()`,
-/// `step()`, `record()` and `fallen()` themselves.
-macro_rules! shared_simulation_methods {
-    ($ty:ty) => {
-        impl $ty {
-            /// Simulated time \[s\].
-            pub fn time(&self) -> f64 {
-                self.time
-            }
-
-            /// Physics steps taken.
-            pub fn steps(&self) -> u64 {
-                self.step
-            }
-
-            /// Joint positions \[rad\], per actuated joint.
-            pub fn joint_positions(&self) -> &[f64] {
-                &self.q
-            }
-
-            /// Joint velocities \[rad/s\].
-            pub fn joint_velocities(&self) -> &[f64] {
-                &self.qd
-            }
-
-            /// Commanded joint targets \[rad\].
-            pub fn targets(&self) -> &[f64] {
-                &self.targets
-            }
-
-            /// The servos' rate-limited targets (what the position loops track now) \[rad\].
-            pub fn motor_targets(&self) -> &[f64] {
-                &self.motor_targets
-            }
-
-            /// Torque each servo applies, from the servo law
-            /// τ = clamp(k·(q* − q) − d·q̇, ±τ_max) at the end of the last step \[N·m\].
-            pub fn joint_torques(&self) -> &[f64] {
-                &self.torque
-            }
-
-            /// Force-sensor (contact) readings after the sensor model \[N\].
-            pub fn sensor_forces(&self) -> &[f64] {
-                &self.readings
-            }
-
-            /// True normal contact force at each sensor: Σ normal impulses / dt \[N\].
-            pub fn true_sensor_forces(&self) -> &[f64] {
-                &self.true_forces
-            }
-
-            /// Total true contact force under foot `foot` (an index into the model's
-            /// feet) \[N\]; 0 for no such foot.
-            pub fn true_foot_load(&self, foot: usize) -> f64 {
-                self.true_forces
-                    .iter()
-                    .zip(&self.foot_of_sensor)
-                    .filter(|&(_, &k)| k == foot)
-                    .map(|(f, _)| f)
-                    .sum()
-            }
-
-            /// Each sensor's contact point in the world frame (out-of-plane coordinate 0 in
-            /// a planar model) \[m\].
-            pub fn sensor_positions(&self) -> &[[f64; 3]] {
-                &self.sensor_world
-            }
-
-            /// Each foot's centre of pressure in its own frame from the readings \[4.9\] \[m\].
-            pub fn foot_cops(&self) -> &[Option<[f64; 2]>] {
-                &self.foot_cop
-            }
-
-            /// Saves the current state: see [`$crate::world::Snapshot`].
-            pub fn snapshot(&self) -> $crate::world::Snapshot<Self> {
-                $crate::world::Snapshot(Box::new(self.clone()))
-            }
-
-            /// Goes back to a saved state (of this simulation or of one built with the same
-            /// robot and settings): running on from it repeats the saved run bit for bit.
-            pub fn restore(&mut self, snapshot: &$crate::world::Snapshot<Self>) {
-                self.clone_from(&snapshot.0);
-            }
-
-            /// The foot (an index into the model's feet) that each sensor belongs to.
-            pub fn sensor_feet(&self) -> &[usize] {
-                &self.foot_of_sensor
-            }
-
-            /// Each sensor's contact point in its foot's frame, x and y \[m\] (where each
-            /// foot's centre of pressure \[4.9\] is computed).
-            pub fn sensor_foot_points(&self) -> &[[f64; 2]] {
-                &self.sensor_local
-            }
-
-            /// The floor's force on each sensor over the last step, world frame: the
-            /// normal force ([`Self::true_sensor_forces`] is its size) plus friction \[N\].
-            pub fn contact_forces(&self) -> &[[f64; 3]] {
-                &self.contact_force
-            }
-
-            /// The ground-reaction wrench on foot `foot` (an index into the model's feet)
-            /// from its sensors' contact forces at their contact points: the force \[N\]
-            /// and the moment about the world origin \[N·m\], world frame. Zero for no
-            /// such foot.
-            pub fn foot_wrench(&self, foot: usize) -> ([f64; 3], [f64; 3]) {
-                let (mut f, mut m) = ([0.0; 3], [0.0; 3]);
-                for ((c, p), &k) in self
-                    .contact_force
-                    .iter()
-                    .zip(&self.sensor_world)
-                    .zip(&self.foot_of_sensor)
-                {
-                    if k != foot {
-                        continue;
-                    }
-                    for a in 0..3 {
-                        f[a] += c[a];
-                    }
-                    m[0] += p[1] * c[2] - p[2] * c[1];
-                    m[1] += p[2] * c[0] - p[0] * c[2];
-                    m[2] += p[0] * c[1] - p[1] * c[0];
-                }
-                (f, m)
-            }
-
-            /// The ZMP on the plane z = 0 of the true contact forces (normal and friction)
-            /// at the sensors' contact points, \[4.1\]–\[4.4\] (`dany_core::zmp::from_wrenches`)
-            /// \[m\]; `None` below 1 N of vertical load. On a flat floor it is the true
-            /// centre of pressure ([`Self::true_zmp`]).
-            pub fn wrench_zmp(&self) -> Option<[f64; 2]> {
-                dany_core::zmp::from_wrenches(
-                    &self.sensor_world,
-                    &self.contact_force,
-                    None,
-                    $crate::sensing::MIN_FORCE,
-                )
-                .ok()
-            }
-
-            /// The floor's current tilt angle \[rad\].
-            pub fn floor_angle(&self) -> f64 {
-                self.config.floor.angle_at(self.time)
-            }
-
-            /// The log recorded so far.
-            pub fn log(&self) -> &$crate::log::Log {
-                &self.log
-            }
-
-            /// Reserves room in the log for `rows` more rows, so that [`Self::record`]
-            /// allocates nothing for them (the run loop reserves for its own run).
-            pub fn reserve_log(&mut self, rows: usize) {
-                self.log.reserve(rows);
-            }
-
-            /// Takes the log out, leaving an empty one with the same columns.
-            pub fn take_log(&mut self) -> $crate::log::Log {
-                let empty = self.log.empty_like();
-                std::mem::replace(&mut self.log, empty)
-            }
-
-            /// Sets all joint targets \[rad\] (length = number of actuated joints, finite
-            /// values; clamped to the joint limits).
-            pub fn set_targets(&mut self, targets: &[f64]) -> $crate::error::Result<()> {
-                dany_core::error::same_length("targets", self.targets.len(), targets.len())?;
-                for &t in targets {
-                    dany_core::error::finite("targets", t)?;
-                }
-                for (k, &t) in targets.iter().enumerate() {
-                    let (lower, upper) = self.joint_limits(k);
-                    self.targets[k] = t.clamp(lower, upper);
-                }
-                Ok(())
-            }
-
-            /// Schedules a push: `force` \[N\] at `point` \[m\] in the frame of link `link`
-            /// (projected onto the plane in a planar model). Errors: link out of range,
-            /// non-finite values, duration ≤ 0.
-            pub fn add_push(&mut self, push: $crate::world::Push) -> $crate::error::Result<()> {
-                if push.link >= self.robot.links.len() {
-                    return Err(dany_core::Error::OutOfRange {
-                        parameter: "push link",
-                        value: push.link as f64,
-                        accepted: dany_core::Interval::closed(
-                            0.0,
-                            self.robot.links.len() as f64 - 1.0,
-                        ),
-                    }
-                    .into());
-                }
-                for v in push.point.iter().chain(&push.force) {
-                    dany_core::error::finite("push", *v)?;
-                }
-                dany_core::error::finite("push start", push.start)?;
-                dany_core::error::positive("push duration", push.duration)?;
-                self.pushes.push(push);
-                Ok(())
-            }
-
-            /// The lateral total \[4.10\] from the readings (E5 convention) \[m\] (0 in the
-            /// sagittal plane, where every contact is on the foot's midline).
-            pub fn lateral_total(&self) -> Option<f64> {
-                if self.foot_cop.len() < 2 {
-                    return None;
-                }
-                $crate::sensing::lateral_total(
-                    self.foot_cop[0].map(|c| c[1]),
-                    self.foot_cop[1].map(|c| c[1]),
-                )
-            }
-
-            /// The sensor processing of one step: the sensor model on the true forces, then
-            /// each foot's centre of pressure \[4.9\] in its own frame. Allocates nothing.
-            pub fn process_sensors(&mut self) {
-                self.bank.process(&self.true_forces, &mut self.readings);
-                $crate::sensing::foot_cops(
-                    &self.foot_of_sensor,
-                    &self.sensor_local,
-                    &self.readings,
-                    &mut self.foot_cop,
-                );
-            }
-
-            /// One controller tick: builds the [`crate::ControlInput`] from the current
-            /// state and lets `controller` write the targets (validated: finite, clamped to
-            /// the joint limits). Allocates nothing itself.
-            pub fn control_tick(
-                &mut self,
-                controller: &mut dyn $crate::controller::Controller,
-                scratch: &mut [f64],
-            ) -> $crate::error::Result<()> {
-                let n = self.targets.len();
-                let scratch = &mut scratch[..n];
-                scratch.copy_from_slice(&self.targets);
-                let input = $crate::controller::ControlInput {
-                    time: self.time,
-                    period: self.config.control_period,
-                    joint_positions: &self.q,
-                    joint_velocities: &self.qd,
-                    joint_targets: &self.targets,
-                    sensor_forces: &self.readings,
-                    sensor_points: &self.sensor_local,
-                    foot_cop: &self.foot_cop,
-                    lateral_total: self.lateral_total(),
-                    zmp: self.zmp(),
-                    imu: self.imu(),
-                };
-                controller.tick(&input, scratch)?;
-                for (k, &t) in scratch.iter().enumerate() {
-                    if !t.is_finite() {
-                        return Err(dany_core::Error::NotFinite {
-                            parameter: "controller target",
-                            value: t,
-                        }
-                        .into());
-                    }
-                    let (lower, upper) = self.joint_limits(k);
-                    self.targets[k] = t.clamp(lower, upper);
-                }
-                Ok(())
-            }
-
-            /// The world pose of every link frame (model order): origin x, y, z \[m\] and
-            /// orientation quaternion w, x, y, z, as of the last log row (see
-            /// [`crate::Log`]).
-            pub fn link_poses(&self) -> &[$crate::log::LinkPose] {
-                &self.link_world
-            }
-
-            /// Appends the current state as one row of the log, the link poses already
-            /// updated; `floor_axis` names the floor angle's axis.
-            fn push_log_row(&mut self, floor_axis: $crate::floor::TiltAxis) {
-                let (base_p, base_q) = self.base_pose();
-                let row = $crate::log::Row {
-                    time: self.time,
-                    base_p,
-                    base_q,
-                    imu: self.imu(),
-                    q: &self.q,
-                    qd: &self.qd,
-                    targets: &self.targets,
-                    torque: &self.torque,
-                    readings: &self.readings,
-                    true_forces: &self.true_forces,
-                    sensor_world: &self.sensor_world,
-                    foot_cop: &self.foot_cop,
-                    foot_of_sensor: &self.foot_of_sensor,
-                    lateral: self.lateral_total(),
-                    zmp: self.zmp(),
-                    true_zmp: self.true_zmp(),
-                    wrench_zmp: self.wrench_zmp(),
-                    com: self.com(),
-                    margin: self.support_margin(),
-                    floor: self.floor_angle(),
-                    floor_axis,
-                    links: &self.link_world,
-                };
-                self.log.push_row(&row);
-            }
-
-            /// Runs for `duration` \[s\] with `controller` ticking every controller period
-            /// (the first tick at the current time), recording the log every log period.
-            /// `progress` is called after every tick with the fraction done; returning
-            /// `false` stops the run.
-            ///
-            /// Errors: duration < 0 or not finite; a controller error; numerical blow-up.
-            pub fn run(
-                &mut self,
-                duration: f64,
-                controller: &mut dyn $crate::controller::Controller,
-                progress: Option<&mut dyn FnMut(f64) -> bool>,
-            ) -> $crate::error::Result<$crate::run::RunStats> {
-                $crate::run::run_fixed_step(self, duration, controller, progress)
-            }
-        }
-
-        impl $crate::run::Plant for $ty {
-            fn physics_steps(&self) -> u64 {
-                self.step
-            }
-            fn timing(&self) -> (f64, usize, usize) {
-                (self.config.dt, self.steps_per_tick, self.steps_per_log)
-            }
-            fn settings(&self) -> &$crate::run::SimConfig {
-                &self.config
-            }
-            fn num_joints(&self) -> usize {
-                self.targets.len()
-            }
-            fn physics_step(&mut self) -> $crate::error::Result<()> {
-                self.step()
-            }
-            fn tick(
-                &mut self,
-                controller: &mut dyn $crate::controller::Controller,
-                scratch: &mut [f64],
-            ) -> $crate::error::Result<()> {
-                self.control_tick(controller, scratch)
-            }
-            fn record_row(&mut self) {
-                self.record()
-            }
-            fn has_fallen(&self) -> bool {
-                self.fallen()
-            }
-            fn log_mut(&mut self) -> &mut $crate::log::Log {
-                &mut self.log
-            }
-        }
-    };
-}
-pub(crate) use shared_simulation_methods;
-
-shared_simulation_methods!(Simulation);
 
 impl Simulation {
     /// The default robot (the Dany walker) with `config`.
@@ -970,16 +589,6 @@ impl Simulation {
         let mut sim = Self {
             robot,
             config,
-            world: World(world),
-            bodies,
-            slots,
-            impulse_slots,
-            impulse_fixed,
-            joint_model: joints,
-            actuated,
-            sensor_colliders,
-            floor_body,
-            floor_collider,
             steps_per_tick,
             steps_per_log,
             targets: home.clone(),
@@ -1004,33 +613,40 @@ impl Simulation {
             home_height,
             link_world: vec![[0.0; 7]; n_links],
             log,
+            physics: Rapier3d {
+                world: World(world),
+                bodies,
+                slots,
+                impulse_slots,
+                impulse_fixed,
+                joint_model: joints,
+                actuated,
+                sensor_colliders,
+                floor_body,
+                floor_collider,
+            },
         };
         sim.read_state()?;
         Ok(sim)
     }
 
-    /// The robot model.
-    pub fn robot(&self) -> &Robot {
-        &self.robot
-    }
-
-    /// The settings.
-    pub fn config(&self) -> &SimConfig {
-        &self.config
-    }
-
     /// How the links are joined (multibody or impulse joints).
     pub fn joint_model(&self) -> JointModel {
-        self.joint_model
+        self.physics.joint_model
     }
 
     /// The largest separation of a joint's two frame origins \[m\] (0 for a multibody: its
     /// joints cannot drift apart; with impulse joints the constraint error).
     pub fn joint_separation(&self) -> f64 {
         let mut worst = 0.0f64;
-        for s in self.impulse_slots.iter().chain(&self.impulse_fixed) {
-            let a = self.world.bodies[s.body1].position() * s.frame1.translation;
-            let b = self.world.bodies[s.body2].position() * s.frame2.translation;
+        for s in self
+            .physics
+            .impulse_slots
+            .iter()
+            .chain(&self.physics.impulse_fixed)
+        {
+            let a = self.physics.world.bodies[s.body1].position() * s.frame1.translation;
+            let b = self.physics.world.bodies[s.body2].position() * s.frame2.translation;
             worst = worst.max((a - b).length() as f64);
         }
         worst
@@ -1041,10 +657,16 @@ impl Simulation {
     /// multibody).
     pub fn joint_misalignment(&self) -> f64 {
         let mut worst = 0.0f64;
-        let fixed = self.impulse_fixed.iter().map(|s| (s, true));
-        for (s, is_fixed) in self.impulse_slots.iter().map(|s| (s, false)).chain(fixed) {
-            let r1 = self.world.bodies[s.body1].rotation() * s.frame1.rotation;
-            let r2 = self.world.bodies[s.body2].rotation() * s.frame2.rotation;
+        let fixed = self.physics.impulse_fixed.iter().map(|s| (s, true));
+        for (s, is_fixed) in self
+            .physics
+            .impulse_slots
+            .iter()
+            .map(|s| (s, false))
+            .chain(fixed)
+        {
+            let r1 = self.physics.world.bodies[s.body1].rotation() * s.frame1.rotation;
+            let r2 = self.physics.world.bodies[s.body2].rotation() * s.frame2.rotation;
             let err = if is_fixed {
                 r1.angle_between(r2) as f64
             } else {
@@ -1057,7 +679,8 @@ impl Simulation {
 
     /// Names of the actuated joints, in the order of every joint array.
     pub fn joint_names(&self) -> Vec<&str> {
-        self.actuated
+        self.physics
+            .actuated
             .iter()
             .map(|&i| self.robot.joints[i].name.as_str())
             .collect()
@@ -1073,6 +696,7 @@ impl Simulation {
         dany_core::error::finite("target", target)?;
         let ji = self.robot.joint_index(name)?;
         let k = self
+            .physics
             .actuated
             .iter()
             .position(|&a| a == ji)
@@ -1086,59 +710,16 @@ impl Simulation {
         Ok(())
     }
 
-    /// The torso IMU: orientation and body-frame angular velocity of the root link.
-    pub fn imu(&self) -> Imu {
-        let rb = &self.world.bodies[self.bodies[self.robot.root]];
-        let r = *rb.rotation();
-        let (w, x, y, z) = (r.w as f64, r.x as f64, r.y as f64, r.z as f64);
-        let uq = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
-        let (roll, pitch, yaw) = uq.euler_angles();
-        // Rapier writes a multibody's velocities back to its links' bodies only at the start
-        // of the next step (a link's `angvel` is one step old): read the floating base's
-        // generalized velocity (its angular part, world frame) instead.
-        let world_w = match self.slots.first() {
-            Some(s) => match self.world.multibody_joints.get(s.handle) {
-                Some((mb, _)) => {
-                    let v = mb.generalized_velocity();
-                    Vector3::new(v[3] as f64, v[4] as f64, v[5] as f64)
-                }
-                None => Vector3::zeros(),
-            },
-            None => {
-                let wv = rb.angvel();
-                Vector3::new(wv.x as f64, wv.y as f64, wv.z as f64)
-            }
-        };
-        let body = uq.inverse() * world_w;
-        Imu {
-            orientation: [w, x, y, z],
-            roll,
-            pitch,
-            yaw,
-            angular_velocity: [body.x, body.y, body.z],
-        }
-    }
-
-    /// The base (root link) position \[m\] and orientation quaternion (w, x, y, z).
-    pub fn base_pose(&self) -> ([f64; 3], [f64; 4]) {
-        let rb = &self.world.bodies[self.bodies[self.robot.root]];
-        let t = rb.translation();
-        let r = *rb.rotation();
-        (
-            [t.x as f64, t.y as f64, t.z as f64],
-            [r.w as f64, r.x as f64, r.y as f64, r.z as f64],
-        )
-    }
-
     /// The robot's physical state now (see [`RobotState`]).
     pub fn state(&self) -> RobotState {
         let (base_position, base_orientation) = self.base_pose();
-        let root = &self.world.bodies[self.bodies[self.robot.root]];
+        let root = &self.physics.world.bodies[self.physics.bodies[self.robot.root]];
         // rapier's linear velocity of a body is its centre of mass's: the multibody's
         // generalized velocity (the link velocities are written back only by the next step).
-        let (v_com, w) = match self.slots.first() {
+        let (v_com, w) = match self.physics.slots.first() {
             Some(s) => {
                 let (mb, _) = self
+                    .physics
                     .world
                     .multibody_joints
                     .get(s.handle)
@@ -1183,14 +764,18 @@ impl Simulation {
     /// that is not finite, a quaternion that is not unit, and the impulse joint model
     /// (only the multibody's state can be set).
     pub fn set_state(&mut self, state: &RobotState, hold: bool) -> Result<()> {
-        let limits: Vec<(&str, f64, f64)> = (0..self.actuated.len())
+        let limits: Vec<(&str, f64, f64)> = (0..self.physics.actuated.len())
             .map(|k| {
                 let (lo, hi) = self.joint_limits(k);
-                (self.robot.joints[self.actuated[k]].name.as_str(), lo, hi)
+                (
+                    self.robot.joints[self.physics.actuated[k]].name.as_str(),
+                    lo,
+                    hi,
+                )
             })
             .collect();
         let rot = state.check(&limits)?;
-        if self.joint_model != JointModel::Multibody {
+        if self.physics.joint_model != JointModel::Multibody {
             return Err(Error::Value {
                 parameter: "joints".into(),
                 value: "\"impulse\"".into(),
@@ -1199,11 +784,11 @@ impl Simulation {
         }
         // The root's centre of mass from its origin, for its generalized velocity.
         let com = self.root_com_offset(&state.base_orientation);
-        let w = &mut *self.world;
-        let root = self.bodies[self.robot.root];
+        let w = &mut *self.physics.world;
+        let root = self.physics.bodies[self.robot.root];
         let p = Vector3::from(state.base_position);
         w.bodies[root].set_position(Pose::from_parts(v3(&p), quat(&rot)), true);
-        let Some(first) = self.slots.first() else {
+        let Some(first) = self.physics.slots.first() else {
             return self.read_state();
         };
         let (mb, _) = w
@@ -1211,7 +796,7 @@ impl Simulation {
             .get_mut(first.handle)
             .expect("the multibody exists");
         let mut disp = vec![0.0f32; mb.ndofs()];
-        for (s, &q) in self.slots.iter().zip(&state.joint_positions) {
+        for (s, &q) in self.physics.slots.iter().zip(&state.joint_positions) {
             let now = mb.link(s.link_id).expect("link exists").joint.coords()[3];
             disp[s.assembly_id] = q as f32 - now;
         }
@@ -1225,7 +810,7 @@ impl Simulation {
             v[a] = v_com[a] as f32;
             v[3 + a] = wv[a] as f32;
         }
-        for (s, &qd) in self.slots.iter().zip(&state.joint_velocities) {
+        for (s, &qd) in self.physics.slots.iter().zip(&state.joint_velocities) {
             v[s.assembly_id] = qd as f32;
         }
         if hold {
@@ -1237,36 +822,6 @@ impl Simulation {
         self.read_state()
     }
 
-    /// The true centre of mass of the robot in the world frame \[m\].
-    pub fn com(&self) -> [f64; 3] {
-        let mut c = [0.0; 3];
-        let mut m = 0.0;
-        // From the model's mass properties and the link poses (rapier's world-space centre
-        // of mass is only updated by a step: the first log row would read NaN).
-        for (link, &h) in self.robot.links.iter().zip(&self.bodies) {
-            let p = self.world.bodies[h]
-                .position()
-                .transform_point(v3(&link.inertial.com));
-            let mi = link.inertial.mass;
-            c[0] += mi * p.x as f64;
-            c[1] += mi * p.y as f64;
-            c[2] += mi * p.z as f64;
-            m += mi;
-        }
-        [c[0] / m, c[1] / m, c[2] / m]
-    }
-
-    /// The combined ZMP in the world frame from the readings: force-weighted over every
-    /// sensor of both feet (E5's physical combined ZMP) \[m\]; `None` without load.
-    pub fn zmp(&self) -> Option<[f64; 2]> {
-        Self::weighted(&self.sensor_world, &self.readings)
-    }
-
-    /// The combined centre of pressure from the true contact forces \[m\].
-    pub fn true_zmp(&self) -> Option<[f64; 2]> {
-        Self::weighted(&self.sensor_world, &self.true_forces)
-    }
-
     fn weighted(points: &[[f64; 3]], forces: &[f64]) -> Option<[f64; 2]> {
         let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
         let n = points.len().min(MAX_SUPPORT_POINTS);
@@ -1274,21 +829,6 @@ impl Simulation {
             pts[i] = [points[i][0], points[i][1]];
         }
         sensing::centre_of_pressure(&pts[..n], &forces[..n], MIN_FORCE)
-    }
-
-    /// Signed distance of the combined ZMP from the edge of the support polygon (the
-    /// convex hull of the loaded sensors' contact points), positive inside \[m\].
-    pub fn support_margin(&self) -> Option<f64> {
-        let zmp = self.zmp()?;
-        let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
-        let mut n = 0;
-        for (p, &f) in self.sensor_world.iter().zip(&self.readings) {
-            if f > MIN_FORCE && n < MAX_SUPPORT_POINTS {
-                pts[n] = [p[0], p[1]];
-                n += 1;
-            }
-        }
-        sensing::support_margin(&pts[..n], zmp)
     }
 
     /// Signed distance of the true ZMP (the centre of pressure of the true contact
@@ -1315,119 +855,6 @@ impl Simulation {
         sensing::support_margin(&pts[..n], zmp)
     }
 
-    /// Whether the robot has fallen: torso tilt beyond `fall_tilt`, or the pelvis below
-    /// half its home height above the floor plane.
-    pub fn fallen(&self) -> bool {
-        let (p, r) = self.base_pose();
-        let height = self.config.floor.normal(self.time).dot(&Vector3::from(p));
-        // Tilt of the body z axis from the world z axis.
-        let cz = 1.0 - 2.0 * (r[1] * r[1] + r[2] * r[2]);
-        let tilt = cz.clamp(-1.0, 1.0).acos();
-        tilt > self.config.fall_tilt || height < 0.5 * self.home_height
-    }
-
-    /// One physics step of `dt`: floor motion, pushes, servo targets, rapier, then the state,
-    /// the sensors and the servo torques are read back. A NaN or a runaway value stops with
-    /// [`Error::Unstable`].
-    pub fn step(&mut self) -> Result<()> {
-        let dt = self.config.dt;
-        // Time is counted in steps (a running sum of dt drifts: after 1000 steps of 1 ms it
-        // is 1.0000000000000007 s, and a push window would catch one step too many).
-        let t_next = (self.step + 1) as f64 * dt;
-        let t_mid = self.time + 0.5 * dt;
-        // Floor.
-        if matches!(self.config.floor, Floor::Tilt { .. }) {
-            let rot = self.config.floor.rotation(t_next);
-            self.world.bodies[self.floor_body].set_next_kinematic_rotation(rot);
-        }
-        // Pushes.
-        let pushing = self
-            .pushes
-            .iter()
-            .any(|p| t_mid >= p.start && t_mid < p.start + p.duration);
-        for (i, &h) in self.bodies.iter().enumerate() {
-            if !pushing && !self.forces_applied {
-                break;
-            }
-            let rb = &mut self.world.bodies[h];
-            // Rapier keeps user forces and torques until they are cleared (and `reset_forces`
-            // clears forces only): this step's pushes and servo torques start from zero.
-            rb.reset_forces(false);
-            rb.reset_torques(false);
-            for p in &self.pushes {
-                // A push acts on the steps whose midpoint lies in its window.
-                if p.link == i && t_mid >= p.start && t_mid < p.start + p.duration {
-                    let world_point = rb.position().transform_point(Vector::new(
-                        p.point[0] as f32,
-                        p.point[1] as f32,
-                        p.point[2] as f32,
-                    ));
-                    rb.add_force_at_point(
-                        Vector::new(p.force[0] as f32, p.force[1] as f32, p.force[2] as f32),
-                        world_point,
-                        true,
-                    );
-                }
-            }
-        }
-        // Servo targets as they arrive after the transport delay, rate-limited to the speed
-        // limit.
-        self.delay.step(&self.targets, &mut self.arrived);
-        for (k, s) in self.impulse_slots.iter().enumerate() {
-            let servo = self.robot.joints[self.actuated[k]].servo;
-            self.motor_targets[k] = servo.rate_limited(self.motor_targets[k], self.arrived[k], dt);
-            if let Some(joint) = self.world.impulse_joints.get_mut(s.handle, false) {
-                joint.data.set_motor_position(
-                    JointAxis::AngX,
-                    self.motor_targets[k] as f32,
-                    servo.stiffness as f32,
-                    servo.damping as f32,
-                );
-            }
-        }
-        let mut saturated_any = false;
-        // Multibody servos: the servo law k·(q* − q) − d·q̇ as rapier's implicit joint spring
-        // and damper, ±τ_max as a torque pair once saturated, limit rows only at the limits
-        // (`Servo::drive`).
-        for (k, s) in self.slots.iter().enumerate() {
-            let joint = &self.robot.joints[self.actuated[k]];
-            let target = joint
-                .servo
-                .rate_limited(self.motor_targets[k], self.arrived[k], dt);
-            self.motor_targets[k] = target;
-            let (lower, upper) = match joint.kind {
-                JointKind::Revolute => (joint.lower, joint.upper),
-                _ => (f64::NEG_INFINITY, f64::INFINITY),
-            };
-            let drive = joint
-                .servo
-                .drive(target, self.q[k], self.qd[k], lower, upper);
-            if let Some((mb, _)) = self.world.multibody_joints.get_mut_internal(s.handle) {
-                mb.damping_mut()[s.assembly_id] = drive.damping as f32;
-                if let Some(link) = mb.link_mut(s.link_id) {
-                    link.joint
-                        .set_spring(SPRING_AXIS, drive.stiffness as f32, target as f32);
-                    link.joint
-                        .data
-                        .limit_axes
-                        .set(JointAxesMask::ANG_X, drive.at_limit);
-                }
-            }
-            if let Some(tau) = drive.saturated {
-                saturated_any = true;
-                let child = &mut self.world.bodies[self.bodies[joint.child]];
-                let torque = child.rotation() * v3(&joint.axis) * tau as f32;
-                child.add_torque(torque, true);
-                self.world.bodies[self.bodies[joint.parent]].add_torque(-torque, true);
-            }
-        }
-        self.forces_applied = pushing || saturated_any;
-        self.world.step();
-        self.time = t_next;
-        self.step += 1;
-        self.read_state()
-    }
-
     fn unstable(&self, location: &str, message: &str) -> Error {
         Error::Unstable {
             time: self.time,
@@ -1440,11 +867,12 @@ impl Simulation {
     fn read_state(&mut self) -> Result<()> {
         let dt = self.config.dt;
         // Joints.
-        if self.joint_model == JointModel::Impulse {
+        if self.physics.joint_model == JointModel::Impulse {
             self.read_impulse_joints()?;
         }
-        for (k, s) in self.slots.iter().enumerate() {
+        for (k, s) in self.physics.slots.iter().enumerate() {
             let (mb, _) = self
+                .physics
                 .world
                 .multibody_joints
                 .get(s.handle)
@@ -1455,7 +883,7 @@ impl Simulation {
             let q = link.joint.coords()[3] as f64;
             let qd = mb.generalized_velocity()[s.assembly_id] as f64;
             if !q.is_finite() || !qd.is_finite() || qd.abs() > 1e3 {
-                let name = self.robot.joints[self.actuated[k]].name.clone();
+                let name = self.robot.joints[self.physics.actuated[k]].name.clone();
                 return Err(self.unstable(
                     &format!("joint \"{name}\""),
                     &format!("q = {q} rad, qd = {qd} rad/s"),
@@ -1463,7 +891,7 @@ impl Simulation {
             }
             self.q[k] = q;
             self.qd[k] = qd;
-            let servo = self.robot.joints[self.actuated[k]].servo;
+            let servo = self.robot.joints[self.physics.actuated[k]].servo;
             self.torque[k] = servo.torque(self.motor_targets[k], q, qd);
         }
         // Base.
@@ -1473,8 +901,13 @@ impl Simulation {
             return Err(self.unstable(&format!("link \"{name}\""), &format!("position {p:?} m")));
         }
         // Sensors.
-        for (i, &c) in self.sensor_colliders.iter().enumerate() {
-            let (f, force) = match self.world.narrow_phase.contact_pair(c, self.floor_collider) {
+        for (i, &c) in self.physics.sensor_colliders.iter().enumerate() {
+            let (f, force) = match self
+                .physics
+                .world
+                .narrow_phase
+                .contact_pair(c, self.physics.floor_collider)
+            {
                 Some(pair) => (
                     pair.total_impulse_magnitude() as f64 / dt,
                     contact_force_on(pair, c, dt),
@@ -1488,7 +921,7 @@ impl Simulation {
             }
             self.true_forces[i] = f;
             let spec = &self.robot.sensors[i];
-            let rb = &self.world.bodies[self.bodies[spec.link]];
+            let rb = &self.physics.world.bodies[self.physics.bodies[spec.link]];
             let w = rb.position().transform_point(Vector::new(
                 spec.point.x as f32,
                 spec.point.y as f32,
@@ -1504,9 +937,9 @@ impl Simulation {
     /// about the joint axis (frame x) of frame 2 relative to frame 1, and the relative
     /// angular velocity along that axis.
     fn read_impulse_joints(&mut self) -> Result<()> {
-        for (k, s) in self.impulse_slots.iter().enumerate() {
-            let b1 = &self.world.bodies[s.body1];
-            let b2 = &self.world.bodies[s.body2];
+        for (k, s) in self.physics.impulse_slots.iter().enumerate() {
+            let b1 = &self.physics.world.bodies[s.body1];
+            let b2 = &self.physics.world.bodies[s.body2];
             let r1 = b1.rotation() * s.frame1.rotation;
             let r2 = b2.rotation() * s.frame2.rotation;
             let mut rel = r1.inverse() * r2;
@@ -1517,7 +950,7 @@ impl Simulation {
             let axis = r1 * Vector::X;
             let qd = axis.dot(b2.angvel() - b1.angvel()) as f64;
             if !q.is_finite() || !qd.is_finite() || qd.abs() > 1e3 {
-                let name = self.robot.joints[self.actuated[k]].name.clone();
+                let name = self.robot.joints[self.physics.actuated[k]].name.clone();
                 return Err(Error::Unstable {
                     time: self.time,
                     step: self.step,
@@ -1527,34 +960,234 @@ impl Simulation {
             }
             self.q[k] = q;
             self.qd[k] = qd;
-            let servo = self.robot.joints[self.actuated[k]].servo;
+            let servo = self.robot.joints[self.physics.actuated[k]].servo;
             self.torque[k] = servo.torque(self.motor_targets[k], q, qd);
         }
         Ok(())
-    }
-
-    /// The lower and upper limits of actuated joint `k` \[rad\].
-    fn joint_limits(&self, k: usize) -> (f64, f64) {
-        let j = &self.robot.joints[self.actuated[k]];
-        (j.lower, j.upper)
-    }
-
-    /// Appends the current state as one row of the log.
-    pub fn record(&mut self) {
-        for i in 0..self.link_world.len() {
-            self.link_world[i] = self.link_pose(i);
-        }
-        self.push_log_row(self.config.floor.axis());
     }
 
     /// The pose now of link `link` (an index into the robot's links, see
     /// [`Robot::link_index`]): position \[m\] and orientation quaternion (w, x, y, z) in
     /// the world frame. Panics for no such link.
     pub fn link_pose(&self, link: usize) -> LinkPose {
-        let rb = &self.world.bodies[self.bodies[link]];
+        let rb = &self.physics.world.bodies[self.physics.bodies[link]];
         let (t, r) = (rb.translation(), *rb.rotation());
         [
             t.x as f64, t.y as f64, t.z as f64, r.w as f64, r.x as f64, r.y as f64, r.z as f64,
         ]
+    }
+}
+
+impl Physics for Rapier3d {
+    /// The torso IMU: orientation and body-frame angular velocity of the root link.
+    fn imu(sim: &Simulation) -> Imu {
+        let rb = &sim.physics.world.bodies[sim.physics.bodies[sim.robot.root]];
+        let r = *rb.rotation();
+        let (w, x, y, z) = (r.w as f64, r.x as f64, r.y as f64, r.z as f64);
+        let uq = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
+        let (roll, pitch, yaw) = uq.euler_angles();
+        // Rapier writes a multibody's velocities back to its links' bodies only at the start
+        // of the next step (a link's `angvel` is one step old): read the floating base's
+        // generalized velocity (its angular part, world frame) instead.
+        let world_w = match sim.physics.slots.first() {
+            Some(s) => match sim.physics.world.multibody_joints.get(s.handle) {
+                Some((mb, _)) => {
+                    let v = mb.generalized_velocity();
+                    Vector3::new(v[3] as f64, v[4] as f64, v[5] as f64)
+                }
+                None => Vector3::zeros(),
+            },
+            None => {
+                let wv = rb.angvel();
+                Vector3::new(wv.x as f64, wv.y as f64, wv.z as f64)
+            }
+        };
+        let body = uq.inverse() * world_w;
+        Imu {
+            orientation: [w, x, y, z],
+            roll,
+            pitch,
+            yaw,
+            angular_velocity: [body.x, body.y, body.z],
+        }
+    }
+
+    /// The base (root link) position \[m\] and orientation quaternion (w, x, y, z).
+    fn base_pose(sim: &Simulation) -> ([f64; 3], [f64; 4]) {
+        let rb = &sim.physics.world.bodies[sim.physics.bodies[sim.robot.root]];
+        let t = rb.translation();
+        let r = *rb.rotation();
+        (
+            [t.x as f64, t.y as f64, t.z as f64],
+            [r.w as f64, r.x as f64, r.y as f64, r.z as f64],
+        )
+    }
+
+    /// The true centre of mass of the robot in the world frame \[m\].
+    fn com(sim: &Simulation) -> [f64; 3] {
+        let mut c = [0.0; 3];
+        let mut m = 0.0;
+        // From the model's mass properties and the link poses (rapier's world-space centre
+        // of mass is only updated by a step: the first log row would read NaN).
+        for (link, &h) in sim.robot.links.iter().zip(&sim.physics.bodies) {
+            let p = sim.physics.world.bodies[h]
+                .position()
+                .transform_point(v3(&link.inertial.com));
+            let mi = link.inertial.mass;
+            c[0] += mi * p.x as f64;
+            c[1] += mi * p.y as f64;
+            c[2] += mi * p.z as f64;
+            m += mi;
+        }
+        [c[0] / m, c[1] / m, c[2] / m]
+    }
+
+    /// The combined ZMP in the world frame from the readings: force-weighted over every
+    /// sensor of both feet (E5's physical combined ZMP) \[m\]; `None` without load.
+    fn zmp(sim: &Simulation) -> Option<[f64; 2]> {
+        Simulation::weighted(&sim.sensor_world, &sim.readings)
+    }
+
+    /// The combined centre of pressure from the true contact forces \[m\].
+    fn true_zmp(sim: &Simulation) -> Option<[f64; 2]> {
+        Simulation::weighted(&sim.sensor_world, &sim.true_forces)
+    }
+
+    /// Signed distance of the combined ZMP from the edge of the support polygon (the
+    /// convex hull of the loaded sensors' contact points), positive inside \[m\].
+    fn support_margin(sim: &Simulation) -> Option<f64> {
+        let zmp = sim.zmp()?;
+        let mut pts = [[0.0; 2]; MAX_SUPPORT_POINTS];
+        let mut n = 0;
+        for (p, &f) in sim.sensor_world.iter().zip(&sim.readings) {
+            if f > MIN_FORCE && n < MAX_SUPPORT_POINTS {
+                pts[n] = [p[0], p[1]];
+                n += 1;
+            }
+        }
+        sensing::support_margin(&pts[..n], zmp)
+    }
+
+    /// Whether the robot has fallen: torso tilt beyond `fall_tilt`, or the pelvis below
+    /// half its home height above the floor plane.
+    fn fallen(sim: &Simulation) -> bool {
+        let (p, r) = sim.base_pose();
+        let height = sim.config.floor.normal(sim.time).dot(&Vector3::from(p));
+        // Tilt of the body z axis from the world z axis.
+        let cz = 1.0 - 2.0 * (r[1] * r[1] + r[2] * r[2]);
+        let tilt = cz.clamp(-1.0, 1.0).acos();
+        tilt > sim.config.fall_tilt || height < 0.5 * sim.home_height
+    }
+
+    /// One physics step of `dt`: floor motion, pushes, servo targets, rapier, then the state,
+    /// the sensors and the servo torques are read back. A NaN or a runaway value stops with
+    /// [`Error::Unstable`].
+    fn step(sim: &mut Simulation) -> Result<()> {
+        let dt = sim.config.dt;
+        let (t_next, t_mid) = sim.next_step_times();
+        // Floor.
+        if matches!(sim.config.floor, Floor::Tilt { .. }) {
+            let rot = sim.config.floor.rotation(t_next);
+            sim.physics.world.bodies[sim.physics.floor_body].set_next_kinematic_rotation(rot);
+        }
+        // Pushes.
+        let pushing = sim.pushing_at(t_mid);
+        for (i, &h) in sim.physics.bodies.iter().enumerate() {
+            if !pushing && !sim.forces_applied {
+                break;
+            }
+            let rb = &mut sim.physics.world.bodies[h];
+            // Rapier keeps user forces and torques until they are cleared (and `reset_forces`
+            // clears forces only): this step's pushes and servo torques start from zero.
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+            for p in &sim.pushes {
+                // A push acts on the steps whose midpoint lies in its window.
+                if p.link == i && p.acts_at(t_mid) {
+                    let world_point = rb.position().transform_point(Vector::new(
+                        p.point[0] as f32,
+                        p.point[1] as f32,
+                        p.point[2] as f32,
+                    ));
+                    rb.add_force_at_point(
+                        Vector::new(p.force[0] as f32, p.force[1] as f32, p.force[2] as f32),
+                        world_point,
+                        true,
+                    );
+                }
+            }
+        }
+        // Servo targets as they arrive after the transport delay, rate-limited to the speed
+        // limit.
+        sim.delay.step(&sim.targets, &mut sim.arrived);
+        for (k, s) in sim.physics.impulse_slots.iter().enumerate() {
+            let servo = sim.robot.joints[sim.physics.actuated[k]].servo;
+            sim.motor_targets[k] = servo.rate_limited(sim.motor_targets[k], sim.arrived[k], dt);
+            if let Some(joint) = sim.physics.world.impulse_joints.get_mut(s.handle, false) {
+                joint.data.set_motor_position(
+                    JointAxis::AngX,
+                    sim.motor_targets[k] as f32,
+                    servo.stiffness as f32,
+                    servo.damping as f32,
+                );
+            }
+        }
+        let mut saturated_any = false;
+        // Multibody servos: the servo law k·(q* − q) − d·q̇ as rapier's implicit joint spring
+        // and damper, ±τ_max as a torque pair once saturated, limit rows only at the limits
+        // (`Servo::drive`).
+        for (k, s) in sim.physics.slots.iter().enumerate() {
+            let joint = &sim.robot.joints[sim.physics.actuated[k]];
+            let target = joint
+                .servo
+                .rate_limited(sim.motor_targets[k], sim.arrived[k], dt);
+            sim.motor_targets[k] = target;
+            let (lower, upper) = match joint.kind {
+                JointKind::Revolute => (joint.lower, joint.upper),
+                _ => (f64::NEG_INFINITY, f64::INFINITY),
+            };
+            let drive = joint.servo.drive(target, sim.q[k], sim.qd[k], lower, upper);
+            if let Some((mb, _)) = sim
+                .physics
+                .world
+                .multibody_joints
+                .get_mut_internal(s.handle)
+            {
+                mb.damping_mut()[s.assembly_id] = drive.damping as f32;
+                if let Some(link) = mb.link_mut(s.link_id) {
+                    link.joint
+                        .set_spring(SPRING_AXIS, drive.stiffness as f32, target as f32);
+                    link.joint
+                        .data
+                        .limit_axes
+                        .set(JointAxesMask::ANG_X, drive.at_limit);
+                }
+            }
+            if let Some(tau) = drive.saturated {
+                saturated_any = true;
+                let child = &mut sim.physics.world.bodies[sim.physics.bodies[joint.child]];
+                let torque = child.rotation() * v3(&joint.axis) * tau as f32;
+                child.add_torque(torque, true);
+                sim.physics.world.bodies[sim.physics.bodies[joint.parent]]
+                    .add_torque(-torque, true);
+            }
+        }
+        sim.physics.world.step();
+        sim.finish_step(t_next, pushing || saturated_any);
+        sim.read_state()
+    }
+
+    /// The lower and upper limits of actuated joint `k` \[rad\].
+    fn joint_limits(sim: &Simulation, k: usize) -> (f64, f64) {
+        let j = &sim.robot.joints[sim.physics.actuated[k]];
+        (j.lower, j.upper)
+    }
+
+    /// Appends the current state as one row of the log.
+    fn record(sim: &mut Simulation) {
+        for i in 0..sim.link_world.len() {
+            sim.link_world[i] = sim.link_pose(i);
+        }
+        sim.push_log_row(sim.config.floor.axis());
     }
 }
