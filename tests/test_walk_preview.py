@@ -111,7 +111,7 @@ def test_the_push_limit_of_the_preview_walk_in_impulse_and_velocity() -> None:
     lim = walk_push_limit(pattern="preview", steps=5, push_step=2, push_direction="backward", high=0.8, tol=0.02)
     assert isinstance(lim, WalkPushLimit) and lim.pattern == "preview" and not lim.balance
     assert lim.survived_low and lim.fell_high
-    # Measured 0.40 N s (as the 20-step walk pushed at step 10).
+    # Measured 0.41 N s (as the 20-step walk pushed at step 10).
     assert 0.3 < lim.survived < 0.5
     # The robot weighs 1.5 kg: the velocity the push gives it.
     assert lim.survived_delta_v == pytest.approx(lim.survived / 1.5)

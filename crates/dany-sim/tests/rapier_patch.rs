@@ -326,8 +326,10 @@ fn a_force_on_a_deep_link_accelerates_every_ancestor_dof() {
             want[i]
         );
     }
-    // Every ancestor dof moves (the chain's joints and the root's six).
-    let moved = (0..n).filter(|&i| want[i].abs() > 1e-3 * scale).count();
+    // Every ancestor dof moves in the simulation (the chain's joints and the root's six).
+    let moved = (0..n)
+        .filter(|&i| (v1[i] as f64 - v0[i]).abs() > 1e-3 * scale)
+        .count();
     assert!(moved >= 9, "only {moved} dofs moved");
 }
 
@@ -609,6 +611,26 @@ mod mass_factorization {
                 r64(&y)
             );
         }
+        // The leading block of a larger matrix (the kinematic dofs rearranged past `dim`):
+        // the rest of the matrix is not read.
+        let (n, dim) = (16, 11);
+        let g = matrix(n, 9);
+        let m = &g * g.transpose() + DMatrix::identity(n, n) * 0.5;
+        let mut a = &m + matrix(n, 13) * 1e-2;
+        let block = a.view((0, 0), (dim, dim)).into_owned();
+        for i in 0..n {
+            for j in 0..n {
+                if i >= dim || j >= dim {
+                    a[(i, j)] = f32::NAN;
+                }
+            }
+        }
+        let mut f = MassMatrixFactorization::default();
+        f.factorize_symmetric(&m, dim);
+        let b = DVector::from_fn(dim, |i, _| 1.0 - 0.2 * i as f32);
+        let mut x = b.clone();
+        assert!(f.solve_refined(&a, x.as_mut_slice()));
+        assert!(residual(&block, &x, &b) < 1e-5, "leading block: residual");
         // E as large as M: x += M⁻¹(b − A x) diverges.
         let n = 16;
         let g = matrix(n, 5);

@@ -65,8 +65,9 @@ mod sealed {
 
 /// The rapier side of a model: what the methods of [`RobotSim`] that depend on the physics
 /// ask of it. Implemented by [`crate::world::Rapier3d`] and
-/// [`crate::planar::RapierPlanar`] (sealed); call these through the methods of the same
-/// names on [`crate::Simulation`] and [`crate::PlanarSimulation`].
+/// [`crate::planar::RapierPlanar`] (sealed). Call them through the methods of the same
+/// names on [`crate::Simulation`] and [`crate::PlanarSimulation`] (`joint_limits` is
+/// internal: [`RobotSim::set_targets`] and the controller tick clamp to it).
 pub trait Physics: Clone + sealed::Sealed {
     /// One physics step of `dt`.
     fn step(sim: &mut RobotSim<Self>) -> Result<()>;

@@ -15,8 +15,9 @@
 //!
 //! Shared with the 3D model, from one source: the servo law ([`crate::model::Servo`]), the
 //! sensor model ([`crate::sensing::SensorBank`]), each foot's centre of pressure \[4.9\] and
-//! the lateral total \[4.10\], the log layout ([`Log::for_names`]), the [`Controller`] trait
-//! with [`ControlInput`], and the fixed-step loop. Every output keeps the 3D shape (world
+//! the lateral total \[4.10\], the log layout ([`Log::for_names`]), the
+//! [`crate::Controller`] trait with [`crate::ControlInput`], the fixed-step loop, and every
+//! method of [`RobotSim`] that does not depend on the physics. Every output keeps the 3D shape (world
 //! x, y, z; quaternions), with the out-of-plane coordinate 0.
 
 use crate::physics::core::{Physics, RobotSim};
