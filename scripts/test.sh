@@ -33,6 +33,9 @@ python3 -m venv .venv
 .venv/bin/python -m pip install -q ".[test,mujoco,sweep,design,docs]"
 
 cargo test --workspace --exclude dany-py
+# The physics step's allocation tests need rapier without its debug-only invariant checks
+# (which allocate): the release build.
+cargo test --release -p dany-sim --test sim_alloc
 cargo test -p dany-core --no-default-features --lib
 # The MuJoCo cross-checks run, not skip: the mujoco extra is installed above.
 DANY_REQUIRE_MUJOCO=1 .venv/bin/python -m pytest -q

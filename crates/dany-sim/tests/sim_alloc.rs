@@ -88,37 +88,88 @@ fn the_counter_sees_allocations() {
     assert!(n > 0);
 }
 
-/// Allocations per physics step, a regression guard: the multibody dynamics allocate
-/// nothing since patch 3 of PATCHES.md (the two `LU::new` per step made four); what is left
-/// is rapier's general pipeline (the solver's per-step vectors), 8 per 3D step and 6 per
-/// planar step.
-#[test]
-fn a_physics_step_allocates_no_more_than_rapiers_pipeline_does() {
-    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+/// Allocations in `steps` physics steps of `sim`, after 50 to warm its buffers up.
+fn step_allocations<P: dany_sim::Physics>(sim: &mut dany_sim::RobotSim<P>, steps: usize) -> usize {
     for _ in 0..50 {
         sim.step().unwrap();
     }
-    let n = common::allocations_in(|| {
-        for _ in 0..200 {
+    common::allocations_in(|| {
+        for _ in 0..steps {
             sim.step().unwrap();
         }
-    });
-    assert!(n <= 8 * 200, "{n} allocations in 200 3D physics steps");
+    })
+}
+
+/// The physics step allocates nothing, 3D and planar, standing: the multibody dynamics since
+/// patch 3 of PATCHES.md, rapier's solver buffers since patch 8 (before it, three per step:
+/// two solver velocity vectors and the stage synchronisation, reallocated every step).
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "rapier's debug-only invariant checks allocate: run with --release (scripts/test.sh does)"
+)]
+fn a_physics_step_allocates_nothing() {
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let n = step_allocations(&mut sim, 200);
+    assert_eq!(n, 0, "{n} allocations in 200 3D physics steps");
     for plane in [dany_sim::Plane::Sagittal, dany_sim::Plane::Frontal] {
         let mut sim = dany_sim::PlanarSimulation::dany_walker(plane, SimConfig::default()).unwrap();
-        for _ in 0..50 {
-            sim.step().unwrap();
-        }
-        let n = common::allocations_in(|| {
-            for _ in 0..200 {
-                sim.step().unwrap();
-            }
-        });
-        assert!(
-            n <= 6 * 200,
-            "{n} allocations in 200 {plane:?} physics steps"
-        );
+        let n = step_allocations(&mut sim, 200);
+        assert_eq!(n, 0, "{n} allocations in 200 {plane:?} physics steps");
     }
+}
+
+/// While walking the joints move fast enough (over 1 rad/s at 1 kHz) for rapier's energy
+/// guard of the implicit Coriolis terms to run, which allocated nine vectors per step
+/// before patch 8. Now the walk's closed loop (physics steps and controller ticks)
+/// allocates only when rapier's narrow phase starts a new pair, which a sensor ball about
+/// to touch down makes: at most two allocations per contact that begins.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "rapier's debug-only invariant checks allocate: run with --release (scripts/test.sh does)"
+)]
+fn a_walking_closed_loop_allocates_only_for_new_contacts() {
+    use dany_sim::walk::{WalkController, WalkParams};
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let mut walk = WalkController::new(WalkParams::DANY_WALKER, &sim).unwrap();
+    let mut scratch = vec![0.0; sim.targets().len()];
+    let steps_per_tick = (sim.config().control_period / sim.config().dt).round() as usize;
+    let mut loaded = vec![true; sim.true_sensor_forces().len()];
+    // (fastest joint rate [rad/s], contacts begun)
+    let mut ticks = |sim: &mut Simulation, n: usize, seen: &mut (f64, usize)| {
+        for _ in 0..n {
+            sim.control_tick(&mut walk, &mut scratch).unwrap();
+            for _ in 0..steps_per_tick {
+                sim.step().unwrap();
+                for &qd in sim.joint_velocities() {
+                    seen.0 = seen.0.max(qd.abs());
+                }
+                for (was, &f) in loaded.iter_mut().zip(sim.true_sensor_forces()) {
+                    if !*was && f > 0.0 {
+                        seen.1 += 1;
+                    }
+                    *was = f > 0.0;
+                }
+            }
+        }
+    };
+    // The settle and the first step.
+    let mut seen = (0.0, 0);
+    ticks(&mut sim, 500, &mut seen);
+    let mut seen = (0.0, 0);
+    let n = common::allocations_in(|| ticks(&mut sim, 400, &mut seen));
+    let (fastest, begun) = seen;
+    assert!(!sim.fallen());
+    assert!(
+        fastest > 1.0,
+        "the joints never reached 1 rad/s ({fastest} rad/s)"
+    );
+    assert!(begun > 0, "no foot touched down in the window");
+    assert!(
+        n <= 2 * begun,
+        "{n} allocations in 400 ticks of the walk, {begun} contacts begun"
+    );
 }
 
 #[test]
