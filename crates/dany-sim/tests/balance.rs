@@ -373,3 +373,58 @@ fn the_largest_vertical_tilt_is_the_ankle_rolls_range() {
         l.survived.to_degrees()
     );
 }
+
+/// The ramped-force protocol (`balance::ramp_push_until_fall`, 1 N/s on the pelvis,
+/// standing). With held joints the robot is nearly a rigid body on its feet, so a force
+/// growing slowly to the left tips it at no more than the static `m·g·d/h` (d: the centre
+/// of mass to the left feet's outer contact line, h: the height of the push), and a little
+/// less, the servos yielding: 3.34 N measured against 3.6 N. The fuzzy PD + IMU shifts the
+/// centre of mass against the force and takes twice that (6.86 N), the PID + IMU 5.26 N;
+/// forward, where neither acts, all three fall with held joints' 3.36 N.
+#[test]
+fn a_growing_force_fells_held_joints_near_the_static_tipping_force_and_the_loop_later() {
+    use dany_sim::balance::{BalanceSpec, ramp_push_until_fall};
+    let base = SimConfig::default();
+    // The static tipping force of the robot standing at home.
+    let mut sim = Simulation::dany_walker(base.clone()).unwrap();
+    sim.run(0.5, &mut dany_sim::NoController, None).unwrap();
+    let robot = sim.robot();
+    let mass: f64 = robot.links.iter().map(|l| l.inertial.mass).sum();
+    let com = sim.com();
+    let edge = sim
+        .sensor_positions()
+        .iter()
+        .map(|p| p[1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let root = robot.root;
+    let pelvis = sim.link_pose(root);
+    let height = pelvis[2] + robot.links[root].inertial.com.z;
+    let tipping = mass * 9.81 * (edge - com[1]) / height;
+    let fall = |spec: &BalanceSpec, d: [f64; 2]| {
+        ramp_push_until_fall(spec, d, 1.0, 20.0, &base)
+            .unwrap()
+            .expect("the robot should fall within 20 N")
+            .0
+    };
+    let held = fall(&BalanceSpec::OFF, [0.0, 1.0]);
+    assert!(
+        held <= 1.02 * tipping && held >= 0.8 * tipping,
+        "held joints fall at {held} N, the static tipping force is {tipping} N"
+    );
+    let fuzzy = fall(&BalanceSpec::FUZZY, [0.0, 1.0]);
+    let pid = fall(&BalanceSpec::PID, [0.0, 1.0]);
+    assert!(
+        fuzzy >= 1.8 * held,
+        "fuzzy PD + IMU {fuzzy} N, held joints {held} N"
+    );
+    assert!(pid >= 1.4 * held, "PID + IMU {pid} N, held joints {held} N");
+    // Forward the lateral loops do nothing: the same fall as held joints.
+    let fuzzy_forward = fall(&BalanceSpec::FUZZY, [1.0, 0.0]);
+    let held_forward = fall(&BalanceSpec::OFF, [1.0, 0.0]);
+    assert!((fuzzy_forward - held_forward).abs() <= 0.05);
+    // Bad input is named.
+    let err = ramp_push_until_fall(&BalanceSpec::OFF, [1.0, 1.0], 1.0, 20.0, &base).unwrap_err();
+    assert!(err.to_string().contains("direction"), "{err}");
+    let err = ramp_push_until_fall(&BalanceSpec::OFF, [1.0, 0.0], 0.0, 20.0, &base).unwrap_err();
+    assert!(err.to_string().contains("rate"), "{err}");
+}

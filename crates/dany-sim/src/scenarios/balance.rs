@@ -945,6 +945,61 @@ pub fn run_push(
     Ok((r, sim))
 }
 
+/// The ramped-force push protocol (a force grown until the fall, as Bit-Bots test push
+/// recovery), standing on the default robot with `base`: after a 0.5 s settle, a
+/// horizontal force on the pelvis at its centre of mass, along the unit `direction` (x, y)
+/// of the world, grows from 0 at `rate` \[N/s\] (changing every controller tick, at the
+/// tick's mean) until the robot falls or `max_time` \[s\] have passed. Returns the force
+/// at the fall \[N\] and how long it had grown \[s\]; `None` if the robot still stands.
+///
+/// Errors: `rate` or `max_time` not positive, `direction` not a unit vector.
+pub fn ramp_push_until_fall(
+    spec: &BalanceSpec,
+    direction: [f64; 2],
+    rate: f64,
+    max_time: f64,
+    base: &crate::SimConfig,
+) -> Result<Option<(f64, f64)>> {
+    dany_core::error::positive("rate", rate)?;
+    dany_core::error::in_range(
+        "max_time",
+        max_time,
+        dany_core::Interval::open_closed(0.0, 1e5),
+    )?;
+    let norm = direction[0].hypot(direction[1]);
+    if !((norm - 1.0).abs() < 1e-9) {
+        return Err(crate::Error::Value {
+            parameter: "direction".into(),
+            value: format!("{direction:?} (norm {norm})"),
+            accepted: "a unit vector (x, y) in the floor's plane".into(),
+        });
+    }
+    let mut sim = crate::Simulation::dany_walker(base.clone())?;
+    let mut c = spec.build(&sim)?;
+    let settle = 0.5;
+    sim.run(settle, &mut c, None)?;
+    let tick = sim.config().control_period;
+    let root = sim.robot().root;
+    let com = sim.robot().links[root].inertial.com;
+    let ticks = (max_time / tick).round() as usize;
+    for k in 0..ticks {
+        let force = rate * (k as f64 + 0.5) * tick;
+        sim.add_push(crate::Push {
+            link: root,
+            point: [com.x, com.y, com.z],
+            force: [direction[0] * force, direction[1] * force, 0.0],
+            start: sim.time(),
+            duration: tick,
+        })?;
+        sim.run(tick, &mut c, None)?;
+        if sim.fallen() {
+            let grown = sim.time() - settle;
+            return Ok(Some((rate * grown, grown)));
+        }
+    }
+    Ok(None)
+}
+
 /// The result of a search for the largest value survived.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limit {
