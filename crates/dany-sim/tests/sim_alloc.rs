@@ -100,9 +100,11 @@ fn step_allocations<P: dany_sim::Physics>(sim: &mut dany_sim::RobotSim<P>, steps
     })
 }
 
-/// The physics step allocates nothing, 3D and planar, standing: the multibody dynamics since
-/// patch 3 of PATCHES.md, rapier's solver buffers since patch 8 (before it, three per step:
-/// two solver velocity vectors and the stage synchronisation, reallocated every step).
+/// The physics step allocates nothing, 3D and planar, standing, and on a tilting floor: the
+/// multibody dynamics since patch 3 of PATCHES.md, rapier's solver buffers and its list of
+/// user-modified bodies since patch 8 (before it, three per step: two solver velocity
+/// vectors and the stage synchronisation, reallocated every step; and on a tilting floor
+/// the modified-bodies list, taken and dropped every step).
 #[test]
 #[cfg_attr(
     debug_assertions,
@@ -112,6 +114,24 @@ fn a_physics_step_allocates_nothing() {
     let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
     let n = step_allocations(&mut sim, 200);
     assert_eq!(n, 0, "{n} allocations in 200 3D physics steps");
+    // A tilting floor is a kinematic body moved every step (a user change to rapier).
+    let floor = dany_sim::walk::tilting_floor(
+        dany_sim::TiltAxis::X,
+        3f64.to_radians(),
+        0.5f64.to_radians(),
+        0.0,
+    )
+    .unwrap();
+    let config = SimConfig {
+        floor,
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::dany_walker(config).unwrap();
+    let n = step_allocations(&mut sim, 200);
+    assert_eq!(
+        n, 0,
+        "{n} allocations in 200 3D physics steps on a tilting floor"
+    );
     for plane in [dany_sim::Plane::Sagittal, dany_sim::Plane::Frontal] {
         let mut sim = dany_sim::PlanarSimulation::dany_walker(plane, SimConfig::default()).unwrap();
         let n = step_allocations(&mut sim, 200);
@@ -170,6 +190,32 @@ fn a_walking_closed_loop_allocates_only_for_new_contacts() {
         n <= 2 * begun,
         "{n} allocations in 400 ticks of the walk, {begun} contacts begun"
     );
+}
+
+/// A push a tick (a growing force, `balance::ramp_push_until_fall`) allocates nothing once
+/// the list has grown: `add_push` drops the pushes that have ended.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "rapier's debug-only invariant checks allocate: run with --release (scripts/test.sh does)"
+)]
+fn a_push_a_tick_allocates_nothing() {
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let tick = sim.config().control_period;
+    let push_ticks = |sim: &mut Simulation, n: usize| {
+        for k in 0..n {
+            let force = [0.0, 0.01 * k as f64, 0.0];
+            let p = dany_sim::Push::on_root_com(sim.robot(), force, sim.time(), tick);
+            sim.add_push(p).unwrap();
+            for _ in 0..10 {
+                sim.step().unwrap();
+            }
+        }
+    };
+    push_ticks(&mut sim, 20);
+    let n = common::allocations_in(|| push_ticks(&mut sim, 200));
+    assert_eq!(n, 0, "{n} allocations in 200 ticks with a push each");
+    assert!(!sim.fallen());
 }
 
 #[test]

@@ -354,7 +354,9 @@ impl<P: Physics> RobotSim<P> {
     }
 
     /// Schedules a push: `force` \[N\] at `point` \[m\] in the frame of link `link`
-    /// (projected onto the plane in a planar model). Errors: link out of range,
+    /// (projected onto the plane in a planar model). Pushes that have ended are dropped
+    /// (time only runs forward), so a push a tick, as a growing force takes, keeps the list
+    /// short and allocates nothing once it has grown. Errors: link out of range,
     /// non-finite values, duration ≤ 0.
     pub fn add_push(&mut self, push: crate::world::Push) -> crate::error::Result<()> {
         if push.link >= self.robot.links.len() {
@@ -370,6 +372,8 @@ impl<P: Physics> RobotSim<P> {
         }
         dany_core::error::finite("push start", push.start)?;
         dany_core::error::positive("push duration", push.duration)?;
+        let now = self.time;
+        self.pushes.retain(|p| p.start + p.duration > now);
         self.pushes.push(push);
         Ok(())
     }

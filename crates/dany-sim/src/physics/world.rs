@@ -32,6 +32,20 @@ pub struct Push {
 }
 
 impl Push {
+    /// A push on `robot`'s root link (the pelvis) at its centre of mass, where the balance
+    /// and walking scenarios push: `force` \[N\] (world frame) from `start` \[s\] for
+    /// `duration` \[s\].
+    pub fn on_root_com(robot: &Robot, force: [f64; 3], start: f64, duration: f64) -> Self {
+        let com = robot.links[robot.root].inertial.com;
+        Self {
+            link: robot.root,
+            point: [com.x, com.y, com.z],
+            force,
+            start,
+            duration,
+        }
+    }
+
     /// Whether the push acts on the physics step whose midpoint is `t_mid` \[s\]: the
     /// steps whose midpoint lies in `[start, start + duration)`.
     pub fn acts_at(&self, t_mid: f64) -> bool {

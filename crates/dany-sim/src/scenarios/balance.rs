@@ -929,16 +929,10 @@ pub fn run_push(
 ) -> Result<(BalanceReport, crate::Simulation)> {
     push.validate()?;
     let mut sim = crate::Simulation::dany_walker(base.clone())?;
-    let root = sim.robot().root;
-    let com = sim.robot().links[root].inertial.com;
     if push.impulse != 0.0 {
-        sim.add_push(crate::Push {
-            link: root,
-            point: [com.x, com.y, com.z],
-            force: [0.0, push.impulse / push.duration, 0.0],
-            start: push.settle,
-            duration: push.duration,
-        })?;
+        let force = [0.0, push.impulse / push.duration, 0.0];
+        let p = crate::Push::on_root_com(sim.robot(), force, push.settle, push.duration);
+        sim.add_push(p)?;
     }
     let mut c = spec.build(&sim)?;
     let r = run_balance(&mut sim, &mut c, push.settle + push.duration + push.after)?;
@@ -979,18 +973,12 @@ pub fn ramp_push_until_fall(
     let settle = 0.5;
     sim.run(settle, &mut c, None)?;
     let tick = sim.config().control_period;
-    let root = sim.robot().root;
-    let com = sim.robot().links[root].inertial.com;
     let ticks = (max_time / tick).round() as usize;
     for k in 0..ticks {
-        let force = rate * (k as f64 + 0.5) * tick;
-        sim.add_push(crate::Push {
-            link: root,
-            point: [com.x, com.y, com.z],
-            force: [direction[0] * force, direction[1] * force, 0.0],
-            start: sim.time(),
-            duration: tick,
-        })?;
+        let f = rate * (k as f64 + 0.5) * tick;
+        let force = [direction[0] * f, direction[1] * f, 0.0];
+        let p = crate::Push::on_root_com(sim.robot(), force, sim.time(), tick);
+        sim.add_push(p)?;
         sim.run(tick, &mut c, None)?;
         if sim.fallen() {
             let grown = sim.time() - settle;

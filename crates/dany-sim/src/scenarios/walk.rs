@@ -1845,17 +1845,12 @@ impl WalkPush {
         if self.impulse == 0.0 {
             return Ok(());
         }
-        let root = sim.robot().root;
-        let com = sim.robot().links[root].inertial.com;
         let u = self.direction.unit();
         let f = self.impulse / self.duration;
-        sim.add_push(crate::Push {
-            link: root,
-            point: [com.x, com.y, com.z],
-            force: [f * u[0], f * u[1], 0.0],
-            start: sim.time() + params.settle + self.at,
-            duration: self.duration,
-        })
+        let start = sim.time() + params.settle + self.at;
+        let push =
+            crate::Push::on_root_com(sim.robot(), [f * u[0], f * u[1], 0.0], start, self.duration);
+        sim.add_push(push)
     }
 }
 
