@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from dany import cli
 from dany._dany import balance_limit, balance_push, balance_tilt
+from dany.balance import balance_push_ramp
 
 
 def test_fuzzy_pd_beats_held_joints_on_a_tilting_floor():
@@ -145,3 +146,68 @@ def test_cli_balance_keep_vertical(capsys, tmp_path):
     out = json.loads(capsys.readouterr().out)
     assert not out["fell"] and out["max_torso_tilt_deg"] < 2.5
     assert (tmp_path / "balance_fuzzy_pd.png").exists()
+
+
+def test_a_growing_force_tips_held_joints_near_the_static_tipping_force():
+    # With held joints the robot is nearly rigid on its feet: a force growing slowly to
+    # the left on the pelvis tips it at no more than m g d / h (d: the centre of mass to
+    # the left feet's outer contact line, h: the pelvis' centre of mass), the servos
+    # yielding a little before.
+    from dany.sim import Simulation
+
+    sim = Simulation()
+    sim.run(0.5)
+    mass = sim.total_mass
+    com = sim.com
+    edge = max(p[1] for p in sim.sensor_positions)
+    (_, _, pz), _ = sim.link_pose("pelvis")
+    height = pz + sim.link_inertial("pelvis")["com"][2]
+    tipping = mass * 9.81 * (edge - com[1]) / height
+    held = balance_push_ramp("off", direction="left", log=True)
+    assert held.fell
+    assert 0.8 * tipping <= held.force_at_fall <= 1.02 * tipping, (held.force_at_fall, tipping)
+    # The impulse is the ramp's integral, the force the rate times its time.
+    assert held.impulse == pytest.approx(0.5 * held.grown**2)
+    assert held.force_at_fall == pytest.approx(held.rate * held.grown)
+    # The log runs from the start to the fall.
+    assert held.log.time[-1] == pytest.approx(held.settle + held.grown, abs=0.011)
+    # The fuzzy PD with the IMU term shifts the centre of mass against the force: it takes
+    # about twice as much (6.86 N against 3.34 N), and faster growth tips it earlier.
+    fuzzy = balance_push_ramp("fuzzy_pd", direction=(0.0, 1.0))
+    assert fuzzy.force_at_fall >= 1.8 * held.force_at_fall
+    # Not falling within max_time is reported as that.
+    short = balance_push_ramp("fuzzy_pd", direction="left", max_time=2.0)
+    assert not short.fell and short.force_at_fall is None and short.grown == pytest.approx(2.0)
+    fig = held.plot()
+    assert len(fig.axes) == 2
+
+
+def test_a_growing_force_bad_input_is_named():
+    with pytest.raises(ValueError, match="direction"):
+        balance_push_ramp("off", direction="up")
+    with pytest.raises(ValueError, match="direction"):
+        balance_push_ramp("off", direction=(1.0, 1.0))
+    with pytest.raises(ValueError, match="rate"):
+        balance_push_ramp("off", direction="left", rate=0.0)
+    with pytest.raises(ValueError, match="max_time"):
+        balance_push_ramp("off", direction="left", max_time=-1.0)
+    with pytest.raises(ValueError, match="plot needs"):
+        balance_push_ramp("off", direction="forward", max_time=0.1).plot()
+
+
+def test_cli_push_limit(tmp_path, capsys):
+    cli.main(
+        ["balance", "--push-limit", "--law", "off", "--push-direction", "backward",
+         "--out", str(tmp_path), "--json"]
+    )
+    rows = json.loads(capsys.readouterr().out)
+    row = rows["off/backward"]
+    # Held joints backward at 1 N/s fall at 2.83 N (forward 3.36 N: the heels are closer
+    # to the centre of mass than the toes).
+    assert row["fell"] and 2.5 < row["force_at_fall_n"] < 3.1
+    assert (tmp_path / "balance_push_limit.png").stat().st_size > 10_000
+    with pytest.raises(SystemExit):
+        cli.main(["balance", "--push-limit", "--push-rate", "0"])
+    capsys.readouterr()
+    assert cli.main(["balance", "--push-limit", "--find-limits"]) == 2
+    assert "one of them" in capsys.readouterr().err

@@ -63,6 +63,7 @@ __all__ = [
     "config_toml",
     "balance_tilt",
     "balance_push",
+    "balance_push_ramp",
     "balance_limit",
     "walk",
     "walk_choose",
@@ -1944,6 +1945,95 @@ def balance_push(
         ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
     """
 
+def balance_push_ramp(
+    law: str,
+    *,
+    direction: str | tuple[float, float],
+    rate: float = 1.0,
+    max_time: float = 20.0,
+    gu: float | None = None,
+    ge: float | None = None,
+    gr: float | None = None,
+    ki: float | None = None,
+    phi_limit: float | None = None,
+    gains: str | None = None,
+    imu: bool = True,
+    keep_vertical: bool = False,
+    roll_gain: float | None = None,
+    rate_gain: float | None = None,
+    noise_n: float = 0.0,
+    dead: Sequence[int] = (),
+    seed: int = 0,
+    stiffness_scale: float = 1.0,
+    damping_scale: float = 1.0,
+    mass_scale: float = 1.0,
+    servo_delay: float = 0.0,
+    log: bool = False,
+) -> dict[str, Any]:
+    """The ramped-force push protocol, standing: after a 0.5 s settle, a horizontal force
+    on the pelvis at its centre of mass grows from 0 at `rate` until the robot falls or
+    `max_time` has passed (the force changes every controller tick, at the tick's mean).
+
+    Parameters
+    ----------
+    law : str
+        "off", "fuzzy_pd" or "pid".
+    direction : str or (float, float)
+        "left", "right", "forward", "backward", or a unit vector (x, y) of the floor's
+        plane (x forward, y to the robot's left).
+    rate : float
+        Growth of the force in [N/s], > 0.
+    max_time : float
+        Longest time the force grows in [s], in (0, 1e5].
+    gu, ge, gr : float, optional
+        Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+        [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+    ki : float, optional
+        PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+    phi_limit : float, optional
+        Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+    gains : str, optional
+        A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+        ``[sensor]`` replace the defaults; the keywords above override it.
+    imu : bool
+        Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+    keep_vertical : bool
+        Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+        with the floor estimated from the IMU and the joint encoders, the uphill leg is
+        shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+        H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+        gains (Gu 0.0003 [rad] per tick unless `gu` is given; a `gains` file's Gu is
+        replaced too) and no IMU term unless `roll_gain` or `rate_gain` is given.
+    roll_gain : float, optional
+        IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+    rate_gain : float, optional
+        IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
+    noise_n : float
+        Force-sensor noise standard deviation in [N].
+    dead : sequence of int
+        Indices of dead sensors (they read 0).
+    seed : int
+        Sensor-noise seed.
+    stiffness_scale, damping_scale : float
+        Factors on every servo's stiffness and damping [-], in (0, 100].
+    mass_scale : float
+        Factor on every link's mass and inertia [-], in (0, 100].
+    servo_delay : float
+        Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+        (a bus and a servo's processing), rounded to whole physics steps.
+    log : bool
+        Also return the run's log (dict of numpy arrays) under "log": the settle and the
+        ramp, to the fall.
+
+    Returns
+    -------
+    dict
+        ``law``, ``direction`` (x, y), ``rate`` [N/s], ``settle`` [s] (when the force
+        starts), ``fell``, ``force_at_fall`` [N] (None if the robot still stood at
+        `max_time`), ``grown`` [s] (how long the force grew), ``impulse`` [N s] (the
+        impulse given by then, rate grown^2 / 2) (and ``log``); ``dany.balance`` returns
+        it as a ``dany.results.PushRampResult``.
+    """
 def balance_limit(
     law: str,
     what: str,

@@ -5,7 +5,8 @@ a tilting floor, a push, and the search for the largest tilt, rate or push survi
 of the outcomes (``fell``, ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``inside_share``,
 ...) whose keys are also attributes, with ``plot()`` and ``to_pandas()`` when run with
 ``log=True``; ``balance_limit`` a :class:`dany.results.LimitResult` (``survived``, ``fell``,
-``runs``, ...).
+``runs``, ...); ``balance_push_ramp`` (a force grown until the fall) a
+:class:`dany.results.PushRampResult` (``force_at_fall``, ``grown``, ``impulse``, ``plot()``).
 
 >>> import math
 >>> from dany.balance import balance_tilt
@@ -20,11 +21,11 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 from dany import _dany
-from dany.results import BalanceResult, LimitResult, Log, _returning
+from dany.results import BalanceResult, LimitResult, Log, PushRampResult, _returning
 
-R = TypeVar("R", BalanceResult, LimitResult)
+R = TypeVar("R", BalanceResult, LimitResult, PushRampResult)
 
-__all__ = ["balance_tilt", "balance_push", "balance_limit"]
+__all__ = ["balance_tilt", "balance_push", "balance_push_ramp", "balance_limit"]
 
 
 def _as(kind: type[R]) -> Callable[[dict[str, Any]], R]:
@@ -41,4 +42,5 @@ def _as(kind: type[R]) -> Callable[[dict[str, Any]], R]:
 
 balance_tilt = _returning(_dany.balance_tilt, _as(BalanceResult), __name__)
 balance_push = _returning(_dany.balance_push, _as(BalanceResult), __name__)
+balance_push_ramp = _returning(_dany.balance_push_ramp, _as(PushRampResult), __name__)
 balance_limit = _returning(_dany.balance_limit, _as(LimitResult), __name__)

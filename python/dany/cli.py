@@ -223,8 +223,12 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
             "--axis y applies to the tilting-floor run only: --find-limits searches the "
             "frontal (x) tilt and --push pushes sideways"
         )
+    if args.push_limit and (args.find_limits or args.push_ns is not None):
+        raise ValueError("--push-limit, --push and --find-limits are three runs: give one of them")
     common = _balance_common(args)
     rows: dict[str, Any] = {}
+    if args.push_limit:
+        return _push_limit(args, laws, common)
     if args.find_limits:
         for law in laws:
             if not args.json:
@@ -317,6 +321,57 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
         if plots:
             summary["plot"] = plots[0]
         return summary
+    return rows
+
+
+def _push_limit(args: argparse.Namespace, laws: list[str], common: dict[str, Any]) -> dict[str, Any]:
+    """The ramped-force push protocol per law and direction; one figure of them all."""
+    from dany.balance import balance_push_ramp
+
+    directions = ["left", "right", "forward", "backward"] if args.push_direction == "all" else [args.push_direction]
+    rows: dict[str, Any] = {}
+    runs = []
+    for law in laws:
+        for direction in directions:
+            if not args.json:
+                print(
+                    f"{law}, {direction}: growing the force at {args.push_rate:g} N/s until the fall ...",
+                    file=sys.stderr,
+                    flush=True,
+                )
+            r = balance_push_ramp(
+                law,
+                direction=direction,
+                rate=args.push_rate,
+                max_time=args.push_max_time,
+                log=not args.no_plot,
+                **common,
+            )
+            runs.append(r)
+            rows[f"{law}/{direction}"] = {
+                "law": law,
+                "direction": direction,
+                "fell": r["fell"],
+                "force_at_fall_n": r["force_at_fall"],
+                "grown_s": r["grown"],
+                "impulse_ns": r["impulse"],
+            }
+    if not args.no_plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from dany.plot import plot_push_ramp
+
+        out = pathlib.Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        path = out / "balance_push_limit.png"
+        fig = plot_push_ramp(runs, title=f"force on the pelvis grown at {args.push_rate:g} N/s until the fall")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        if not args.json:
+            print(f"wrote {path}", file=sys.stderr, flush=True)
     return rows
 
 
@@ -922,7 +977,8 @@ def build_parser() -> argparse.ArgumentParser:
         "Prints, per controller: fell or not, time reached [s], torso tilt [deg], ZMP error RMS [mm], "
         "worst support margin [mm], share of time with the ZMP inside the support polygon, largest "
         "roll correction [rad], real-time factor; writes balance_<law>.png. --push runs a lateral "
-        "push instead, --find-limits searches the largest tilt, tilt rate and push survived.",
+        "push instead, --find-limits searches the largest tilt, tilt rate and push survived, "
+        "--push-limit grows a force on the pelvis until the fall.",
     )
     b.add_argument(
         "--tilt-deg", type=_TILT_DEG, default=10.0, help="largest floor tilt in [deg], |tilt| < 57 [default 10]"
@@ -1019,6 +1075,32 @@ def build_parser() -> argparse.ArgumentParser:
     )
     b.add_argument(
         "--rate-angle-deg", type=_TILT_DEG, default=10.0, help="tilt angle of the rate search in [deg] [default 10]"
+    )
+    b.add_argument(
+        "--push-limit",
+        action="store_true",
+        help="instead of the tilt: the ramped-force push protocol standing (a force on the pelvis grown "
+        "from 0 at --push-rate [N/s] after a 0.5 s settle until the fall); prints the force at the fall "
+        "[N], how long it grew [s] and the impulse given [N s] per controller and direction; writes "
+        "balance_push_limit.png",
+    )
+    b.add_argument(
+        "--push-rate",
+        type=_float_in(1e-3, 1e3, "[N/s]"),
+        default=1.0,
+        help="--push-limit: growth of the force in [N/s] (0.001 to 1000, exclusive) [default 1]",
+    )
+    b.add_argument(
+        "--push-direction",
+        choices=["all", "left", "right", "forward", "backward"],
+        default="all",
+        help="--push-limit: direction of the force (left: +y) [default all four]",
+    )
+    b.add_argument(
+        "--push-max-time",
+        type=_float_in(0.01, 1e4, "[s]"),
+        default=20.0,
+        help="--push-limit: longest time the force grows in [s] (0.01 to 10000) [default 20]",
     )
     b.add_argument("--seed", type=_SEED, default=0, help="seed of the sensor noise [-] (0 to 2^64 - 1) [default 0]")
     b.add_argument("--out", default="dany-out", help="folder for the plots balance_<law>.png [default dany-out]")

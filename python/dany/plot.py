@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["plot_run", "animate_run", "support_polygon", "link_frames"]
+__all__ = ["plot_run", "plot_push_ramp", "animate_run", "support_polygon", "link_frames"]
 
 
 def _names(log: Mapping[str, np.ndarray], prefix: str) -> list[str]:
@@ -212,6 +212,72 @@ def plot_run(
     ax.set_ylabel("angle [rad]")
     # Beside the axes, not over the curves.
     ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+# The named push directions of dany.balance.balance_push_ramp, by their unit vector (x, y).
+_DIRECTION_NAMES = {(0.0, 1.0): "left", (0.0, -1.0): "right", (1.0, 0.0): "forward", (-1.0, 0.0): "backward"}
+
+
+def plot_push_ramp(results: Sequence[Mapping[str, Any]], fig: Any = None, *, title: str | None = None) -> Any:
+    """The ramped-force push protocol (:func:`dany.balance.balance_push_ramp`) against the
+    force, one curve per result (several laws or directions side by side).
+
+    Panels, each against the force on the pelvis [N] from the moment it starts: the ZMP
+    measured by the sensors and the centre of mass, both along the push's direction, with
+    the support polygon's edge in that direction (dashed) [mm]; the torso's lean toward
+    the push (from the IMU's roll and pitch) [deg]. A fall is marked with a cross.
+
+    Parameters
+    ----------
+    results : sequence of mapping
+        Results of ``balance_push_ramp(..., log=True)``.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw into (a new one by default).
+    title : str, optional
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    import matplotlib.pyplot as plt
+
+    if fig is None:
+        fig = plt.figure(figsize=(9, 7))
+    axs = fig.subplots(2, 1, sharex=True)
+    for r in results:
+        if "log" not in r:
+            raise ValueError("plot_push_ramp needs the runs' logs: call balance_push_ramp with log=True")
+        log = r["log"]
+        dx, dy = r["direction"]
+        t = np.asarray(log["time"])
+        on = t >= r["settle"]
+        force = r["rate"] * (t[on] - r["settle"])
+        rows = np.flatnonzero(on)
+        zmp = dx * np.asarray(log["zmp_x"])[on] + dy * np.asarray(log["zmp_y"])[on]
+        com = dx * np.asarray(log["com_x"])[on] + dy * np.asarray(log["com_y"])[on]
+        edge = np.array([(p @ (dx, dy)).max() if len(p := support_polygon(log, i)) else np.nan for i in rows])
+        lean = np.degrees(dx * np.asarray(log["imu_pitch"])[on] - dy * np.asarray(log["imu_roll"])[on])
+        label = f"{r['law']}, {_DIRECTION_NAMES.get((dx, dy), f'({dx:.2g}, {dy:.2g})')}"
+        (line,) = axs[0].plot(force, 1e3 * zmp, label=f"{label}: ZMP")
+        colour = line.get_color()
+        axs[0].plot(force, 1e3 * com, color=colour, lw=0.8, ls="-.", label=f"{label}: COM")
+        axs[0].plot(force, 1e3 * edge, color=colour, lw=0.8, ls="--", label=f"{label}: support edge")
+        axs[1].plot(force, lean, color=colour, label=label)
+        if r["fell"]:
+            for ax, y in ((axs[0], 1e3 * com[-1]), (axs[1], lean[-1])):
+                ax.plot(force[-1], y, "x", color="red", ms=9)
+    axs[0].set_ylabel("along the push [mm]")
+    axs[0].set_title("ZMP (solid), COM (dash-dot) and the support polygon's edge (dashed); x: the fall")
+    axs[0].legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    axs[1].set_ylabel("torso lean toward the push [deg]")
+    axs[1].set_xlabel("force on the pelvis [N]")
+    axs[1].legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     if title:
         fig.suptitle(title)
     fig.tight_layout()

@@ -44,6 +44,7 @@ __all__ = [
     "WalkResult",
     "BalanceResult",
     "LimitResult",
+    "PushRampResult",
     "WalkPushLimit",
     "WalkCandidate",
     "WalkChoice",
@@ -417,6 +418,57 @@ class LimitResult(Result):
     """
 
     __slots__ = ()
+
+
+class PushRampResult(Result):
+    """The ramped-force push protocol standing (:func:`dany.balance.balance_push_ramp`): a
+    force on the pelvis grown until the fall.
+
+    Attributes
+    ----------
+    law : str
+        The balance law ("off", "fuzzy_pd", "pid").
+    direction : tuple of float
+        The push's unit vector (x, y) in the floor's plane.
+    rate : float
+        Growth of the force [N/s].
+    settle : float
+        When the force started [s].
+    fell : bool
+        Whether the robot fell before the protocol's time was up.
+    force_at_fall : float or None
+        The force when it fell [N] (None if it stood).
+    grown : float
+        How long the force grew [s].
+    impulse : float
+        The impulse given by then [N s].
+    log : Log
+        The run's log, when asked for (``log=True``).
+    """
+
+    __slots__ = ()
+
+    def plot(self, **kwargs: Any) -> Any:
+        """ZMP, centre of mass and torso lean against the force
+        (:func:`dany.plot.plot_push_ramp`); needs ``log=True``.
+
+        Parameters
+        ----------
+        **kwargs
+            Passed to :func:`dany.plot.plot_push_ramp`.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from dany.plot import plot_push_ramp
+
+        if "log" not in self:
+            raise ValueError("plot needs the run's log: call balance_push_ramp with log=True")
+        fell = f"fell at {self['force_at_fall']:.2f} N" if self["fell"] else "no fall"
+        kwargs.setdefault("title", f"{self['law']}: force grown at {self['rate']:g} N/s, {fell}")
+        return plot_push_ramp([self], **kwargs)
 
 
 class WalkPushLimit(Result):

@@ -4,7 +4,7 @@
 use dany_sim::balance::{
     BalanceLaw, BalanceReport, BalanceSpec, FUZZY_VERTICAL_TUNED, ImuFeedback, Limit, PushScenario,
     TiltScenario, VerticalTorso, largest_push, largest_tilt, largest_tilt_rate,
-    largest_vertical_tilt, run_push, run_tilt,
+    largest_vertical_tilt, ramp_push_until_fall, run_push, run_tilt,
 };
 use dany_sim::{SensorModel, SimConfig, Simulation, TiltAxis};
 use pyo3::prelude::*;
@@ -424,6 +424,169 @@ fn balance_push<'py>(
     Ok(d)
 }
 
+/// A push direction: a name or a unit vector (x, y) of the floor's plane.
+#[derive(FromPyObject)]
+enum PushDirection {
+    Named(String),
+    Vector([f64; 2]),
+}
+
+impl PushDirection {
+    /// The unit vector, or an error naming `direction` and the names accepted.
+    fn vector(&self) -> PyResult<[f64; 2]> {
+        match self {
+            Self::Vector(v) => Ok(*v),
+            Self::Named(name) => match name.as_str() {
+                "left" => Ok([0.0, 1.0]),
+                "right" => Ok([0.0, -1.0]),
+                "forward" => Ok([1.0, 0.0]),
+                "backward" => Ok([-1.0, 0.0]),
+                other => Err(DanyError::new_err(format!(
+                    "direction = `{other}` is unknown; known: left, right, forward, backward, or a unit vector (x, y)"
+                ))),
+            },
+        }
+    }
+}
+
+/// The ramped-force push protocol, standing: after a 0.5 s settle, a horizontal force
+/// on the pelvis at its centre of mass grows from 0 at `rate` until the robot falls or
+/// `max_time` has passed (the force changes every controller tick, at the tick's mean).
+///
+/// Parameters
+/// ----------
+/// law : str
+///     "off", "fuzzy_pd" or "pid".
+/// direction : str or (float, float)
+///     "left", "right", "forward", "backward", or a unit vector (x, y) of the floor's
+///     plane (x forward, y to the robot's left).
+/// rate : float
+///     Growth of the force in [N/s], > 0.
+/// max_time : float
+///     Longest time the force grows in [s], in (0, 1e5].
+/// gu, ge, gr : float, optional
+///     Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+///     [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+/// ki : float, optional
+///     PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+/// phi_limit : float, optional
+///     Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+/// gains : str, optional
+///     A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+///     ``[sensor]`` replace the defaults; the keywords above override it.
+/// imu : bool
+///     Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+/// keep_vertical : bool
+///     Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+///     with the floor estimated from the IMU and the joint encoders, the uphill leg is
+///     shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+///     H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+///     gains (Gu 0.0003 [rad] per tick unless `gu` is given; a `gains` file's Gu is
+///     replaced too) and no IMU term unless `roll_gain` or `rate_gain` is given.
+/// roll_gain : float, optional
+///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+/// rate_gain : float, optional
+///     IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
+/// noise_n : float
+///     Force-sensor noise standard deviation in [N].
+/// dead : sequence of int
+///     Indices of dead sensors (they read 0).
+/// seed : int
+///     Sensor-noise seed.
+/// stiffness_scale, damping_scale : float
+///     Factors on every servo's stiffness and damping [-], in (0, 100].
+/// mass_scale : float
+///     Factor on every link's mass and inertia [-], in (0, 100].
+/// servo_delay : float
+///     Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+///     (a bus and a servo's processing), rounded to whole physics steps.
+/// log : bool
+///     Also return the run's log (dict of numpy arrays) under "log": the settle and the
+///     ramp, to the fall.
+///
+/// Returns
+/// -------
+/// dict
+///     ``law``, ``direction`` (x, y), ``rate`` [N/s], ``settle`` [s] (when the force
+///     starts), ``fell``, ``force_at_fall`` [N] (None if the robot still stood at
+///     `max_time`), ``grown`` [s] (how long the force grew), ``impulse`` [N s] (the
+///     impulse given by then, rate grown^2 / 2) (and ``log``); ``dany.balance`` returns
+///     it as a ``dany.results.PushRampResult``.
+#[pyfunction]
+#[pyo3(signature = (law, *, direction, rate=1.0, max_time=20.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
+#[pyo3(
+    text_signature = "(law, *, direction, rate=1.0, max_time=20.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)"
+)]
+#[allow(clippy::too_many_arguments)]
+fn balance_push_ramp<'py>(
+    py: Python<'py>,
+    law: &str,
+    direction: PushDirection,
+    rate: f64,
+    max_time: f64,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    ki: Option<f64>,
+    phi_limit: Option<f64>,
+    gains: Option<std::path::PathBuf>,
+    imu: bool,
+    keep_vertical: bool,
+    roll_gain: Option<f64>,
+    rate_gain: Option<f64>,
+    noise_n: f64,
+    dead: Vec<usize>,
+    seed: u64,
+    stiffness_scale: f64,
+    damping_scale: f64,
+    mass_scale: f64,
+    servo_delay: f64,
+    log: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = direction.vector()?;
+    let gains = Gains {
+        file: gains,
+        gu,
+        ge,
+        gr,
+        ki,
+        phi_limit,
+        roll_gain,
+        rate_gain,
+    };
+    let o = options(
+        law,
+        gains,
+        imu,
+        keep_vertical,
+        noise_n,
+        dead,
+        seed,
+        dany_sim::RobotVariation {
+            stiffness_scale,
+            damping_scale,
+            mass_scale,
+            servo_delay,
+        },
+    )?;
+    let (found, sim) = py
+        .detach(|| ramp_push_until_fall(&o.spec, d, rate, max_time, &o.base))
+        .py()?;
+    let out = PyDict::new(py);
+    out.set_item("law", o.spec.law.name())?;
+    out.set_item("direction", (d[0], d[1]))?;
+    out.set_item("rate", rate)?;
+    out.set_item("settle", dany_sim::balance::RAMP_PUSH_SETTLE)?;
+    out.set_item("fell", found.force_at_fall.is_some())?;
+    out.set_item("force_at_fall", found.force_at_fall)?;
+    out.set_item("grown", found.grown)?;
+    out.set_item("impulse", found.impulse)?;
+    if log {
+        out.set_item("log", crate::sim::log_dict(py, sim.log())?)?;
+    }
+    Ok(out)
+}
+
 /// The largest tilt, tilt rate or push survived, by bisection (monotone survival assumed).
 ///
 /// Parameters
@@ -599,6 +762,7 @@ fn balance_limit<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(balance_tilt, m)?)?;
     m.add_function(wrap_pyfunction!(balance_push, m)?)?;
+    m.add_function(wrap_pyfunction!(balance_push_ramp, m)?)?;
     m.add_function(wrap_pyfunction!(balance_limit, m)?)?;
     Ok(())
 }

@@ -34,10 +34,11 @@ fn main() -> dany_sim::Result<()> {
         ("PID + IMU", BalanceSpec::PID),
     ] {
         for (dir, d) in directions {
-            match ramp_push_until_fall(&spec, d, rate, max_s, &SimConfig::default())? {
-                Some((force, t)) => println!(
-                    "| {name} | {dir} | {force:.2} | {t:.2} | {:.2} |",
-                    0.5 * rate * t * t
+            let (r, _) = ramp_push_until_fall(&spec, d, rate, max_s, &SimConfig::default())?;
+            match r.force_at_fall {
+                Some(force) => println!(
+                    "| {name} | {dir} | {force:.2} | {:.2} | {:.2} |",
+                    r.grown, r.impulse
                 ),
                 None => println!(
                     "| {name} | {dir} | > {:.2} (stands) | > {max_s} | |",

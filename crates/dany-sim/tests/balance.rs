@@ -401,10 +401,21 @@ fn a_growing_force_fells_held_joints_near_the_static_tipping_force_and_the_loop_
     let height = pelvis[2] + robot.links[root].inertial.com.z;
     let tipping = mass * 9.81 * (edge - com[1]) / height;
     let fall = |spec: &BalanceSpec, d: [f64; 2]| {
-        ramp_push_until_fall(spec, d, 1.0, 20.0, &base)
-            .unwrap()
-            .expect("the robot should fall within 20 N")
-            .0
+        let (r, sim) = ramp_push_until_fall(spec, d, 1.0, 20.0, &base).unwrap();
+        let force = r.force_at_fall.expect("the robot should fall within 20 N");
+        // The impulse is the ramp's integral and the log runs to the fall.
+        assert!((r.impulse - 0.5 * r.grown * r.grown).abs() < 1e-12);
+        assert!((force - r.grown).abs() < 1e-12);
+        let end = sim
+            .log()
+            .column("time")
+            .and_then(|t| t.last().copied())
+            .unwrap();
+        assert!(
+            (end - (0.5 + r.grown)).abs() < 0.011,
+            "the log ends at {end} s"
+        );
+        force
     };
     let held = fall(&BalanceSpec::OFF, [0.0, 1.0]);
     assert!(
@@ -423,8 +434,12 @@ fn a_growing_force_fells_held_joints_near_the_static_tipping_force_and_the_loop_
     let held_forward = fall(&BalanceSpec::OFF, [1.0, 0.0]);
     assert!((fuzzy_forward - held_forward).abs() <= 0.05);
     // Bad input is named.
-    let err = ramp_push_until_fall(&BalanceSpec::OFF, [1.0, 1.0], 1.0, 20.0, &base).unwrap_err();
+    let Err(err) = ramp_push_until_fall(&BalanceSpec::OFF, [1.0, 1.0], 1.0, 20.0, &base) else {
+        panic!("bad input accepted");
+    };
     assert!(err.to_string().contains("direction"), "{err}");
-    let err = ramp_push_until_fall(&BalanceSpec::OFF, [1.0, 0.0], 0.0, 20.0, &base).unwrap_err();
+    let Err(err) = ramp_push_until_fall(&BalanceSpec::OFF, [1.0, 0.0], 0.0, 20.0, &base) else {
+        panic!("bad input accepted");
+    };
     assert!(err.to_string().contains("rate"), "{err}");
 }

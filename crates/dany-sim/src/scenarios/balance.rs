@@ -939,12 +939,15 @@ pub fn run_push(
     Ok((r, sim))
 }
 
+/// Standing time before the ramped force of [`ramp_push_until_fall`] starts \[s\].
+pub const RAMP_PUSH_SETTLE: f64 = 0.5;
+
 /// The ramped-force push protocol (a force grown until the fall, as Bit-Bots test push
 /// recovery), standing on the default robot with `base`: after a 0.5 s settle, a
 /// horizontal force on the pelvis at its centre of mass, along the unit `direction` (x, y)
 /// of the world, grows from 0 at `rate` \[N/s\] (changing every controller tick, at the
-/// tick's mean) until the robot falls or `max_time` \[s\] have passed. Returns the force
-/// at the fall \[N\] and how long it had grown \[s\]; `None` if the robot still stands.
+/// tick's mean) until the robot falls or `max_time` \[s\] have passed. Returns what was
+/// found and the simulation (its log: the run to the fall).
 ///
 /// Errors: `rate` or `max_time` not positive, `direction` not a unit vector.
 pub fn ramp_push_until_fall(
@@ -953,7 +956,7 @@ pub fn ramp_push_until_fall(
     rate: f64,
     max_time: f64,
     base: &crate::SimConfig,
-) -> Result<Option<(f64, f64)>> {
+) -> Result<(RampPush, crate::Simulation)> {
     dany_core::error::positive("rate", rate)?;
     dany_core::error::in_range(
         "max_time",
@@ -970,7 +973,7 @@ pub fn ramp_push_until_fall(
     }
     let mut sim = crate::Simulation::dany_walker(base.clone())?;
     let mut c = spec.build(&sim)?;
-    let settle = 0.5;
+    let settle = RAMP_PUSH_SETTLE;
     sim.run(settle, &mut c, None)?;
     let tick = sim.config().control_period;
     let ticks = (max_time / tick).round() as usize;
@@ -981,11 +984,28 @@ pub fn ramp_push_until_fall(
         sim.add_push(p)?;
         sim.run(tick, &mut c, None)?;
         if sim.fallen() {
-            let grown = sim.time() - settle;
-            return Ok(Some((rate * grown, grown)));
+            break;
         }
     }
-    Ok(None)
+    let grown = sim.time() - settle;
+    let found = RampPush {
+        force_at_fall: sim.fallen().then_some(rate * grown),
+        grown,
+        impulse: 0.5 * rate * grown * grown,
+    };
+    Ok((found, sim))
+}
+
+/// What the ramped-force push protocol found ([`ramp_push_until_fall`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RampPush {
+    /// The force on the pelvis when the robot fell \[N\]; `None` if it still stood when
+    /// the protocol's time was up.
+    pub force_at_fall: Option<f64>,
+    /// How long the force grew \[s\]: to the fall, or the protocol's whole time.
+    pub grown: f64,
+    /// The impulse given by then, ∫F dt = rate·grown²/2 \[N·s\].
+    pub impulse: f64,
 }
 
 /// The result of a search for the largest value survived.
