@@ -95,6 +95,7 @@ fn options(
             imu,
             phi_limit,
             vertical: keep_vertical.then_some(VerticalTorso::TUNED),
+            recovery: None,
         },
         base: SimConfig {
             sensor: SensorModel {

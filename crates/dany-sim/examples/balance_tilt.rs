@@ -67,6 +67,7 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
                 imu,
                 phi_limit: 0.5,
                 vertical: vertical(),
+                recovery: None,
             },
         ),
         (
@@ -76,6 +77,7 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
                 imu,
                 phi_limit: 0.5,
                 vertical: vertical(),
+                recovery: None,
             },
         ),
         (
@@ -85,6 +87,7 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
                 imu: ImuFeedback::OFF,
                 phi_limit: 0.5,
                 vertical: vertical(),
+                recovery: None,
             },
         ),
         (
@@ -94,6 +97,7 @@ fn specs() -> Vec<(&'static str, BalanceSpec)> {
                 imu: ImuFeedback::OFF,
                 phi_limit: 0.5,
                 vertical: vertical(),
+                recovery: None,
             },
         ),
     ]
@@ -112,6 +116,7 @@ fn vertical_limits() -> dany_sim::Result<()> {
             "off vertical",
             BalanceSpec {
                 vertical: Some(VerticalTorso::TUNED),
+                recovery: None,
                 ..BalanceSpec::OFF
             },
         ),
@@ -257,12 +262,14 @@ fn main() -> dany_sim::Result<()> {
             imu,
             phi_limit: 0.5,
             vertical: vertical(),
+            recovery: None,
         },
         BalanceSpec {
             law: BalanceLaw::Pid(pid),
             imu,
             phi_limit: 0.5,
             vertical: vertical(),
+            recovery: None,
         },
     ] {
         if only.as_deref().is_some_and(|l| l != spec.law.name()) {

@@ -430,6 +430,7 @@ impl Config {
             imu: if imu { self.imu() } else { ImuFeedback::OFF },
             phi_limit: self.balance.phi_limit,
             vertical: None,
+            recovery: None,
         })
     }
 

@@ -34,7 +34,7 @@ pub mod sensing;
 // The modules at their old paths (`dany_sim::world`, `dany_sim::walk`, ...).
 pub use physics::{floor, planar, world};
 pub use run::{controller, log};
-pub use scenarios::{balance, walk, walk_sagittal};
+pub use scenarios::{balance, recovery, walk, walk_sagittal};
 
 pub use controller::{ControlInput, Controller, HoldPose, Imu, NoController};
 pub use error::{Error, Result};

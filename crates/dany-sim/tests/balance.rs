@@ -31,6 +31,7 @@ fn tilt(law: BalanceLaw, deg: f64) -> BalanceReport {
         imu: ImuFeedback::OFF,
         phi_limit: 0.5,
         vertical: None,
+        recovery: None,
     };
     run_tilt(&spec, &scenario(deg), TiltAxis::X, &SimConfig::default())
         .unwrap()

@@ -237,3 +237,49 @@ fn the_vertical_torso_tick_allocates_nothing() {
     assert_eq!(n, 0, "{n} allocations in 200 ticks");
     assert!(c.floor_roll_estimate().is_some());
 }
+
+/// The controller ticks of a pushed robot stepping to recover (`dany_sim::recovery`:
+/// standing with the fuzzy PD, the swing, the settle) allocate nothing (only the ticks are
+/// counted: the physics steps between them are the tests' above).
+#[test]
+fn a_recovery_step_tick_allocates_nothing() {
+    use dany_sim::balance::BalanceSpec;
+    use dany_sim::recovery::{RecoveryPhase, RecoveryStepParams};
+    let mut sim = Simulation::dany_walker(SimConfig::default()).unwrap();
+    let push = dany_sim::Push::on_root_com(sim.robot(), [0.56 / 0.05, 0.0, 0.0], 0.3, 0.05);
+    sim.add_push(push).unwrap();
+    let spec = BalanceSpec {
+        recovery: Some(RecoveryStepParams::DANY_WALKER),
+        ..BalanceSpec::FUZZY
+    };
+    let mut c = spec.build(&sim).unwrap();
+    let mut scratch = vec![0.0; sim.targets().len()];
+    let steps_per_tick = (sim.config().control_period / sim.config().dt).round() as usize;
+    let mut n = 0;
+    let mut phases = 0;
+    let mut last = RecoveryPhase::Standing;
+    for k in 0..170 {
+        let in_tick = common::allocations_in(|| sim.control_tick(&mut c, &mut scratch).unwrap());
+        // The first tick finds the feet (no allocation either, but the counter starts
+        // with the controller's first use).
+        if k > 0 {
+            n += in_tick;
+        }
+        let phase = c.recovery_step().unwrap().phase();
+        if std::mem::discriminant(&phase) != std::mem::discriminant(&last) {
+            phases += 1;
+            last = phase;
+        }
+        for _ in 0..steps_per_tick {
+            sim.step().unwrap();
+        }
+    }
+    assert!(!sim.fallen());
+    assert_eq!(
+        last,
+        RecoveryPhase::Settled,
+        "the step should have run through"
+    );
+    assert_eq!(phases, 3, "swing, settle, settled");
+    assert_eq!(n, 0, "{n} allocations in the controller ticks");
+}

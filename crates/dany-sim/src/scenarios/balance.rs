@@ -380,6 +380,7 @@ pub struct BalanceController {
     phi_limit: f64,
     imu: ImuFeedback,
     posture: Option<Posture>,
+    recovery: Option<crate::recovery::RecoveryStep>,
 }
 
 impl BalanceController {
@@ -411,7 +412,20 @@ impl BalanceController {
             phi_limit,
             imu: ImuFeedback::OFF,
             posture: None,
+            recovery: None,
         })
+    }
+
+    /// The same controller with a recovery step (see [`crate::recovery`]): standing, the
+    /// law runs; when the capture point leaves the feet, the step takes the legs over.
+    pub fn with_recovery_step(mut self, step: crate::recovery::RecoveryStep) -> Self {
+        self.recovery = Some(step);
+        self
+    }
+
+    /// The recovery step, if the controller has one.
+    pub fn recovery_step(&self) -> Option<&crate::recovery::RecoveryStep> {
+        self.recovery.as_ref()
     }
 
     /// The same controller keeping the torso vertical (see [`VerticalTorso`]): `geometry`
@@ -551,15 +565,28 @@ impl Controller for BalanceController {
         if let Some(p) = &mut self.posture {
             p.floor_roll = None;
         }
+        if let Some(r) = &mut self.recovery {
+            r.reset();
+        }
     }
 
     fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<()> {
-        let measured = self.signal.measure(input);
-        self.update_with_imu(measured, &input.imu)?;
-        if let Some(p) = &mut self.posture {
-            p.update(input);
+        let standing = self
+            .recovery
+            .as_ref()
+            .is_none_or(|r| r.phase() == crate::recovery::RecoveryPhase::Standing);
+        // While the recovery step has the legs, the law is paused (its φ kept).
+        if standing {
+            let measured = self.signal.measure(input);
+            self.update_with_imu(measured, &input.imu)?;
+            if let Some(p) = &mut self.posture {
+                p.update(input);
+            }
+            self.apply(targets);
         }
-        self.apply(targets);
+        if let Some(r) = &mut self.recovery {
+            r.tick(input, targets)?;
+        }
         Ok(())
     }
 }
@@ -765,6 +792,8 @@ pub struct BalanceSpec {
     pub phi_limit: f64,
     /// Keep the torso vertical (None: the torso follows the floor, the chapter's loop).
     pub vertical: Option<VerticalTorso>,
+    /// Step to recover from a push (None: no step; see [`crate::recovery`]).
+    pub recovery: Option<crate::recovery::RecoveryStepParams>,
 }
 
 impl BalanceSpec {
@@ -774,6 +803,7 @@ impl BalanceSpec {
         imu: ImuFeedback::OFF,
         phi_limit: 0.5,
         vertical: None,
+        recovery: None,
     };
     /// The tuned fuzzy PD with the IMU term.
     pub const FUZZY: Self = Self {
@@ -781,6 +811,7 @@ impl BalanceSpec {
         imu: IMU_TUNED,
         phi_limit: 0.5,
         vertical: None,
+        recovery: None,
     };
     /// The tuned PID baseline with the same IMU term.
     pub const PID: Self = Self {
@@ -788,6 +819,7 @@ impl BalanceSpec {
         imu: IMU_TUNED,
         phi_limit: 0.5,
         vertical: None,
+        recovery: None,
     };
 
     /// The tuned fuzzy PD keeping the torso vertical ([`VerticalTorso::TUNED`]). No IMU
@@ -798,6 +830,7 @@ impl BalanceSpec {
         imu: ImuFeedback::OFF,
         phi_limit: 0.5,
         vertical: Some(VerticalTorso::TUNED),
+        recovery: None,
     };
 
     /// The tuned spec for a law name ("off", "fuzzy_pd", "pid").
@@ -832,11 +865,27 @@ impl BalanceSpec {
             BalanceLaw::Off => c,
             _ => c.with_imu(self.imu)?,
         };
-        match self.vertical {
-            None => Ok(c),
+        let c = match self.vertical {
+            None => c,
             Some(v) => {
                 let legs = crate::walk::LegJoints::find(&sim.joint_names())?;
-                c.keeping_vertical(v, sim.robot().leg_geometry()?, [legs.left, legs.right])
+                c.keeping_vertical(v, sim.robot().leg_geometry()?, [legs.left, legs.right])?
+            }
+        };
+        match self.recovery {
+            None => Ok(c),
+            Some(p) => {
+                let legs = crate::walk::LegJoints::find(&sim.joint_names())?;
+                let step = crate::recovery::RecoveryStep::new(
+                    p,
+                    sim.robot().leg_geometry()?,
+                    dany_core::kinematics::BipedMassModel::DANY_WALKER,
+                    [legs.left, legs.right],
+                    sim.sensor_feet(),
+                    sim.sensor_foot_points(),
+                    &home,
+                )?;
+                Ok(c.with_recovery_step(step))
             }
         }
     }
@@ -927,16 +976,44 @@ pub fn run_push(
     push: &PushScenario,
     base: &crate::SimConfig,
 ) -> Result<(BalanceReport, crate::Simulation)> {
+    run_push_along(spec, push, [0.0, 1.0], base)
+}
+
+/// [`run_push`] with the push along the unit vector `direction` (x, y) of the floor's
+/// plane instead of +y (a negative impulse pushes the other way). Errors: `direction`
+/// not a unit vector, a bad scenario.
+pub fn run_push_along(
+    spec: &BalanceSpec,
+    push: &PushScenario,
+    direction: [f64; 2],
+    base: &crate::SimConfig,
+) -> Result<(BalanceReport, crate::Simulation)> {
     push.validate()?;
+    unit_direction(direction)?;
     let mut sim = crate::Simulation::dany_walker(base.clone())?;
     if push.impulse != 0.0 {
-        let force = [0.0, push.impulse / push.duration, 0.0];
+        let f = push.impulse / push.duration;
+        let force = [direction[0] * f, direction[1] * f, 0.0];
         let p = crate::Push::on_root_com(sim.robot(), force, push.settle, push.duration);
         sim.add_push(p)?;
     }
     let mut c = spec.build(&sim)?;
     let r = run_balance(&mut sim, &mut c, push.settle + push.duration + push.after)?;
     Ok((r, sim))
+}
+
+/// Checks that `direction` is a unit vector (x, y) of the floor's plane.
+fn unit_direction(direction: [f64; 2]) -> Result<()> {
+    let norm = direction[0].hypot(direction[1]);
+    if (norm - 1.0).abs() < 1e-9 {
+        Ok(())
+    } else {
+        Err(crate::Error::Value {
+            parameter: "direction".into(),
+            value: format!("{direction:?} (norm {norm})"),
+            accepted: "a unit vector (x, y) in the floor's plane".into(),
+        })
+    }
 }
 
 /// Standing time before the ramped force of [`ramp_push_until_fall`] starts \[s\].
@@ -963,14 +1040,7 @@ pub fn ramp_push_until_fall(
         max_time,
         dany_core::Interval::open_closed(0.0, 1e5),
     )?;
-    let norm = direction[0].hypot(direction[1]);
-    if !((norm - 1.0).abs() < 1e-9) {
-        return Err(crate::Error::Value {
-            parameter: "direction".into(),
-            value: format!("{direction:?} (norm {norm})"),
-            accepted: "a unit vector (x, y) in the floor's plane".into(),
-        });
-    }
+    unit_direction(direction)?;
     let mut sim = crate::Simulation::dany_walker(base.clone())?;
     let mut c = spec.build(&sim)?;
     let settle = RAMP_PUSH_SETTLE;
@@ -1006,6 +1076,27 @@ pub struct RampPush {
     pub grown: f64,
     /// The impulse given by then, ∫F dt = rate·grown²/2 \[N·s\].
     pub impulse: f64,
+}
+
+/// The largest 50 ms-style push along the unit `direction` (x, y) survived standing with
+/// `spec`: the first fall of a scan of the impulse from `low` every `step` to `high`,
+/// bisected to `tol` \[N·s\] ([`first_fall_limit`]: survival is not monotone once the
+/// robot steps), each push lasting `duration` \[s\] after the 0.5 s settle and watched 2 s.
+pub fn largest_push_along(
+    spec: &BalanceSpec,
+    duration: f64,
+    direction: [f64; 2],
+    (low, high, step, tol): (f64, f64, f64, f64),
+    base: &crate::SimConfig,
+) -> Result<Limit> {
+    unit_direction(direction)?;
+    first_fall_limit(low, high, step, tol, |impulse| {
+        let p = PushScenario {
+            duration,
+            ..PushScenario::lateral(impulse)
+        };
+        Ok(!run_push_along(spec, &p, direction, base)?.0.fell)
+    })
 }
 
 /// The result of a search for the largest value survived.

@@ -1,0 +1,565 @@
+//! A recovery step from standing (beyond the chapter): when a push sends the capture point
+//! out of the feet's heel-to-toe extent, one foot steps to where the capture point will be
+//! when it lands, and the robot then settles upright over its new, split stance.
+//!
+//! Everything comes from what the robot measures: the joint encoders, the torso IMU and
+//! the foot force sensors. The centre of mass and its velocity are estimated from the
+//! stance foot ([`dany_core::kinematics::com_from_stance`]: ĉ = s + R·(c_p(q) − s_p(q))),
+//! the capture point is ξ = ĉ + ċ/ω with ω = √(g/ĉ_z), and the feet's places in the world
+//! are where they stood when the controller started (flat floor, no slip assumed).
+//!
+//! **When.** Standing, every tick: a step starts when ξ_x leaves the loaded feet's
+//! heel-to-toe interval by more than [`RecoveryStepParams::trigger_margin`].
+//!
+//! **Where.** While the centre of pressure sits at the support's edge e, the capture point
+//! runs away as ξ(t) − e = (ξ(0) − e)·e^{ωt}. The swing foot (the less loaded one) is sent,
+//! re-planned every tick, to the predicted ξ_x at its touch-down, at the same y, along a
+//! smooth step (3s² − 2s³) with a lift of [`RecoveryStepParams::clearance`] (sin πs); the
+//! stance knee bends by [`RecoveryStepParams::stance_crouch`] to lengthen the reach; a
+//! target beyond the leg's reach is pulled back toward the hip.
+//!
+//! **Touch-down.** At the end of the swing, or earlier when the swing foot's sensors carry
+//! [`RecoveryStepParams::touchdown_load`] after half of it. The feet's new places are
+//! taken from the kinematics then.
+//!
+//! **Settle.** Over [`RecoveryStepParams::settle_time`] the pelvis moves from where it
+//! landed (turned as the IMU says) to upright over the middle of the two feet at
+//! [`RecoveryStepParams::settle_height`], and each foot from how it landed (a stance foot
+//! tipped on its toe) to flat, turned down about the edge it stands on (leg inverse
+//! kinematics); then the pose is held.
+//!
+//! Measured on the default robot (50 ms pushes on the pelvis, standing, held joints
+//! otherwise): see `BENCHMARKS.md` ("The recovery step"). It acts in the sagittal plane
+//! only: the robot has no hip yaw, so it cannot cross its legs, and a sideways push loads
+//! the very foot that would have to step out.
+
+use dany_core::kinematics::{
+    BipedMassModel, LegAngles, LegGeometry, Side, capture_point, com_from_stance,
+    com_velocity_from_stance, natural_frequency, orientation,
+};
+use nalgebra::{Vector2, Vector3};
+
+use crate::controller::ControlInput;
+use crate::error::Result;
+
+/// Settings of the recovery step (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecoveryStepParams {
+    /// Duration of the swing \[s\], in \[0.05, 1\].
+    pub swing_time: f64,
+    /// Lift of the swing foot at mid swing \[m\], in \[0, 0.05\].
+    pub clearance: f64,
+    /// How far below the floor the swing foot is aimed at the end of the swing \[m\], in
+    /// \[0, 0.02\] (so that it lands rather than hovers).
+    pub sink: f64,
+    /// Extra bend of the stance leg during the swing \[rad\] (hip and ankle pitch by −it,
+    /// the knee by twice it), in \[0, 0.4\].
+    pub stance_crouch: f64,
+    /// How far the capture point must be beyond the heel or toe line to step \[m\], in
+    /// \[−0.05, 0.05\].
+    pub trigger_margin: f64,
+    /// Load on the swing foot's sensors taken as its touch-down after half the swing
+    /// \[N\], > 0.
+    pub touchdown_load: f64,
+    /// Share of the swing after which a load on the swing foot counts as its touch-down
+    /// \[-\], in \[0, 1\] (before it, a foot that drags is still swinging).
+    pub touchdown_after: f64,
+    /// Time to move the pelvis upright over the feet after the touch-down \[s\], in
+    /// \[0.05, 10\].
+    pub settle_time: f64,
+    /// Height of the pelvis origin above the floor after the settle \[m\] (> 0; it must
+    /// let both legs reach their feet).
+    pub settle_height: f64,
+    /// How far beyond the predicted capture point the swing foot's sole point is aimed
+    /// \[m\], in \[0, 0.1\] (the capture point then lands between the feet).
+    pub overshoot: f64,
+    /// Longest step, forward or backward, from where the swing foot stood \[m\], in
+    /// (0, 0.3\].
+    pub max_step: f64,
+}
+
+impl RecoveryStepParams {
+    /// The settings measured on the default robot: a 0.12 s swing (its servos turn at most
+    /// 6 rad/s), 30 mm lift, 10 mm sink, 0.1 rad stance crouch, a step as soon as the
+    /// capture point leaves the feet and onto it (no overshoot), at most 0.15 m, a 1 N
+    /// touch-down after half the swing, a 0.8 s settle to a 0.20 m pelvis (a scan of
+    /// these around their values: `BENCHMARKS.md`, "The recovery step").
+    pub const DANY_WALKER: Self = Self {
+        swing_time: 0.12,
+        clearance: 0.03,
+        sink: 0.01,
+        stance_crouch: 0.1,
+        trigger_margin: 0.0,
+        touchdown_load: 1.0,
+        touchdown_after: 0.5,
+        settle_time: 0.8,
+        settle_height: 0.20,
+        overshoot: 0.0,
+        max_step: 0.15,
+    };
+
+    /// Checks every field against its range (module documentation).
+    pub fn validate(&self) -> Result<()> {
+        use dany_core::Interval;
+        use dany_core::error::{in_range, positive};
+        in_range("swing_time", self.swing_time, Interval::closed(0.05, 1.0))?;
+        in_range("clearance", self.clearance, Interval::closed(0.0, 0.05))?;
+        in_range("sink", self.sink, Interval::closed(0.0, 0.02))?;
+        in_range(
+            "stance_crouch",
+            self.stance_crouch,
+            Interval::closed(0.0, 0.4),
+        )?;
+        in_range(
+            "trigger_margin",
+            self.trigger_margin,
+            Interval::closed(-0.05, 0.05),
+        )?;
+        positive("touchdown_load", self.touchdown_load)?;
+        in_range(
+            "touchdown_after",
+            self.touchdown_after,
+            Interval::closed(0.0, 1.0),
+        )?;
+        in_range(
+            "settle_time",
+            self.settle_time,
+            Interval::closed(0.05, 10.0),
+        )?;
+        positive("settle_height", self.settle_height)?;
+        in_range("overshoot", self.overshoot, Interval::closed(0.0, 0.1))?;
+        in_range("max_step", self.max_step, Interval::open_closed(0.0, 0.3))?;
+        Ok(())
+    }
+}
+
+impl Default for RecoveryStepParams {
+    fn default() -> Self {
+        Self::DANY_WALKER
+    }
+}
+
+/// Where the recovery step is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RecoveryPhase {
+    /// Standing: the balance law runs; the capture point is watched.
+    Standing,
+    /// Swinging `side`'s foot since `start` \[s\].
+    Swing {
+        /// The stepping foot.
+        side: Side,
+        /// When the swing started \[s\].
+        start: f64,
+    },
+    /// Settling over the new stance since `start` \[s\] (the touch-down).
+    Settle {
+        /// When the foot touched down \[s\].
+        start: f64,
+    },
+    /// Settled: the final pose is held.
+    Settled,
+}
+
+/// A foot at the touch-down: its sole point (world) \[m\], its pitch from the floor
+/// \[rad\], and where its sole point will be once it lies flat \[m\].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct FootAtTouchdown {
+    sole: Vector3<f64>,
+    pitch: f64,
+    flat: Vector3<f64>,
+}
+
+/// The state at the touch-down: the capture point's x \[m\], the pelvis origin (world)
+/// \[m\], the torso's pitch and roll \[rad\], the feet (left, right).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Touchdown {
+    capture_x: f64,
+    pelvis: Vector3<f64>,
+    pitch: f64,
+    roll: f64,
+    feet: [FootAtTouchdown; 2],
+}
+
+/// The step taken (see [`RecoveryStep::step_taken`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepTaken {
+    /// The foot that stepped.
+    pub side: Side,
+    /// When it lifted \[s\].
+    pub lift_off: f64,
+    /// When it touched down \[s\].
+    pub touch_down: f64,
+    /// How far it moved along x \[m\] (estimated from the kinematics; + forward).
+    pub length: f64,
+}
+
+/// What the recovery step estimated at its last tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecoveryEstimate {
+    /// The estimated centre of mass (world, the feet's frame at the start) \[m\].
+    pub com: Vector3<f64>,
+    /// Its estimated velocity \[m/s\].
+    pub com_velocity: Vector3<f64>,
+    /// The capture point (x, y) \[m\].
+    pub capture_point: Vector2<f64>,
+    /// The loaded feet's heel and toe lines (x) \[m\]; NaN without load.
+    pub heel_toe: [f64; 2],
+}
+
+/// The recovery step's state (see the module documentation). Built by
+/// [`crate::balance::BalanceController::with_recovery_step`]; allocation-free per tick.
+#[derive(Debug, Clone)]
+pub struct RecoveryStep {
+    params: RecoveryStepParams,
+    geometry: LegGeometry,
+    mass: BipedMassModel,
+    legs: [[usize; 5]; 2],
+    /// The foot of each sensor (0 left, 1 right; other: neither).
+    foot_of_sensor: Vec<usize>,
+    home: Vec<f64>,
+    /// Each foot's heel and toe lines in its own frame (x of its sensors) \[m\].
+    edges: [[f64; 2]; 2],
+    /// Each foot's sole point in the world \[m\] (None until the first tick).
+    feet: Option<[Vector3<f64>; 2]>,
+    phase: RecoveryPhase,
+    /// The swing's start place of the stepping foot \[m\].
+    swing_from: Vector3<f64>,
+    /// The state at the touch-down, where the settle starts.
+    landed: Touchdown,
+    taken: Option<StepTaken>,
+    estimate: RecoveryEstimate,
+}
+
+/// Joint angles of one leg from an all-joint array.
+fn leg(v: &[f64], idx: &[usize; 5]) -> LegAngles {
+    core::array::from_fn(|k| v[idx[k]])
+}
+
+/// A stance foot pitched by more than this from the floor \[rad\] is taken to turn about
+/// its toe or heel line.
+const TIPPED: f64 = 0.02;
+
+/// The index of `side`'s foot, leg and load (0 left, 1 right).
+fn index(side: Side) -> usize {
+    match side {
+        Side::Left => 0,
+        Side::Right => 1,
+    }
+}
+
+/// Smooth step 3s² − 2s³ of s in \[0, 1\].
+fn smooth(s: f64) -> f64 {
+    s * s * (3.0 - 2.0 * s)
+}
+
+impl RecoveryStep {
+    /// A recovery step for a robot whose legs are `geometry` with the point masses
+    /// `mass`, its legs' joints at `legs` (left, right; order of [`LegAngles`]) in the
+    /// actuated-joint order, `foot_of_sensor` the foot (0 left, 1 right) of each force
+    /// sensor and `sensor_points` its contact point in its foot's frame (x, y) \[m\],
+    /// standing at the `home` targets \[rad\]. Errors: `params` out of range, a foot
+    /// without a sensor.
+    pub fn new(
+        params: RecoveryStepParams,
+        geometry: LegGeometry,
+        mass: BipedMassModel,
+        legs: [[usize; 5]; 2],
+        foot_of_sensor: &[usize],
+        sensor_points: &[[f64; 2]],
+        home: &[f64],
+    ) -> Result<Self> {
+        params.validate()?;
+        let mut edges = [[f64::INFINITY, f64::NEG_INFINITY]; 2];
+        for (&foot, pt) in foot_of_sensor.iter().zip(sensor_points) {
+            if let Some(e) = edges.get_mut(foot) {
+                *e = [e[0].min(pt[0]), e[1].max(pt[0])];
+            }
+        }
+        if edges.iter().flatten().any(|x| !x.is_finite()) {
+            return Err(crate::Error::Value {
+                parameter: "foot_of_sensor".into(),
+                value: format!("{foot_of_sensor:?}"),
+                accepted: "at least one sensor on each foot (0 left, 1 right)".into(),
+            });
+        }
+        Ok(Self {
+            edges,
+            params,
+            geometry,
+            mass,
+            legs,
+            foot_of_sensor: foot_of_sensor.to_vec(),
+            home: home.to_vec(),
+            feet: None,
+            phase: RecoveryPhase::Standing,
+            swing_from: Vector3::zeros(),
+            landed: Touchdown::default(),
+            taken: None,
+            estimate: RecoveryEstimate {
+                com: Vector3::zeros(),
+                com_velocity: Vector3::zeros(),
+                capture_point: Vector2::zeros(),
+                heel_toe: [f64::NAN; 2],
+            },
+        })
+    }
+
+    /// The settings.
+    pub fn params(&self) -> &RecoveryStepParams {
+        &self.params
+    }
+
+    /// Where the step is.
+    pub fn phase(&self) -> RecoveryPhase {
+        self.phase
+    }
+
+    /// The step, once it has touched down (None before, or without a step).
+    pub fn step_taken(&self) -> Option<StepTaken> {
+        self.taken
+    }
+
+    /// The last tick's estimate.
+    pub fn estimate(&self) -> &RecoveryEstimate {
+        &self.estimate
+    }
+
+    /// Back to standing, the feet to be found again at the next tick.
+    pub fn reset(&mut self) {
+        self.feet = None;
+        self.phase = RecoveryPhase::Standing;
+        self.taken = None;
+    }
+
+    /// Each foot's load from the sensors \[N\].
+    fn loads(&self, forces: &[f64]) -> [f64; 2] {
+        let mut load = [0.0; 2];
+        for (&f, &foot) in forces.iter().zip(&self.foot_of_sensor) {
+            if let Some(l) = load.get_mut(foot) {
+                *l += f;
+            }
+        }
+        load
+    }
+
+    /// One tick: estimates the state, moves the phase on and, unless standing, writes the
+    /// leg targets \[rad\] (standing, `targets` are the balance law's and left as they
+    /// are). Returns whether the step owns the legs now.
+    pub fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<bool> {
+        let p = self.params;
+        let g = self.geometry;
+        let q = input.joint_positions;
+        let (l, r) = (leg(q, &self.legs[0]), leg(q, &self.legs[1]));
+        let dq = input.joint_velocities;
+        let (dl, dr) = (leg(dq, &self.legs[0]), leg(dq, &self.legs[1]));
+        let imu = input.imu;
+        let rot = orientation(imu.roll, imu.pitch, imu.yaw);
+        let gyro = Vector3::from(imu.angular_velocity);
+        let fk = |side: Side| match side {
+            Side::Left => g.fk(side, &l).position,
+            Side::Right => g.fk(side, &r).position,
+        };
+        // The feet where they stand at the first tick: the lower sole on the floor.
+        let feet = *self.feet.get_or_insert_with(|| {
+            let (a, b) = (rot * fk(Side::Left), rot * fk(Side::Right));
+            let down = Vector3::new(0.0, 0.0, a.z.min(b.z));
+            [a - down, b - down]
+        });
+        let load = self.loads(input.sensor_forces);
+        // The stance: the foot that does not swing; standing, the more loaded one.
+        let stance = match self.phase {
+            RecoveryPhase::Swing { side, .. } => side.other(),
+            _ if load[1] > load[0] => Side::Right,
+            _ => Side::Left,
+        };
+        let si = index(stance);
+        // A stance foot tipped onto its toe or heel turns about that edge, which stays on
+        // the floor: its sole point is then found from the edge, not taken as still.
+        let stance_pose = match stance {
+            Side::Left => g.fk(stance, &l),
+            Side::Right => g.fk(stance, &r),
+        };
+        let foot_rot = rot * stance_pose.rotation;
+        let foot_pitch = dany_core::math::atan2(-foot_rot[(2, 0)], foot_rot[(0, 0)]);
+        let sole = if foot_pitch.abs() > TIPPED {
+            let [heel, toe] = self.edges[si];
+            let edge = Vector3::new(if foot_pitch > 0.0 { toe } else { heel }, 0.0, 0.0);
+            feet[si] + edge - foot_rot * edge
+        } else {
+            feet[si]
+        };
+        let com = com_from_stance(&g, &self.mass, stance, (&l, &r), &rot, &sole);
+        let vel =
+            com_velocity_from_stance(&g, &self.mass, stance, (&l, &r), (&dl, &dr), &rot, &gyro);
+        let omega = natural_frequency(com.z.max(1e-3))?;
+        let xi = capture_point(com.xy(), vel.xy(), omega);
+        // The loaded feet's heel and toe lines.
+        let mut heel_toe = [f64::INFINITY, f64::NEG_INFINITY];
+        for (k, pt) in input.sensor_points.iter().enumerate() {
+            let Some(&foot) = self.foot_of_sensor.get(k) else {
+                continue;
+            };
+            if foot < 2 && load[foot] > p.touchdown_load {
+                let x = feet[foot].x + pt[0];
+                heel_toe = [heel_toe[0].min(x), heel_toe[1].max(x)];
+            }
+        }
+        if !heel_toe[0].is_finite() {
+            heel_toe = [f64::NAN; 2];
+        }
+        self.estimate = RecoveryEstimate {
+            com,
+            com_velocity: vel,
+            capture_point: xi,
+            heel_toe,
+        };
+        // The pelvis origin from the stance foot.
+        let pelvis = sole - rot * fk(stance);
+        let t = input.time;
+        if self.phase == RecoveryPhase::Standing
+            && (xi.x > heel_toe[1] + p.trigger_margin || xi.x < heel_toe[0] - p.trigger_margin)
+        {
+            let side = stance.other();
+            self.swing_from = feet[index(side)];
+            self.phase = RecoveryPhase::Swing { side, start: t };
+        }
+        match self.phase {
+            RecoveryPhase::Standing => Ok(false),
+            RecoveryPhase::Swing { side, start } => {
+                let s = ((t + input.period - start) / p.swing_time).min(1.0);
+                // Where the capture point will be at the touch-down, the ZMP at the edge.
+                let edge = if vel.x >= 0.0 {
+                    heel_toe[1]
+                } else {
+                    heel_toe[0]
+                };
+                let from = self.swing_from;
+                let left = (start + p.swing_time - t).max(0.0);
+                let predicted = if edge.is_finite() {
+                    edge + (xi.x - edge) * dany_core::math::exp(omega * left)
+                } else {
+                    xi.x
+                };
+                let ahead = if vel.x >= 0.0 { 1.0 } else { -1.0 };
+                let step =
+                    (predicted + ahead * p.overshoot - from.x).clamp(-p.max_step, p.max_step);
+                let x = from.x + step * smooth(s);
+                let z = from.z + p.clearance * dany_core::math::sin(core::f64::consts::PI * s)
+                    - p.sink * s;
+                let world = Vector3::new(x, from.y, z);
+                let local = rot.transpose() * (world - pelvis);
+                let mut a = self.reach(side, &local)?;
+                a[3] -= imu.pitch;
+                a[4] -= imu.roll;
+                self.write(side, &a, targets);
+                // The stance knee bends to lengthen the reach.
+                let c = p.stance_crouch * s;
+                let st = self.legs[index(stance)];
+                targets[st[1]] = self.home[st[1]] - c;
+                targets[st[2]] = self.home[st[2]] + 2.0 * c;
+                targets[st[3]] = self.home[st[3]] - c;
+                if s >= 1.0 || (s > p.touchdown_after && load[index(side)] > p.touchdown_load) {
+                    // Each foot where it is and how it is pitched, and where it will lie
+                    // flat: turned down about its toe or heel line if it is tipped.
+                    let mut feet_now = [FootAtTouchdown::default(); 2];
+                    for foot in [Side::Left, Side::Right] {
+                        let pose = match foot {
+                            Side::Left => g.fk(foot, &l),
+                            Side::Right => g.fk(foot, &r),
+                        };
+                        let turn = rot * pose.rotation;
+                        let pitch = dany_core::math::atan2(-turn[(2, 0)], turn[(0, 0)]);
+                        let sole = pelvis + rot * pose.position;
+                        let [heel, toe] = self.edges[index(foot)];
+                        let edge = Vector3::new(if pitch > 0.0 { toe } else { heel }, 0.0, 0.0);
+                        let mut flat = sole + turn * edge - edge;
+                        flat.z = 0.0;
+                        feet_now[index(foot)] = FootAtTouchdown { sole, pitch, flat };
+                    }
+                    self.feet = Some([feet_now[0].flat, feet_now[1].flat]);
+                    self.taken = Some(StepTaken {
+                        side,
+                        lift_off: start,
+                        touch_down: t,
+                        length: feet_now[index(side)].flat.x - self.swing_from.x,
+                    });
+                    self.landed = Touchdown {
+                        capture_x: xi.x,
+                        pelvis,
+                        pitch: imu.pitch,
+                        roll: imu.roll,
+                        feet: feet_now,
+                    };
+                    self.phase = RecoveryPhase::Settle { start: t };
+                }
+                Ok(true)
+            }
+            RecoveryPhase::Settle { start } => {
+                let s = ((t + input.period - start) / p.settle_time).min(1.0);
+                let e = smooth(s);
+                let d = self.landed;
+                // Upright over the capture point of the touch-down, kept between the feet.
+                let (lo, hi) = (feet[0].x.min(feet[1].x), feet[0].x.max(feet[1].x));
+                let mid = 0.5 * (feet[0] + feet[1]);
+                let goal = Vector3::new(d.capture_x.clamp(lo, hi), mid.y, p.settle_height);
+                let at = d.pelvis + (goal - d.pelvis) * e;
+                let (pitch, roll) = (d.pitch * (1.0 - e), d.roll * (1.0 - e));
+                let turn = orientation(roll, pitch, 0.0);
+                for side in [Side::Left, Side::Right] {
+                    let f = d.feet[index(side)];
+                    let sole = f.sole + (f.flat - f.sole) * e;
+                    let local = turn.transpose() * (sole - at);
+                    let mut a = self.reach(side, &local)?;
+                    a[3] += f.pitch * (1.0 - e) - pitch;
+                    a[4] -= roll;
+                    self.write(side, &a, targets);
+                }
+                if s >= 1.0 {
+                    self.phase = RecoveryPhase::Settled;
+                }
+                Ok(true)
+            }
+            RecoveryPhase::Settled => Ok(true),
+        }
+    }
+
+    /// The leg's inverse kinematics for the sole at `local` (pelvis frame), the target
+    /// pulled toward under the hip (horizontally) until the leg reaches it.
+    fn reach(&self, side: Side, local: &Vector3<f64>) -> Result<LegAngles> {
+        let g = &self.geometry;
+        if let Ok(a) = g.ik(side, local) {
+            return Ok(a);
+        }
+        let hip = g.hip_point(side);
+        let at = |m: f64| {
+            Vector3::new(
+                hip.x + m * (local.x - hip.x),
+                hip.y + m * (local.y - hip.y),
+                local.z,
+            )
+        };
+        // Horizontally first; if even under the hip is too far, along the whole line.
+        let line = |m: f64| hip + m * (local - hip);
+        let pull: &dyn Fn(f64) -> Vector3<f64> = if g.ik(side, &at(0.0)).is_ok() {
+            &at
+        } else {
+            &line
+        };
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..40 {
+            let m = 0.5 * (lo + hi);
+            if g.ik(side, &pull(m)).is_ok() {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        Ok(g.ik(side, &pull(lo))?)
+    }
+
+    fn write(&self, side: Side, a: &LegAngles, targets: &mut [f64]) {
+        for (k, &j) in self.legs[index(side)].iter().enumerate() {
+            targets[j] = a[k];
+        }
+    }
+}
