@@ -197,8 +197,7 @@ def test_a_growing_force_bad_input_is_named():
 
 def test_cli_push_limit(tmp_path, capsys):
     cli.main(
-        ["balance", "--push-limit", "--law", "off", "--push-direction", "backward",
-         "--out", str(tmp_path), "--json"]
+        ["balance", "--push-limit", "--law", "off", "--push-direction", "backward", "--out", str(tmp_path), "--json"]
     )
     rows = json.loads(capsys.readouterr().out)
     row = rows["off/backward"]
@@ -211,3 +210,47 @@ def test_cli_push_limit(tmp_path, capsys):
     capsys.readouterr()
     assert cli.main(["balance", "--push-limit", "--find-limits"]) == 2
     assert "one of them" in capsys.readouterr().err
+
+
+def test_a_recovery_step_stands_forward_and_backward_pushes_that_fell_held_joints():
+    from dany.balance import balance_push, balance_push_limit
+
+    held = balance_push("off", impulse=0.56, direction="forward")
+    assert held.fell and held.step is None
+    stepped = balance_push("off", impulse=0.56, direction="forward", recovery_step=True, log=True)
+    assert not stepped.fell
+    # One foot lifted within 0.15 s of the push and moved forward; the log's sensor
+    # positions (the simulator's) say the same foot moved about as far.
+    step = stepped.step
+    assert 0.5 < step["lift_off"] < 0.65 and step["length"] > 0.02
+    heel = f"{step['side']}_heel"
+    moved = stepped.log[f"sensor_x/{heel}"][-1] - stepped.log[f"sensor_x/{heel}"][0]
+    assert abs(moved - step["length"]) < 0.015
+    # The largest push forward (the first fall of a 0.02 N s scan): 0.46 N s held,
+    # 0.62 N s with the step (1.35 times).
+    off = balance_push_limit("off", direction="forward")
+    on = balance_push_limit("off", direction="forward", recovery_step=True)
+    assert off.survived_low and on.survived_low
+    assert 0.4 < off.survived < 0.5
+    assert on.survived >= 1.25 * off.survived, (on.survived, off.survived)
+    assert on.survived_delta_v == pytest.approx(on.survived / 1.5, rel=1e-3)
+    # Sideways the step never starts: the balance law's run, to the bit.
+    a = balance_push("fuzzy_pd", impulse=0.45)
+    b = balance_push("fuzzy_pd", impulse=0.45, recovery_step=True)
+    assert b.step is None and a.max_torso_tilt_deg == b.max_torso_tilt_deg
+    with pytest.raises(ValueError, match="direction"):
+        balance_push("off", impulse=0.3, direction="up")
+    with pytest.raises(ValueError, match="step"):
+        balance_push_limit("off", step=0.0)
+
+
+def test_cli_push_with_the_recovery_step(tmp_path, capsys):
+    argv = ["balance", "--push", "0.56", "--push-direction", "forward", "--law", "off", "--out", str(tmp_path)]
+    cli.main([*argv, "--recovery-step", "--json"])
+    row = json.loads(capsys.readouterr().out)
+    assert not row["fell"] and row["step_length_mm"] > 20
+    assert (tmp_path / "balance_off.png").stat().st_size > 10_000
+    cli.main([*argv, "--json", "--no-plot"])
+    assert json.loads(capsys.readouterr().out)["fell"]
+    assert cli.main(["balance", "--recovery-step"]) == 2
+    assert "--recovery-step acts on pushes" in capsys.readouterr().err

@@ -64,6 +64,7 @@ __all__ = [
     "balance_tilt",
     "balance_push",
     "balance_push_ramp",
+    "balance_push_limit",
     "balance_limit",
     "walk",
     "walk_choose",
@@ -1861,6 +1862,8 @@ def balance_push(
     law: str,
     *,
     impulse: float,
+    direction: str | tuple[float, float] = "left",
+    recovery_step: bool = False,
     duration: float = 0.05,
     settle: float = 0.5,
     after: float = 2.0,
@@ -1883,14 +1886,23 @@ def balance_push(
     servo_delay: float = 0.0,
     log: bool = False,
 ) -> dict[str, Any]:
-    """A lateral push on the torso (at its centre of mass) while standing.
+    """A 50 ms push on the torso (at its centre of mass) while standing, sideways by
+    default.
 
     Parameters
     ----------
     law : str
         "off", "fuzzy_pd" or "pid".
     impulse : float
-        Impulse in [N s], positive toward +y (the robot's left).
+        Impulse in [N s] along `direction` (negative: the other way).
+    direction : str or (float, float)
+        "left" (+y, the default), "right", "forward", "backward", or a unit vector (x, y)
+        of the floor's plane.
+    recovery_step : bool
+        Step to recover when the capture point leaves the feet (``dany_sim::recovery``):
+        one foot steps to where the capture point will be, then the robot settles upright
+        over the new stance; forward and backward pushes (the robot cannot step
+        sideways: no hip yaw).
     duration : float
         Push duration in [s].
     settle : float
@@ -1941,8 +1953,10 @@ def balance_push(
     dict
         ``law``, ``fell``, ``time`` [s] (of the fall, or the end), ``duration`` [s],
         ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``min_margin_mm``, ``inside_share``
-        [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor`` (and ``log``);
-        ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
+        [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor``, ``step`` (None,
+        or the recovery step taken: ``side``, ``lift_off`` [s], ``touch_down`` [s],
+        ``length`` [m] along x), ``impulse`` [N s] (and ``log``); ``dany.balance`` returns
+        it as a ``dany.results.BalanceResult``.
     """
 
 def balance_push_ramp(
@@ -1951,6 +1965,7 @@ def balance_push_ramp(
     direction: str | tuple[float, float],
     rate: float = 1.0,
     max_time: float = 20.0,
+    recovery_step: bool = False,
     gu: float | None = None,
     ge: float | None = None,
     gr: float | None = None,
@@ -1985,6 +2000,8 @@ def balance_push_ramp(
         Growth of the force in [N/s], > 0.
     max_time : float
         Longest time the force grows in [s], in (0, 1e5].
+    recovery_step : bool
+        Step to recover when the capture point leaves the feet (see ``balance_push``).
     gu, ge, gr : float, optional
         Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
         [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
@@ -2033,6 +2050,96 @@ def balance_push_ramp(
         `max_time`), ``grown`` [s] (how long the force grew), ``impulse`` [N s] (the
         impulse given by then, rate grown^2 / 2) (and ``log``); ``dany.balance`` returns
         it as a ``dany.results.PushRampResult``.
+    """
+def balance_push_limit(
+    law: str,
+    *,
+    direction: str | tuple[float, float] = "forward",
+    recovery_step: bool = False,
+    duration: float = 0.05,
+    low: float = 0.0,
+    high: float = 1.2,
+    step: float = 0.02,
+    tol: float = 0.005,
+    gu: float | None = None,
+    ge: float | None = None,
+    gr: float | None = None,
+    ki: float | None = None,
+    phi_limit: float | None = None,
+    gains: str | None = None,
+    imu: bool = True,
+    keep_vertical: bool = False,
+    roll_gain: float | None = None,
+    rate_gain: float | None = None,
+    noise_n: float = 0.0,
+    dead: Sequence[int] = (),
+    seed: int = 0,
+    stiffness_scale: float = 1.0,
+    damping_scale: float = 1.0,
+    mass_scale: float = 1.0,
+    servo_delay: float = 0.0,
+) -> dict[str, Any]:
+    """The largest push on the torso survived standing, along one direction: the first
+    fall of a scan of the impulse (survival is not monotone once the robot steps: a push
+    stood only above one that fell is not counted), bisected to `tol`.
+
+    Parameters
+    ----------
+    law : str
+        "off", "fuzzy_pd" or "pid".
+    direction : str or (float, float)
+        "forward" (the default), "backward", "left", "right", or a unit vector (x, y).
+    recovery_step : bool
+        Step to recover when the capture point leaves the feet (see ``balance_push``).
+    duration : float
+        Push duration in [s].
+    low, high, step, tol : float
+        The scan's bounds and step, and the bisection's tolerance, in [N s].
+    gu, ge, gr : float, optional
+        Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+        [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+    ki : float, optional
+        PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+    phi_limit : float, optional
+        Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+    gains : str, optional
+        A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+        ``[sensor]`` replace the defaults; the keywords above override it.
+    imu : bool
+        Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+    keep_vertical : bool
+        Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+        with the floor estimated from the IMU and the joint encoders, the uphill leg is
+        shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+        H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+        gains (Gu 0.0003 [rad] per tick unless `gu` is given; a `gains` file's Gu is
+        replaced too) and no IMU term unless `roll_gain` or `rate_gain` is given.
+    roll_gain : float, optional
+        IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+    rate_gain : float, optional
+        IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
+    noise_n : float
+        Force-sensor noise standard deviation in [N].
+    dead : sequence of int
+        Indices of dead sensors (they read 0).
+    seed : int
+        Sensor-noise seed.
+    stiffness_scale, damping_scale : float
+        Factors on every servo's stiffness and damping [-], in (0, 100].
+    mass_scale : float
+        Factor on every link's mass and inertia [-], in (0, 100].
+    servo_delay : float
+        Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+        (a bus and a servo's processing), rounded to whole physics steps.
+
+    Returns
+    -------
+    dict
+        ``law``, ``what`` ("push"), ``direction`` (x, y), ``recovery_step``, ``survived``
+        and ``fell`` [N s] (the largest impulse below which every scanned push was stood,
+        the smallest that fell), ``survived_delta_v`` and ``fell_delta_v`` [m/s] (the
+        same over the robot's mass), ``survived_low``, ``fell_high``, ``runs``;
+        ``dany.balance`` returns it as a ``dany.results.LimitResult``.
     """
 def balance_limit(
     law: str,

@@ -4,8 +4,9 @@ a tilting floor, a push, and the search for the largest tilt, rate or push survi
 ``balance_tilt`` and ``balance_push`` return a :class:`dany.results.BalanceResult`: a dict
 of the outcomes (``fell``, ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``inside_share``,
 ...) whose keys are also attributes, with ``plot()`` and ``to_pandas()`` when run with
-``log=True``; ``balance_limit`` a :class:`dany.results.LimitResult` (``survived``, ``fell``,
-``runs``, ...); ``balance_push_ramp`` (a force grown until the fall) a
+``log=True``; ``balance_limit`` and ``balance_push_limit`` (the largest push along a direction,
+optionally with the recovery step) a :class:`dany.results.LimitResult` (``survived``,
+``fell``, ``runs``, ...); ``balance_push_ramp`` (a force grown until the fall) a
 :class:`dany.results.PushRampResult` (``force_at_fall``, ``grown``, ``impulse``, ``plot()``).
 
 >>> import math
@@ -25,7 +26,7 @@ from dany.results import BalanceResult, LimitResult, Log, PushRampResult, _retur
 
 R = TypeVar("R", BalanceResult, LimitResult, PushRampResult)
 
-__all__ = ["balance_tilt", "balance_push", "balance_push_ramp", "balance_limit"]
+__all__ = ["balance_tilt", "balance_push", "balance_push_ramp", "balance_push_limit", "balance_limit"]
 
 
 def _as(kind: type[R]) -> Callable[[dict[str, Any]], R]:
@@ -43,4 +44,5 @@ def _as(kind: type[R]) -> Callable[[dict[str, Any]], R]:
 balance_tilt = _returning(_dany.balance_tilt, _as(BalanceResult), __name__)
 balance_push = _returning(_dany.balance_push, _as(BalanceResult), __name__)
 balance_push_ramp = _returning(_dany.balance_push_ramp, _as(PushRampResult), __name__)
+balance_push_limit = _returning(_dany.balance_push_limit, _as(LimitResult), __name__)
 balance_limit = _returning(_dany.balance_limit, _as(LimitResult), __name__)

@@ -215,7 +215,7 @@ def _plot_balance(log: dict[str, Any], title: str, path: pathlib.Path) -> None:
 
 def _balance(args: argparse.Namespace) -> dict[str, Any]:
 
-    from dany._dany import balance_limit, balance_push, balance_tilt
+    from dany._dany import balance_limit, balance_push, balance_push_limit, balance_tilt
 
     laws = ["off", "fuzzy_pd", "pid"] if args.law == "all" else [args.law]
     if args.axis != "x" and (args.find_limits or args.push_ns is not None):
@@ -229,6 +229,8 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     rows: dict[str, Any] = {}
     if args.push_limit:
         return _push_limit(args, laws, common)
+    if args.recovery_step and args.push_ns is None and not args.find_limits:
+        raise ValueError("--recovery-step acts on pushes: give --push, --push-limit or --find-limits")
     if args.find_limits:
         for law in laws:
             if not args.json:
@@ -262,7 +264,16 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
                 )
             p = balance_limit(law, "push", low=0.0, high=1.5, tol=0.01, **common)
             if not args.json:
-                print(f"{law}: largest push {p['survived']:.3f} N s ({p['runs']} runs)", file=sys.stderr, flush=True)
+                print(
+                    f"{law}: largest push {p['survived']:.3f} N s ({p['runs']} runs); forward and backward "
+                    + ("with the recovery step ..." if args.recovery_step else "..."),
+                    file=sys.stderr,
+                    flush=True,
+                )
+            sagittal = {
+                d: balance_push_limit(law, direction=d, recovery_step=args.recovery_step, **common)
+                for d in ("forward", "backward")
+            }
             vertical = None
             if args.keep_vertical:
                 vertical = balance_limit(
@@ -281,7 +292,9 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
                 "fell_at_tilt_deg": math.degrees(a["fell"]),
                 "max_tilt_rate_deg_s": math.degrees(r["survived"]),
                 "max_push_ns": p["survived"],
-                "runs": a["runs"] + r["runs"] + p["runs"],
+                "max_push_forward_ns": sagittal["forward"]["survived"],
+                "max_push_backward_ns": sagittal["backward"]["survived"],
+                "runs": a["runs"] + r["runs"] + p["runs"] + sum(s["runs"] for s in sagittal.values()),
             }
             if vertical is not None:
                 rows[law]["max_vertical_tilt_deg"] = math.degrees(vertical["survived"])
@@ -291,10 +304,24 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     plots = []
     for law in laws:
         if args.push_ns is not None:
+            direction = args.push_direction if args.push_direction != "all" else "left"
+            stepping = " with the recovery step" if args.recovery_step else ""
             if not args.json:
-                print(f"running {law}: a {args.push_ns:g} N s lateral push ...", file=sys.stderr, flush=True)
-            row = balance_push(law, impulse=args.push_ns, log=not args.no_plot, **common)
-            title = f"{law}: lateral push {args.push_ns:g} N s"
+                print(
+                    f"running {law}: a {args.push_ns:g} N s push {direction}{stepping} ...", file=sys.stderr, flush=True
+                )
+            row = balance_push(
+                law,
+                impulse=args.push_ns,
+                direction=direction,
+                recovery_step=args.recovery_step,
+                log=not args.no_plot or args.gif,
+                **common,
+            )
+            title = f"{law}: push {args.push_ns:g} N s {direction}{stepping}"
+            step = row.get("step")
+            if step is not None:
+                title += f" (stepped {1e3 * step['length']:+.0f} mm at {step['lift_off']:.2f} s)"
         else:
             if not args.json:
                 print(f"running {law} on a +-{args.tilt_deg:g} deg tilting floor ...", file=sys.stderr, flush=True)
@@ -310,11 +337,30 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
             )
             title = f"{law}: floor tilting to +-{args.tilt_deg:g} deg"
         log = row.pop("log", None)
-        if log is not None:
+        sagittal_push = args.push_ns is not None and args.push_direction in ("forward", "backward")
+        if log is not None and not args.no_plot:
             out.mkdir(parents=True, exist_ok=True)
             path = out / f"balance_{law}.png"
-            _plot_balance(log, title, path)
+            if sagittal_push:
+                _plot_sagittal_push(log, title, path, row.get("time") if row["fell"] else None)
+            else:
+                _plot_balance(log, title, path)
             plots.append(str(path))
+        if log is not None and args.gif:
+            from dany.plot import animate_run
+
+            out.mkdir(parents=True, exist_ok=True)
+            gif = out / f"balance_{law}.gif"
+            if not args.json:
+                print(f"writing {gif} ...", file=sys.stderr, flush=True)
+            animate_run(log, path=str(gif), figure=False)
+            plots.append(str(gif))
+        if row.get("step") is None:
+            row.pop("step", None)
+        else:
+            step = row.pop("step")
+            row["step_length_mm"] = 1e3 * step["length"]
+            row["step_lift_off_s"] = step["lift_off"]
         rows[law] = row
     if len(rows) == 1:
         summary = next(iter(rows.values()))
@@ -373,6 +419,21 @@ def _push_limit(args: argparse.Namespace, laws: list[str], common: dict[str, Any
         if not args.json:
             print(f"wrote {path}", file=sys.stderr, flush=True)
     return rows
+
+
+def _plot_sagittal_push(log: dict[str, Any], title: str, path: pathlib.Path, fall_time: float | None) -> None:
+    """A forward or backward push: the run's summary figure (the ZMP and the centre of mass
+    over the support polygons, the feet's loads, the joints), the fall marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from dany.plot import plot_run
+
+    fig = plot_run(log, title=title, fall_time=fall_time)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def _in_background(work: Callable[[], None], name: str, daemon: bool = False) -> Callable[[], None]:
@@ -1048,8 +1109,8 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="IMPULSE",
         type=float,
         default=None,
-        help="instead of the tilt: a 50 ms lateral push on the torso, standing, of this impulse in [N s] "
-        "(positive toward +y, the robot's left)",
+        help="instead of the tilt: a 50 ms push on the torso, standing, of this impulse in [N s] along "
+        "--push-direction (sideways to the left, +y, by default; negative: the other way)",
     )
     b.add_argument(
         "--noise",
@@ -1071,11 +1132,20 @@ def build_parser() -> argparse.ArgumentParser:
         "--find-limits",
         action="store_true",
         help="search (bisection) the largest tilt [deg] at --ramp, the largest tilt rate [deg/s] to "
-        "+-(--rate-angle-deg) and the largest 50 ms push [N s] each controller survives",
+        "+-(--rate-angle-deg) and the largest 50 ms push [N s] each controller survives (sideways by "
+        "bisection; forward and backward the first fall of a 0.02 N s scan)",
     )
     b.add_argument(
         "--rate-angle-deg", type=_TILT_DEG, default=10.0, help="tilt angle of the rate search in [deg] [default 10]"
     )
+    b.add_argument(
+        "--recovery-step",
+        action="store_true",
+        help="with --push, --push-limit or --find-limits: step to recover when the capture point leaves the "
+        "feet (one foot to where the capture point will be, then upright over the new stance); forward and "
+        "backward pushes (no hip yaw: no sideways step)",
+    )
+    b.add_argument("--gif", action="store_true", help="also write the animation balance_<law>.gif")
     b.add_argument(
         "--push-limit",
         action="store_true",
@@ -1094,7 +1164,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--push-direction",
         choices=["all", "left", "right", "forward", "backward"],
         default="all",
-        help="--push-limit: direction of the force (left: +y) [default all four]",
+        help="direction of --push [default left] and of the --push-limit force [default all four] (left: +y)",
     )
     b.add_argument(
         "--push-max-time",

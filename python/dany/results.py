@@ -358,6 +358,12 @@ class BalanceResult(Result):
         Largest servo torque [N m].
     real_time_factor : float
         Simulated time over wall time [-].
+    step : dict or None
+        The recovery step taken (``recovery_step=True``): ``side`` ("left", "right"),
+        ``lift_off`` and ``touch_down`` [s], ``length`` [m] along x (+ forward); None
+        without a step.
+    impulse : float
+        The push's impulse [N s] (a push scenario).
     log : Log
         The run's log, when asked for (``log=True``).
     """
@@ -415,6 +421,13 @@ class LimitResult(Result):
         Whether the search's lower bound was survived, and its upper bound fell.
     runs : int
         Simulations run.
+    direction : tuple of float
+        The push's unit vector (x, y) (:func:`dany.balance.balance_push_limit` only).
+    recovery_step : bool
+        Whether the robot could step to recover (``balance_push_limit`` only).
+    survived_delta_v, fell_delta_v : float
+        ``survived`` and ``fell`` over the robot's mass [m/s] (``balance_push_limit``
+        only).
     """
 
     __slots__ = ()

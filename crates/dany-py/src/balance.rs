@@ -3,9 +3,10 @@
 
 use dany_sim::balance::{
     BalanceLaw, BalanceReport, BalanceSpec, FUZZY_VERTICAL_TUNED, ImuFeedback, Limit, PushScenario,
-    TiltScenario, VerticalTorso, largest_push, largest_tilt, largest_tilt_rate,
-    largest_vertical_tilt, ramp_push_until_fall, run_push, run_tilt,
+    TiltScenario, VerticalTorso, largest_push, largest_push_along, largest_tilt, largest_tilt_rate,
+    largest_vertical_tilt, ramp_push_until_fall, run_push_along, run_tilt,
 };
+use dany_sim::recovery::RecoveryStepParams;
 use dany_sim::{SensorModel, SimConfig, Simulation, TiltAxis};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -143,6 +144,21 @@ fn report_dict<'py>(
     d.set_item("max_phi", r.max_phi)?;
     d.set_item("max_torque_nm", r.max_torque)?;
     d.set_item("real_time_factor", r.time / r.wall_time.max(1e-9))?;
+    match r.step {
+        None => d.set_item("step", py.None())?,
+        Some(s) => {
+            let step = PyDict::new(py);
+            let side = match s.side {
+                dany_core::kinematics::Side::Left => "left",
+                dany_core::kinematics::Side::Right => "right",
+            };
+            step.set_item("side", side)?;
+            step.set_item("lift_off", s.lift_off)?;
+            step.set_item("touch_down", s.touch_down)?;
+            step.set_item("length", s.length)?;
+            d.set_item("step", step)?;
+        }
+    }
     if let Some(sim) = sim {
         d.set_item("log", crate::sim::log_dict(py, sim.log())?)?;
     }
@@ -290,14 +306,23 @@ fn balance_tilt<'py>(
     Ok(d)
 }
 
-/// A lateral push on the torso (at its centre of mass) while standing.
+/// A 50 ms push on the torso (at its centre of mass) while standing, sideways by
+/// default.
 ///
 /// Parameters
 /// ----------
 /// law : str
 ///     "off", "fuzzy_pd" or "pid".
 /// impulse : float
-///     Impulse in [N s], positive toward +y (the robot's left).
+///     Impulse in [N s] along `direction` (negative: the other way).
+/// direction : str or (float, float)
+///     "left" (+y, the default), "right", "forward", "backward", or a unit vector (x, y)
+///     of the floor's plane.
+/// recovery_step : bool
+///     Step to recover when the capture point leaves the feet (``dany_sim::recovery``):
+///     one foot steps to where the capture point will be, then the robot settles upright
+///     over the new stance; forward and backward pushes (the robot cannot step
+///     sideways: no hip yaw).
 /// duration : float
 ///     Push duration in [s].
 /// settle : float
@@ -348,18 +373,22 @@ fn balance_tilt<'py>(
 /// dict
 ///     ``law``, ``fell``, ``time`` [s] (of the fall, or the end), ``duration`` [s],
 ///     ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``min_margin_mm``, ``inside_share``
-///     [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor`` (and ``log``);
-///     ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
+///     [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor``, ``step`` (None,
+///     or the recovery step taken: ``side``, ``lift_off`` [s], ``touch_down`` [s],
+///     ``length`` [m] along x), ``impulse`` [N s] (and ``log``); ``dany.balance`` returns
+///     it as a ``dany.results.BalanceResult``.
 #[pyfunction]
-#[pyo3(signature = (law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
+#[pyo3(signature = (law, *, impulse, direction=PushDirection::Named("left".into()), recovery_step=false, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[pyo3(
-    text_signature = "(law, *, impulse, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)"
+    text_signature = "(law, *, impulse, direction='left', recovery_step=False, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn balance_push<'py>(
     py: Python<'py>,
     law: &str,
     impulse: f64,
+    direction: PushDirection,
+    recovery_step: bool,
     duration: f64,
     settle: f64,
     after: f64,
@@ -407,13 +436,18 @@ fn balance_push<'py>(
             servo_delay,
         },
     )?;
+    let mut o = o;
+    o.spec.recovery = recovery_step.then_some(RecoveryStepParams::DANY_WALKER);
+    let d = direction.vector()?;
     let push = PushScenario {
         impulse,
         duration,
         settle,
         after,
     };
-    let (report, sim) = py.detach(|| run_push(&o.spec, &push, &o.base)).py()?;
+    let (report, sim) = py
+        .detach(|| run_push_along(&o.spec, &push, d, &o.base))
+        .py()?;
     let d = report_dict(
         py,
         &o.spec.law,
@@ -450,6 +484,152 @@ impl PushDirection {
     }
 }
 
+/// The largest push on the torso survived standing, along one direction: the first
+/// fall of a scan of the impulse (survival is not monotone once the robot steps: a push
+/// stood only above one that fell is not counted), bisected to `tol`.
+///
+/// Parameters
+/// ----------
+/// law : str
+///     "off", "fuzzy_pd" or "pid".
+/// direction : str or (float, float)
+///     "forward" (the default), "backward", "left", "right", or a unit vector (x, y).
+/// recovery_step : bool
+///     Step to recover when the capture point leaves the feet (see ``balance_push``).
+/// duration : float
+///     Push duration in [s].
+/// low, high, step, tol : float
+///     The scan's bounds and step, and the bisection's tolerance, in [N s].
+/// gu, ge, gr : float, optional
+///     Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
+///     [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
+/// ki : float, optional
+///     PID integral gain in [rad/(m s)]; default from ``[balance.pid]`` (2).
+/// phi_limit : float, optional
+///     Limit of the roll correction in [rad]; default from ``[balance]`` (0.5).
+/// gains : str, optional
+///     A settings file (TOML, see `dany.config`) whose ``[balance]``, ``[sim]`` and
+///     ``[sensor]`` replace the defaults; the keywords above override it.
+/// imu : bool
+///     Add the torso IMU term phi -= roll_gain * roll + rate_gain * roll_rate.
+/// keep_vertical : bool
+///     Keep the torso vertical on a rolling floor (Figure 5.15 as drawn): the ankles roll
+///     with the floor estimated from the IMU and the joint encoders, the uphill leg is
+///     shortened through the leg inverse kinematics, and phi moves the pelvis sideways by
+///     H sin(phi) [m] instead of rolling the legs. The fuzzy PD then uses the vertical
+///     gains (Gu 0.0003 [rad] per tick unless `gu` is given; a `gains` file's Gu is
+///     replaced too) and no IMU term unless `roll_gain` or `rate_gain` is given.
+/// roll_gain : float, optional
+///     IMU roll gain in [rad/rad]; default from ``[balance.imu]`` (0.8).
+/// rate_gain : float, optional
+///     IMU roll-rate gain in [rad s/rad]; default from ``[balance.imu]`` (0.03).
+/// noise_n : float
+///     Force-sensor noise standard deviation in [N].
+/// dead : sequence of int
+///     Indices of dead sensors (they read 0).
+/// seed : int
+///     Sensor-noise seed.
+/// stiffness_scale, damping_scale : float
+///     Factors on every servo's stiffness and damping [-], in (0, 100].
+/// mass_scale : float
+///     Factor on every link's mass and inertia [-], in (0, 100].
+/// servo_delay : float
+///     Delay between a target and its arrival at the servos in [s], in [0, 0.5]
+///     (a bus and a servo's processing), rounded to whole physics steps.
+///
+/// Returns
+/// -------
+/// dict
+///     ``law``, ``what`` ("push"), ``direction`` (x, y), ``recovery_step``, ``survived``
+///     and ``fell`` [N s] (the largest impulse below which every scanned push was stood,
+///     the smallest that fell), ``survived_delta_v`` and ``fell_delta_v`` [m/s] (the
+///     same over the robot's mass), ``survived_low``, ``fell_high``, ``runs``;
+///     ``dany.balance`` returns it as a ``dany.results.LimitResult``.
+#[pyfunction]
+#[pyo3(signature = (law, *, direction=PushDirection::Named("forward".into()), recovery_step=false, duration=0.05, low=0.0, high=1.2, step=0.02, tol=0.005, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0))]
+#[pyo3(
+    text_signature = "(law, *, direction='forward', recovery_step=False, duration=0.05, low=0.0, high=1.2, step=0.02, tol=0.005, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0)"
+)]
+#[allow(clippy::too_many_arguments)]
+fn balance_push_limit<'py>(
+    py: Python<'py>,
+    law: &str,
+    direction: PushDirection,
+    recovery_step: bool,
+    duration: f64,
+    low: f64,
+    high: f64,
+    step: f64,
+    tol: f64,
+    gu: Option<f64>,
+    ge: Option<f64>,
+    gr: Option<f64>,
+    ki: Option<f64>,
+    phi_limit: Option<f64>,
+    gains: Option<std::path::PathBuf>,
+    imu: bool,
+    keep_vertical: bool,
+    roll_gain: Option<f64>,
+    rate_gain: Option<f64>,
+    noise_n: f64,
+    dead: Vec<usize>,
+    seed: u64,
+    stiffness_scale: f64,
+    damping_scale: f64,
+    mass_scale: f64,
+    servo_delay: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = direction.vector()?;
+    let gains = Gains {
+        file: gains,
+        gu,
+        ge,
+        gr,
+        ki,
+        phi_limit,
+        roll_gain,
+        rate_gain,
+    };
+    let mut o = options(
+        law,
+        gains,
+        imu,
+        keep_vertical,
+        noise_n,
+        dead,
+        seed,
+        dany_sim::RobotVariation {
+            stiffness_scale,
+            damping_scale,
+            mass_scale,
+            servo_delay,
+        },
+    )?;
+    o.spec.recovery = recovery_step.then_some(RecoveryStepParams::DANY_WALKER);
+    let (l, mass) = py
+        .detach(|| -> dany_sim::Result<(Limit, f64)> {
+            let l = largest_push_along(&o.spec, duration, d, (low, high, step, tol), &o.base)?;
+            let mass = Simulation::dany_walker(o.base.clone())?
+                .robot()
+                .total_mass();
+            Ok((l, mass))
+        })
+        .py()?;
+    let out = PyDict::new(py);
+    out.set_item("law", o.spec.law.name())?;
+    out.set_item("what", "push")?;
+    out.set_item("direction", (d[0], d[1]))?;
+    out.set_item("recovery_step", recovery_step)?;
+    out.set_item("survived", l.survived)?;
+    out.set_item("fell", l.fell)?;
+    out.set_item("survived_delta_v", l.survived / mass)?;
+    out.set_item("fell_delta_v", l.fell / mass)?;
+    out.set_item("survived_low", l.survived_low)?;
+    out.set_item("fell_high", l.fell_high)?;
+    out.set_item("runs", l.runs)?;
+    Ok(out)
+}
+
 /// The ramped-force push protocol, standing: after a 0.5 s settle, a horizontal force
 /// on the pelvis at its centre of mass grows from 0 at `rate` until the robot falls or
 /// `max_time` has passed (the force changes every controller tick, at the tick's mean).
@@ -465,6 +645,8 @@ impl PushDirection {
 ///     Growth of the force in [N/s], > 0.
 /// max_time : float
 ///     Longest time the force grows in [s], in (0, 1e5].
+/// recovery_step : bool
+///     Step to recover when the capture point leaves the feet (see ``balance_push``).
 /// gu, ge, gr : float, optional
 ///     Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
 ///     [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
@@ -514,9 +696,9 @@ impl PushDirection {
 ///     impulse given by then, rate grown^2 / 2) (and ``log``); ``dany.balance`` returns
 ///     it as a ``dany.results.PushRampResult``.
 #[pyfunction]
-#[pyo3(signature = (law, *, direction, rate=1.0, max_time=20.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
+#[pyo3(signature = (law, *, direction, rate=1.0, max_time=20.0, recovery_step=false, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[pyo3(
-    text_signature = "(law, *, direction, rate=1.0, max_time=20.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)"
+    text_signature = "(law, *, direction, rate=1.0, max_time=20.0, recovery_step=False, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=True, keep_vertical=False, roll_gain=None, rate_gain=None, noise_n=0.0, dead=(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=False)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn balance_push_ramp<'py>(
@@ -525,6 +707,7 @@ fn balance_push_ramp<'py>(
     direction: PushDirection,
     rate: f64,
     max_time: f64,
+    recovery_step: bool,
     gu: Option<f64>,
     ge: Option<f64>,
     gr: Option<f64>,
@@ -570,6 +753,8 @@ fn balance_push_ramp<'py>(
             servo_delay,
         },
     )?;
+    let mut o = o;
+    o.spec.recovery = recovery_step.then_some(RecoveryStepParams::DANY_WALKER);
     let (found, sim) = py
         .detach(|| ramp_push_until_fall(&o.spec, d, rate, max_time, &o.base))
         .py()?;
@@ -764,6 +949,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(balance_tilt, m)?)?;
     m.add_function(wrap_pyfunction!(balance_push, m)?)?;
     m.add_function(wrap_pyfunction!(balance_push_ramp, m)?)?;
+    m.add_function(wrap_pyfunction!(balance_push_limit, m)?)?;
     m.add_function(wrap_pyfunction!(balance_limit, m)?)?;
     Ok(())
 }

@@ -26,21 +26,7 @@ fn push(
         x[x.len() - 1] - x[0]
     };
     let pitch = *log.column("imu_pitch").unwrap().last().unwrap();
-    // The controller's step is rebuilt from the same spec on a fresh run: the scenario
-    // does not hand its controller back, so run it again by hand.
-    let mut sim2 = dany_sim::Simulation::dany_walker(SimConfig::default()).unwrap();
-    let f = impulse / p.duration;
-    sim2.add_push(dany_sim::Push::on_root_com(
-        sim2.robot(),
-        [d[0] * f, d[1] * f, 0.0],
-        p.settle,
-        p.duration,
-    ))
-    .unwrap();
-    let mut c = spec.build(&sim2).unwrap();
-    sim2.run(p.settle + p.duration + p.after, &mut c, None)
-        .unwrap();
-    let taken = c.recovery_step().and_then(|s| s.step_taken());
+    let taken = r.step;
     (
         r.fell,
         taken,

@@ -656,6 +656,8 @@ pub struct BalanceReport {
     pub max_torque: f64,
     /// Wall-clock time of the run [s].
     pub wall_time: f64,
+    /// The recovery step taken, if the controller has one and it stepped.
+    pub step: Option<crate::recovery::StepTaken>,
 }
 
 /// Wraps a controller to accumulate a [`BalanceReport`] tick by tick.
@@ -746,6 +748,7 @@ pub fn run_balance(
         0.0
     };
     report.wall_time = start.elapsed().as_secs_f64();
+    report.step = controller.recovery_step().and_then(|r| r.step_taken());
     Ok(report)
 }
 
