@@ -233,7 +233,9 @@ def test_a_recovery_step_stands_forward_and_backward_pushes_that_fell_held_joint
     assert off.survived_low and on.survived_low
     assert 0.4 < off.survived < 0.5
     assert on.survived >= 1.25 * off.survived, (on.survived, off.survived)
-    assert on.survived_delta_v == pytest.approx(on.survived / 1.5, rel=1e-3)
+    from dany.sim import Simulation
+
+    assert on.survived_delta_v == pytest.approx(on.survived / Simulation().total_mass, rel=1e-9)
     # Sideways the step never starts: the balance law's run, to the bit.
     a = balance_push("fuzzy_pd", impulse=0.45)
     b = balance_push("fuzzy_pd", impulse=0.45, recovery_step=True)
@@ -242,6 +244,9 @@ def test_a_recovery_step_stands_forward_and_backward_pushes_that_fell_held_joint
         balance_push("off", impulse=0.3, direction="up")
     with pytest.raises(ValueError, match="step"):
         balance_push_limit("off", step=0.0)
+    # A tolerance no bisection can reach is refused, not run for ever.
+    with pytest.raises(ValueError, match="tol"):
+        balance_push_limit("off", tol=1e-17)
 
 
 def test_cli_push_with_the_recovery_step(tmp_path, capsys):

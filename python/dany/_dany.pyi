@@ -1886,8 +1886,8 @@ def balance_push(
     servo_delay: float = 0.0,
     log: bool = False,
 ) -> dict[str, Any]:
-    """A 50 ms push on the torso (at its centre of mass) while standing, sideways by
-    default.
+    """A push on the torso (at its centre of mass) while standing: 50 ms by default,
+    sideways by default.
 
     Parameters
     ----------
@@ -2051,6 +2051,7 @@ def balance_push_ramp(
         impulse given by then, rate grown^2 / 2) (and ``log``); ``dany.balance`` returns
         it as a ``dany.results.PushRampResult``.
     """
+
 def balance_push_limit(
     law: str,
     *,
@@ -2094,7 +2095,8 @@ def balance_push_limit(
     duration : float
         Push duration in [s].
     low, high, step, tol : float
-        The scan's bounds and step, and the bisection's tolerance, in [N s].
+        The scan's bounds and step, and the bisection's tolerance, in [N s]: high > low,
+        step >= (high - low) / 1000, tol >= 1e-6 (high - low).
     gu, ge, gr : float, optional
         Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
         [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).
@@ -2141,6 +2143,7 @@ def balance_push_limit(
         same over the robot's mass), ``survived_low``, ``fell_high``, ``runs``;
         ``dany.balance`` returns it as a ``dany.results.LimitResult``.
     """
+
 def balance_limit(
     law: str,
     what: str,

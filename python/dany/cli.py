@@ -218,13 +218,17 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     from dany._dany import balance_limit, balance_push, balance_push_limit, balance_tilt
 
     laws = ["off", "fuzzy_pd", "pid"] if args.law == "all" else [args.law]
-    if args.axis != "x" and (args.find_limits or args.push_ns is not None):
+    if args.axis != "x" and (args.find_limits or args.push_ns is not None or args.push_limit):
         raise ValueError(
             "--axis y applies to the tilting-floor run only: --find-limits searches the "
-            "frontal (x) tilt and --push pushes sideways"
+            "frontal (x) tilt, and --push and --push-limit push on a flat floor"
         )
     if args.push_limit and (args.find_limits or args.push_ns is not None):
         raise ValueError("--push-limit, --push and --find-limits are three runs: give one of them")
+    if args.gif and (args.push_limit or args.find_limits):
+        raise ValueError("--gif animates one run: the tilting floor or --push, not --push-limit or --find-limits")
+    if args.push_direction == "all" and args.push_ns is not None:
+        raise ValueError("--push pushes one way: give --push-direction left, right, forward or backward")
     common = _balance_common(args)
     rows: dict[str, Any] = {}
     if args.push_limit:
@@ -304,7 +308,7 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
     plots = []
     for law in laws:
         if args.push_ns is not None:
-            direction = args.push_direction if args.push_direction != "all" else "left"
+            direction = args.push_direction or "left"
             stepping = " with the recovery step" if args.recovery_step else ""
             if not args.json:
                 print(
@@ -332,7 +336,7 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
                 hold=args.hold,
                 settle=args.settle,
                 axis=args.axis,
-                log=not args.no_plot,
+                log=not args.no_plot or args.gif,
                 **common,
             )
             title = f"{law}: floor tilting to +-{args.tilt_deg:g} deg"
@@ -355,12 +359,11 @@ def _balance(args: argparse.Namespace) -> dict[str, Any]:
                 print(f"writing {gif} ...", file=sys.stderr, flush=True)
             animate_run(log, path=str(gif), figure=False)
             plots.append(str(gif))
-        if row.get("step") is None:
-            row.pop("step", None)
-        else:
-            step = row.pop("step")
-            row["step_length_mm"] = 1e3 * step["length"]
-            row["step_lift_off_s"] = step["lift_off"]
+        step = row.pop("step", None)
+        if args.recovery_step:
+            # The same keys for every law (a table's columns), None without a step.
+            row["step_length_mm"] = None if step is None else 1e3 * step["length"]
+            row["step_lift_off_s"] = None if step is None else step["lift_off"]
         rows[law] = row
     if len(rows) == 1:
         summary = next(iter(rows.values()))
@@ -374,7 +377,9 @@ def _push_limit(args: argparse.Namespace, laws: list[str], common: dict[str, Any
     """The ramped-force push protocol per law and direction; one figure of them all."""
     from dany.balance import balance_push_ramp
 
-    directions = ["left", "right", "forward", "backward"] if args.push_direction == "all" else [args.push_direction]
+    directions = (
+        ["left", "right", "forward", "backward"] if args.push_direction in (None, "all") else [args.push_direction]
+    )
     rows: dict[str, Any] = {}
     runs = []
     for law in laws:
@@ -390,6 +395,7 @@ def _push_limit(args: argparse.Namespace, laws: list[str], common: dict[str, Any
                 direction=direction,
                 rate=args.push_rate,
                 max_time=args.push_max_time,
+                recovery_step=args.recovery_step,
                 log=not args.no_plot,
                 **common,
             )
@@ -413,7 +419,10 @@ def _push_limit(args: argparse.Namespace, laws: list[str], common: dict[str, Any
         out = pathlib.Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         path = out / "balance_push_limit.png"
-        fig = plot_push_ramp(runs, title=f"force on the pelvis grown at {args.push_rate:g} N/s until the fall")
+        stepping = ", with the recovery step" if args.recovery_step else ""
+        fig = plot_push_ramp(
+            runs, title=f"force on the pelvis grown at {args.push_rate:g} N/s until the fall{stepping}"
+        )
         fig.savefig(path, dpi=110)
         plt.close(fig)
         if not args.json:
@@ -1163,14 +1172,15 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument(
         "--push-direction",
         choices=["all", "left", "right", "forward", "backward"],
-        default="all",
-        help="direction of --push [default left] and of the --push-limit force [default all four] (left: +y)",
+        default=None,
+        help="direction of --push [default left] and of the --push-limit force [default all four] (left: +y, "
+        "forward: +x)",
     )
     b.add_argument(
         "--push-max-time",
         type=_float_in(0.01, 1e4, "[s]"),
         default=20.0,
-        help="--push-limit: longest time the force grows in [s] (0.01 to 10000) [default 20]",
+        help="--push-limit: longest time the force grows in [s] (0.01 to 10000, exclusive) [default 20]",
     )
     b.add_argument("--seed", type=_SEED, default=0, help="seed of the sensor noise [-] (0 to 2^64 - 1) [default 0]")
     b.add_argument("--out", default="dany-out", help="folder for the plots balance_<law>.png [default dany-out]")

@@ -257,6 +257,8 @@ def plot_push_ramp(results: Sequence[Mapping[str, Any]], fig: Any = None, *, tit
         dx, dy = r["direction"]
         t = np.asarray(log["time"])
         on = t >= r["settle"]
+        if not on.any():
+            continue  # fallen before the force started: nothing to draw
         force = r["rate"] * (t[on] - r["settle"])
         rows = np.flatnonzero(on)
         zmp = dx * np.asarray(log["zmp_x"])[on] + dy * np.asarray(log["zmp_y"])[on]

@@ -306,8 +306,8 @@ fn balance_tilt<'py>(
     Ok(d)
 }
 
-/// A 50 ms push on the torso (at its centre of mass) while standing, sideways by
-/// default.
+/// A push on the torso (at its centre of mass) while standing: 50 ms by default,
+/// sideways by default.
 ///
 /// Parameters
 /// ----------
@@ -499,7 +499,8 @@ impl PushDirection {
 /// duration : float
 ///     Push duration in [s].
 /// low, high, step, tol : float
-///     The scan's bounds and step, and the bisection's tolerance, in [N s].
+///     The scan's bounds and step, and the bisection's tolerance, in [N s]: high > low,
+///     step >= (high - low) / 1000, tol >= 1e-6 (high - low).
 /// gu, ge, gr : float, optional
 ///     Fuzzy PD gains: Gu [rad] per tick (given, inc = Gu / 12), Ge in [1/m], Gr in
 ///     [s/m]; default from ``[balance.fuzzy_pd]`` (0.003, 50, 0.5; see ``dany config``).

@@ -4,7 +4,7 @@
 
 use dany_sim::SimConfig;
 use dany_sim::balance::{BalanceSpec, PushScenario, run_push_along};
-use dany_sim::recovery::{RecoveryPhase, RecoveryStepParams};
+use dany_sim::recovery::RecoveryStepParams;
 
 const WITH_STEP: BalanceSpec = BalanceSpec {
     recovery: Some(RecoveryStepParams::DANY_WALKER),
@@ -108,9 +108,10 @@ fn the_estimated_centre_of_mass_follows_the_simulator_through_the_step() {
     let (mut worst, mut sum, mut n) = (0.0f64, 0.0, 0);
     let mut phases = Vec::new();
     for _ in 0..150 {
+        // The tick's estimate is made from the state at its start.
+        let truth = nalgebra::Vector3::from(sim.com());
         sim.run(tick, &mut c, None).unwrap();
         let step = c.recovery_step().unwrap();
-        let truth = nalgebra::Vector3::from(sim.com());
         let e = (step.estimate().com - truth).xy().norm();
         worst = worst.max(e);
         sum += e * e;
@@ -123,7 +124,6 @@ fn the_estimated_centre_of_mass_follows_the_simulator_through_the_step() {
     eprintln!("worst {worst:.4} m, RMS {rms:.4} m");
     assert!(phases.len() >= 3, "standing, swing and settle: {phases:?}");
     assert!(worst < 0.012 && rms < 0.006, "worst {worst} m, RMS {rms} m");
-    let _ = RecoveryPhase::Settled;
 }
 
 #[test]

@@ -258,13 +258,8 @@ fn a_recovery_step_tick_allocates_nothing() {
     let mut n = 0;
     let mut phases = 0;
     let mut last = RecoveryPhase::Standing;
-    for k in 0..170 {
-        let in_tick = common::allocations_in(|| sim.control_tick(&mut c, &mut scratch).unwrap());
-        // The first tick finds the feet (no allocation either, but the counter starts
-        // with the controller's first use).
-        if k > 0 {
-            n += in_tick;
-        }
+    for _ in 0..170 {
+        n += common::allocations_in(|| sim.control_tick(&mut c, &mut scratch).unwrap());
         let phase = c.recovery_step().unwrap().phase();
         if std::mem::discriminant(&phase) != std::mem::discriminant(&last) {
             phases += 1;

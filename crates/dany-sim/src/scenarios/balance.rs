@@ -1048,6 +1048,15 @@ pub fn ramp_push_until_fall(
     let mut c = spec.build(&sim)?;
     let settle = RAMP_PUSH_SETTLE;
     sim.run(settle, &mut c, None)?;
+    if sim.fallen() {
+        // Fallen before the force started (a robot too weak to stand): no force needed.
+        let found = RampPush {
+            force_at_fall: Some(0.0),
+            grown: 0.0,
+            impulse: 0.0,
+        };
+        return Ok((found, sim));
+    }
     let tick = sim.config().control_period;
     let ticks = (max_time / tick).round() as usize;
     for k in 0..ticks {
@@ -1197,13 +1206,6 @@ pub fn bisect_limit(
     mut survives: impl FnMut(f64) -> Result<bool>,
 ) -> Result<Limit> {
     check_search(low, high, tol)?;
-    if tol < 1e-6 * (high - low) {
-        return Err(dany_core::Error::Invalid {
-            parameter: "tol",
-            message: "must be at least 1e-6 of high - low (at most 22 runs)",
-        }
-        .into());
-    }
     let runs = 2;
     if survives(high)? {
         return Ok(Limit::survived_high(high, 1));
@@ -1214,7 +1216,8 @@ pub fn bisect_limit(
     bisect_between(low, high, tol, runs, survives)
 }
 
-/// Checks a search's bounds and tolerance: finite, `high` > `low`, `tol` > 0.
+/// Checks a search's bounds and tolerance: finite, `high` > `low`, `tol` > 0 and at least
+/// 1e-6 of `high` − `low` (so that a bisection ends: at most 22 halvings).
 fn check_search(low: f64, high: f64, tol: f64) -> Result<()> {
     dany_core::error::finite("low", low)?;
     dany_core::error::finite("high", high)?;
@@ -1223,6 +1226,13 @@ fn check_search(low: f64, high: f64, tol: f64) -> Result<()> {
         return Err(dany_core::Error::Invalid {
             parameter: "low, high",
             message: "high must exceed low",
+        }
+        .into());
+    }
+    if tol < 1e-6 * (high - low) {
+        return Err(dany_core::Error::Invalid {
+            parameter: "tol",
+            message: "must be at least 1e-6 of high - low (at most 22 runs)",
         }
         .into());
     }

@@ -19,14 +19,16 @@
 //! target beyond the leg's reach is pulled back toward the hip.
 //!
 //! **Touch-down.** At the end of the swing, or earlier when the swing foot's sensors carry
-//! [`RecoveryStepParams::touchdown_load`] after half of it. The feet's new places are
-//! taken from the kinematics then.
+//! [`RecoveryStepParams::touchdown_load`] after [`RecoveryStepParams::touchdown_after`] of
+//! it. The feet's new places are taken from the kinematics then.
 //!
 //! **Settle.** Over [`RecoveryStepParams::settle_time`] the pelvis moves from where it
-//! landed (turned as the IMU says) to upright over the middle of the two feet at
+//! landed (turned as the IMU says) to upright over the capture point of the touch-down
+//! (kept between the two feet; halfway across them sideways) at
 //! [`RecoveryStepParams::settle_height`], and each foot from how it landed (a stance foot
 //! tipped on its toe) to flat, turned down about the edge it stands on (leg inverse
-//! kinematics); then the pose is held.
+//! kinematics); then the pose is held, and the balance law does not resume (a second push
+//! meets held joints).
 //!
 //! Measured on the default robot (50 ms pushes on the pelvis, standing, held joints
 //! otherwise): see `BENCHMARKS.md` ("The recovery step"). It acts in the sagittal plane
@@ -35,7 +37,7 @@
 
 use dany_core::kinematics::{
     BipedMassModel, LegAngles, LegGeometry, Side, capture_point, com_from_stance,
-    com_velocity_from_stance, natural_frequency, orientation,
+    com_velocity_from_stance, natural_frequency, orientation, rot_x, rot_y,
 };
 use nalgebra::{Vector2, Vector3};
 
@@ -58,17 +60,17 @@ pub struct RecoveryStepParams {
     /// How far the capture point must be beyond the heel or toe line to step \[m\], in
     /// \[−0.05, 0.05\].
     pub trigger_margin: f64,
-    /// Load on the swing foot's sensors taken as its touch-down after half the swing
-    /// \[N\], > 0.
+    /// Load on the swing foot's sensors taken as its touch-down \[N\], > 0; also the load
+    /// above which a foot counts as standing for the heel and toe lines of the trigger.
     pub touchdown_load: f64,
     /// Share of the swing after which a load on the swing foot counts as its touch-down
-    /// \[-\], in \[0, 1\] (before it, a foot that drags is still swinging).
+    /// \[-\], in (0, 1\] (before it, a foot that drags is still swinging).
     pub touchdown_after: f64,
     /// Time to move the pelvis upright over the feet after the touch-down \[s\], in
     /// \[0.05, 10\].
     pub settle_time: f64,
-    /// Height of the pelvis origin above the floor after the settle \[m\] (> 0; it must
-    /// let both legs reach their feet).
+    /// Height of the pelvis origin above the floor after the settle \[m\] (> 0; where the
+    /// legs cannot reach their feet from it, they straighten toward them).
     pub settle_height: f64,
     /// How far beyond the predicted capture point the swing foot's sole point is aimed
     /// \[m\], in \[0, 0.1\] (the capture point then lands between the feet).
@@ -81,7 +83,7 @@ pub struct RecoveryStepParams {
 impl RecoveryStepParams {
     /// The settings measured on the default robot: a 0.12 s swing (its servos turn at most
     /// 6 rad/s), 30 mm lift, 10 mm sink, 0.1 rad stance crouch, a step as soon as the
-    /// capture point leaves the feet and onto it (no overshoot), at most 0.15 m, a 1 N
+    /// capture point leaves the feet and 10 mm beyond it, at most 0.15 m, a 1 N
     /// touch-down after half the swing, a 0.8 s settle to a 0.20 m pelvis (a scan of
     /// these around their values: `BENCHMARKS.md`, "The recovery step").
     pub const DANY_WALKER: Self = Self {
@@ -94,7 +96,7 @@ impl RecoveryStepParams {
         touchdown_after: 0.5,
         settle_time: 0.8,
         settle_height: 0.20,
-        overshoot: 0.0,
+        overshoot: 0.01,
         max_step: 0.15,
     };
 
@@ -119,7 +121,7 @@ impl RecoveryStepParams {
         in_range(
             "touchdown_after",
             self.touchdown_after,
-            Interval::closed(0.0, 1.0),
+            Interval::open_closed(0.0, 1.0),
         )?;
         in_range(
             "settle_time",
@@ -224,6 +226,8 @@ pub struct RecoveryStep {
     phase: RecoveryPhase,
     /// The swing's start place of the stepping foot \[m\].
     swing_from: Vector3<f64>,
+    /// Whether the capture point left the feet over the toes (else over the heels).
+    over_toes: bool,
     /// The state at the touch-down, where the settle starts.
     landed: Touchdown,
     taken: Option<StepTaken>,
@@ -238,6 +242,12 @@ fn leg(v: &[f64], idx: &[usize; 5]) -> LegAngles {
 /// A stance foot pitched by more than this from the floor \[rad\] is taken to turn about
 /// its toe or heel line.
 const TIPPED: f64 = 0.02;
+
+/// The pitch \[rad\] of a frame turned by `r` (its x axis's angle below the horizontal,
+/// positive toe down), whatever its yaw.
+fn pitch_of(r: &nalgebra::Matrix3<f64>) -> f64 {
+    dany_core::math::atan2(-r[(2, 0)], dany_core::math::hypot(r[(0, 0)], r[(1, 0)]))
+}
 
 /// The index of `side`'s foot, leg and load (0 left, 1 right).
 fn index(side: Side) -> usize {
@@ -293,6 +303,7 @@ impl RecoveryStep {
             feet: None,
             phase: RecoveryPhase::Standing,
             swing_from: Vector3::zeros(),
+            over_toes: true,
             landed: Touchdown::default(),
             taken: None,
             estimate: RecoveryEstimate {
@@ -380,7 +391,7 @@ impl RecoveryStep {
             Side::Right => g.fk(stance, &r),
         };
         let foot_rot = rot * stance_pose.rotation;
-        let foot_pitch = dany_core::math::atan2(-foot_rot[(2, 0)], foot_rot[(0, 0)]);
+        let foot_pitch = pitch_of(&foot_rot);
         let sole = if foot_pitch.abs() > TIPPED {
             let [heel, toe] = self.edges[si];
             let edge = Vector3::new(if foot_pitch > 0.0 { toe } else { heel }, 0.0, 0.0);
@@ -421,6 +432,7 @@ impl RecoveryStep {
         {
             let side = stance.other();
             self.swing_from = feet[index(side)];
+            self.over_toes = xi.x > heel_toe[1] + p.trigger_margin;
             self.phase = RecoveryPhase::Swing { side, start: t };
         }
         match self.phase {
@@ -428,7 +440,7 @@ impl RecoveryStep {
             RecoveryPhase::Swing { side, start } => {
                 let s = ((t + input.period - start) / p.swing_time).min(1.0);
                 // Where the capture point will be at the touch-down, the ZMP at the edge.
-                let edge = if vel.x >= 0.0 {
+                let edge = if self.over_toes {
                     heel_toe[1]
                 } else {
                     heel_toe[0]
@@ -440,7 +452,7 @@ impl RecoveryStep {
                 } else {
                     xi.x
                 };
-                let ahead = if vel.x >= 0.0 { 1.0 } else { -1.0 };
+                let ahead = if self.over_toes { 1.0 } else { -1.0 };
                 let step =
                     (predicted + ahead * p.overshoot - from.x).clamp(-p.max_step, p.max_step);
                 let x = from.x + step * smooth(s);
@@ -448,9 +460,8 @@ impl RecoveryStep {
                     - p.sink * s;
                 let world = Vector3::new(x, from.y, z);
                 let local = rot.transpose() * (world - pelvis);
-                let mut a = self.reach(side, &local)?;
-                a[3] -= imu.pitch;
-                a[4] -= imu.roll;
+                // The sole flat on the floor: turned back by the torso's pitch and roll.
+                let a = self.posed(side, &local, -imu.pitch, -imu.roll)?;
                 self.write(side, &a, targets);
                 // The stance knee bends to lengthen the reach.
                 let c = p.stance_crouch * s;
@@ -468,7 +479,7 @@ impl RecoveryStep {
                             Side::Right => g.fk(foot, &r),
                         };
                         let turn = rot * pose.rotation;
-                        let pitch = dany_core::math::atan2(-turn[(2, 0)], turn[(0, 0)]);
+                        let pitch = pitch_of(&turn);
                         let sole = pelvis + rot * pose.position;
                         let [heel, toe] = self.edges[index(foot)];
                         let edge = Vector3::new(if pitch > 0.0 { toe } else { heel }, 0.0, 0.0);
@@ -509,9 +520,7 @@ impl RecoveryStep {
                     let f = d.feet[index(side)];
                     let sole = f.sole + (f.flat - f.sole) * e;
                     let local = turn.transpose() * (sole - at);
-                    let mut a = self.reach(side, &local)?;
-                    a[3] += f.pitch * (1.0 - e) - pitch;
-                    a[4] -= roll;
+                    let a = self.posed(side, &local, f.pitch * (1.0 - e) - pitch, -roll)?;
                     self.write(side, &a, targets);
                 }
                 if s >= 1.0 {
@@ -521,6 +530,19 @@ impl RecoveryStep {
             }
             RecoveryPhase::Settled => Ok(true),
         }
+    }
+
+    /// The leg's angles \[rad\] for the sole point at `local` (pelvis frame) with the sole
+    /// turned from flat (in the pelvis frame) by `pitch` then `roll` \[rad\] about its
+    /// ankle: the ankle point is where that turned sole puts it, reached by
+    /// [`Self::reach`], and the ankle joints add the turn (to first order in the hip roll).
+    fn posed(&self, side: Side, local: &Vector3<f64>, pitch: f64, roll: f64) -> Result<LegAngles> {
+        let up = Vector3::new(0.0, 0.0, self.geometry.ankle_height);
+        let turned = rot_y(pitch) * rot_x(roll);
+        let mut a = self.reach(side, &(local + turned * up - up))?;
+        a[3] += pitch;
+        a[4] += roll;
+        Ok(a)
     }
 
     /// The leg's inverse kinematics for the sole at `local` (pelvis frame), the target
