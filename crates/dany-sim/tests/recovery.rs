@@ -176,3 +176,37 @@ fn bad_settings_are_named() {
         assert!(e.to_string().contains(name), "{name}: {e}");
     }
 }
+
+/// After a step has settled, its pose is the standing pose: the law resumes around it
+/// and the capture point is watched again. The split stance then stands a backward push
+/// of 0.6 N·s without a step (held joints in the home stance: 0.38), and a second forward
+/// push starts a second step (which falls: the rear foot has to swing past the stance
+/// foot, farther than a 0.12 s swing reaches).
+#[test]
+fn after_the_step_the_robot_stands_again_on_its_new_stance() {
+    let run = |second: f64| {
+        let mut sim = dany_sim::Simulation::dany_walker(SimConfig::default()).unwrap();
+        for (start, fx) in [(0.5, 0.56), (2.5, second)] {
+            let p = dany_sim::Push::on_root_com(sim.robot(), [fx / 0.05, 0.0, 0.0], start, 0.05);
+            sim.add_push(p).unwrap();
+        }
+        let spec = BalanceSpec {
+            recovery: Some(RecoveryStepParams::DANY_WALKER),
+            ..BalanceSpec::FUZZY
+        };
+        let mut c = spec.build(&sim).unwrap();
+        sim.run(4.5, &mut c, None).unwrap();
+        let step = c.recovery_step().unwrap();
+        (
+            sim.fallen(),
+            step.steps(),
+            step.step_taken().unwrap(),
+            step.phase(),
+        )
+    };
+    let (fell, steps, last, phase) = run(-0.6);
+    assert!(!fell && steps == 1 && last.lift_off < 0.6, "{last:?}");
+    assert_eq!(phase, dany_sim::recovery::RecoveryPhase::Standing);
+    let (_, _, last, _) = run(0.56);
+    assert!(last.lift_off > 2.5, "no second step: {last:?}");
+}

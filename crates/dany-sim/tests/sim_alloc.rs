@@ -271,10 +271,11 @@ fn a_recovery_step_tick_allocates_nothing() {
     }
     assert!(!sim.fallen());
     assert_eq!(
-        last,
-        RecoveryPhase::Settled,
+        c.recovery_step().unwrap().steps(),
+        1,
         "the step should have run through"
     );
-    assert_eq!(phases, 3, "swing, settle, settled");
+    assert_eq!(last, RecoveryPhase::Standing);
+    assert_eq!(phases, 3, "swing, settle, standing again");
     assert_eq!(n, 0, "{n} allocations in the controller ticks");
 }

@@ -585,7 +585,19 @@ impl Controller for BalanceController {
             self.apply(targets);
         }
         if let Some(r) = &mut self.recovery {
+            let steps = r.steps();
             r.tick(input, targets)?;
+            if r.steps() > steps {
+                // A step has settled: the law starts over around the new stance.
+                self.home.copy_from_slice(r.home());
+                match &mut self.state {
+                    LawState::Off => {}
+                    LawState::Fuzzy(c) => c.reset(),
+                    LawState::Pid(c) => c.reset(),
+                }
+                self.phi = 0.0;
+                self.phi_law = 0.0;
+            }
         }
         Ok(())
     }

@@ -8,8 +8,8 @@
 //! the capture point is ξ = ĉ + ċ/ω with ω = √(g/ĉ_z), and the feet's places in the world
 //! are where they stood when the controller started (flat floor, no slip assumed).
 //!
-//! **When.** Standing, every tick: a step starts when ξ_x leaves the loaded feet's
-//! heel-to-toe interval by more than [`RecoveryStepParams::trigger_margin`].
+//! **When.** Standing, every tick: a step starts when ξ_x leaves the feet's heel-to-toe
+//! interval by more than [`RecoveryStepParams::trigger_margin`].
 //!
 //! **Where.** While the centre of pressure sits at the support's edge e, the capture point
 //! runs away as ξ(t) − e = (ξ(0) − e)·e^{ωt}. The swing foot (the less loaded one) is sent,
@@ -27,8 +27,8 @@
 //! (kept between the two feet; halfway across them sideways) at
 //! [`RecoveryStepParams::settle_height`], and each foot from how it landed (a stance foot
 //! tipped on its toe) to flat, turned down about the edge it stands on (leg inverse
-//! kinematics); then the pose is held, and the balance law does not resume (a second push
-//! meets held joints).
+//! kinematics). That pose is then the standing pose: the balance law resumes around it and
+//! the capture point is watched again, so that a second push gets a second step.
 //!
 //! Measured on the default robot (50 ms pushes on the pelvis, standing, held joints
 //! otherwise): see `BENCHMARKS.md` ("The recovery step"). It acts in the sagittal plane
@@ -60,8 +60,7 @@ pub struct RecoveryStepParams {
     /// How far the capture point must be beyond the heel or toe line to step \[m\], in
     /// \[−0.05, 0.05\].
     pub trigger_margin: f64,
-    /// Load on the swing foot's sensors taken as its touch-down \[N\], > 0; also the load
-    /// above which a foot counts as standing for the heel and toe lines of the trigger.
+    /// Load on the swing foot's sensors taken as its touch-down \[N\], > 0.
     pub touchdown_load: f64,
     /// Share of the swing after which a load on the swing foot counts as its touch-down
     /// \[-\], in (0, 1\] (before it, a foot that drags is still swinging).
@@ -153,13 +152,12 @@ pub enum RecoveryPhase {
         /// When the swing started \[s\].
         start: f64,
     },
-    /// Settling over the new stance since `start` \[s\] (the touch-down).
+    /// Settling over the new stance since `start` \[s\] (the touch-down); standing again
+    /// at its end.
     Settle {
         /// When the foot touched down \[s\].
         start: f64,
     },
-    /// Settled: the final pose is held.
-    Settled,
 }
 
 /// A foot at the touch-down: its sole point (world) \[m\], its pitch from the floor
@@ -204,7 +202,8 @@ pub struct RecoveryEstimate {
     pub com_velocity: Vector3<f64>,
     /// The capture point (x, y) \[m\].
     pub capture_point: Vector2<f64>,
-    /// The loaded feet's heel and toe lines (x) \[m\]; NaN without load.
+    /// The heel and toe lines (x) of the feet on the floor \[m\]: both standing, the
+    /// stance foot during a swing.
     pub heel_toe: [f64; 2],
 }
 
@@ -231,6 +230,8 @@ pub struct RecoveryStep {
     /// The state at the touch-down, where the settle starts.
     landed: Touchdown,
     taken: Option<StepTaken>,
+    /// Steps completed (touched down and settled).
+    steps: usize,
     estimate: RecoveryEstimate,
 }
 
@@ -306,6 +307,7 @@ impl RecoveryStep {
             over_toes: true,
             landed: Touchdown::default(),
             taken: None,
+            steps: 0,
             estimate: RecoveryEstimate {
                 com: Vector3::zeros(),
                 com_velocity: Vector3::zeros(),
@@ -325,9 +327,19 @@ impl RecoveryStep {
         self.phase
     }
 
-    /// The step, once it has touched down (None before, or without a step).
+    /// The last step, once it has touched down (None before, or without a step).
     pub fn step_taken(&self) -> Option<StepTaken> {
         self.taken
+    }
+
+    /// Steps completed: touched down and settled.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The standing pose \[rad\]: the one given, then the last settle's.
+    pub fn home(&self) -> &[f64] {
+        &self.home
     }
 
     /// The last tick's estimate.
@@ -340,6 +352,7 @@ impl RecoveryStep {
         self.feet = None;
         self.phase = RecoveryPhase::Standing;
         self.taken = None;
+        self.steps = 0;
     }
 
     /// Each foot's load from the sensors \[N\].
@@ -404,19 +417,22 @@ impl RecoveryStep {
             com_velocity_from_stance(&g, &self.mass, stance, (&l, &r), (&dl, &dr), &rot, &gyro);
         let omega = natural_frequency(com.z.max(1e-3))?;
         let xi = capture_point(com.xy(), vel.xy(), omega);
-        // The loaded feet's heel and toe lines.
+        // The heel and toe lines of the feet on the floor: both standing (a foot that
+        // rocks off its load for a moment still bounds the support), the stance foot
+        // while the other swings.
+        let on_floor = |foot: usize| match self.phase {
+            RecoveryPhase::Swing { side, .. } => foot != index(side),
+            _ => true,
+        };
         let mut heel_toe = [f64::INFINITY, f64::NEG_INFINITY];
-        for (k, pt) in input.sensor_points.iter().enumerate() {
-            let Some(&foot) = self.foot_of_sensor.get(k) else {
-                continue;
-            };
-            if foot < 2 && load[foot] > p.touchdown_load {
-                let x = feet[foot].x + pt[0];
-                heel_toe = [heel_toe[0].min(x), heel_toe[1].max(x)];
+        for foot in 0..2 {
+            if on_floor(foot) {
+                let [heel, toe] = self.edges[foot];
+                heel_toe = [
+                    heel_toe[0].min(feet[foot].x + heel),
+                    heel_toe[1].max(feet[foot].x + toe),
+                ];
             }
-        }
-        if !heel_toe[0].is_finite() {
-            heel_toe = [f64::NAN; 2];
         }
         self.estimate = RecoveryEstimate {
             com,
@@ -524,11 +540,15 @@ impl RecoveryStep {
                     self.write(side, &a, targets);
                 }
                 if s >= 1.0 {
-                    self.phase = RecoveryPhase::Settled;
+                    // Standing again on the new stance: its pose is the new home, and the
+                    // capture point is watched from the next tick on.
+                    let n = self.home.len();
+                    self.home.copy_from_slice(&targets[..n]);
+                    self.steps += 1;
+                    self.phase = RecoveryPhase::Standing;
                 }
                 Ok(true)
             }
-            RecoveryPhase::Settled => Ok(true),
         }
     }
 
