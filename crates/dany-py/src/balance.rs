@@ -471,15 +471,7 @@ impl PushDirection {
     fn vector(&self) -> PyResult<[f64; 2]> {
         match self {
             Self::Vector(v) => Ok(*v),
-            Self::Named(name) => match name.as_str() {
-                "left" => Ok([0.0, 1.0]),
-                "right" => Ok([0.0, -1.0]),
-                "forward" => Ok([1.0, 0.0]),
-                "backward" => Ok([-1.0, 0.0]),
-                other => Err(DanyError::new_err(format!(
-                    "direction = `{other}` is unknown; known: left, right, forward, backward, or a unit vector (x, y)"
-                ))),
-            },
+            Self::Named(name) => Ok(dany_sim::walk::PushDirection::named(name).py()?.unit()),
         }
     }
 }

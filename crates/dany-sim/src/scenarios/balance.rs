@@ -538,6 +538,17 @@ impl BalanceController {
         self.joints
     }
 
+    /// Clears the law's state and the correction φ (a new start).
+    fn restart_law(&mut self) {
+        match &mut self.state {
+            LawState::Off => {}
+            LawState::Fuzzy(c) => c.reset(),
+            LawState::Pid(c) => c.reset(),
+        }
+        self.phi = 0.0;
+        self.phi_law = 0.0;
+    }
+
     /// Writes the correction into `targets`: the parallelogram φ on the roll joints, or,
     /// keeping the torso vertical, the legs' pose for the floor and the pelvis shift φ.
     pub fn apply(&self, targets: &mut [f64]) {
@@ -555,13 +566,7 @@ impl BalanceController {
 
 impl Controller for BalanceController {
     fn reset(&mut self) {
-        match &mut self.state {
-            LawState::Off => {}
-            LawState::Fuzzy(c) => c.reset(),
-            LawState::Pid(c) => c.reset(),
-        }
-        self.phi = 0.0;
-        self.phi_law = 0.0;
+        self.restart_law();
         if let Some(p) = &mut self.posture {
             p.floor_roll = None;
         }
@@ -590,13 +595,7 @@ impl Controller for BalanceController {
             if r.steps() > steps {
                 // A step has settled: the law starts over around the new stance.
                 self.home.copy_from_slice(r.home());
-                match &mut self.state {
-                    LawState::Off => {}
-                    LawState::Fuzzy(c) => c.reset(),
-                    LawState::Pid(c) => c.reset(),
-                }
-                self.phi = 0.0;
-                self.phi_law = 0.0;
+                self.restart_law();
             }
         }
         Ok(())

@@ -258,11 +258,6 @@ fn index(side: Side) -> usize {
     }
 }
 
-/// Smooth step 3s² − 2s³ of s in \[0, 1\].
-fn smooth(s: f64) -> f64 {
-    s * s * (3.0 - 2.0 * s)
-}
-
 impl RecoveryStep {
     /// A recovery step for a robot whose legs are `geometry` with the point masses
     /// `mass`, its legs' joints at `legs` (left, right; order of [`LegAngles`]) in the
@@ -471,7 +466,7 @@ impl RecoveryStep {
                 let ahead = if self.over_toes { 1.0 } else { -1.0 };
                 let step =
                     (predicted + ahead * p.overshoot - from.x).clamp(-p.max_step, p.max_step);
-                let x = from.x + step * smooth(s);
+                let x = from.x + step * crate::walk::smoothstep(s);
                 let z = from.z + p.clearance * dany_core::math::sin(core::f64::consts::PI * s)
                     - p.sink * s;
                 let world = Vector3::new(x, from.y, z);
@@ -523,7 +518,7 @@ impl RecoveryStep {
             }
             RecoveryPhase::Settle { start } => {
                 let s = ((t + input.period - start) / p.settle_time).min(1.0);
-                let e = smooth(s);
+                let e = crate::walk::smoothstep(s);
                 let d = self.landed;
                 // Upright over the capture point of the touch-down, kept between the feet.
                 let (lo, hi) = (feet[0].x.min(feet[1].x), feet[0].x.max(feet[1].x));
