@@ -259,3 +259,27 @@ def test_cli_push_with_the_recovery_step(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["fell"]
     assert cli.main(["balance", "--recovery-step"]) == 2
     assert "--recovery-step acts on pushes" in capsys.readouterr().err
+
+
+def test_the_walking_step_adjustment_raises_the_inward_push_limit() -> None:
+    """The preview walk pushed inward at mid single support: the step adjustment stands
+    pushes that fell the walk alone (8 steps, the push in step 4; measured 0.26 -> 0.50
+    N s), and says it was on."""
+    from dany.walk import walk_push_limit
+
+    kw = dict(pattern="preview", steps=8, push_step=4, push_direction="right", low=0.2, high=0.6)
+    plain = walk_push_limit(**kw)
+    adjusted = walk_push_limit(recovery_step=True, **kw)
+    assert plain.survived < 0.3
+    assert adjusted.survived >= 1.5 * plain.survived
+    assert adjusted.recovery_step and not plain.recovery_step
+
+
+def test_cli_walk_push_limit_with_the_step_adjustment(capsys):
+    argv = ["walk", "--gait", "preview", "--push-limit", "--push-direction", "right", "--push-step", "4"]
+    cli.main([*argv, "--steps", "8", "--recovery-step", "--json"])
+    rows = json.loads(capsys.readouterr().out)
+    # The preview walk's own loop is off: its row is the default walk's.
+    assert rows["balance_off"]["recovery_step"] and rows["balance_off"]["survived"] >= 0.45
+    assert cli.main(["walk", "--recovery-step"]) == 2
+    assert "give it with --push-limit" in capsys.readouterr().err

@@ -1955,8 +1955,8 @@ def balance_push(
         ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``min_margin_mm``, ``inside_share``
         [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor``, ``step`` (None,
         or the recovery step taken: ``side``, ``lift_off`` [s], ``touch_down`` [s],
-        ``length`` [m] along x), ``impulse`` [N s] (and ``log``); ``dany.balance`` returns
-        it as a ``dany.results.BalanceResult``.
+        ``length`` [m] along x, ``lateral`` [m] along y), ``impulse`` [N s] (and
+        ``log``); ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
     """
 
 def balance_push_ramp(
@@ -2488,6 +2488,7 @@ def walk_push_limit(
     gu: float | None = None,
     ge: float | None = None,
     gr: float | None = None,
+    recovery_step: bool = False,
 ) -> dict[str, Any]:
     """The largest push below which every push is survived while walking: the first fall of
     a scan of the impulse every 0.02 N s from ``low``, bisected to ``tol``.
@@ -2546,6 +2547,11 @@ def walk_push_limit(
         Error gain of the walk's fuzzy PD in [1/m]; default from ``[walk.fuzzy_pd]``.
     gr : float, optional
         Rate gain of the walk's fuzzy PD in [s/m]; default from ``[walk.fuzzy_pd]``.
+    recovery_step : bool
+        Adjust the step to recover (``dany_sim::recovery``, the walking settings): in single
+        support, when the capture point predicted at the planned touch-down is beyond the
+        support the planned step makes, the swing foot lands where it needs to, the walk
+        stops and the robot settles on both feet. Default False.
 
     Returns
     -------
@@ -2553,7 +2559,7 @@ def walk_push_limit(
         ``survived`` and ``fell`` [N s], ``survived_delta_v`` and ``fell_delta_v`` (the
         impulses over the robot's mass, the velocity the push gives it) [m/s],
         ``survived_low``, ``fell_high``, ``runs``, ``push_time`` [s], ``balance``,
-        ``pattern``; ``dany.walk.walk_push_limit`` returns it as a
+        ``pattern``, ``recovery_step``; ``dany.walk.walk_push_limit`` returns it as a
         ``dany.results.WalkPushLimit`` (attribute access).
     """
 

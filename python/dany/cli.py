@@ -546,6 +546,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             "--push-limit walks the preview walk forward in 40 mm steps: it does not take --direction "
             "or --step-length-mm (--speed sets the step time)"
         )
+    if args.recovery_step and not args.push_limit:
+        raise ValueError("--recovery-step adjusts the step of a pushed walk: give it with --push-limit")
     if args.model is not None and (args.push_limit or args.choose):
         raise ValueError("--model walks one gait: it does not take --push-limit or --choose (the built-in robot)")
     # The settings file (or the defaults) under the flags given.
@@ -615,6 +617,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
                 law=args.law,
                 imu=args.imu,
                 gu=args.gu,
+                recovery_step=args.recovery_step,
             )
         return rows
     chosen: dict[str, Any] | None = None
@@ -1358,6 +1361,13 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="instead of walking, search the largest push survived [N s] (and the velocity it gives the robot, "
         "[m/s]) with the balance loop on and off, on either gait (--gait preview: the dynamic walk)",
+    )
+    w.add_argument(
+        "--recovery-step",
+        action="store_true",
+        help="with --push-limit: adjust the step to recover (when the capture point predicted at the planned "
+        "touch-down is beyond the support the planned step makes, the swing foot lands where it needs to, "
+        "the walk stops and the robot settles on both feet); measured on --gait preview",
     )
     w.add_argument(
         "--choose",

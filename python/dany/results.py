@@ -511,6 +511,8 @@ class WalkPushLimit(Result):
         Whether the torso IMU term was added.
     pattern : str
         The walk: "cubic" (the chapter's gait) or "preview" (the dynamic walk).
+    recovery_step : bool
+        Whether the step adjustment was on.
     """
 
     __slots__ = ()

@@ -156,6 +156,7 @@ fn report_dict<'py>(
             step.set_item("lift_off", s.lift_off)?;
             step.set_item("touch_down", s.touch_down)?;
             step.set_item("length", s.length)?;
+            step.set_item("lateral", s.lateral)?;
             d.set_item("step", step)?;
         }
     }
@@ -375,8 +376,8 @@ fn balance_tilt<'py>(
 ///     ``max_torso_tilt_deg``, ``zmp_error_rms_mm``, ``min_margin_mm``, ``inside_share``
 ///     [-], ``max_phi`` [rad], ``max_torque_nm``, ``real_time_factor``, ``step`` (None,
 ///     or the recovery step taken: ``side``, ``lift_off`` [s], ``touch_down`` [s],
-///     ``length`` [m] along x), ``impulse`` [N s] (and ``log``); ``dany.balance`` returns
-///     it as a ``dany.results.BalanceResult``.
+///     ``length`` [m] along x, ``lateral`` [m] along y), ``impulse`` [N s] (and
+///     ``log``); ``dany.balance`` returns it as a ``dany.results.BalanceResult``.
 #[pyfunction]
 #[pyo3(signature = (law, *, impulse, direction=PushDirection::Named("left".into()), recovery_step=false, duration=0.05, settle=0.5, after=2.0, gu=None, ge=None, gr=None, ki=None, phi_limit=None, gains=None, imu=true, keep_vertical=false, roll_gain=None, rate_gain=None, noise_n=0.0, dead=Vec::new(), seed=0, stiffness_scale=1.0, damping_scale=1.0, mass_scale=1.0, servo_delay=0.0, log=false))]
 #[pyo3(

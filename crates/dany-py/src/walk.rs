@@ -929,6 +929,11 @@ fn walk_choose<'py>(
 ///     Error gain of the walk's fuzzy PD in [1/m]; default from ``[walk.fuzzy_pd]``.
 /// gr : float, optional
 ///     Rate gain of the walk's fuzzy PD in [s/m]; default from ``[walk.fuzzy_pd]``.
+/// recovery_step : bool
+///     Adjust the step to recover (``dany_sim::recovery``, the walking settings): in single
+///     support, when the capture point predicted at the planned touch-down is beyond the
+///     support the planned step makes, the swing foot lands where it needs to, the walk
+///     stops and the robot settles on both feet. Default False.
 ///
 /// Returns
 /// -------
@@ -936,13 +941,13 @@ fn walk_choose<'py>(
 ///     ``survived`` and ``fell`` [N s], ``survived_delta_v`` and ``fell_delta_v`` (the
 ///     impulses over the robot's mass, the velocity the push gives it) [m/s],
 ///     ``survived_low``, ``fell_high``, ``runs``, ``push_time`` [s], ``balance``,
-///     ``pattern``; ``dany.walk.walk_push_limit`` returns it as a
+///     ``pattern``, ``recovery_step``; ``dany.walk.walk_push_limit`` returns it as a
 ///     ``dany.results.WalkPushLimit`` (attribute access).
 #[pyfunction]
 #[pyo3(signature = (*, steps=5, balance=None, push_step=2, push_time=None, push_direction="left",
     push_duration=0.05, low=0.0, high=1.5, tol=0.01, noise_std=0.0, dead_sensors=None,
     slope=0.0, slope_axis="x", seed=0, pattern="cubic", speed=None, law="fuzzy_pd", imu=false,
-    config=None, gu=None, ge=None, gr=None))]
+    config=None, gu=None, ge=None, gr=None, recovery_step=false))]
 #[allow(clippy::too_many_arguments)]
 fn walk_push_limit<'py>(
     py: Python<'py>,
@@ -968,6 +973,7 @@ fn walk_push_limit<'py>(
     gu: Option<f64>,
     ge: Option<f64>,
     gr: Option<f64>,
+    recovery_step: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let dist = WalkDisturbances {
         slope_axis,
@@ -1002,6 +1008,8 @@ fn walk_push_limit<'py>(
         (Some(steps as i64), None, speed, "forward"),
         balance,
     )?;
+    params.recovery =
+        recovery_step.then_some(dany_sim::recovery::RecoveryStepParams::DANY_WALKER_WALKING);
     let direction = PushDirection::named(push_direction).py()?;
     let mut push = WalkPush::at_mid_single_support(0.0, direction, push_step, &params).py()?;
     push.duration = push_duration;
@@ -1024,6 +1032,7 @@ fn walk_push_limit<'py>(
     d.set_item("balance", params.balance != BalanceLaw::Off)?;
     d.set_item("law", params.balance.name())?;
     d.set_item("imu", params.imu != ImuFeedback::OFF)?;
+    d.set_item("recovery_step", recovery_step)?;
     d.set_item("pattern", pattern)?;
     Ok(d)
 }

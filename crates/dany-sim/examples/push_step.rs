@@ -16,6 +16,8 @@
 
 use dany_sim::SimConfig;
 use dany_sim::balance::{BalanceSpec, PushScenario, run_push_along};
+#[path = "common/tuned.rs"]
+mod tuned;
 use dany_sim::recovery::RecoveryStepParams;
 
 fn main() -> dany_sim::Result<()> {
@@ -32,7 +34,7 @@ fn main() -> dany_sim::Result<()> {
     for (name, d) in [("forward", [1.0, 0.0]), ("backward", [-1.0, 0.0])] {
         for step in [false, true] {
             let spec = BalanceSpec {
-                recovery: step.then_some(tuned()),
+                recovery: step.then(|| tuned::tuned_from(RecoveryStepParams::DANY_WALKER)),
                 ..BalanceSpec::named(&law)?
             };
             let mut first_fall = None;
@@ -57,28 +59,4 @@ fn main() -> dany_sim::Result<()> {
         }
     }
     Ok(())
-}
-
-/// The default settings with the environment's overrides (see the module documentation).
-fn tuned() -> RecoveryStepParams {
-    let e = |n: &str, d: f64| {
-        std::env::var(n)
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(d)
-    };
-    let p = RecoveryStepParams::DANY_WALKER;
-    RecoveryStepParams {
-        swing_time: e("T", p.swing_time),
-        clearance: e("H", p.clearance),
-        sink: e("SINK", p.sink),
-        stance_crouch: e("CROUCH", p.stance_crouch),
-        trigger_margin: e("TRIG", p.trigger_margin),
-        settle_time: e("T2", p.settle_time),
-        settle_height: e("HZ", p.settle_height),
-        max_step: e("MAXSTEP", p.max_step),
-        overshoot: e("OVER", p.overshoot),
-        touchdown_after: e("TDA", p.touchdown_after),
-        ..p
-    }
 }

@@ -210,3 +210,81 @@ fn after_the_step_the_robot_stands_again_on_its_new_stance() {
     let (_, _, last, _) = run(0.56);
     assert!(last.lift_off > 2.5, "no second step: {last:?}");
 }
+
+/// The preview walk of 8 steps, pushed for 50 ms at mid single support of step 4 (the
+/// left foot stands) by `impulse` \[N·s\] toward `dir`, with or without the step
+/// adjustment: the report.
+fn walk_pushed(
+    impulse: f64,
+    dir: dany_sim::walk::PushDirection,
+    adjust: bool,
+) -> dany_sim::walk::WalkReport {
+    use dany_sim::walk::{WalkParams, WalkPattern, WalkPush, walk_dany_walker_pushed};
+    let params = WalkParams {
+        pattern: WalkPattern::Preview(dany_core::trajectory::PreviewGaitParams {
+            steps: 8,
+            ..dany_core::trajectory::PreviewGaitParams::DANY_WALKER
+        }),
+        recovery: adjust.then_some(RecoveryStepParams::DANY_WALKER_WALKING),
+        ..WalkParams::DANY_WALKER_PREVIEW
+    };
+    let push = WalkPush::at_mid_single_support(impulse, dir, 4, &params).unwrap();
+    walk_dany_walker_pushed(SimConfig::default(), &params, Some(&push), None)
+        .unwrap()
+        .0
+}
+
+#[test]
+fn walking_an_inward_push_that_fells_the_walk_is_stood_by_a_wider_step() {
+    use dany_sim::walk::PushDirection;
+    // Inward of the left stance foot is to the right: the right foot swings.
+    let plain = walk_pushed(0.40, PushDirection::Right, false);
+    assert!(plain.fell, "the walk alone should fall at 0.40 N s inward");
+    let r = walk_pushed(0.40, PushDirection::Right, true);
+    assert!(!r.fell, "the step adjustment should stand 0.40 N s inward");
+    let step = r.recovery_step.expect("a step");
+    assert_eq!(step.side, dany_core::kinematics::Side::Right);
+    // Wider: further to the right than where the foot was when the step began.
+    assert!(step.lateral < -0.01, "{step:?}");
+    // Lifted within the single support of step 4 (after the push began).
+    let push_at = 1.5 + 0.5 + 4.0 * 0.5 + 0.2 - 0.025;
+    assert!(
+        step.lift_off > push_at && step.lift_off < push_at + 0.2,
+        "{step:?}"
+    );
+}
+
+#[test]
+fn walking_a_forward_push_that_fells_the_walk_is_stood_by_a_longer_step() {
+    use dany_sim::walk::PushDirection;
+    let plain = walk_pushed(0.28, PushDirection::Forward, false);
+    assert!(plain.fell, "the walk alone should fall at 0.28 N s forward");
+    let r = walk_pushed(0.28, PushDirection::Forward, true);
+    assert!(!r.fell, "the step adjustment should stand 0.28 N s forward");
+    let step = r.recovery_step.expect("a step");
+    assert!(step.length > 0.06, "{step:?}");
+}
+
+#[test]
+fn walking_a_small_push_takes_no_step_and_the_walk_is_unchanged() {
+    use dany_sim::walk::PushDirection;
+    for dir in [PushDirection::Left, PushDirection::Forward] {
+        let plain = walk_pushed(0.12, dir, false);
+        let r = walk_pushed(0.12, dir, true);
+        assert!(r.recovery_step.is_none(), "{dir:?}: {:?}", r.recovery_step);
+        assert!(!r.fell && r.steps == r.planned_steps, "{dir:?}");
+        // Watching changes nothing: the same walk to the last bit.
+        assert_eq!(r.distance.to_bits(), plain.distance.to_bits(), "{dir:?}");
+        assert_eq!(r.worst_margin.to_bits(), plain.worst_margin.to_bits());
+    }
+}
+
+#[test]
+fn the_walking_settings_are_checked() {
+    let bad = RecoveryStepParams {
+        walk_sagittal_margin: 0.2,
+        ..RecoveryStepParams::DANY_WALKER_WALKING
+    };
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("walk_sagittal_margin"), "{e}");
+}

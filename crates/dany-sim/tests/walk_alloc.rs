@@ -61,8 +61,27 @@ fn walk_tick_allocates_nothing() {
     }
 }
 
-/// The cubic walk and the preview walk (its plan is made once, in `new`).
-fn walk_tick_of(params: WalkParams) {
+#[test]
+fn a_walk_with_the_step_adjustment_allocates_nothing_through_its_step() {
+    // A trigger margin that takes the first single support for a push: the watch, the
+    // swing, the settle and the standing after it all run in the 2500 ticks.
+    let params = WalkParams {
+        recovery: Some(dany_sim::recovery::RecoveryStepParams {
+            trigger_margin: -0.05,
+            ..dany_sim::recovery::RecoveryStepParams::DANY_WALKER_WALKING
+        }),
+        ..WalkParams::DANY_WALKER_PREVIEW
+    };
+    let c = walk_tick_of(params);
+    assert!(c.recovering());
+    let r = c.recovery_step().unwrap();
+    // (The margin takes every standing tick for a push too: it steps again and again.)
+    assert!(r.steps() >= 1, "{:?}", r.phase());
+}
+
+/// The cubic walk and the preview walk (its plan is made once, in `new`): the controller
+/// after its ticks.
+fn walk_tick_of(params: WalkParams) -> WalkController {
     let sim = Simulation::dany_walker(SimConfig::default()).unwrap();
     let mut c = WalkController::new(params, &sim).unwrap();
     let standing = Standing {
@@ -81,6 +100,7 @@ fn walk_tick_of(params: WalkParams) {
     };
     let n = standing.allocations_in_ticks(|input, targets, _| c.tick(input, targets).unwrap());
     assert_eq!(n, 0, "{n} allocations in 2500 ticks");
+    c
 }
 
 #[test]

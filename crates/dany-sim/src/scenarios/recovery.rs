@@ -30,6 +30,15 @@
 //! kinematics). That pose is then the standing pose: the balance law resumes around it and
 //! the capture point is watched again, so that a second push gets a second step.
 //!
+//! **While walking** ([`RecoveryStep::watch_walk`], [`crate::walk::WalkParams::recovery`]):
+//! in single support the capture point is predicted to the planned touch-down, the ZMP
+//! held at the stance foot's point nearest it ([`predicted_capture_point`]); when it is
+//! beyond the support the planned step makes (the hull of both feet's sensors, stretched
+//! by [`RecoveryStepParams::walk_sagittal_margin`] along the walk), the swing foot goes
+//! from where it is in the air to the planned foothold moved, on the axis the capture
+//! point leaves by, to [`RecoveryStepParams::overshoot`] beyond it (sideways only
+//! outward), the walk stops, and the settle above follows.
+//!
 //! Measured on the default robot (50 ms pushes on the pelvis, standing, held joints
 //! otherwise): see `BENCHMARKS.md` ("The recovery step"). It acts in the sagittal plane
 //! only: the robot has no hip yaw, so it cannot cross its legs, and a sideways push loads
@@ -77,6 +86,11 @@ pub struct RecoveryStepParams {
     /// Longest step, forward or backward, from where the swing foot stood \[m\], in
     /// (0, 0.3\].
     pub max_step: f64,
+    /// While walking, how far the support the planned step makes is stretched forward
+    /// and backward before the predicted capture point is judged outside it \[m\], in
+    /// \[0, 0.1\]: the walk's own next steps catch a smaller error along its way, and a
+    /// step that stops the walk is then worse than none.
+    pub walk_sagittal_margin: f64,
 }
 
 impl RecoveryStepParams {
@@ -97,6 +111,18 @@ impl RecoveryStepParams {
         settle_height: 0.20,
         overshoot: 0.01,
         max_step: 0.15,
+        walk_sagittal_margin: 0.04,
+    };
+
+    /// The settings measured on the default robot's preview walk (8 cm/s): those of
+    /// [`Self::DANY_WALKER`] with a 0.18 s swing (the swing foot is already in the air,
+    /// and a 0.12 s one lands short), a 0.18 m pelvis after the settle (the walk's hip
+    /// height) and the support stretched by 4 cm along the walk (`push_walk` example:
+    /// `BENCHMARKS.md`, "The step adjustment while walking").
+    pub const DANY_WALKER_WALKING: Self = Self {
+        swing_time: 0.18,
+        settle_height: 0.18,
+        ..Self::DANY_WALKER
     };
 
     /// Checks every field against its range (module documentation).
@@ -130,6 +156,11 @@ impl RecoveryStepParams {
         positive("settle_height", self.settle_height)?;
         in_range("overshoot", self.overshoot, Interval::closed(0.0, 0.1))?;
         in_range("max_step", self.max_step, Interval::open_closed(0.0, 0.3))?;
+        in_range(
+            "walk_sagittal_margin",
+            self.walk_sagittal_margin,
+            Interval::closed(0.0, 0.1),
+        )?;
         Ok(())
     }
 }
@@ -191,6 +222,8 @@ pub struct StepTaken {
     pub touch_down: f64,
     /// How far it moved along x \[m\] (estimated from the kinematics; + forward).
     pub length: f64,
+    /// How far it moved along y \[m\] (+ left).
+    pub lateral: f64,
 }
 
 /// What the recovery step estimated at its last tick.
@@ -205,6 +238,9 @@ pub struct RecoveryEstimate {
     /// The heel and toe lines (x) of the feet on the floor \[m\]: both standing, the
     /// stance foot during a swing.
     pub heel_toe: [f64; 2],
+    /// During a swing, where the swing foot's sole point is aimed at its touch-down
+    /// (x, y) \[m\] (NaN otherwise).
+    pub aim: Vector2<f64>,
 }
 
 /// The recovery step's state (see the module documentation). Built by
@@ -220,6 +256,15 @@ pub struct RecoveryStep {
     home: Vec<f64>,
     /// Each foot's heel and toe lines in its own frame (x of its sensors) \[m\].
     edges: [[f64; 2]; 2],
+    /// Each foot's right and left edges in its own frame (y of its sensors) \[m\].
+    sides: [[f64; 2]; 2],
+    /// Each foot's sensor points in its own frame (x, y) \[m\], [`MAX_FOOT_POINTS`] at
+    /// most, and how many.
+    points: [[[f64; 2]; MAX_FOOT_POINTS]; 2],
+    counts: [usize; 2],
+    /// While a step adjusted from a walk swings: where the walk meant the foot to land,
+    /// from the stance sole (x, y) \[m\] (None: a step from standing).
+    walk_aim: Option<Vector2<f64>>,
     /// Each foot's sole point in the world \[m\] (None until the first tick).
     feet: Option<[Vector3<f64>; 2]>,
     phase: RecoveryPhase,
@@ -233,6 +278,35 @@ pub struct RecoveryStep {
     /// Steps completed (touched down and settled).
     steps: usize,
     estimate: RecoveryEstimate,
+}
+
+/// The most force sensors on one foot that the recovery step takes.
+pub const MAX_FOOT_POINTS: usize = 8;
+
+/// What one tick measures: the legs' angles, the torso's orientation, the feet's loads,
+/// the stance foot and its sole point, the pelvis origin, the natural frequency ω \[1/s\]
+/// and the capture point (world, the feet's frame) \[m\].
+struct Measured {
+    legs: (LegAngles, LegAngles),
+    rot: nalgebra::Matrix3<f64>,
+    load: [f64; 2],
+    stance: Side,
+    pelvis: Vector3<f64>,
+    omega: f64,
+    xi: Vector2<f64>,
+}
+
+/// The capture point `left` \[s\] ahead \[m\]: ξ(t) = e + (ξ − e)·e^{ωt}, with the ZMP
+/// held at e, the point of the stance foot's box `(x range, y range)` \[m\] nearest ξ
+/// (the most an ankle can do: inside the box ξ stays where it is).
+pub fn predicted_capture_point(
+    xi: Vector2<f64>,
+    (x, y): ([f64; 2], [f64; 2]),
+    omega: f64,
+    left: f64,
+) -> Vector2<f64> {
+    let e = Vector2::new(xi.x.clamp(x[0], x[1]), xi.y.clamp(y[0], y[1]));
+    e + (xi - e) * dany_core::math::exp(omega * left.max(0.0))
 }
 
 /// Joint angles of one leg from an all-joint array.
@@ -276,9 +350,22 @@ impl RecoveryStep {
     ) -> Result<Self> {
         params.validate()?;
         let mut edges = [[f64::INFINITY, f64::NEG_INFINITY]; 2];
+        let mut sides = edges;
+        let mut points = [[[0.0; 2]; MAX_FOOT_POINTS]; 2];
+        let mut counts = [0; 2];
         for (&foot, pt) in foot_of_sensor.iter().zip(sensor_points) {
             if let Some(e) = edges.get_mut(foot) {
                 *e = [e[0].min(pt[0]), e[1].max(pt[0])];
+                sides[foot] = [sides[foot][0].min(pt[1]), sides[foot][1].max(pt[1])];
+                if counts[foot] == MAX_FOOT_POINTS {
+                    return Err(crate::Error::Value {
+                        parameter: "foot_of_sensor".into(),
+                        value: format!("{foot_of_sensor:?}"),
+                        accepted: format!("at most {MAX_FOOT_POINTS} sensors on a foot"),
+                    });
+                }
+                points[foot][counts[foot]] = *pt;
+                counts[foot] += 1;
             }
         }
         if edges.iter().flatten().any(|x| !x.is_finite()) {
@@ -290,6 +377,10 @@ impl RecoveryStep {
         }
         Ok(Self {
             edges,
+            sides,
+            points,
+            counts,
+            walk_aim: None,
             params,
             geometry,
             mass,
@@ -308,6 +399,7 @@ impl RecoveryStep {
                 com_velocity: Vector3::zeros(),
                 capture_point: Vector2::zeros(),
                 heel_toe: [f64::NAN; 2],
+                aim: Vector2::repeat(f64::NAN),
             },
         })
     }
@@ -346,6 +438,7 @@ impl RecoveryStep {
     pub fn reset(&mut self) {
         self.feet = None;
         self.phase = RecoveryPhase::Standing;
+        self.walk_aim = None;
         self.taken = None;
         self.steps = 0;
     }
@@ -361,11 +454,18 @@ impl RecoveryStep {
         load
     }
 
-    /// One tick: estimates the state, moves the phase on and, unless standing, writes the
-    /// leg targets \[rad\] (standing, `targets` are the balance law's and left as they
-    /// are). Returns whether the step owns the legs now.
-    pub fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<bool> {
-        let p = self.params;
+    /// The legs' angles, the torso's orientation and the feet's loads of this tick, the
+    /// stance foot (`stance`, or standing the more loaded one) with the feet at `feet`
+    /// (world) \[m\], and from them the centre of mass, the capture point and the pelvis
+    /// origin (module documentation). Writes [`Self::estimate`] with the heel and toe
+    /// lines of the feet `on_floor` (left, right).
+    fn measure(
+        &mut self,
+        input: &ControlInput<'_>,
+        stance: Option<Side>,
+        feet: &[Vector3<f64>; 2],
+        on_floor: [bool; 2],
+    ) -> Result<Measured> {
         let g = self.geometry;
         let q = input.joint_positions;
         let (l, r) = (leg(q, &self.legs[0]), leg(q, &self.legs[1]));
@@ -374,23 +474,12 @@ impl RecoveryStep {
         let imu = input.imu;
         let rot = orientation(imu.roll, imu.pitch, imu.yaw);
         let gyro = Vector3::from(imu.angular_velocity);
-        let fk = |side: Side| match side {
-            Side::Left => g.fk(side, &l).position,
-            Side::Right => g.fk(side, &r).position,
-        };
-        // The feet where they stand at the first tick: the lower sole on the floor.
-        let feet = *self.feet.get_or_insert_with(|| {
-            let (a, b) = (rot * fk(Side::Left), rot * fk(Side::Right));
-            let down = Vector3::new(0.0, 0.0, a.z.min(b.z));
-            [a - down, b - down]
-        });
         let load = self.loads(input.sensor_forces);
-        // The stance: the foot that does not swing; standing, the more loaded one.
-        let stance = match self.phase {
-            RecoveryPhase::Swing { side, .. } => side.other(),
-            _ if load[1] > load[0] => Side::Right,
-            _ => Side::Left,
-        };
+        let stance = stance.unwrap_or(if load[1] > load[0] {
+            Side::Right
+        } else {
+            Side::Left
+        });
         let si = index(stance);
         // A stance foot tipped onto its toe or heel turns about that edge, which stays on
         // the floor: its sole point is then found from the edge, not taken as still.
@@ -412,16 +501,9 @@ impl RecoveryStep {
             com_velocity_from_stance(&g, &self.mass, stance, (&l, &r), (&dl, &dr), &rot, &gyro);
         let omega = natural_frequency(com.z.max(1e-3))?;
         let xi = capture_point(com.xy(), vel.xy(), omega);
-        // The heel and toe lines of the feet on the floor: both standing (a foot that
-        // rocks off its load for a moment still bounds the support), the stance foot
-        // while the other swings.
-        let on_floor = |foot: usize| match self.phase {
-            RecoveryPhase::Swing { side, .. } => foot != index(side),
-            _ => true,
-        };
         let mut heel_toe = [f64::INFINITY, f64::NEG_INFINITY];
         for foot in 0..2 {
-            if on_floor(foot) {
+            if on_floor[foot] {
                 let [heel, toe] = self.edges[foot];
                 heel_toe = [
                     heel_toe[0].min(feet[foot].x + heel),
@@ -434,9 +516,65 @@ impl RecoveryStep {
             com_velocity: vel,
             capture_point: xi,
             heel_toe,
+            aim: Vector2::repeat(f64::NAN),
         };
-        // The pelvis origin from the stance foot.
-        let pelvis = sole - rot * fk(stance);
+        Ok(Measured {
+            // The pelvis origin from the stance foot.
+            pelvis: sole - rot * stance_pose.position,
+            legs: (l, r),
+            rot,
+            load,
+            stance,
+            omega,
+            xi,
+        })
+    }
+
+    /// One tick: estimates the state, moves the phase on and, unless standing, writes the
+    /// leg targets \[rad\] (standing, `targets` are the balance law's and left as they
+    /// are). Returns whether the step owns the legs now.
+    pub fn tick(&mut self, input: &ControlInput<'_>, targets: &mut [f64]) -> Result<bool> {
+        let p = self.params;
+        let g = self.geometry;
+        let imu = input.imu;
+        // The feet where they stand at the first tick: the lower sole on the floor.
+        let feet = match self.feet {
+            Some(f) => f,
+            None => {
+                let q = input.joint_positions;
+                let (l, r) = (leg(q, &self.legs[0]), leg(q, &self.legs[1]));
+                let rot = orientation(imu.roll, imu.pitch, imu.yaw);
+                let (a, b) = (
+                    rot * g.fk(Side::Left, &l).position,
+                    rot * g.fk(Side::Right, &r).position,
+                );
+                let down = Vector3::new(0.0, 0.0, a.z.min(b.z));
+                *self.feet.insert([a - down, b - down])
+            }
+        };
+        // The stance: the foot that does not swing; standing, the more loaded one. The
+        // heel and toe lines of the feet on the floor: both standing (a foot that rocks
+        // off its load for a moment still bounds the support), the stance foot while the
+        // other swings.
+        let (stance, on_floor) = match self.phase {
+            RecoveryPhase::Swing { side, .. } => {
+                let mut on = [true; 2];
+                on[index(side)] = false;
+                (Some(side.other()), on)
+            }
+            _ => (None, [true; 2]),
+        };
+        let m = self.measure(input, stance, &feet, on_floor)?;
+        let Measured {
+            legs: (l, r),
+            rot,
+            load,
+            stance,
+            pelvis,
+            omega,
+            xi,
+        } = m;
+        let heel_toe = self.estimate.heel_toe;
         let t = input.time;
         if self.phase == RecoveryPhase::Standing
             && (xi.x > heel_toe[1] + p.trigger_margin || xi.x < heel_toe[0] - p.trigger_margin)
@@ -450,26 +588,54 @@ impl RecoveryStep {
             RecoveryPhase::Standing => Ok(false),
             RecoveryPhase::Swing { side, start } => {
                 let s = ((t + input.period - start) / p.swing_time).min(1.0);
-                // Where the capture point will be at the touch-down, the ZMP at the edge.
-                let edge = if self.over_toes {
-                    heel_toe[1]
-                } else {
-                    heel_toe[0]
-                };
                 let from = self.swing_from;
-                let left = (start + p.swing_time - t).max(0.0);
-                let predicted = if edge.is_finite() {
-                    edge + (xi.x - edge) * dany_core::math::exp(omega * left)
-                } else {
-                    xi.x
+                let world = match self.walk_aim {
+                    None => {
+                        // Where the capture point will be at the touch-down, the ZMP at
+                        // the edge.
+                        let edge = if self.over_toes {
+                            heel_toe[1]
+                        } else {
+                            heel_toe[0]
+                        };
+                        let left = (start + p.swing_time - t).max(0.0);
+                        let predicted = if edge.is_finite() {
+                            edge + (xi.x - edge) * dany_core::math::exp(omega * left)
+                        } else {
+                            xi.x
+                        };
+                        let ahead = if self.over_toes { 1.0 } else { -1.0 };
+                        let step = (predicted + ahead * p.overshoot - from.x)
+                            .clamp(-p.max_step, p.max_step);
+                        self.estimate.aim = Vector2::new(from.x + step, from.y);
+                        let x = from.x + step * crate::walk::smoothstep(s);
+                        let z = from.z
+                            + p.clearance * dany_core::math::sin(core::f64::consts::PI * s)
+                            - p.sink * s;
+                        Vector3::new(x, from.y, z)
+                    }
+                    Some(planned) => {
+                        let left = (start + p.swing_time - t).max(0.0);
+                        let aim = self.walk_foothold(
+                            side,
+                            &feet[index(stance)],
+                            planned,
+                            xi,
+                            omega,
+                            left,
+                        );
+                        self.estimate.aim = aim;
+                        let e = crate::walk::smoothstep(s);
+                        let z = from.z * (1.0 - e)
+                            + p.clearance * dany_core::math::sin(core::f64::consts::PI * s)
+                            - p.sink * s;
+                        Vector3::new(
+                            from.x + (aim.x - from.x) * e,
+                            from.y + (aim.y - from.y) * e,
+                            z,
+                        )
+                    }
                 };
-                let ahead = if self.over_toes { 1.0 } else { -1.0 };
-                let step =
-                    (predicted + ahead * p.overshoot - from.x).clamp(-p.max_step, p.max_step);
-                let x = from.x + step * crate::walk::smoothstep(s);
-                let z = from.z + p.clearance * dany_core::math::sin(core::f64::consts::PI * s)
-                    - p.sink * s;
-                let world = Vector3::new(x, from.y, z);
                 let local = rot.transpose() * (world - pelvis);
                 // The sole flat on the floor: turned back by the torso's pitch and roll.
                 let a = self.posed(side, &local, -imu.pitch, -imu.roll)?;
@@ -504,6 +670,7 @@ impl RecoveryStep {
                         lift_off: start,
                         touch_down: t,
                         length: feet_now[index(side)].flat.x - self.swing_from.x,
+                        lateral: feet_now[index(side)].flat.y - self.swing_from.y,
                     });
                     self.landed = Touchdown {
                         capture_x: xi.x,
@@ -545,6 +712,118 @@ impl RecoveryStep {
                 Ok(true)
             }
         }
+    }
+
+    /// Where a step adjusted from a walk puts the swing foot `side`'s sole point (x, y)
+    /// \[m\], the stance sole at `stance`: the walk's `planned` foothold, moved only as far
+    /// as the capture point predicted `left` \[s\] ahead (the ZMP held at the stance
+    /// foot's point nearest it, [`predicted_capture_point`]) needs: on an axis where it
+    /// would be beyond the support of the two feet, the sole point goes
+    /// [`RecoveryStepParams::overshoot`] beyond it. Sideways only outward (the legs
+    /// cannot cross), and at most [`RecoveryStepParams::max_step`] from the plan on each
+    /// axis.
+    fn walk_foothold(
+        &self,
+        side: Side,
+        stance: &Vector3<f64>,
+        planned: Vector2<f64>,
+        xi: Vector2<f64>,
+        omega: f64,
+        left: f64,
+    ) -> Vector2<f64> {
+        let p = self.params;
+        let (si, wi) = (index(side.other()), index(side));
+        let at = stance.xy();
+        let box_of = |foot: usize, c: Vector2<f64>| {
+            let ([heel, toe], [right, left]) = (self.edges[foot], self.sides[foot]);
+            ([c.x + heel, c.x + toe], [c.y + right, c.y + left])
+        };
+        let (sx, sy) = box_of(si, at);
+        let xi_t = predicted_capture_point(xi, (sx, sy), omega, left);
+        let mut aim = planned + at;
+        let (wx, wy) = box_of(wi, aim);
+        let (lo, hi) = (sx[0].min(wx[0]), sx[1].max(wx[1]));
+        if xi_t.x > hi {
+            aim.x = xi_t.x + p.overshoot;
+        } else if xi_t.x < lo {
+            aim.x = xi_t.x - p.overshoot;
+        }
+        // Outward is +y for the left foot, −y for the right.
+        let out = if side == Side::Left { 1.0 } else { -1.0 };
+        let edge = if side == Side::Left { wy[1] } else { wy[0] };
+        if out * (xi_t.y - edge) > 0.0 {
+            aim.y = xi_t.y + out * p.overshoot;
+        }
+        let planned = planned + at;
+        Vector2::new(
+            aim.x.clamp(planned.x - p.max_step, planned.x + p.max_step),
+            planned.y + out * (out * (aim.y - planned.y)).clamp(0.0, p.max_step),
+        )
+    }
+
+    /// While walking, each tick of single support on `stance` (the swing foot meant to
+    /// land at `planned` (x, y) from the stance sole \[m\] in `left` \[s\]): estimates
+    /// the state from the stance sole and, when the capture point predicted at that
+    /// touch-down ([`predicted_capture_point`]) is beyond the support the planned step
+    /// makes (the hull of both feet's sensors) by more than
+    /// [`RecoveryStepParams::trigger_margin`], starts a step of the swing foot from where
+    /// it is, toward the planned foothold moved as far as the capture point needs (module documentation), taking the legs from the walk's `targets`
+    /// (held as they are for the stance leg) and writing the step's. Returns whether the
+    /// step took over; from then on [`Self::tick`] runs it.
+    pub fn watch_walk(
+        &mut self,
+        input: &ControlInput<'_>,
+        stance: Side,
+        planned: Vector2<f64>,
+        left: f64,
+        targets: &mut [f64],
+    ) -> Result<bool> {
+        let g = self.geometry;
+        let imu = input.imu;
+        let q = input.joint_positions;
+        let (l, r) = (leg(q, &self.legs[0]), leg(q, &self.legs[1]));
+        let rot = orientation(imu.roll, imu.pitch, imu.yaw);
+        let side = stance.other();
+        let (si, wi) = (index(stance), index(side));
+        // The feet from the stance sole, which is on the floor at the origin.
+        let (a, b) = (
+            rot * g.fk(Side::Left, &l).position,
+            rot * g.fk(Side::Right, &r).position,
+        );
+        let origin = if stance == Side::Left { a } else { b };
+        let feet = [a - origin, b - origin];
+        let mut on_floor = [true; 2];
+        on_floor[wi] = false;
+        let m = self.measure(input, Some(stance), &feet, on_floor)?;
+        // The support of the planned step, stretched along the walk by its margin.
+        let mut pts = [[0.0; 2]; 4 * MAX_FOOT_POINTS];
+        let mut n = 0;
+        let ahead = self.params.walk_sagittal_margin;
+        for (foot, at) in [(si, Vector2::zeros()), (wi, planned)] {
+            for pt in &self.points[foot][..self.counts[foot]] {
+                for dx in [-ahead, ahead] {
+                    pts[n] = [at.x + pt[0] + dx, at.y + pt[1]];
+                    n += 1;
+                }
+            }
+        }
+        let hull = dany_core::zmp::SupportPolygon::<{ 4 * MAX_FOOT_POINTS }>::new(&pts[..n])?;
+        let ([heel, toe], [right, left_edge]) = (self.edges[si], self.sides[si]);
+        let xi_t = predicted_capture_point(m.xi, ([heel, toe], [right, left_edge]), m.omega, left);
+        if hull.margin(xi_t.into()) >= -self.params.trigger_margin {
+            return Ok(false);
+        }
+        self.feet = Some(feet);
+        self.swing_from = feet[wi];
+        self.walk_aim = Some(planned);
+        self.over_toes = xi_t.x > 0.0;
+        let n = self.home.len().min(targets.len());
+        self.home[..n].copy_from_slice(&targets[..n]);
+        self.phase = RecoveryPhase::Swing {
+            side,
+            start: input.time,
+        };
+        self.tick(input, targets)
     }
 
     /// The leg's angles \[rad\] for the sole point at `local` (pelvis frame) with the sole

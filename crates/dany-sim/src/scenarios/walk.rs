@@ -141,6 +141,11 @@ pub struct WalkParams {
     /// with a the plan's COM acceleration (the preview walk, whose COM swings); `false`,
     /// the chapter's statics, m·g under the pose's COM (the cubic gait).
     pub planned_ground_force: bool,
+    /// A step adjusted to recover from a push (None: off): in single support, when the
+    /// capture point predicted at the planned touch-down is beyond the support the
+    /// planned step makes, the swing foot goes where the capture point needs it, the walk
+    /// stops and the robot settles on the two feet ([`crate::recovery`]).
+    pub recovery: Option<crate::recovery::RecoveryStepParams>,
 }
 
 /// Foot force control (after Kajita et al., 2010): in double support the share of the
@@ -223,6 +228,14 @@ impl Plan {
         match self {
             Self::Cubic(g) => g.step_start(k),
             Self::Preview(g) => g.step_start(k),
+        }
+    }
+
+    /// Time at which step `k`'s swing foot is planned to touch down \[s\].
+    pub fn touch_down(&self, k: usize) -> f64 {
+        match self {
+            Self::Cubic(g) => g.step_start(k) + g.params().t_s,
+            Self::Preview(g) => g.step_start(k) + g.params().single_support(),
         }
     }
 
@@ -387,6 +400,7 @@ impl WalkParams {
         target_lead: 0.0,
         force_control: None,
         planned_ground_force: false,
+        recovery: None,
     };
 
     /// The dynamic walk of the Dany walker: [`PreviewGaitParams::DANY_WALKER`] (8 cm/s),
@@ -467,6 +481,9 @@ pub struct WalkController {
     filtered: Option<f64>,
     /// The leg-length difference of the foot force control, left minus right \[m\].
     leg_difference: f64,
+    /// The step adjustment (None: off) and whether it has taken the legs from the walk.
+    recovery: Option<crate::recovery::RecoveryStep>,
+    recovering: bool,
 }
 
 /// The state of the walk's balance law.
@@ -635,7 +652,30 @@ impl WalkController {
             cops: vec![None; nf],
             filtered: None,
             leg_difference: 0.0,
+            recovering: false,
+            recovery: match params.recovery {
+                None => None,
+                Some(p) => Some(crate::recovery::RecoveryStep::new(
+                    p,
+                    geometry,
+                    mass,
+                    [joints.left, joints.right],
+                    sim.sensor_feet(),
+                    sim.sensor_foot_points(),
+                    &vec![0.0; n],
+                )?),
+            },
         })
+    }
+
+    /// The step adjustment, if the walk has one (see [`WalkParams::recovery`]).
+    pub fn recovery_step(&self) -> Option<&crate::recovery::RecoveryStep> {
+        self.recovery.as_ref()
+    }
+
+    /// Whether the step adjustment has taken the legs (the walk has stopped).
+    pub fn recovering(&self) -> bool {
+        self.recovering
     }
 
     /// The planned walk.
@@ -961,6 +1001,10 @@ impl Controller for WalkController {
     fn reset(&mut self) {
         self.law.reset();
         self.start = None;
+        self.recovering = false;
+        if let Some(r) = &mut self.recovery {
+            r.reset();
+        }
         self.phis = [0.0; 3];
         self.phi = 0.0;
         self.low_ticks.fill(0);
@@ -976,6 +1020,17 @@ impl Controller for WalkController {
             self.home[..n].copy_from_slice(&input.joint_targets[..n]);
         }
         let t = self.gait_time(input.time);
+        if self.recovering
+            && let Some(r) = &mut self.recovery
+        {
+            // The step has the legs; once it has settled, they hold its pose.
+            if !r.tick(input, targets)? {
+                let n = r.home().len().min(targets.len());
+                targets[..n].copy_from_slice(&r.home()[..n]);
+            }
+            self.last.gait_time = t;
+            return Ok(());
+        }
         let s = self.plan.sample(t.max(0.0));
         let lead = self.params.target_lead;
         // The plan `lead` ahead (the same sample without a lead: not sampled twice).
@@ -1065,6 +1120,19 @@ impl Controller for WalkController {
             measured,
             phi: self.phi,
         };
+        if let Some(r) = &mut self.recovery
+            && t >= 0.0
+            && let (Some(stance), Some(k)) = (s.phase.stance(), s.step)
+        {
+            let touch_down = self.plan.touch_down(k);
+            let at_touch_down = self.plan.sample(touch_down);
+            let (stance_sole, swing_sole) = match stance {
+                Side::Left => (at_touch_down.left_foot, at_touch_down.right_foot),
+                Side::Right => (at_touch_down.right_foot, at_touch_down.left_foot),
+            };
+            let planned = (swing_sole - stance_sole).xy();
+            self.recovering = r.watch_walk(input, stance, planned, touch_down - t, targets)?;
+        }
         Ok(())
     }
 }
@@ -1285,6 +1353,8 @@ pub struct WalkReport {
     pub wall_time: f64,
     /// Simulated time / wall time.
     pub real_time_factor: f64,
+    /// The step the step adjustment took, if it took one (the walk stopped there).
+    pub recovery_step: Option<crate::recovery::StepTaken>,
 }
 
 /// The plan's phase of the controller tick that ended at gait time `t` \[s\] (the state
@@ -1520,6 +1590,7 @@ pub fn run_walk(
         sim_time: 0.0,
         wall_time: 0.0,
         real_time_factor: 0.0,
+        recovery_step: None,
     };
     let r = sim.robot();
     let foot_names = || r.feet.iter().map(|f| r.links[f.link].name.as_str());
@@ -1587,6 +1658,7 @@ pub fn run_walk(
     report.sim_time = s.sim_time;
     report.wall_time = s.wall_time;
     report.real_time_factor = s.real_time_factor;
+    report.recovery_step = c.recovery_step().and_then(|r| r.step_taken());
     Ok(report)
 }
 
@@ -2142,6 +2214,7 @@ mod tests {
             sim_time: 20.0,
             wall_time: 1.0,
             real_time_factor: 20.0,
+            recovery_step: None,
         };
         assert_eq!(candidate_failure(&good), None);
         let why = |r: WalkReport| candidate_failure(&r).unwrap();
