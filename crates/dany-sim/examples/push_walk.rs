@@ -11,7 +11,9 @@
 //! `T2`, `HZ`, `MAXSTEP`, `OVER`, `TDA`, `WALKX`, from
 //! [`dany_sim::recovery::RecoveryStepParams::DANY_WALKER_WALKING`]); `MAX` the scan's end
 //! \[N·s\] (0.8); `ONLY=DIR` one direction; `NOBASE=1` without the runs without the
-//! adjustment; `AT=impulse DIR=dir` prints one pushed walk tick by tick instead.
+//! adjustment; `SPEED` the preview walk's speed \[m/s\] at its 4 cm steps (0.08); `CUBIC=1`
+//! the chapter's cubic gait instead; `AT=impulse DIR=dir` prints one pushed walk tick by
+//! tick instead.
 
 #[path = "common/tuned.rs"]
 mod tuned;
@@ -34,12 +36,28 @@ fn main() -> dany_sim::Result<()> {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(0.8);
-    let base = WalkParams {
-        pattern: WalkPattern::Preview(PreviewGaitParams {
-            steps,
-            ..PreviewGaitParams::DANY_WALKER
-        }),
-        ..WalkParams::DANY_WALKER_PREVIEW
+    let speed: Option<f64> = std::env::var("SPEED").ok().and_then(|v| v.parse().ok());
+    let gait = PreviewGaitParams {
+        steps,
+        ..PreviewGaitParams::DANY_WALKER
+    };
+    let gait = match speed {
+        Some(v) => gait.at_speed(v)?,
+        None => gait,
+    };
+    let base = if std::env::var("CUBIC").is_ok() {
+        WalkParams {
+            gait: dany_core::trajectory::GaitParams {
+                steps,
+                ..WalkParams::DANY_WALKER.gait
+            },
+            ..WalkParams::DANY_WALKER
+        }
+    } else {
+        WalkParams {
+            pattern: WalkPattern::Preview(gait),
+            ..WalkParams::DANY_WALKER_PREVIEW
+        }
     };
     let mass = dany_sim::Robot::dany_walker()?.total_mass();
     let k = steps / 2;
@@ -48,7 +66,11 @@ fn main() -> dany_sim::Result<()> {
         let dir = PushDirection::named(&std::env::var("DIR").unwrap_or_else(|_| "left".into()))?;
         return trace(&base, impulse, dir, k);
     }
-    println!("preview walk, {steps} steps, 50 ms push at mid single support of step {k}");
+    let name = match base.pattern {
+        WalkPattern::Preview(g) => format!("preview walk at {:.1} cm/s", 100.0 * g.speed()),
+        WalkPattern::Cubic => "the chapter's cubic gait".into(),
+    };
+    println!("{name}, {steps} steps, 50 ms push at mid single support of step {k}");
     println!(
         "| direction | step adjustment | stands up to [N·s] | Δv [m/s] | scan (every 0.02) | step at the limit (x, y) [mm] |"
     );
