@@ -242,6 +242,10 @@ def test_a_recovery_step_stands_forward_and_backward_pushes_that_fell_held_joint
     assert b.step is None and a.max_torso_tilt_deg == b.max_torso_tilt_deg
     with pytest.raises(ValueError, match="direction"):
         balance_push("off", impulse=0.3, direction="up")
+    # A direction of the wrong shape names the forms accepted.
+    for bad in [(1.0, 0.0, 0.0), 3.0, None]:
+        with pytest.raises(ValueError, match=r"direction.*two numbers \(x, y\)"):
+            balance_push("off", impulse=0.3, direction=bad)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="step"):
         balance_push_limit("off", step=0.0)
     # A tolerance no bisection can reach is refused, not run for ever.

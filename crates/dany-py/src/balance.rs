@@ -465,6 +465,8 @@ fn balance_push<'py>(
 enum PushDirection {
     Named(String),
     Vector([f64; 2]),
+    /// Anything else: refused with the forms accepted.
+    Other(Py<PyAny>),
 }
 
 impl PushDirection {
@@ -473,6 +475,21 @@ impl PushDirection {
         match self {
             Self::Vector(v) => Ok(*v),
             Self::Named(name) => Ok(dany_sim::walk::PushDirection::named(name).py()?.unit()),
+            Self::Other(obj) => {
+                let value = Python::attach(|py| {
+                    obj.bind(py)
+                        .repr()
+                        .map_or_else(|_| "?".into(), |r| r.to_string())
+                });
+                Err(dany_sim::Error::Value {
+                    parameter: "direction".into(),
+                    value,
+                    accepted:
+                        "\"forward\", \"backward\", \"left\", \"right\" or two numbers (x, y)"
+                            .into(),
+                })
+                .py()
+            }
         }
     }
 }
