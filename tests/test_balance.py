@@ -286,4 +286,17 @@ def test_cli_walk_push_limit_with_the_step_adjustment(capsys):
     # The preview walk's own loop is off: its row is the default walk's.
     assert rows["balance_off"]["recovery_step"] and rows["balance_off"]["survived"] >= 0.45
     assert cli.main(["walk", "--recovery-step"]) == 2
-    assert "give it with --push-limit" in capsys.readouterr().err
+    assert "give it with --push or --push-limit" in capsys.readouterr().err
+
+
+def test_a_pushed_walk_reports_its_recovery_step() -> None:
+    from dany.walk import summary_lines, walk
+
+    kw = dict(pattern="preview", steps=8, push_impulse=0.40, push_direction="right", push_step=4)
+    plain, _ = walk(**kw)
+    stepped, log = walk(recovery_step=True, **kw)
+    assert plain.fell and plain.recovery_step is None
+    step = stepped.recovery_step
+    assert not stepped.fell and step["side"] == "right" and step["lateral"] < -0.01
+    assert any(line.startswith("recovery step") for line in summary_lines(stepped))
+    assert len(log["time"]) > 0

@@ -2279,6 +2279,7 @@ def walk(
     direction: str = "forward",
     law: str = "fuzzy_pd",
     imu: bool = False,
+    recovery_step: bool = False,
 ) -> tuple[dict[str, Any], dict[str, NDArray[np.float64]]]:
     """The default robot walks in the 3D simulator (Figure 5.21).
 
@@ -2381,6 +2382,12 @@ def walk(
         (the loop off, as ``balance=False``).
     imu : bool
         Add the torso IMU term of ``[balance.imu]`` to the correction (default False).
+    recovery_step : bool
+        Adjust the step to recover from a push (the walking settings of
+        ``dany_sim::recovery``): in single support, when the capture point predicted at
+        the planned touch-down is beyond the support the planned step makes, the swing foot
+        lands where it needs to, the walk stops and the robot settles on both feet
+        (measured on ``pattern="preview"``). Default False.
 
     Returns
     -------
@@ -2389,7 +2396,9 @@ def walk(
         planned_lateral [m], fell, fall_time [s], single_support_inside_share,
         worst_margin [m], peak_speed_use and peak_torque_use [-] (the largest share of a
         joint's URDF speed and effort limit, with the joint's name in peak_speed_joint and
-        peak_torque_joint), real_time_factor, ...) and the log (column name -> numpy
+        peak_torque_joint), real_time_factor, recovery_step (None, or the step taken:
+        side, lift_off [s], touch_down [s], length [m] along x, lateral [m] along y), ...)
+        and the log (column name -> numpy
         array). ``dany.walk.walk`` returns them as a ``dany.results.WalkResult``: it
         unpacks as this pair, and adds attribute access with units (``result.report.fell``),
         ``plot()``, ``animate()``, ``to_pandas()`` and ``to_dict()``.

@@ -546,8 +546,8 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
             "--push-limit walks the preview walk forward in 40 mm steps: it does not take --direction "
             "or --step-length-mm (--speed sets the step time)"
         )
-    if args.recovery_step and not args.push_limit:
-        raise ValueError("--recovery-step adjusts the step of a pushed walk: give it with --push-limit")
+    if args.recovery_step and not (args.push_limit or args.push_ns):
+        raise ValueError("--recovery-step adjusts the step of a pushed walk: give it with --push or --push-limit")
     if args.model is not None and (args.push_limit or args.choose):
         raise ValueError("--model walks one gait: it does not take --push-limit or --choose (the built-in robot)")
     # The settings file (or the defaults) under the flags given.
@@ -588,6 +588,7 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
         push_direction=args.push_direction,
         law=args.law,
         imu=args.imu,
+        recovery_step=args.recovery_step,
     )
     if args.push_limit:
         rows: dict[str, Any] = {}
@@ -1365,7 +1366,7 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument(
         "--recovery-step",
         action="store_true",
-        help="with --push-limit: adjust the step to recover (when the capture point predicted at the planned "
+        help="with --push or --push-limit: adjust the step to recover (when the capture point predicted at the planned "
         "touch-down is beyond the support the planned step makes, the swing foot lands where it needs to, "
         "the walk stops and the robot settles on both feet); measured on --gait preview",
     )

@@ -243,6 +243,9 @@ class WalkReport(Result):
         Its law: "fuzzy_pd", "pid" or "off".
     imu : bool
         Whether the torso IMU term was added.
+    recovery_step : dict or None
+        The step the step adjustment took (``walk(recovery_step=True)``): ``side``,
+        ``lift_off`` and ``touch_down`` [s], ``length`` and ``lateral`` [m]; None without.
     """
 
     __slots__ = ()

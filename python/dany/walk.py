@@ -91,6 +91,14 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             f"real-time factor   {r['real_time_factor']:.1f}",
         ]
         + (
+            [
+                f"recovery step      the {st['side']} foot at t = {st['touch_down']:.2f} s, "
+                f"{1e3 * st['length']:+.0f} mm forward, {1e3 * st['lateral']:+.0f} mm left; the walk stopped there"
+            ]
+            if (st := r.get("recovery_step"))
+            else []
+        )
+        + (
             [f"sideways           {1e3 * r['lateral_drift']:.1f} mm of {1e3 * r['planned_lateral']:.1f} mm planned"]
             if r.get("planned_lateral")
             else []

@@ -144,22 +144,7 @@ fn report_dict<'py>(
     d.set_item("max_phi", r.max_phi)?;
     d.set_item("max_torque_nm", r.max_torque)?;
     d.set_item("real_time_factor", r.time / r.wall_time.max(1e-9))?;
-    match r.step {
-        None => d.set_item("step", py.None())?,
-        Some(s) => {
-            let step = PyDict::new(py);
-            let side = match s.side {
-                dany_core::kinematics::Side::Left => "left",
-                dany_core::kinematics::Side::Right => "right",
-            };
-            step.set_item("side", side)?;
-            step.set_item("lift_off", s.lift_off)?;
-            step.set_item("touch_down", s.touch_down)?;
-            step.set_item("length", s.length)?;
-            step.set_item("lateral", s.lateral)?;
-            d.set_item("step", step)?;
-        }
-    }
+    d.set_item("step", step_dict(py, r.step.as_ref())?)?;
     if let Some(sim) = sim {
         d.set_item("log", crate::sim::log_dict(py, sim.log())?)?;
     }
@@ -458,6 +443,28 @@ fn balance_push<'py>(
     )?;
     d.set_item("impulse", impulse)?;
     Ok(d)
+}
+
+/// A recovery step taken as a dict (``side``, ``lift_off`` and ``touch_down`` [s],
+/// ``length`` and ``lateral`` [m]), or None.
+pub(crate) fn step_dict<'py>(
+    py: Python<'py>,
+    step: Option<&dany_sim::recovery::StepTaken>,
+) -> PyResult<Option<Bound<'py, PyDict>>> {
+    let Some(s) = step else {
+        return Ok(None);
+    };
+    let d = PyDict::new(py);
+    let side = match s.side {
+        dany_core::kinematics::Side::Left => "left",
+        dany_core::kinematics::Side::Right => "right",
+    };
+    d.set_item("side", side)?;
+    d.set_item("lift_off", s.lift_off)?;
+    d.set_item("touch_down", s.touch_down)?;
+    d.set_item("length", s.length)?;
+    d.set_item("lateral", s.lateral)?;
+    Ok(Some(d))
 }
 
 /// A push direction: a name or a unit vector (x, y) of the floor's plane.

@@ -493,6 +493,12 @@ fn walk_setup(
 ///     (the loop off, as ``balance=False``).
 /// imu : bool
 ///     Add the torso IMU term of ``[balance.imu]`` to the correction (default False).
+/// recovery_step : bool
+///     Adjust the step to recover from a push (the walking settings of
+///     ``dany_sim::recovery``): in single support, when the capture point predicted at
+///     the planned touch-down is beyond the support the planned step makes, the swing foot
+///     lands where it needs to, the walk stops and the robot settles on both feet
+///     (measured on ``pattern="preview"``). Default False.
 ///
 /// Returns
 /// -------
@@ -501,7 +507,9 @@ fn walk_setup(
 ///     planned_lateral [m], fell, fall_time [s], single_support_inside_share,
 ///     worst_margin [m], peak_speed_use and peak_torque_use [-] (the largest share of a
 ///     joint's URDF speed and effort limit, with the joint's name in peak_speed_joint and
-///     peak_torque_joint), real_time_factor, ...) and the log (column name -> numpy
+///     peak_torque_joint), real_time_factor, recovery_step (None, or the step taken:
+///     side, lift_off [s], touch_down [s], length [m] along x, lateral [m] along y), ...)
+///     and the log (column name -> numpy
 ///     array). ``dany.walk.walk`` returns them as a ``dany.results.WalkResult``: it
 ///     unpacks as this pair, and adds attribute access with units (``result.report.fell``),
 ///     ``plot()``, ``animate()``, ``to_pandas()`` and ``to_dict()``.
@@ -512,7 +520,7 @@ fn walk_setup(
     tilt=0.0, tilt_rate=0.008726646259971648, noise_std=0.0, sensor_cutoff_hz=None,
     dead_sensors=None, raw_sensing=false, push_impulse=0.0, push_time=None, push_step=None,
     push_direction="left", push_duration=0.05, model=None, pattern="cubic", speed=None,
-    direction="forward", law="fuzzy_pd", imu=false))]
+    direction="forward", law="fuzzy_pd", imu=false, recovery_step=false))]
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
     py: Python<'py>,
@@ -551,6 +559,7 @@ fn walk<'py>(
     direction: &str,
     law: &str,
     imu: bool,
+    recovery_step: bool,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
     let gait = gait_overrides(py, gait)?;
     let cubic_settings = gait.is_some() || config.is_some();
@@ -597,6 +606,8 @@ fn walk<'py>(
         (steps, step_length, speed, direction),
         balance,
     )?;
+    params.recovery =
+        recovery_step.then_some(dany_sim::recovery::RecoveryStepParams::DANY_WALKER_WALKING);
     let push = if push_impulse != 0.0 {
         let steps = match params.pattern {
             WalkPattern::Cubic => params.gait.steps,
@@ -656,6 +667,10 @@ fn walk<'py>(
     }
     d.set_item("push_impulse", push.map_or(0.0, |p| p.impulse))?;
     d.set_item("push_time", push.map(|p| p.at))?;
+    d.set_item(
+        "recovery_step",
+        crate::balance::step_dict(py, report.recovery_step.as_ref())?,
+    )?;
     Ok((d, log_dict(py, sim.log())?))
 }
 

@@ -129,7 +129,7 @@ fn main() -> dany_sim::Result<()> {
     Ok(())
 }
 
-/// One pushed walk with the step adjustment, every tick from the push to 0.6 s after it:
+/// One pushed walk with the step adjustment, every tick from the push to 3 s after it:
 /// time, phase, the estimate (COM, capture point) against the simulator's COM.
 fn trace(base: &WalkParams, impulse: f64, dir: PushDirection, k: usize) -> dany_sim::Result<()> {
     use dany_sim::Controller;

@@ -1,6 +1,7 @@
-//! A recovery step from standing (beyond the chapter): when a push sends the capture point
-//! out of the feet's heel-to-toe extent, one foot steps to where the capture point will be
-//! when it lands, and the robot then settles upright over its new, split stance.
+//! A recovery step (beyond the chapter), from standing and while walking: standing, when a
+//! push sends the capture point out of the feet's heel-to-toe extent, one foot steps to
+//! where the capture point will be when it lands, and the robot then settles upright over
+//! its new, split stance; walking, the swing foot's foothold is moved (below).
 //!
 //! Everything comes from what the robot measures: the joint encoders, the torso IMU and
 //! the foot force sensors. The centre of mass and its velocity are estimated from the
@@ -40,9 +41,10 @@
 //! outward), the walk stops, and the settle above follows.
 //!
 //! Measured on the default robot (50 ms pushes on the pelvis, standing, held joints
-//! otherwise): see `BENCHMARKS.md` ("The recovery step"). It acts in the sagittal plane
-//! only: the robot has no hip yaw, so it cannot cross its legs, and a sideways push loads
-//! the very foot that would have to step out.
+//! otherwise; and the preview walk): see `BENCHMARKS.md` ("The recovery step", "The step
+//! adjustment while walking"). Standing it acts in the sagittal plane only: the robot has
+//! no hip yaw, so it cannot cross its legs, and a sideways push loads the very foot that
+//! would have to step out. Walking, the swing foot is in the air and can land wider.
 
 use dany_core::kinematics::{
     BipedMassModel, LegAngles, LegGeometry, Side, capture_point, com_from_stance,
@@ -84,10 +86,11 @@ pub struct RecoveryStepParams {
     /// \[m\], in \[0, 0.1\] (the capture point then lands between the feet).
     pub overshoot: f64,
     /// Longest step, forward or backward, from where the swing foot stood \[m\], in
-    /// (0, 0.3\].
+    /// (0, 0.3\] (while walking: the most the foothold moves from the walk's, on each axis).
     pub max_step: f64,
     /// While walking, how far the support the planned step makes is stretched forward
-    /// and backward before the predicted capture point is judged outside it \[m\], in
+    /// and backward (along world x) before the predicted capture point is judged outside
+    /// it \[m\], in
     /// \[0, 0.1\]: the walk's own next steps catch a smaller error along its way, and a
     /// step that stops the walk is then worse than none.
     pub walk_sagittal_margin: f64,
@@ -216,13 +219,15 @@ struct Touchdown {
 pub struct StepTaken {
     /// The foot that stepped.
     pub side: Side,
-    /// When it lifted \[s\].
+    /// When it lifted \[s\] (while walking: when the step began, the foot already in the
+    /// air).
     pub lift_off: f64,
     /// When it touched down \[s\].
     pub touch_down: f64,
-    /// How far it moved along x \[m\] (estimated from the kinematics; + forward).
+    /// How far it moved along x \[m\] (estimated from the kinematics; + forward), from
+    /// where it was when the step began.
     pub length: f64,
-    /// How far it moved along y \[m\] (+ left).
+    /// How far it moved along y \[m\] (+ left), the same way.
     pub lateral: f64,
 }
 
@@ -262,6 +267,8 @@ pub struct RecoveryStep {
     /// most, and how many.
     points: [[[f64; 2]; MAX_FOOT_POINTS]; 2],
     counts: [usize; 2],
+    /// Whether a foot has more sensors than [`MAX_FOOT_POINTS`].
+    overflow: bool,
     /// While a step adjusted from a walk swings: where the walk meant the foot to land,
     /// from the stance sole (x, y) \[m\] (None: a step from standing).
     walk_aim: Option<Vector2<f64>>,
@@ -291,21 +298,23 @@ struct Measured {
     rot: nalgebra::Matrix3<f64>,
     load: [f64; 2],
     stance: Side,
+    sole: Vector3<f64>,
     pelvis: Vector3<f64>,
     omega: f64,
     xi: Vector2<f64>,
 }
 
 /// The capture point `left` \[s\] ahead \[m\]: ξ(t) = e + (ξ − e)·e^{ωt}, with the ZMP
-/// held at e, the point of the stance foot's box `(x range, y range)` \[m\] nearest ξ
-/// (the most an ankle can do: inside the box ξ stays where it is).
+/// held at e, the point of the stance foot's box `(x range, y range)` \[m\] (min, max)
+/// nearest ξ (the most an ankle can do: inside the box ξ stays where it is). A negative
+/// `left` counts as 0; NaN in gives NaN out (no panic).
 pub fn predicted_capture_point(
     xi: Vector2<f64>,
     (x, y): ([f64; 2], [f64; 2]),
     omega: f64,
     left: f64,
 ) -> Vector2<f64> {
-    let e = Vector2::new(xi.x.clamp(x[0], x[1]), xi.y.clamp(y[0], y[1]));
+    let e = Vector2::new(xi.x.max(x[0]).min(x[1]), xi.y.max(y[0]).min(y[1]));
     e + (xi - e) * dany_core::math::exp(omega * left.max(0.0))
 }
 
@@ -353,19 +362,18 @@ impl RecoveryStep {
         let mut sides = edges;
         let mut points = [[[0.0; 2]; MAX_FOOT_POINTS]; 2];
         let mut counts = [0; 2];
+        let mut overflow = false;
         for (&foot, pt) in foot_of_sensor.iter().zip(sensor_points) {
             if let Some(e) = edges.get_mut(foot) {
                 *e = [e[0].min(pt[0]), e[1].max(pt[0])];
                 sides[foot] = [sides[foot][0].min(pt[1]), sides[foot][1].max(pt[1])];
+                // More points than a walking step's hull takes: refused by watch_walk only.
                 if counts[foot] == MAX_FOOT_POINTS {
-                    return Err(crate::Error::Value {
-                        parameter: "foot_of_sensor".into(),
-                        value: format!("{foot_of_sensor:?}"),
-                        accepted: format!("at most {MAX_FOOT_POINTS} sensors on a foot"),
-                    });
+                    overflow = true;
+                } else {
+                    points[foot][counts[foot]] = *pt;
+                    counts[foot] += 1;
                 }
-                points[foot][counts[foot]] = *pt;
-                counts[foot] += 1;
             }
         }
         if edges.iter().flatten().any(|x| !x.is_finite()) {
@@ -380,6 +388,7 @@ impl RecoveryStep {
             sides,
             points,
             counts,
+            overflow,
             walk_aim: None,
             params,
             geometry,
@@ -525,6 +534,7 @@ impl RecoveryStep {
             rot,
             load,
             stance,
+            sole,
             omega,
             xi,
         })
@@ -573,6 +583,7 @@ impl RecoveryStep {
             pelvis,
             omega,
             xi,
+            ..
         } = m;
         let heel_toe = self.estimate.heel_toe;
         let t = input.time;
@@ -680,6 +691,8 @@ impl RecoveryStep {
                         feet: feet_now,
                     };
                     self.phase = RecoveryPhase::Settle { start: t };
+                    // A later step (from standing) is aimed as one.
+                    self.walk_aim = None;
                 }
                 Ok(true)
             }
@@ -778,6 +791,18 @@ impl RecoveryStep {
         left: f64,
         targets: &mut [f64],
     ) -> Result<bool> {
+        dany_core::error::finite("planned x", planned.x)?;
+        dany_core::error::finite("planned y", planned.y)?;
+        dany_core::error::finite("left", left)?;
+        if self.overflow {
+            return Err(crate::Error::Value {
+                parameter: "foot_of_sensor".into(),
+                value: format!("{:?}", self.foot_of_sensor),
+                accepted: format!(
+                    "at most {MAX_FOOT_POINTS} sensors on a foot to step while walking"
+                ),
+            });
+        }
         let g = self.geometry;
         let imu = input.imu;
         let q = input.joint_positions;
@@ -791,10 +816,13 @@ impl RecoveryStep {
             rot * g.fk(Side::Right, &r).position,
         );
         let origin = if stance == Side::Left { a } else { b };
-        let feet = [a - origin, b - origin];
+        let mut feet = [a - origin, b - origin];
         let mut on_floor = [true; 2];
         on_floor[wi] = false;
         let m = self.measure(input, Some(stance), &feet, on_floor)?;
+        // A stance foot tipped on an edge puts its sole point elsewhere: the swing foot
+        // is where the pelvis estimated from that sole puts it.
+        feet[wi] += m.sole - feet[si];
         // The support of the planned step, stretched along the walk by its margin.
         let mut pts = [[0.0; 2]; 4 * MAX_FOOT_POINTS];
         let mut n = 0;
@@ -810,7 +838,9 @@ impl RecoveryStep {
         let hull = dany_core::zmp::SupportPolygon::<{ 4 * MAX_FOOT_POINTS }>::new(&pts[..n])?;
         let ([heel, toe], [right, left_edge]) = (self.edges[si], self.sides[si]);
         let xi_t = predicted_capture_point(m.xi, ([heel, toe], [right, left_edge]), m.omega, left);
-        if hull.margin(xi_t.into()) >= -self.params.trigger_margin {
+        // (A NaN estimate takes no step.)
+        let margin = hull.margin(xi_t.into());
+        if !(margin < -self.params.trigger_margin) {
             return Ok(false);
         }
         self.feet = Some(feet);

@@ -1028,7 +1028,14 @@ impl Controller for WalkController {
                 let n = r.home().len().min(targets.len());
                 targets[..n].copy_from_slice(&r.home()[..n]);
             }
-            self.last.gait_time = t;
+            // The walk has stopped: its tick says so.
+            self.last = WalkTick {
+                gait_time: t,
+                phase: Phase::DoubleSupport,
+                step: None,
+                measured: None,
+                ..self.last
+            };
             return Ok(());
         }
         let s = self.plan.sample(t.max(0.0));
@@ -1621,8 +1628,13 @@ pub fn run_walk(
                 report.peak_torque_joint = k;
             }
         }
-        // The state is read at the end of the tick: so is the phase it is judged by.
-        let phase = plan_phase(|t| c.plan().sample(t), c.gait_time(sim.time()));
+        // The state is read at the end of the tick: so is the phase it is judged by (once a
+        // step adjustment has stopped the walk, the robot stands on both feet).
+        let phase = if c.recovering() {
+            Phase::DoubleSupport
+        } else {
+            plan_phase(|t| c.plan().sample(t), c.gait_time(sim.time()))
+        };
         if !stats.fell {
             tally.phase(phase);
         }
