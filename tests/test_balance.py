@@ -300,3 +300,11 @@ def test_a_pushed_walk_reports_its_recovery_step() -> None:
     assert not stepped.fell and step["side"] == "right" and step["lateral"] < -0.01
     assert any(line.startswith("recovery step") for line in summary_lines(stepped))
     assert len(log["time"]) > 0
+
+
+def test_cli_a_pushed_walk_with_the_step_adjustment_plots_it(tmp_path, capsys):
+    argv = ["walk", "--gait", "preview", "--steps", "8", "--push", "0.4", "--push-direction", "right"]
+    cli.main([*argv, "--push-step", "4", "--recovery-step", "--no-animation", "--out", str(tmp_path), "--json"])
+    report = json.loads(capsys.readouterr().out)
+    assert not report["fell"] and report["recovery_step"]["side"] == "right"
+    assert (tmp_path / "walk.png").stat().st_size > 10_000

@@ -732,6 +732,11 @@ def _walk(args: argparse.Namespace) -> dict[str, Any] | None:
                 joints=[f"left_hip_{roll}", "left_knee", f"right_hip_{roll}", "right_knee"],
                 title=title,
                 fall_time=report["fall_time"] if report["fell"] else None,
+                events=(
+                    {"recovery step begins": st["lift_off"], "its touch-down": st["touch_down"]}
+                    if (st := report.get("recovery_step"))
+                    else None
+                ),
             )
             fig.savefig(out / "walk.png", dpi=110)
             plt.close(fig)

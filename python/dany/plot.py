@@ -90,6 +90,7 @@ def plot_run(
     title: str | None = None,
     fall_time: float | None = None,
     min_margin: float = 0.002,
+    events: Mapping[str, float] | None = None,
 ) -> Any:
     """A summary figure of a run, readable without the code.
 
@@ -115,6 +116,9 @@ def plot_run(
         When the robot fell, in [s] (simulated time); marked in red.
     min_margin : float
         The margin that counts as inside, in [m] (the walk's criterion: 2 mm).
+    events : mapping of str to float, optional
+        Named instants in [s] (simulated time) marked with dotted lines on every time axis,
+        e.g. ``{"recovery step lifts": 4.2, "lands": 4.35}``.
 
     Returns
     -------
@@ -134,6 +138,8 @@ def plot_run(
     def mark_fall(ax: Any) -> None:
         if fall_time is not None:
             ax.axvline(fall_time, color="tab:red", lw=1.5, label=f"fall, t = {fall_time:.2f} s")
+        for k, (name, when) in enumerate((events or {}).items()):
+            ax.axvline(when, color=f"C{k + 4}", ls=":", lw=1.3, label=f"{name}, t = {when:.2f} s")
 
     ax = axs[0, 0]
     for foot in feet:
