@@ -308,3 +308,25 @@ def test_cli_a_pushed_walk_with_the_step_adjustment_plots_it(tmp_path, capsys):
     report = json.loads(capsys.readouterr().out)
     assert not report["fell"] and report["recovery_step"]["side"] == "right"
     assert (tmp_path / "walk.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [
+        dict(pattern="preview", direction="forward", speed=0.104),
+        dict(pattern="preview", direction="backward"),
+        dict(pattern="preview", direction="left"),
+        dict(steps=4),
+    ],
+    ids=["fast", "backward", "sideways", "cubic"],
+)
+def test_the_step_adjustment_leaves_an_unpushed_walk_alone(kw: dict) -> None:
+    """Watching takes no step on a walk nobody pushes, whichever way it goes: the walk is
+    the same to the bit."""
+    from dany.walk import walk
+
+    kw = {"steps": 10, **kw}
+    plain, _ = walk(**kw)
+    watched, _ = walk(recovery_step=True, **kw)
+    assert watched.recovery_step is None and not watched.fell
+    assert watched.distance == plain.distance and watched.lateral_drift == plain.lateral_drift
