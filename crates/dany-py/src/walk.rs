@@ -509,8 +509,7 @@ fn walk_setup(
 ///     joint's URDF speed and effort limit, with the joint's name in peak_speed_joint and
 ///     peak_torque_joint), real_time_factor, recovery_step (None, or the step taken:
 ///     side, lift_off [s], touch_down [s], length [m] along x, lateral [m] along y), ...)
-///     and the log (column name -> numpy
-///     array). ``dany.walk.walk`` returns them as a ``dany.results.WalkResult``: it
+///     and the log (column name -> numpy array). ``dany.walk.walk`` returns them as a ``dany.results.WalkResult``: it
 ///     unpacks as this pair, and adds attribute access with units (``result.report.fell``),
 ///     ``plot()``, ``animate()``, ``to_pandas()`` and ``to_dict()``.
 #[pyfunction]

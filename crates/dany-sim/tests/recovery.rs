@@ -211,43 +211,70 @@ fn after_the_step_the_robot_stands_again_on_its_new_stance() {
     assert!(last.lift_off > 2.5, "no second step: {last:?}");
 }
 
-/// The preview walk of 8 steps, pushed for 50 ms at mid single support of step 4 (the
-/// left foot stands) by `impulse` \[N·s\] toward `dir`, with or without the step
-/// adjustment: the report.
-fn walk_pushed(
-    impulse: f64,
-    dir: dany_sim::walk::PushDirection,
-    adjust: bool,
-) -> dany_sim::walk::WalkReport {
-    use dany_sim::walk::{WalkParams, WalkPattern, WalkPush, walk_dany_walker_pushed};
-    let params = WalkParams {
+/// The preview walk of 8 steps, with or without the step adjustment.
+fn walk_params(adjust: bool) -> dany_sim::walk::WalkParams {
+    use dany_sim::walk::{WalkParams, WalkPattern};
+    WalkParams {
         pattern: WalkPattern::Preview(dany_core::trajectory::PreviewGaitParams {
             steps: 8,
             ..dany_core::trajectory::PreviewGaitParams::DANY_WALKER
         }),
         recovery: adjust.then_some(RecoveryStepParams::DANY_WALKER_WALKING),
         ..WalkParams::DANY_WALKER_PREVIEW
-    };
-    let push = WalkPush::at_mid_single_support(impulse, dir, 4, &params).unwrap();
-    walk_dany_walker_pushed(SimConfig::default(), &params, Some(&push), None)
-        .unwrap()
-        .0
+    }
+}
+
+/// The 50 ms push by `impulse` \[N·s\] toward `dir` at mid single support of step 4 (the
+/// left foot stands) of [`walk_params`].
+fn push_at_step_4(impulse: f64, dir: dany_sim::walk::PushDirection) -> dany_sim::walk::WalkPush {
+    dany_sim::walk::WalkPush::at_mid_single_support(impulse, dir, 4, &walk_params(false)).unwrap()
+}
+
+/// [`walk_params`] pushed by [`push_at_step_4`]: the report.
+fn walk_pushed(
+    impulse: f64,
+    dir: dany_sim::walk::PushDirection,
+    adjust: bool,
+) -> dany_sim::walk::WalkReport {
+    let push = push_at_step_4(impulse, dir);
+    dany_sim::walk::walk_dany_walker_pushed(
+        SimConfig::default(),
+        &walk_params(adjust),
+        Some(&push),
+        None,
+    )
+    .unwrap()
+    .0
+}
+
+/// A push that fells the walk alone and is stood with the step adjustment: its step.
+fn stood_by_a_step(
+    impulse: f64,
+    dir: dany_sim::walk::PushDirection,
+) -> dany_sim::recovery::StepTaken {
+    let plain = walk_pushed(impulse, dir, false);
+    assert!(
+        plain.fell,
+        "the walk alone should fall at {impulse} N s {dir:?}"
+    );
+    let r = walk_pushed(impulse, dir, true);
+    assert!(
+        !r.fell,
+        "the step adjustment should stand {impulse} N s {dir:?}"
+    );
+    r.recovery_step.expect("a step")
 }
 
 #[test]
 fn walking_an_inward_push_that_fells_the_walk_is_stood_by_a_wider_step() {
     use dany_sim::walk::PushDirection;
     // Inward of the left stance foot is to the right: the right foot swings.
-    let plain = walk_pushed(0.40, PushDirection::Right, false);
-    assert!(plain.fell, "the walk alone should fall at 0.40 N s inward");
-    let r = walk_pushed(0.40, PushDirection::Right, true);
-    assert!(!r.fell, "the step adjustment should stand 0.40 N s inward");
-    let step = r.recovery_step.expect("a step");
+    let step = stood_by_a_step(0.40, PushDirection::Right);
     assert_eq!(step.side, dany_core::kinematics::Side::Right);
     // Wider: further to the right than where the foot was when the step began.
     assert!(step.lateral < -0.01, "{step:?}");
-    // Lifted within the single support of step 4 (after the push began).
-    let push_at = 1.5 + 0.5 + 4.0 * 0.5 + 0.2 - 0.025;
+    // Begun within 0.2 s of the push's start (simulated time: the walk's settle first).
+    let push_at = walk_params(true).settle + push_at_step_4(0.40, PushDirection::Right).at;
     assert!(
         step.lift_off > push_at && step.lift_off < push_at + 0.2,
         "{step:?}"
@@ -256,12 +283,7 @@ fn walking_an_inward_push_that_fells_the_walk_is_stood_by_a_wider_step() {
 
 #[test]
 fn walking_a_forward_push_that_fells_the_walk_is_stood_by_a_longer_step() {
-    use dany_sim::walk::PushDirection;
-    let plain = walk_pushed(0.28, PushDirection::Forward, false);
-    assert!(plain.fell, "the walk alone should fall at 0.28 N s forward");
-    let r = walk_pushed(0.28, PushDirection::Forward, true);
-    assert!(!r.fell, "the step adjustment should stand 0.28 N s forward");
-    let step = r.recovery_step.expect("a step");
+    let step = stood_by_a_step(0.28, dany_sim::walk::PushDirection::Forward);
     assert!(step.length > 0.06, "{step:?}");
 }
 
@@ -287,44 +309,4 @@ fn the_walking_settings_are_checked() {
     };
     let e = bad.validate().unwrap_err().to_string();
     assert!(e.contains("walk_sagittal_margin"), "{e}");
-}
-
-#[test]
-fn the_predicted_capture_point_is_the_pendulum_s_with_the_zmp_at_the_foot_s_nearest_point() {
-    use dany_sim::recovery::predicted_capture_point;
-    use nalgebra::Vector2;
-    let (omega, left) = (8.5, 0.15);
-    let foot = ([-0.035, 0.055], [-0.025, 0.025]);
-    // Inside the foot the ankle holds it: it stays.
-    let inside = Vector2::new(0.01, -0.01);
-    assert_eq!(predicted_capture_point(inside, foot, omega, left), inside);
-    // Outside: the linear pendulum x'' = w^2 (x - e), e the foot's nearest point,
-    // integrated by small steps from a COM at rest behind xi (any split of xi into
-    // position and velocity gives the same capture point).
-    let xi = Vector2::new(0.07, -0.04);
-    let e = Vector2::new(0.055, -0.025);
-    let (mut x, mut v) = (
-        xi - Vector2::new(0.01, 0.0) * 0.5,
-        Vector2::new(0.01, 0.0) * 0.5 * omega,
-    );
-    let n = 150_000;
-    let dt = left / n as f64;
-    for _ in 0..n {
-        // Semi-implicit Euler on each axis.
-        v += omega * omega * (x - e) * dt;
-        x += v * dt;
-    }
-    let numeric = x + v / omega;
-    let predicted = predicted_capture_point(xi, foot, omega, left);
-    assert!(
-        (numeric - predicted).norm() < 2e-5,
-        "{numeric:?} {predicted:?}"
-    );
-    // A box given the wrong way round or NaN does not panic.
-    let _ = predicted_capture_point(xi, ([0.05, -0.03], [f64::NAN, 0.0]), omega, left);
-    assert!(
-        predicted_capture_point(Vector2::repeat(f64::NAN), foot, omega, left)
-            .x
-            .is_nan()
-    );
 }

@@ -23,6 +23,7 @@ pub use leg::{
 pub use mass::{BipedMassModel, LINKS};
 pub use state::{
     capture_point, com_from_stance, com_velocity_from_stance, natural_frequency, orientation,
+    predicted_capture_point,
 };
 
 use crate::error::Result;

@@ -99,6 +99,21 @@ pub fn capture_point(position: Vector2<f64>, velocity: Vector2<f64>, omega: f64)
     position + velocity / omega
 }
 
+/// The capture point `left` \[s\] ahead \[m\] (x, y): ξ(t) = e + (ξ − e)·e^{ωt}, the
+/// linear pendulum's with its ZMP held at e, the point of the stance foot's box
+/// `(x range, y range)` \[m\] (min, max) nearest `xi` (the most an ankle can do: inside
+/// the box ξ stays where it is); `omega` \[1/s\] as [`natural_frequency`] gives it. A
+/// negative `left` counts as 0; NaN in gives NaN out (no panic). Allocation-free.
+pub fn predicted_capture_point(
+    xi: Vector2<f64>,
+    (x, y): ([f64; 2], [f64; 2]),
+    omega: f64,
+    left: f64,
+) -> Vector2<f64> {
+    let e = Vector2::new(xi.x.max(x[0]).min(x[1]), xi.y.max(y[0]).min(y[1]));
+    e + (xi - e) * math::exp(omega * left.max(0.0))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -230,5 +245,43 @@ mod tests {
         let e = natural_frequency(0.0).unwrap_err().to_string();
         assert!(e.contains("com_height"), "{e}");
         assert!(natural_frequency(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn the_predicted_capture_point_is_the_pendulum_s_with_the_zmp_at_the_foot_s_nearest_point() {
+        let (omega, left) = (8.5, 0.15);
+        let foot = ([-0.035, 0.055], [-0.025, 0.025]);
+        // Inside the foot the ankle holds it: it stays.
+        let inside = Vector2::new(0.01, -0.01);
+        assert_eq!(predicted_capture_point(inside, foot, omega, left), inside);
+        // Outside: the linear pendulum x'' = w^2 (x - e), e the foot's nearest point,
+        // integrated by small steps from a COM at rest behind xi (any split of xi into
+        // position and velocity gives the same capture point).
+        let xi = Vector2::new(0.07, -0.04);
+        let e = Vector2::new(0.055, -0.025);
+        let (mut x, mut v) = (
+            xi - Vector2::new(0.01, 0.0) * 0.5,
+            Vector2::new(0.01, 0.0) * 0.5 * omega,
+        );
+        let n = 150_000;
+        let dt = left / n as f64;
+        for _ in 0..n {
+            // Semi-implicit Euler on each axis.
+            v += omega * omega * (x - e) * dt;
+            x += v * dt;
+        }
+        let numeric = x + v / omega;
+        let predicted = predicted_capture_point(xi, foot, omega, left);
+        assert!(
+            (numeric - predicted).norm() < 2e-5,
+            "{numeric:?} {predicted:?}"
+        );
+        // A box given the wrong way round or NaN does not panic.
+        let _ = predicted_capture_point(xi, ([0.05, -0.03], [f64::NAN, 0.0]), omega, left);
+        assert!(
+            predicted_capture_point(Vector2::repeat(f64::NAN), foot, omega, left)
+                .x
+                .is_nan()
+        );
     }
 }

@@ -889,16 +889,7 @@ impl BalanceSpec {
         match self.recovery {
             None => Ok(c),
             Some(p) => {
-                let legs = crate::walk::LegJoints::find(&sim.joint_names())?;
-                let step = crate::recovery::RecoveryStep::new(
-                    p,
-                    sim.robot().leg_geometry()?,
-                    dany_core::kinematics::BipedMassModel::DANY_WALKER,
-                    [legs.left, legs.right],
-                    sim.sensor_feet(),
-                    sim.sensor_foot_points(),
-                    &home,
-                )?;
+                let step = crate::recovery::RecoveryStep::for_simulation(p, sim, &home)?;
                 Ok(c.with_recovery_step(step))
             }
         }

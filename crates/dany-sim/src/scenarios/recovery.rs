@@ -33,7 +33,8 @@
 //!
 //! **While walking** ([`RecoveryStep::watch_walk`], [`crate::walk::WalkParams::recovery`]):
 //! in single support the capture point is predicted to the planned touch-down, the ZMP
-//! held at the stance foot's point nearest it ([`predicted_capture_point`]); when it is
+//! held at the stance foot's point nearest it
+//! ([`dany_core::kinematics::predicted_capture_point`]); when it is
 //! beyond the support the planned step makes (the hull of both feet's sensors, stretched
 //! by [`RecoveryStepParams::walk_sagittal_margin`] along the walk), the swing foot goes
 //! from where it is in the air to the planned foothold moved, on the axis the capture
@@ -48,7 +49,8 @@
 
 use dany_core::kinematics::{
     BipedMassModel, LegAngles, LegGeometry, Side, capture_point, com_from_stance,
-    com_velocity_from_stance, natural_frequency, orientation, rot_x, rot_y,
+    com_velocity_from_stance, natural_frequency, orientation, predicted_capture_point, rot_x,
+    rot_y,
 };
 use nalgebra::{Vector2, Vector3};
 
@@ -90,9 +92,8 @@ pub struct RecoveryStepParams {
     pub max_step: f64,
     /// While walking, how far the support the planned step makes is stretched forward
     /// and backward (along world x) before the predicted capture point is judged outside
-    /// it \[m\], in
-    /// \[0, 0.1\]: the walk's own next steps catch a smaller error along its way, and a
-    /// step that stops the walk is then worse than none.
+    /// it \[m\], in \[0, 0.1\]: the walk's own next steps catch a smaller error along its
+    /// way, and a step that stops the walk is then worse than none.
     pub walk_sagittal_margin: f64,
 }
 
@@ -304,20 +305,6 @@ struct Measured {
     xi: Vector2<f64>,
 }
 
-/// The capture point `left` \[s\] ahead \[m\]: ξ(t) = e + (ξ − e)·e^{ωt}, with the ZMP
-/// held at e, the point of the stance foot's box `(x range, y range)` \[m\] (min, max)
-/// nearest ξ (the most an ankle can do: inside the box ξ stays where it is). A negative
-/// `left` counts as 0; NaN in gives NaN out (no panic).
-pub fn predicted_capture_point(
-    xi: Vector2<f64>,
-    (x, y): ([f64; 2], [f64; 2]),
-    omega: f64,
-    left: f64,
-) -> Vector2<f64> {
-    let e = Vector2::new(xi.x.max(x[0]).min(x[1]), xi.y.max(y[0]).min(y[1]));
-    e + (xi - e) * dany_core::math::exp(omega * left.max(0.0))
-}
-
 /// Joint angles of one leg from an all-joint array.
 fn leg(v: &[f64], idx: &[usize; 5]) -> LegAngles {
     core::array::from_fn(|k| v[idx[k]])
@@ -411,6 +398,26 @@ impl RecoveryStep {
                 aim: Vector2::repeat(f64::NAN),
             },
         })
+    }
+
+    /// [`Self::new`] for `sim`'s robot: its legs' geometry and joints (the Dany walker's
+    /// naming), the default point-mass model, its force sensors, standing at `home`
+    /// \[rad\].
+    pub fn for_simulation(
+        params: RecoveryStepParams,
+        sim: &crate::Simulation,
+        home: &[f64],
+    ) -> Result<Self> {
+        let legs = crate::walk::LegJoints::find(&sim.joint_names())?;
+        Self::new(
+            params,
+            sim.robot().leg_geometry()?,
+            BipedMassModel::DANY_WALKER,
+            [legs.left, legs.right],
+            sim.sensor_feet(),
+            sim.sensor_foot_points(),
+            home,
+        )
     }
 
     /// The settings.
@@ -540,6 +547,22 @@ impl RecoveryStep {
         })
     }
 
+    /// Each sole point (left, right) from the pelvis origin, turned as the torso's IMU says
+    /// (world axes) \[m\]: the encoders' forward kinematics.
+    fn soles_from_pelvis(&self, input: &ControlInput<'_>) -> [Vector3<f64>; 2] {
+        let (g, imu, q) = (&self.geometry, input.imu, input.joint_positions);
+        let rot = orientation(imu.roll, imu.pitch, imu.yaw);
+        [Side::Left, Side::Right]
+            .map(|side| rot * g.fk(side, &leg(q, &self.legs[index(side)])).position)
+    }
+
+    /// Each foot's sensor box, its heel and toe lines and its right and left edges
+    /// (x range, y range), with its sole point at `at` \[m\].
+    fn foot_box(&self, foot: usize, at: Vector2<f64>) -> ([f64; 2], [f64; 2]) {
+        let ([heel, toe], [right, left]) = (self.edges[foot], self.sides[foot]);
+        ([at.x + heel, at.x + toe], [at.y + right, at.y + left])
+    }
+
     /// One tick: estimates the state, moves the phase on and, unless standing, writes the
     /// leg targets \[rad\] (standing, `targets` are the balance law's and left as they
     /// are). Returns whether the step owns the legs now.
@@ -551,13 +574,7 @@ impl RecoveryStep {
         let feet = match self.feet {
             Some(f) => f,
             None => {
-                let q = input.joint_positions;
-                let (l, r) = (leg(q, &self.legs[0]), leg(q, &self.legs[1]));
-                let rot = orientation(imu.roll, imu.pitch, imu.yaw);
-                let (a, b) = (
-                    rot * g.fk(Side::Left, &l).position,
-                    rot * g.fk(Side::Right, &r).position,
-                );
+                let [a, b] = self.soles_from_pelvis(input);
                 let down = Vector3::new(0.0, 0.0, a.z.min(b.z));
                 *self.feet.insert([a - down, b - down])
             }
@@ -747,14 +764,10 @@ impl RecoveryStep {
         let p = self.params;
         let (si, wi) = (index(side.other()), index(side));
         let at = stance.xy();
-        let box_of = |foot: usize, c: Vector2<f64>| {
-            let ([heel, toe], [right, left]) = (self.edges[foot], self.sides[foot]);
-            ([c.x + heel, c.x + toe], [c.y + right, c.y + left])
-        };
-        let (sx, sy) = box_of(si, at);
+        let (sx, sy) = self.foot_box(si, at);
         let xi_t = predicted_capture_point(xi, (sx, sy), omega, left);
         let mut aim = planned + at;
-        let (wx, wy) = box_of(wi, aim);
+        let (wx, wy) = self.foot_box(wi, aim);
         let (lo, hi) = (sx[0].min(wx[0]), sx[1].max(wx[1]));
         if xi_t.x > hi {
             aim.x = xi_t.x + p.overshoot;
@@ -780,9 +793,10 @@ impl RecoveryStep {
     /// touch-down ([`predicted_capture_point`]) is beyond the support the planned step
     /// makes (the hull of both feet's sensors) by more than
     /// [`RecoveryStepParams::trigger_margin`], starts a step of the swing foot from where
-    /// it is, toward the planned foothold moved as far as the capture point needs (module documentation), taking the legs from the walk's `targets`
-    /// (held as they are for the stance leg) and writing the step's. Returns whether the
-    /// step took over; from then on [`Self::tick`] runs it.
+    /// it is, toward the planned foothold moved as far as the capture point needs (module
+    /// documentation), taking the legs from the walk's `targets` (held as they are for the
+    /// stance leg) and writing the step's. Returns whether the step took over; from then
+    /// on [`Self::tick`] runs it.
     pub fn watch_walk(
         &mut self,
         input: &ControlInput<'_>,
@@ -803,20 +817,11 @@ impl RecoveryStep {
                 ),
             });
         }
-        let g = self.geometry;
-        let imu = input.imu;
-        let q = input.joint_positions;
-        let (l, r) = (leg(q, &self.legs[0]), leg(q, &self.legs[1]));
-        let rot = orientation(imu.roll, imu.pitch, imu.yaw);
         let side = stance.other();
         let (si, wi) = (index(stance), index(side));
         // The feet from the stance sole, which is on the floor at the origin.
-        let (a, b) = (
-            rot * g.fk(Side::Left, &l).position,
-            rot * g.fk(Side::Right, &r).position,
-        );
-        let origin = if stance == Side::Left { a } else { b };
-        let mut feet = [a - origin, b - origin];
+        let soles = self.soles_from_pelvis(input);
+        let mut feet = soles.map(|f| f - soles[si]);
         let mut on_floor = [true; 2];
         on_floor[wi] = false;
         let m = self.measure(input, Some(stance), &feet, on_floor)?;
@@ -836,8 +841,8 @@ impl RecoveryStep {
             }
         }
         let hull = dany_core::zmp::SupportPolygon::<{ 4 * MAX_FOOT_POINTS }>::new(&pts[..n])?;
-        let ([heel, toe], [right, left_edge]) = (self.edges[si], self.sides[si]);
-        let xi_t = predicted_capture_point(m.xi, ([heel, toe], [right, left_edge]), m.omega, left);
+        let xi_t =
+            predicted_capture_point(m.xi, self.foot_box(si, Vector2::zeros()), m.omega, left);
         // (A NaN estimate takes no step.)
         let margin = hull.margin(xi_t.into());
         if !(margin < -self.params.trigger_margin) {
@@ -846,7 +851,6 @@ impl RecoveryStep {
         self.feet = Some(feet);
         self.swing_from = feet[wi];
         self.walk_aim = Some(planned);
-        self.over_toes = xi_t.x > 0.0;
         let n = self.home.len().min(targets.len());
         self.home[..n].copy_from_slice(&targets[..n]);
         self.phase = RecoveryPhase::Swing {

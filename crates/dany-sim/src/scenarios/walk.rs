@@ -653,18 +653,11 @@ impl WalkController {
             filtered: None,
             leg_difference: 0.0,
             recovering: false,
-            recovery: match params.recovery {
-                None => None,
-                Some(p) => Some(crate::recovery::RecoveryStep::new(
-                    p,
-                    geometry,
-                    mass,
-                    [joints.left, joints.right],
-                    sim.sensor_feet(),
-                    sim.sensor_foot_points(),
-                    &vec![0.0; n],
-                )?),
-            },
+            // Its standing pose is the walk's at the step, taken then.
+            recovery: params
+                .recovery
+                .map(|p| crate::recovery::RecoveryStep::for_simulation(p, sim, &vec![0.0; n]))
+                .transpose()?,
         })
     }
 
